@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.20)
+project(areagraph VERSION 0.1.0 LANGUAGES C CXX)
+
+option(AG_BUILD_TESTS "Build unit and end-to-end tests" ON)
+option(AG_BUILD_BENCH "Build the benchmark program" ON)
+option(AG_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(AG_WERROR "Treat warnings as errors" OFF)
+set(AG_SANITIZE "" CACHE STRING "Sanitizers, e.g. address;undefined")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+find_package(CGAL REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(TBB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo)
+
+# OpenCV: only core/imgproc/imgcodecs are needed (Debian's per-module -dev packages ship no CMake config).
+find_path(OpenCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(m core imgproc imgcodecs)
+  find_library(OpenCV_${m}_LIB opencv_${m} REQUIRED)
+endforeach()
+add_library(ag_opencv INTERFACE)
+target_include_directories(ag_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIR})
+target_link_libraries(ag_opencv INTERFACE ${OpenCV_core_LIB} ${OpenCV_imgproc_LIB} ${OpenCV_imgcodecs_LIB})
+
+# Warnings and sanitizers for first-party targets.
+add_library(ag_warnings INTERFACE)
+target_compile_options(ag_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow $<$<BOOL:${AG_WERROR}>:-Werror>)
+if(AG_SANITIZE)
+  string(REPLACE ";" "," _san "${AG_SANITIZE}")
+  add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_san})
+endif()
+
+set(AG_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(src/core)
+add_subdirectory(src/plan)
+add_subdirectory(src/render)
+add_subdirectory(src/export)
+add_subdirectory(src/report)
+add_subdirectory(src/cli)
+
+if(AG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages areagraph needs to build, test and render.
+# Usage: scripts/install-deps.sh [--with-browser]   (--with-browser adds headless Chromium for gallery tests)
+set -euo pipefail
+pkgs=(build-essential cmake pkg-config clang clang-format libclang-rt-14-dev
+      libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+      libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+      libcairo2-dev libpango1.0-dev fonts-dejavu-core
+      libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpugixml-dev libtbb-dev
+      libgtest-dev libgmock-dev libbenchmark-dev)
+if [[ "${1:-}" == "--with-browser" ]]; then pkgs+=(chromium); fi
+missing=()
+for p in "${pkgs[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p"); done
+if ((${#missing[@]})); then
+  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

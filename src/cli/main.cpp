@@ -1,0 +1,39 @@
+// areagraph command line: argument parsing and exit codes only.
+#include "commands.hpp"
+
+#include "ag/errors.hpp"
+
+#include <exception>
+#include <iostream>
+
+int main(int argc, char **argv) {
+    CLI::App app{"areagraph: occupancy grid map -> Area Graph, Passage Graph, figures and reports"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "areagraph 0.1.0");
+    ag::cli::registerRun(app);
+    ag::cli::registerEval(app);
+    ag::cli::registerPlan(app);
+    ag::cli::registerSweep(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp &e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp &e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion &e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError &e) {
+        std::cerr << "error: " << e.what() << " (see --help)\n";
+        return static_cast<int>(ag::ExitCode::kUsage);
+    } catch (const ag::Error &e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return static_cast<int>(e.code());
+    } catch (const std::bad_alloc &) {
+        std::cerr << "error: out of memory (raise or lower map.max_memory_gib / map.max_megapixels)\n";
+        return static_cast<int>(ag::ExitCode::kTooLarge);
+    } catch (const std::exception &e) {
+        std::cerr << "error: internal: " << e.what() << "\n";
+        return static_cast<int>(ag::ExitCode::kInternal);
+    }
+    return 0;
+}

@@ -1,0 +1,29 @@
+# Embed the default map (maps/office.pgm + .yaml) into the binary.
+set(AG_DEFAULT_MAP_PGM "${AG_SOURCE_DIR}/maps/office.pgm")
+set(AG_DEFAULT_MAP_YAML "${AG_SOURCE_DIR}/maps/office.yaml")
+set(_embed "${CMAKE_CURRENT_BINARY_DIR}/default_map_data.cpp")
+add_custom_command(
+  OUTPUT ${_embed}
+  COMMAND ${CMAKE_COMMAND} -DIN_PGM=${AG_DEFAULT_MAP_PGM} -DIN_YAML=${AG_DEFAULT_MAP_YAML} -DOUT=${_embed}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_map.cmake
+  DEPENDS ${AG_DEFAULT_MAP_PGM} ${AG_DEFAULT_MAP_YAML} ${CMAKE_CURRENT_SOURCE_DIR}/embed_map.cmake
+  COMMENT "Embedding default map")
+
+add_library(ag_core STATIC
+  params.cpp
+  params_yaml.cpp
+  fs_util.cpp
+  map_io.cpp
+  preprocess.cpp
+  voronoi.cpp
+  rooms.cpp
+  area_graph.cpp
+  pipeline.cpp
+  eval.cpp
+  result_json.cpp
+  ${_embed})
+target_include_directories(ag_core PUBLIC ${AG_SOURCE_DIR}/include)
+target_link_libraries(ag_core
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE ag_warnings CGAL::CGAL ag_opencv yaml-cpp TBB::tbb)
+target_compile_definitions(ag_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)

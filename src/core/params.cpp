@@ -1,0 +1,192 @@
+#include "ag/params.hpp"
+
+#include "ag/errors.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+
+namespace ag {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+ParamInfo dbl(std::string key, double *v, double lo, double hi, bool loExcl, std::string doc) {
+    ParamInfo info;
+    info.key = std::move(key);
+    info.type = ParamInfo::Type::kDouble;
+    info.minValue = lo;
+    info.maxValue = hi;
+    info.minExclusive = loExcl;
+    info.doc = std::move(doc);
+    info.d = v;
+    return info;
+}
+
+ParamInfo integer(std::string key, int *v, int lo, int hi, std::string doc) {
+    ParamInfo info;
+    info.key = std::move(key);
+    info.type = ParamInfo::Type::kInt;
+    info.minValue = lo;
+    info.maxValue = hi;
+    info.doc = std::move(doc);
+    info.i = v;
+    return info;
+}
+
+ParamInfo boolean(std::string key, bool *v, std::string doc) {
+    ParamInfo info;
+    info.key = std::move(key);
+    info.type = ParamInfo::Type::kBool;
+    info.doc = std::move(doc);
+    info.b = v;
+    return info;
+}
+
+std::string rangeText(const ParamInfo &info) {
+    std::ostringstream os;
+    os << (info.minExclusive ? "(" : "[") << info.minValue << ", ";
+    if (std::isinf(info.maxValue)) {
+        os << "inf)";
+    } else {
+        os << info.maxValue << "]";
+    }
+    return os.str();
+}
+
+std::string checkRange(const ParamInfo &info, double v) {
+    const bool low = info.minExclusive ? v <= info.minValue : v < info.minValue;
+    if (!std::isfinite(v) || low || v > info.maxValue) {
+        std::ostringstream os;
+        os << "parameter '" << info.key << "': value " << v << " out of range " << rangeText(info);
+        return os.str();
+    }
+    return {};
+}
+
+} // namespace
+
+std::vector<ParamInfo> paramTable(Params &p) {
+    return {
+        dbl("map.default_resolution_m", &p.map.defaultResolutionM, 0, 1000, true, "resolution of bare images [m/cell]"),
+        dbl("map.occupied_thresh", &p.map.occupiedThresh, 0, 1, false, "occupied above this probability"),
+        dbl("map.free_thresh", &p.map.freeThresh, 0, 1, false, "free below this probability"),
+        boolean("map.unknown_is_obstacle", &p.map.unknownIsObstacle, "unknown cells are obstacles"),
+        dbl("map.max_megapixels", &p.map.maxMegapixels, 0, kInf, true, "refuse larger maps [MP]"),
+        dbl("map.max_memory_gib", &p.map.maxMemoryGiB, 0, kInf, true, "refuse maps needing more memory [GiB]"),
+        dbl("preprocess.speck_max_area_m2", &p.preprocess.speckMaxAreaM2, 0, kInf, false,
+            "remove obstacle specks up to this area [m^2]"),
+        dbl("voronoi.clearance_m", &p.voronoi.clearanceM, 0, kInf, true, "minimum Voronoi edge clearance [m]"),
+        dbl("voronoi.boundary_alpha_m", &p.voronoi.boundaryAlphaM, 0, kInf, true,
+            "alpha radius of the mapped-region boundary [m]"),
+        integer("voronoi.dead_end_rounds", &p.voronoi.deadEndRounds, 0, 100, "rounds of dead-end removal"),
+        dbl("voronoi.dead_end_max_length_m", &p.voronoi.deadEndMaxLengthM, 0, kInf, false,
+            "remove dead ends shorter than this [m]"),
+        dbl("voronoi.merge_vertices_m", &p.voronoi.mergeVerticesM, 0, kInf, false, "merge junctions closer than [m]"),
+        dbl("rooms.door_width_m", &p.rooms.doorWidthM, 0, kInf, false, "widest door, 0 = auto [m]"),
+        dbl("rooms.corridor_width_m", &p.rooms.corridorWidthM, 0, kInf, false, "narrowest corridor, 0 = auto [m]"),
+        dbl("rooms.alpha_radius_m", &p.rooms.alphaRadiusM, 0, kInf, false, "explicit alpha radius, 0 = auto [m]"),
+        dbl("rooms.min_room_area_m2", &p.rooms.minRoomAreaM2, 0, kInf, false, "smallest room [m^2]"),
+        dbl("rooms.door_max_width_m", &p.rooms.doorMaxWidthM, 0, kInf, true, "auto: widest possible door [m]"),
+        dbl("rooms.neck_ratio", &p.rooms.neckRatio, 0, 1, false, "auto: door neck ratio"),
+        dbl("areas.min_area_m2", &p.areas.minAreaM2, 0, kInf, false, "merge smaller areas [m^2]"),
+        dbl("areas.neck_search_m", &p.areas.neckSearchM, 0, kInf, false, "move passages to necks within [m]"),
+        boolean("areas.split_corridors", &p.areas.splitCorridors, "one area per non-room edge"),
+        dbl("plan.robot_radius_m", &p.plan.robotRadiusM, 0, kInf, false, "obstacle inflation [m]"),
+        dbl("plan.min_clearance_m", &p.plan.minClearanceM, 0, kInf, false, "shortened path clearance [m]"),
+        boolean("plan.shorten", &p.plan.shorten, "shorten voronoi paths"),
+    };
+}
+
+void setParam(Params &p, const std::string &key, const std::string &value) {
+    for (ParamInfo &info : paramTable(p)) {
+        if (info.key != key) {
+            continue;
+        }
+        const char *s = value.c_str();
+        char *end = nullptr;
+        switch (info.type) {
+        case ParamInfo::Type::kBool:
+            if (value == "true" || value == "1" || value == "yes" || value == "on") {
+                *info.b = true;
+            } else if (value == "false" || value == "0" || value == "no" || value == "off") {
+                *info.b = false;
+            } else {
+                throw UsageError("parameter '" + key + "': expected a boolean, got '" + value + "'");
+            }
+            return;
+        case ParamInfo::Type::kInt: {
+            const long v = std::strtol(s, &end, 10);
+            if (value.empty() || *end != '\0') {
+                throw UsageError("parameter '" + key + "': expected an integer, got '" + value + "'");
+            }
+            if (auto err = checkRange(info, static_cast<double>(v)); !err.empty()) {
+                throw UsageError(err);
+            }
+            *info.i = static_cast<int>(v);
+            return;
+        }
+        case ParamInfo::Type::kDouble: {
+            const double v = std::strtod(s, &end);
+            if (value.empty() || *end != '\0') {
+                throw UsageError("parameter '" + key + "': expected a number, got '" + value + "'");
+            }
+            if (auto err = checkRange(info, v); !err.empty()) {
+                throw UsageError(err);
+            }
+            *info.d = v;
+            return;
+        }
+        }
+    }
+    throw UsageError("unknown parameter '" + key + "'");
+}
+
+void validate(const Params &pIn) {
+    Params p = pIn;
+    std::string problems;
+    for (const ParamInfo &info : paramTable(p)) {
+        double v = 0;
+        if (info.type == ParamInfo::Type::kDouble) {
+            v = *info.d;
+        } else if (info.type == ParamInfo::Type::kInt) {
+            v = *info.i;
+        } else {
+            continue;
+        }
+        if (auto err = checkRange(info, v); !err.empty()) {
+            problems += (problems.empty() ? "" : "; ") + err;
+        }
+    }
+    if (p.map.freeThresh > p.map.occupiedThresh) {
+        problems += std::string(problems.empty() ? "" : "; ") +
+                    "parameter 'map.free_thresh' must not exceed 'map.occupied_thresh'";
+    }
+    if (p.rooms.doorWidthM > 0 && p.rooms.corridorWidthM > 0 && p.rooms.doorWidthM > p.rooms.corridorWidthM) {
+        // Allowed (the paper's intel map has this); the room stage clamps and reports it.
+    }
+    if (!problems.empty()) {
+        throw UsageError(problems);
+    }
+}
+
+std::vector<std::pair<std::string, std::string>> paramValues(const Params &pIn) {
+    Params p = pIn;
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const ParamInfo &info : paramTable(p)) {
+        std::ostringstream os;
+        if (info.type == ParamInfo::Type::kDouble) {
+            os << *info.d;
+        } else if (info.type == ParamInfo::Type::kInt) {
+            os << *info.i;
+        } else {
+            os << (*info.b ? "true" : "false");
+        }
+        out.emplace_back(info.key, os.str());
+    }
+    return out;
+}
+
+} // namespace ag

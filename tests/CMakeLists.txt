@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# ag_add_test(NAME LABEL sources... [LIBS libs...]) : one gtest executable per part, labelled for ctest -L.
+function(ag_add_test name label)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ag_warnings ag_core GTest::gtest GTest::gtest_main ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}"
+                             AG_BINARY_DIR="${CMAKE_BINARY_DIR}" AG_CLI="$<TARGET_FILE:areagraph>")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# --- core (issue 2) ---
+ag_add_test(core_unit_tests unit
+  unit/params_test.cpp
+  unit/map_io_test.cpp
+  unit/preprocess_test.cpp
+  unit/voronoi_test.cpp
+  unit/rooms_test.cpp
+  unit/area_graph_test.cpp
+  unit/eval_test.cpp)
+ag_add_test(core_e2e_tests e2e
+  e2e/pipeline_e2e_test.cpp
+  e2e/cli_e2e_test.cpp)
+add_dependencies(core_e2e_tests areagraph)
+
+if(AG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,228 @@
+// areagraph run (issue 2): map -> pipeline -> areagraph.json, labels.png, overview.png (+ figures, plans,
+// exports, report added by other parts at the HOOK lines).
+//
+// How other parts plug in (small str_replace edits, one per HOOK line; keep the HOOK comment in place):
+//   HOOK-FIELDS(x)   add fields to RunOptions (your option values)
+//   HOOK-OPTIONS(x)  add CLI11 options bound to `opt->...` in registerRun
+//   HOOK(x)          add your step in runCommand; available there:
+//                      const RunOptions &opt      parsed options
+//                      RunState &st               st.result (PipelineResult), st.params (effective Params),
+//                                                 st.outDir, st.score (optional GT scores), st.doc (the JSON
+//                                                 document; written after HOOK(plan), so plan may add to it),
+//                                                 st.writeFile(name, bytes) atomic write into st.outDir
+//                      BuildContext &ctx          ctx.info(...) logs a line to stderr
+//   Throw ag::Error subclasses (errors.hpp) on failure; main maps them to exit codes.
+#include "ag/errors.hpp"
+#include "ag/eval.hpp"
+#include "ag/fs_util.hpp"
+#include "ag/map_io.hpp"
+#include "ag/params.hpp"
+#include "ag/pipeline.hpp"
+#include "ag/result_json.hpp"
+#include "commands.hpp"
+// HOOK-INCLUDES: other parts add their headers below this line.
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace ag::cli {
+
+namespace {
+
+struct RunOptions {
+    std::string map;               ///< map YAML or bare image; empty = embedded default map
+    std::string outDir;            ///< empty = out/<map name>/
+    std::string config;            ///< YAML config mirroring Params
+    std::vector<std::string> sets; ///< KEY=VALUE overrides, applied in order after the config
+    double resolutionM = 0.0;      ///< resolution of a bare image [m/cell]; 0 = map.default_resolution_m
+    double doorWidthM = -1.0;      ///< < 0 = not given
+    double corridorWidthM = -1.0;  ///< < 0 = not given
+    std::string gt;                ///< ground-truth image
+    // HOOK-FIELDS(render)
+    // HOOK-FIELDS(plan)
+    // HOOK-FIELDS(export)
+    // HOOK-FIELDS(report)
+};
+
+struct RunState {
+    Params params;
+    std::string outDir;
+    PipelineResult result;
+    std::optional<SegmentationScore> score;
+    nlohmann::json doc;
+    std::vector<std::string> written; ///< file names written into outDir, in order
+
+    /// Writes `bytes` to outDir/name atomically and records it for the final log line.
+    void writeFile(const std::string &name, const std::string &bytes) {
+        writeFileAtomic(outDir + "/" + name, bytes);
+        written.push_back(name);
+    }
+};
+
+std::string fmt(double v, int decimals) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return buf;
+}
+
+void logLine(const std::string &msg) {
+    std::cerr << "areagraph: " << msg << '\n';
+}
+
+/// --config, then --door-width / --corridor-width, then every --set in order, then validate().
+Params effectiveParams(const RunOptions &opt) {
+    Params p;
+    if (!opt.config.empty()) {
+        loadParamsYaml(p, opt.config);
+    }
+    if (opt.doorWidthM >= 0.0) {
+        setParam(p, "rooms.door_width_m", fmt(opt.doorWidthM, 9));
+    }
+    if (opt.corridorWidthM >= 0.0) {
+        setParam(p, "rooms.corridor_width_m", fmt(opt.corridorWidthM, 9));
+    }
+    for (const std::string &kv : opt.sets) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0) {
+            throw UsageError("--set '" + kv + "': expected KEY=VALUE, e.g. voronoi.clearance_m=0.2");
+        }
+        setParam(p, kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    validate(p);
+    return p;
+}
+
+void checkFlagValue(const char *flag, double v, bool allowZero) {
+    if (!std::isfinite(v) || v < 0.0 || (!allowZero && v == 0.0)) {
+        throw UsageError(std::string(flag) + ": value " + fmt(v, 6) + " must be " + (allowZero ? ">= 0" : "> 0"));
+    }
+}
+
+void logSummary(const RunState &st) {
+    const PipelineResult &r = st.result;
+    const MapMeta &m = r.grid.meta;
+    logLine("map " + m.name + ": " + std::to_string(m.width) + " x " + std::to_string(m.height) + " cells, " +
+            fmt(m.resolutionM, 4) + " m/cell");
+    logLine("alpha (" + r.rooms.alphaSource + "): R = " + fmt(r.rooms.radiusPx, 2) + " px (" +
+            fmt(m.resolutionM * r.rooms.radiusPx, 3) + " m), alpha = " + fmt(r.rooms.alphaPx2, 2) + " px^2 - " +
+            r.rooms.alphaReason);
+    const VoronoiStats &s = r.voronoi.stats;
+    logLine("counts: " + std::to_string(s.sites) + " sites, Voronoi " + std::to_string(s.rawVertices) + " vertices / " +
+            std::to_string(s.rawEdges) + " edges -> Topology Graph " + std::to_string(r.voronoi.graph.vertices.size()) +
+            " vertices / " + std::to_string(r.voronoi.graph.edges.size()) + " edges, " +
+            std::to_string(r.rooms.rooms.size()) + " rooms, " + std::to_string(r.areaGraph.areas.size()) + " areas, " +
+            std::to_string(r.areaGraph.passages.size()) + " passages");
+    std::string t = "timings:";
+    double total = 0.0;
+    for (const StageTiming &tm : r.timings) {
+        t += " " + tm.stage + " " + fmt(tm.ms, 1) + " ms,";
+        total += tm.ms;
+    }
+    logLine(t + " total " + fmt(total, 1) + " ms");
+}
+
+void runCommand(const RunOptions &opt) {
+    BuildContext ctx;
+    ctx.log = logLine;
+    RunState st;
+
+    // Parameters and flags first: a usage error must not cost a pipeline run.
+    if (opt.resolutionM != 0.0) {
+        checkFlagValue("--resolution", opt.resolutionM, false);
+    }
+    if (opt.doorWidthM != -1.0) {
+        checkFlagValue("--door-width", opt.doorWidthM, true);
+    }
+    if (opt.corridorWidthM != -1.0) {
+        checkFlagValue("--corridor-width", opt.corridorWidthM, true);
+    }
+    st.params = effectiveParams(opt);
+
+    // Input data: the map, then the ground truth (checked before any work is done).
+    const auto t0 = std::chrono::steady_clock::now();
+    OccupancyGrid grid = opt.map.empty() ? defaultMap(st.params.map) : loadMap(opt.map, st.params.map, opt.resolutionM);
+    const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<uint8_t> gt;
+    if (!opt.gt.empty()) {
+        int gw = 0;
+        int gh = 0;
+        gt = loadGreyImage(opt.gt, gw, gh);
+        if (gw != grid.meta.width || gh != grid.meta.height) {
+            throw InputError("run: " + opt.gt + ": ground truth is " + std::to_string(gw) + " x " + std::to_string(gh) +
+                             " but the map is " + std::to_string(grid.meta.width) + " x " +
+                             std::to_string(grid.meta.height));
+        }
+    }
+
+    // Output folder: created (or refused) before the pipeline runs.
+    st.outDir = opt.outDir.empty() ? "out/" + grid.meta.name : opt.outDir;
+    while (st.outDir.size() > 1 && st.outDir.back() == '/') {
+        st.outDir.pop_back();
+    }
+    ensureDir(st.outDir);
+
+    st.result = runPipeline(grid, st.params, ctx);
+    st.result.timings.insert(st.result.timings.begin(), StageTiming{"load_map", loadMs});
+
+    const std::vector<uint16_t> labels = labelsImage(st.result.areaGraph);
+    if (!opt.gt.empty()) {
+        st.score = scoreSegmentation(gt, labels, grid.meta.width, grid.meta.height);
+    }
+    logSummary(st);
+    st.doc = areaGraphJson(st.result, st.score ? &*st.score : nullptr);
+
+    // HOOK(plan): passage graph
+
+    // The core outputs; each file is written to a temporary name and renamed (fs_util.hpp).
+    st.writeFile("labels.png", encodeLabelPng(labels, grid.meta.width, grid.meta.height));
+    st.writeFile("areagraph.json", dumpJson(st.doc));
+
+    // HOOK(render): figures
+
+    // HOOK(export): exports
+
+    // HOOK(report): report.html
+
+    if (st.score) {
+        std::cout << scoreText(*st.score);
+    }
+    std::string files;
+    for (const std::string &f : st.written) {
+        files += (files.empty() ? "" : ", ") + f;
+    }
+    logLine("wrote " + st.outDir + "/: " + files);
+}
+
+} // namespace
+
+void registerRun(CLI::App &app) {
+    auto opt = std::make_shared<RunOptions>();
+    CLI::App *cmd = app.add_subcommand("run", "Build the Area Graph of a map and write areagraph.json, labels.png, "
+                                              "overview.png (and figures, exports, report) into DIR");
+    cmd->add_option("MAP", opt->map, "ROS map_server YAML or bare PGM/PNG (default: the embedded office map)");
+    cmd->add_option("-o,--out", opt->outDir, "output folder (default: out/<map name>/)");
+    cmd->add_option("--config", opt->config, "YAML configuration mirroring the parameter structs");
+    cmd->add_option("--set", opt->sets,
+                    "override one parameter, KEY=VALUE (e.g. voronoi.clearance_m=0.2); "
+                    "repeatable, applied in order after --config")
+        ->allow_extra_args(false);
+    cmd->add_option("--resolution", opt->resolutionM, "resolution of a bare image [m/cell] (default 0.05)");
+    cmd->add_option("--door-width", opt->doorWidthM, "widest door [m] (sets rooms.door_width_m; default: derived)");
+    cmd->add_option("--corridor-width", opt->corridorWidthM,
+                    "narrowest corridor [m] (sets rooms.corridor_width_m; default: derived)");
+    cmd->add_option("--gt", opt->gt, "ground-truth image (scoring format) to score the segmentation against");
+    // HOOK-OPTIONS(render)
+    // HOOK-OPTIONS(plan)
+    // HOOK-OPTIONS(export)
+    // HOOK-OPTIONS(report)
+    cmd->callback([opt]() { runCommand(*opt); });
+}
+
+} // namespace ag::cli

@@ -45,6 +45,14 @@ endif()
 
 set(AG_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
+# libFuzzer: coverage instrumentation for every first-party target (tests/fuzz links the fuzzer runtime).
+if(AG_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "AG_BUILD_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(src/core)
 add_subdirectory(src/plan)
 add_subdirectory(src/render)
@@ -55,4 +63,8 @@ add_subdirectory(src/cli)
 if(AG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(AG_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

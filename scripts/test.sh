@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Set-up command 2 of 2 (README): install missing dependencies, build and run every test.
+#   Stage 1: Release build (gcc, warnings as errors) into build/, then ctest (unit, e2e, golden, browser).
+#   Stage 2 (when AG_TEST_SANITIZE=1 or CI is set): clang build with AddressSanitizer + UndefinedBehavior-
+#            Sanitizer and libFuzzer instrumentation into build-sanitize/, ctest again (unit, e2e, golden),
+#            then every libFuzzer target in tests/fuzz for AG_FUZZ_SECONDS seconds each (default 60).
+# Environment: AG_JOBS (parallel jobs, default: all cores), AG_TEST_SANITIZE, CI, AG_FUZZ_SECONDS,
+#              AG_CTEST_ARGS (extra ctest arguments, e.g. "-L unit").
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root="$(pwd)"
+jobs="${AG_JOBS:-$(nproc)}"
+sanitize=0
+if [[ "${AG_TEST_SANITIZE:-0}" == "1" || -n "${CI:-}" ]]; then sanitize=1; fi
+fuzz_seconds="${AG_FUZZ_SECONDS:-60}"
+# shellcheck disable=SC2206
+ctest_extra=(${AG_CTEST_ARGS:-})
+start=$SECONDS
+stamp() { echo "== [$(((SECONDS - start) / 60)) min $(((SECONDS - start) % 60)) s] $*"; }
+
+stamp "dependencies (scripts/install-deps.sh --with-browser)"
+scripts/install-deps.sh --with-browser
+
+stamp "stage 1: Release build (build/)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DAG_WERROR=ON
+cmake --build build -j"$jobs"
+stamp "stage 1: ctest"
+ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900 "${ctest_extra[@]}"
+
+if [[ "$sanitize" != "1" ]]; then
+    stamp "done (set AG_TEST_SANITIZE=1 for the sanitizer build and the fuzzers)"
+    exit 0
+fi
+
+stamp "stage 2: ASan+UBSan build with fuzz targets (clang, build-sanitize/)"
+# -O1 keeps the geometry tests fast enough under ASan while assertions stay on (Debug: no NDEBUG).
+CC=clang CXX=clang++ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
+    -DCMAKE_C_FLAGS_DEBUG="-g -O1" -DAG_SANITIZE="address;undefined" -DAG_BUILD_FUZZ=ON -DAG_BUILD_BENCH=OFF
+cmake --build build-sanitize -j"$jobs"
+stamp "stage 2: ctest under ASan+UBSan"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1800 -LE browser "${ctest_extra[@]}"
+
+stamp "stage 2: fuzzing, ${fuzz_seconds} s per target"
+artifacts="$root/build-sanitize/fuzz-artifacts"
+mkdir -p "$artifacts"
+summary=()
+for seeds in tests/fuzz/corpus/*/; do
+    name="$(basename "$seeds")"
+    bin="build-sanitize/tests/fuzz/fuzz_$name"
+    [[ -x "$bin" ]] || { echo "missing fuzz target $bin" >&2; exit 1; }
+    work="$root/build-sanitize/fuzz-corpus/$name"  # new inputs go here, the committed seeds stay untouched
+    mkdir -p "$work"
+    log="$root/build-sanitize/fuzz-$name.log"
+    if ! "$bin" "$work" "$seeds" -max_total_time="$fuzz_seconds" -timeout=20 -rss_limit_mb=3072 \
+        -artifact_prefix="$artifacts/$name-" -print_final_stats=1 >"$log" 2>&1; then
+        tail -n 60 "$log"
+        echo "fuzz target $name FAILED; reproducer in $artifacts (run: $bin <file>)" >&2
+        exit 1
+    fi
+    runs="$(grep -Eo 'Done [0-9]+ runs' "$log" | tail -1 || true)"
+    summary+=("fuzz_$name: ${runs:-?}, 0 crashes")
+done
+printf '  %s\n' "${summary[@]}"
+stamp "done"

@@ -1,0 +1,2 @@
+rooms:
+  door_width_m: {a: 1}

@@ -1,0 +1,1 @@
+voronoi: {clearance_m: 0.2}

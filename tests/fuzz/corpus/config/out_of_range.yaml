@@ -1,0 +1,2 @@
+rooms:
+  neck_ratio: 1.5

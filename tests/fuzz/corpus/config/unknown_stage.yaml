@@ -1,0 +1,2 @@
+render:
+  dpi: 300

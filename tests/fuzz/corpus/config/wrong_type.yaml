@@ -1,0 +1,2 @@
+voronoi:
+  dead_end_rounds: many

@@ -1,0 +1,3 @@
+image: map.pgm
+resolution: .nan
+origin: [0, 0, 0]

@@ -1,0 +1,3 @@
+image: [map.pgm]
+resolution: fast
+origin: 3

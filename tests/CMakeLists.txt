@@ -26,6 +26,11 @@ ag_add_test(core_e2e_tests e2e
   e2e/cli_e2e_test.cpp)
 add_dependencies(core_e2e_tests areagraph)
 
+# --- CLI robustness (issue 6): bad-input catalogue, degenerate maps, atomic outputs, determinism ---
+ag_add_test(cli_bad_input_tests e2e
+  e2e/bad_input_test.cpp)
+add_dependencies(cli_bad_input_tests areagraph)
+
 if(AG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

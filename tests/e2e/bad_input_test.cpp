@@ -1,0 +1,503 @@
+// Robustness of the `areagraph` binary (issue 6): a catalogue of bad inputs, each with its exit code and one
+// stderr line naming the file or key; degenerate but valid maps; atomic outputs; determinism.
+// Every bad file is created in a temporary folder at test time.
+#include "ag/map_io.hpp"
+#include "e2e/cli_runner.hpp"
+
+#include <functional>
+#include <gtest/gtest.h>
+#include <random>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+using ag::test::CliResult;
+using ag::test::describe;
+using ag::test::mapPath;
+using ag::test::readAll;
+using ag::test::runCli;
+using ag::test::TempDir;
+using ag::test::writeAll;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr int kOk = 0;
+constexpr int kUsage = 2;
+constexpr int kInput = 3;
+constexpr int kOutput = 4;
+constexpr int kBadQuery = 6;
+constexpr int kTooLarge = 7;
+
+/// A binary PGM from a per-cell function (0 occupied, 254 free, 205 unknown).
+std::string pgm(int w, int h, const std::function<uint8_t(int, int)> &cell) {
+    std::string s = "P5\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            s += static_cast<char>(cell(c, r));
+        }
+    }
+    return s;
+}
+
+/// Two rooms of 5 x 4 m joined by a 1 m door (0.05 m cells), walls 3 cells thick.
+uint8_t twoRooms(int c, int r) {
+    const int w = 206;
+    const int h = 86;
+    const bool outer = c < 3 || r < 3 || c >= w - 3 || r >= h - 3;
+    const bool wall = c >= 101 && c < 104 && !(r >= 33 && r < 53);
+    return outer || wall ? 0 : 254;
+}
+
+std::string yaml(const std::string &image, const std::string &extra = "", const std::string &res = "0.05") {
+    return "image: " + image + "\nresolution: " + res + "\norigin: [0.0, 0.0, 0.0]\n" + extra;
+}
+
+struct BadCase {
+    std::string name;
+    /// Creates the files in `dir` and returns the command line (without the binary).
+    std::function<std::vector<std::string>(const TempDir &dir)> setup;
+    int code;
+    /// The stderr line must contain this (a file or key name); "$DIR" is replaced by the temp folder.
+    std::string mustName;
+};
+
+std::vector<std::string> runMap(const TempDir &d, const std::string &map) {
+    return {"run", map, "-o", d / "out"};
+}
+
+std::vector<BadCase> catalogue() {
+    const std::string office = mapPath("office.yaml");
+    return {
+        {"MissingFile", [](const TempDir &d) { return runMap(d, d / "nothere.yaml"); }, kInput, "nothere.yaml"},
+        {"MapIsADirectory",
+         [](const TempDir &d) {
+             fs::create_directories(d / "adir.yaml");
+             return runMap(d, d / "adir.yaml");
+         },
+         kInput, "adir.yaml"},
+        {"EmptyPgm",
+         [](const TempDir &d) {
+             writeAll(d / "empty.pgm", "");
+             return runMap(d, d / "empty.pgm");
+         },
+         kInput, "empty.pgm"},
+        {"EmptyYaml",
+         [](const TempDir &d) {
+             writeAll(d / "empty.yaml", "");
+             return runMap(d, d / "empty.yaml");
+         },
+         kInput, "empty.yaml"},
+        {"RandomBytesPng",
+         [](const TempDir &d) {
+             std::mt19937 rng(42);
+             std::string bytes(4096, '\0');
+             for (char &c : bytes) {
+                 c = static_cast<char>(rng() & 0xFF);
+             }
+             writeAll(d / "random.png", bytes);
+             return runMap(d, d / "random.png");
+         },
+         kInput, "random.png"},
+        {"TruncatedPng",
+         [](const TempDir &d) {
+             std::vector<uint16_t> px(64 * 48, 1);
+             const std::string png = ag::encodeLabelPng(px, 64, 48);
+             writeAll(d / "trunc.png", png.substr(0, png.size() / 2));
+             return runMap(d, d / "trunc.png");
+         },
+         kInput, "trunc.png"},
+        {"TruncatedPgm",
+         [](const TempDir &d) {
+             const std::string p = pgm(206, 86, twoRooms);
+             writeAll(d / "trunc.pgm", p.substr(0, p.size() - 500));
+             return runMap(d, d / "trunc.pgm");
+         },
+         kInput, "trunc.pgm"},
+        {"TextFileNamedPng",
+         [](const TempDir &d) {
+             writeAll(d / "notes.png", "these are my notes, not an image\n");
+             return runMap(d, d / "notes.png");
+         },
+         kInput, "notes.png"},
+        {"HeaderClaims100000x100000",
+         [](const TempDir &d) {
+             writeAll(d / "huge.pgm", "P5\n100000 100000\n255\n" + std::string(1000, '\xfe'));
+             return runMap(d, d / "huge.pgm");
+         },
+         kTooLarge, "huge.pgm"},
+        {"YamlWithoutImage",
+         [](const TempDir &d) {
+             writeAll(d / "noimage.yaml", "resolution: 0.05\norigin: [0, 0, 0]\n");
+             return runMap(d, d / "noimage.yaml");
+         },
+         kInput, "image"},
+        {"YamlImageMissing",
+         [](const TempDir &d) {
+             writeAll(d / "gone.yaml", yaml("gone.pgm"));
+             return runMap(d, d / "gone.yaml");
+         },
+         kInput, "gone.pgm"},
+        {"YamlImageIsDirectory",
+         [](const TempDir &d) {
+             fs::create_directories(d / "imgdir.pgm");
+             writeAll(d / "imgdir.yaml", yaml("imgdir.pgm"));
+             return runMap(d, d / "imgdir.yaml");
+         },
+         kInput, "imgdir.pgm"},
+        {"YamlNegativeResolution",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "neg.yaml", yaml("m.pgm", "", "-0.05"));
+             return runMap(d, d / "neg.yaml");
+         },
+         kInput, "resolution"},
+        {"YamlZeroResolution",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "zero.yaml", yaml("m.pgm", "", "0"));
+             return runMap(d, d / "zero.yaml");
+         },
+         kInput, "resolution"},
+        {"YamlNanResolution",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "nan.yaml", yaml("m.pgm", "", ".nan"));
+             return runMap(d, d / "nan.yaml");
+         },
+         kInput, "resolution"},
+        {"YamlUnknownMode",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "mode.yaml", yaml("m.pgm", "mode: fancy\n"));
+             return runMap(d, d / "mode.yaml");
+         },
+         kInput, "mode"},
+        {"YamlThresholdAboveOne",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "thr.yaml", yaml("m.pgm", "occupied_thresh: 1.5\n"));
+             return runMap(d, d / "thr.yaml");
+         },
+         kInput, "occupied_thresh"},
+        {"YamlThresholdNegative",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "thrneg.yaml", yaml("m.pgm", "free_thresh: -0.1\n"));
+             return runMap(d, d / "thrneg.yaml");
+         },
+         kInput, "free_thresh"},
+        {"YamlThresholdsCrossed",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "crossed.yaml", yaml("m.pgm", "occupied_thresh: 0.2\nfree_thresh: 0.6\n"));
+             return runMap(d, d / "crossed.yaml");
+         },
+         kInput, "crossed.yaml"},
+        {"YamlWrongTypes",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "types.yaml", yaml("m.pgm", "", "[0.05, 0.05]"));
+             return runMap(d, d / "types.yaml");
+         },
+         kInput, "resolution"},
+        {"YamlOriginWrongType",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "origin.yaml", "image: m.pgm\nresolution: 0.05\norigin: here\n");
+             return runMap(d, d / "origin.yaml");
+         },
+         kInput, "origin"},
+        {"YamlSyntaxError",
+         [](const TempDir &d) {
+             writeAll(d / "syntax.yaml", "image: [m.pgm\nresolution: 0.05\n");
+             return runMap(d, d / "syntax.yaml");
+         },
+         kInput, "syntax.yaml"},
+        {"ConfigUnknownKey",
+         [office](const TempDir &d) {
+             writeAll(d / "cfg.yaml", "voronoi:\n  clearence_m: 0.2\n");
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--config", d / "cfg.yaml"};
+         },
+         kUsage, "clearence_m"},
+        {"ConfigOutOfRange",
+         [office](const TempDir &d) {
+             writeAll(d / "cfg.yaml", "rooms:\n  neck_ratio: 1.5\n");
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--config", d / "cfg.yaml"};
+         },
+         kUsage, "neck_ratio"},
+        {"ConfigWrongType",
+         [office](const TempDir &d) {
+             writeAll(d / "cfg.yaml", "voronoi:\n  dead_end_rounds: many\n");
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--config", d / "cfg.yaml"};
+         },
+         kUsage, "dead_end_rounds"},
+        {"ConfigMissing",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--config", d / "nocfg.yaml"};
+         },
+         kUsage, "nocfg.yaml"},
+        {"SetUnknownKey",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--set", "rooms.door_wdth_m=1"};
+         },
+         kUsage, "rooms.door_wdth_m"},
+        {"SetOutOfRange",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--set", "voronoi.clearance_m=-1"};
+         },
+         kUsage, "voronoi.clearance_m"},
+        {"SetWrongType",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--set", "areas.split_corridors=maybe"};
+         },
+         kUsage, "areas.split_corridors"},
+        {"SetWithoutEquals",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--set", "voronoi.clearance_m"};
+         },
+         kUsage, "voronoi.clearance_m"},
+        {"NegativeResolutionFlag",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             return std::vector<std::string>{"run", d / "m.pgm", "-o", d / "out", "--resolution", "-0.1"};
+         },
+         kUsage, "--resolution"},
+        {"UnknownOption",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--frobnicate"};
+         },
+         kUsage, "--frobnicate"},
+        {"OutputFolderNotWritable",
+         [office](const TempDir &d) {
+             // As root, permissions do not stop writes; /proc refuses new folders for everyone.
+             std::string out = "/proc/areagraph-test-out";
+             if (::geteuid() != 0) {
+                 fs::create_directories(d / "ro");
+                 fs::permissions(d / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+                 out = d / "ro/areagraph-test-out";
+             }
+             return std::vector<std::string>{"run", office, "-o", out};
+         },
+         kOutput, "areagraph-test-out"},
+        {"OutputPathIsAFile",
+         [office](const TempDir &d) {
+             writeAll(d / "afile", "x");
+             return std::vector<std::string>{"run", office, "-o", d / "afile"};
+         },
+         kOutput, "afile"},
+        {"GroundTruthMissing",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--gt", d / "nogt.png"};
+         },
+         kInput, "nogt.png"},
+        {"GroundTruthWrongSize",
+         [office](const TempDir &d) {
+             std::vector<uint16_t> px(10 * 10, 255);
+             writeAll(d / "small_gt.png", ag::encodeLabelPng(px, 10, 10));
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--gt", d / "small_gt.png"};
+         },
+         kInput, "small_gt.png"},
+        {"EvalLabelsMissing",
+         [](const TempDir &d) {
+             return std::vector<std::string>{"eval", mapPath("office_gt.png"), d / "nolabels.png"};
+         },
+         kInput, "nolabels.png"},
+        {"EvalSizeMismatch",
+         [](const TempDir &d) {
+             std::vector<uint16_t> px(10 * 10, 1);
+             writeAll(d / "small.png", ag::encodeLabelPng(px, 10, 10));
+             return std::vector<std::string>{"eval", mapPath("office_gt.png"), d / "small.png"};
+         },
+         kInput, "small.png"},
+        {"EvalLabelsNotAnImage",
+         [](const TempDir &d) {
+             writeAll(d / "labels.png", "{\"not\": \"a png\"}\n");
+             return std::vector<std::string>{"eval", mapPath("office_gt.png"), d / "labels.png"};
+         },
+         kInput, "labels.png"},
+        {"EvalMissingArgument", [](const TempDir &) { return std::vector<std::string>{"eval"}; }, kUsage, "GT"},
+    };
+}
+
+class BadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadInput, ExitsWithItsCodeAndOneLineNamingTheCulprit) {
+    const BadCase &c = GetParam();
+    TempDir dir;
+    const std::vector<std::string> args = c.setup(dir);
+    const CliResult r = runCli(args);
+    EXPECT_EQ(r.code, c.code) << describe(r);
+    const std::vector<std::string> lines = r.errLines();
+    ASSERT_EQ(lines.size(), 1U) << "expected exactly one stderr line\n" << describe(r);
+    EXPECT_EQ(lines[0].rfind("error: ", 0), 0U) << lines[0];
+    EXPECT_NE(lines[0].find(c.mustName), std::string::npos) << "stderr does not name '" << c.mustName << "'\n"
+                                                            << describe(r);
+    // A failed run leaves no outputs behind.
+    EXPECT_FALSE(fs::exists(dir / "out/areagraph.json")) << describe(r);
+    EXPECT_FALSE(fs::exists(dir / "out/labels.png")) << describe(r);
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(catalogue()),
+                         [](const ::testing::TestParamInfo<BadCase> &tp) { return tp.param.name; });
+
+TEST(BadInputCatalogue, HasAtLeastTwentyFiveCases) {
+    EXPECT_GE(catalogue().size(), 25U);
+}
+
+// --- plan queries (issue 4); skipped while `areagraph plan` does not exist yet.
+
+bool planAvailable() {
+    return runCli({"plan", "--help"}).code == 0;
+}
+
+TEST(BadInputPlan, StartOutsideTheMap) {
+    if (!planAvailable()) {
+        GTEST_SKIP() << "areagraph plan is not implemented yet";
+    }
+    TempDir dir;
+    const CliResult r =
+        runCli({"plan", mapPath("office.yaml"), "--from", "-1000,-1000", "--to", "10,8", "-o", dir / "plan"});
+    EXPECT_EQ(r.code, kBadQuery) << describe(r);
+    ASSERT_EQ(r.errLines().size(), 1U) << describe(r);
+    EXPECT_NE(r.err.find("-1000"), std::string::npos) << describe(r);
+}
+
+TEST(BadInputPlan, GoalInAnObstacle) {
+    if (!planAvailable()) {
+        GTEST_SKIP() << "areagraph plan is not implemented yet";
+    }
+    TempDir dir;
+    // Pixel (0, 0) of the office map is unknown/outside the building, i.e. an obstacle for planning.
+    const CliResult r =
+        runCli({"plan", mapPath("office.yaml"), "--from", "400,250", "--to", "0,0", "--units", "px", "-o", dir / "p"});
+    EXPECT_EQ(r.code, kBadQuery) << describe(r);
+    ASSERT_EQ(r.errLines().size(), 1U) << describe(r);
+    EXPECT_NE(r.err.find("goal"), std::string::npos) << describe(r);
+}
+
+// --- valid but degenerate maps succeed with a sensible result.
+
+struct DegenerateCase {
+    std::string name;
+    int width;
+    int height;
+    std::function<uint8_t(int, int)> cell;
+    int minAreas;
+    int maxAreas;
+};
+
+class Degenerate : public ::testing::TestWithParam<DegenerateCase> {};
+
+TEST_P(Degenerate, SucceedsWithASensibleResult) {
+    const DegenerateCase &c = GetParam();
+    TempDir dir;
+    writeAll(dir / "map.pgm", pgm(c.width, c.height, c.cell));
+    const CliResult r = runCli({"run", dir / "map.pgm", "-o", dir / "out"});
+    ASSERT_EQ(r.code, kOk) << describe(r);
+    const json doc = ag::test::readJson(dir / "out/areagraph.json");
+    ASSERT_TRUE(doc.contains("areas")) << describe(r);
+    const int n = static_cast<int>(doc["areas"].size());
+    EXPECT_GE(n, c.minAreas) << describe(r);
+    EXPECT_LE(n, c.maxAreas) << describe(r);
+    for (const json &p : doc["passages"]) {
+        EXPECT_LT(p["areas"][0].get<int>(), n);
+        EXPECT_LT(p["areas"][1].get<int>(), n);
+    }
+    int w = 0;
+    int h = 0;
+    const std::vector<uint16_t> labels = ag::loadLabelImage(dir / "out/labels.png", w, h);
+    EXPECT_EQ(w, c.width);
+    EXPECT_EQ(h, c.height);
+    for (uint16_t v : labels) {
+        ASSERT_LE(v, n);
+    }
+}
+
+uint8_t box(int c, int r, int x0, int y0, int x1, int y1) {
+    if (c < x0 || r < y0 || c >= x1 || r >= y1) {
+        return 205; // unknown outside
+    }
+    return (c < x0 + 3 || r < y0 + 3 || c >= x1 - 3 || r >= y1 - 3) ? 0 : 254;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Maps, Degenerate,
+    ::testing::Values(
+        DegenerateCase{"AllFree", 120, 80, [](int, int) -> uint8_t { return 254; }, 0, 1},
+        DegenerateCase{"AllOccupied", 120, 80, [](int, int) -> uint8_t { return 0; }, 0, 0},
+        DegenerateCase{"AllUnknown", 120, 80, [](int, int) -> uint8_t { return 205; }, 0, 0},
+        DegenerateCase{"OneByOne", 1, 1, [](int, int) -> uint8_t { return 254; }, 0, 1},
+        DegenerateCase{"SingleRoom", 120, 80, [](int c, int r) { return box(c, r, 5, 5, 115, 75); }, 1, 1},
+        DegenerateCase{"NoRoomsThinCorridor", 300, 40,
+                       [](int c, int r) -> uint8_t { return (r >= 17 && r < 23 && c > 2 && c < 297) ? 254 : 0; }, 0, 3},
+        DegenerateCase{"DisconnectedBuildings", 260, 90,
+                       [](int c, int r) { return c < 130 ? box(c, r, 5, 5, 120, 85) : box(c, r, 140, 5, 255, 85); }, 2,
+                       2},
+        DegenerateCase{"TwoRoomsAndADoor", 206, 86, twoRooms, 2, 3}),
+    [](const ::testing::TestParamInfo<DegenerateCase> &tp) { return tp.param.name; });
+
+// --- atomic outputs
+
+std::vector<std::string> leftovers(const fs::path &dir) {
+    std::vector<std::string> out;
+    for (const auto &e : fs::directory_iterator(dir)) {
+        const std::string n = e.path().filename().string();
+        if (n.find(".tmp") != std::string::npos) {
+            out.push_back(n);
+        }
+    }
+    return out;
+}
+
+TEST(AtomicOutput, FailedWriteKeepsThePreviousGoodFilesAndLeavesNoTemporaries) {
+    TempDir dir;
+    const std::string out = dir / "out";
+    ASSERT_EQ(runCli({"run", mapPath("office.yaml"), "-o", out}).code, kOk);
+    const std::string jsonBefore = readAll(out + "/areagraph.json");
+    // labels.png replaced by a folder: the rename of the new labels.png fails.
+    fs::remove(out + "/labels.png");
+    fs::create_directories(out + "/labels.png/keep");
+    const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", out, "--set", "voronoi.clearance_m=0.2"});
+    EXPECT_EQ(r.code, kOutput) << describe(r);
+    EXPECT_NE(r.err.find("labels.png"), std::string::npos) << describe(r);
+    EXPECT_EQ(readAll(out + "/areagraph.json"), jsonBefore) << "a failed run changed areagraph.json";
+    EXPECT_TRUE(leftovers(out).empty()) << "temporary file left: " << leftovers(out).front();
+}
+
+TEST(AtomicOutput, JsonIsCompleteOrAbsent) {
+    TempDir dir;
+    const std::string out = dir / "out";
+    fs::create_directories(out + "/areagraph.json/keep");
+    const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", out});
+    EXPECT_EQ(r.code, kOutput) << describe(r);
+    EXPECT_NE(r.err.find("areagraph.json"), std::string::npos) << describe(r);
+    EXPECT_TRUE(leftovers(out).empty()) << "temporary file left: " << leftovers(out).front();
+}
+
+// --- determinism
+
+TEST(Determinism, TwoRunsGiveByteIdenticalJsonAndLabels) {
+    TempDir dir;
+    for (const char *map : {"office.yaml", "cluttered.yaml"}) {
+        SCOPED_TRACE(map);
+        const std::string a = dir / (std::string("a_") + map);
+        const std::string b = dir / (std::string("b_") + map);
+        ASSERT_EQ(runCli({"run", mapPath(map), "-o", a}).code, kOk);
+        ASSERT_EQ(runCli({"run", mapPath(map), "-o", b}).code, kOk);
+        json ja = ag::test::readJson(a + "/areagraph.json");
+        json jb = ag::test::readJson(b + "/areagraph.json");
+        ASSERT_TRUE(ja.contains("timings"));
+        ja.erase("timings");
+        jb.erase("timings");
+        EXPECT_EQ(ja.dump(), jb.dump()) << "areagraph.json differs between runs (timings aside)";
+        EXPECT_EQ(readAll(a + "/labels.png"), readAll(b + "/labels.png")) << "labels.png differs between runs";
+        // The file itself: everything before the "timings" object and after it is identical too.
+        const std::string fa = readAll(a + "/areagraph.json");
+        const std::string fb = readAll(b + "/areagraph.json");
+        EXPECT_EQ(fa.substr(0, fa.find("\"timings\"")), fb.substr(0, fb.find("\"timings\"")));
+    }
+}
+
+} // namespace

@@ -10,50 +10,51 @@ namespace ag {
 
 /// Map loading (bare images and YAML fallbacks).
 struct MapParams {
-    double defaultResolutionM = 0.05;  ///< resolution of a bare image when none is given [m/cell] [> 0]
-    double occupiedThresh = 0.65;      ///< occupancy probability above which a cell is occupied [0..1]
-    double freeThresh = 0.196;         ///< occupancy probability below which a cell is free [0..1]
-    bool unknownIsObstacle = true;     ///< treat unknown cells as obstacles (Voronoi sites)
-    double maxMegapixels = 150.0;      ///< refuse maps larger than this [MP] [> 0]
-    double maxMemoryGiB = 8.0;         ///< refuse maps whose estimated peak memory exceeds this [GiB] [> 0]
+    double defaultResolutionM = 0.05; ///< resolution of a bare image when none is given [m/cell] [> 0]
+    double occupiedThresh = 0.65;     ///< occupancy probability above which a cell is occupied [0..1]
+    double freeThresh = 0.196;        ///< occupancy probability below which a cell is free [0..1]
+    bool unknownIsObstacle = true;    ///< treat unknown cells as obstacles (Voronoi sites)
+    double maxMegapixels = 150.0;     ///< refuse maps larger than this [MP] [> 0]
+    double maxMemoryGiB = 8.0;        ///< refuse maps whose estimated peak memory exceeds this [GiB] [> 0]
 };
 
 /// Step 1: denoising.
 struct PreprocessParams {
-    double speckMaxAreaM2 = 0.05;  ///< obstacle components up to this size are removed as noise [m^2] [>= 0]
+    double speckMaxAreaM2 = 0.05; ///< obstacle components up to this size are removed as noise [m^2] [>= 0]
 };
 
 /// Step 2: Voronoi diagram and its pruning to the Topology Graph.
 struct VoronoiParams {
-    double clearanceM = 0.15;         ///< drop Voronoi edges closer to obstacles than this [m] [> 0]
-    double boundaryAlphaM = 2.0;      ///< radius of the alpha shape that outlines the mapped region [m] [> 0]
-    int deadEndRounds = 3;            ///< rounds of dead-end removal [0..100]
-    double deadEndMaxLengthM = 1.5;   ///< only dead ends shorter than this are removed [m] [>= 0]
-    double mergeVerticesM = 0.3;      ///< junctions closer than this are merged [m] [>= 0]
+    double clearanceM = 0.15;       ///< drop Voronoi edges closer to obstacles than this [m] [> 0]
+    double boundaryAlphaM = 2.0;    ///< radius of the alpha shape that outlines the mapped region [m] [> 0]
+    int deadEndRounds = 3;          ///< rounds of dead-end removal [0..100]
+    double deadEndMaxLengthM = 1.5; ///< only dead ends shorter than this are removed [m] [>= 0]
+    double mergeVerticesM = 0.3;    ///< junctions closer than this are merged [m] [>= 0]
 };
 
 /// Step 4: alpha-shape rooms. alpha = R^2 with R in pixels.
 struct RoomParams {
-    double doorWidthM = 0.0;      ///< widest door; 0 = derive from the map. alpha >= (door/2)^2 [m] [>= 0]
-    double corridorWidthM = 0.0;  ///< narrowest corridor; 0 = derive. alpha <= (corridor/2)^2 [m] [>= 0]
-    double alphaRadiusM = 0.0;    ///< explicit R (overrides widths); 0 = not set [m] [>= 0]
-    double minRoomAreaM2 = 1.0;   ///< alpha-shape components smaller than this are not rooms [m^2] [>= 0]
-    double doorMaxWidthM = 2.2;   ///< auto mode: necks wider than this are not doors [m] [> 0]
-    double neckRatio = 0.7;       ///< auto mode: a neck is a door if narrower than this times both sides [0..1]
+    double doorWidthM = 0.0;     ///< widest door; 0 = derive from the map. alpha >= (door/2)^2 [m] [>= 0]
+    double corridorWidthM = 0.0; ///< narrowest corridor; 0 = derive. alpha <= (corridor/2)^2 [m] [>= 0]
+    double alphaRadiusM = 0.0;   ///< explicit R (overrides widths); 0 = not set [m] [>= 0]
+    double minRoomAreaM2 = 1.0;  ///< alpha-shape components smaller than this are not rooms [m^2] [>= 0]
+    double doorMaxWidthM = 2.2;  ///< auto mode: necks wider than this are not doors [m] [> 0]
+    double neckRatio = 0.7;      ///< auto mode: a neck is a door if narrower than this times both sides [0..1]
 };
 
 /// Step 5: areas and passages.
 struct AreaParams {
-    double minAreaM2 = 0.5;      ///< areas smaller than this merge into their largest neighbour [m^2] [>= 0]
-    double neckSearchM = 1.5;    ///< passages move to the narrowest neck within this distance [m] [>= 0]
-    bool splitCorridors = false; ///< give every non-room Topology Graph edge its own area (paper behaviour)
+    double minAreaM2 = 0.5;         ///< areas smaller than this merge into their largest neighbour [m^2] [>= 0]
+    double corridorMinAreaM2 = 2.0; ///< non-room parts of the Topology Graph at least this large become corridor
+                                    ///< areas; smaller ones (door gaps) are split between their rooms [m^2] [>= 0]
+    bool splitCorridors = false;    ///< give every non-room Topology Graph edge its own area (paper behaviour)
 };
 
 /// Step 6: Passage Graph and planning.
 struct PlanParams {
-    double robotRadiusM = 0.0;    ///< obstacle inflation for planning [m] [>= 0]
-    double minClearanceM = 0.15;  ///< shortened paths keep at least this distance from obstacles [m] [>= 0]
-    bool shorten = true;          ///< shorten `voronoi` paths by string pulling
+    double robotRadiusM = 0.0;   ///< obstacle inflation for planning [m] [>= 0]
+    double minClearanceM = 0.15; ///< shortened paths keep at least this distance from obstacles [m] [>= 0]
+    bool shorten = true;         ///< shorten `voronoi` paths by string pulling
 };
 
 /// All parameters.
@@ -69,7 +70,7 @@ struct Params {
 /// One entry of the parameter table: dotted key, type, bounds and a pointer into a Params.
 struct ParamInfo {
     enum class Type { kDouble, kInt, kBool };
-    std::string key;  ///< e.g. "voronoi.clearance_m"
+    std::string key; ///< e.g. "voronoi.clearance_m"
     Type type = Type::kDouble;
     double minValue = 0.0;
     double maxValue = 0.0;

@@ -1,0 +1,570 @@
+// Step 3 + 5: polygons of Topology Graph edges, their merge into areas by room id, and the passages
+// (Hou et al. 2019, Sec. III-B/D).
+//
+// Every Delaunay face (its Voronoi vertex with the two half-polygons of each incident half-edge) is given to
+// exactly one area, so no space is lost: faces of an alpha room go to that room; non-room Voronoi vertices
+// of the Topology Graph either form corridor areas or, when they are only a door gap, are split between the
+// rooms they join. All remaining faces (pruned dead ends, the thin faces along walls) are handed to their
+// neighbours by a flood that crosses wide Delaunay edges first, so fronts meet at the narrowest neck; the
+// Delaunay edge where two areas meet joins the neck's two nearest obstacle sites: the passage line.
+#include "ag/area_graph.hpp"
+
+#include "mesh_util.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <queue>
+#include <unordered_map>
+
+namespace ag {
+
+namespace {
+
+struct UnionFind {
+    std::vector<int32_t> parent;
+    explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    int32_t find(int32_t x) {
+        while (parent[x] != x) {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        return x;
+    }
+    void unite(int32_t a, int32_t b) {
+        a = find(a);
+        b = find(b);
+        if (a != b) {
+            parent[std::max(a, b)] = std::min(a, b);
+        }
+    }
+};
+
+/// A Delaunay edge can be crossed when it is not a wall (its sites are not neighbouring pixels) and its
+/// midpoint, where the dual Voronoi edge crosses it for Gabriel edges, lies in free space.
+bool passable(const DelaunayMesh &m, const OccupancyGrid &g, int32_t fi, int i) {
+    const auto &f = m.faces[fi];
+    const Point2 p = m.sites[f.v[(i + 1) % 3]];
+    const Point2 q = m.sites[f.v[(i + 2) % 3]];
+    if (dist(p, q) <= 1.5) {
+        return false;
+    }
+    return g.isFree(static_cast<int>(std::floor((p.x + q.x) / 2)), static_cast<int>(std::floor((p.y + q.y) / 2)));
+}
+
+/// Priority flood (watershed) over faces from labelled marker faces; wider edges are crossed first.
+void floodFaces(const DelaunayMesh &m, const std::vector<std::array<char, 3>> &pass, std::vector<int32_t> &label) {
+    struct Item {
+        double prio;
+        int32_t face;
+        int32_t lab;
+        bool operator<(const Item &o) const { return prio != o.prio ? prio < o.prio : face > o.face; }
+    };
+    std::priority_queue<Item> pq;
+    auto pushEdges = [&](int32_t fi) {
+        const auto &f = m.faces[fi];
+        for (int i = 0; i < 3; ++i) {
+            const int32_t g = f.nb[i];
+            if (g >= 0 && pass[fi][i] && label[g] < 0) {
+                pq.push({mesh::edgeClearance(m, fi, i), g, label[fi]});
+            }
+        }
+    };
+    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+        if (label[fi] >= 0) {
+            pushEdges(fi);
+        }
+    }
+    while (!pq.empty()) {
+        const Item it = pq.top();
+        pq.pop();
+        if (label[it.face] >= 0) {
+            continue;
+        }
+        label[it.face] = it.lab;
+        pushEdges(it.face);
+    }
+}
+
+/// Paints labelled faces into a label image restricted to free cells, then gives unlabelled free cells the
+/// label of the nearest labelled cell (4-connected breadth-first growth through free space).
+std::vector<int32_t> rasterize(const DelaunayMesh &m, const OccupancyGrid &g, const std::vector<int32_t> &label) {
+    const int w = g.meta.width;
+    const int h = g.meta.height;
+    cv::Mat img(h, w, CV_32S, cv::Scalar(-1));
+    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+        if (label[fi] < 0) {
+            continue;
+        }
+        cv::Point pts[3];
+        for (int k = 0; k < 3; ++k) {
+            const Point2 s = m.sites[m.faces[fi].v[k]];
+            pts[k] = cv::Point(static_cast<int>(std::lround(s.x - 0.5)), static_cast<int>(std::lround(s.y - 0.5)));
+        }
+        cv::fillConvexPoly(img, pts, 3, cv::Scalar(label[fi]), cv::LINE_4);
+    }
+    std::vector<int32_t> out(static_cast<size_t>(w) * h, -1);
+    std::vector<int32_t> queue;
+    for (int r = 0; r < h; ++r) {
+        const auto *row = img.ptr<int32_t>(r);
+        for (int c = 0; c < w; ++c) {
+            if (g.at(c, r) == Cell::kFree && row[c] >= 0) {
+                out[static_cast<size_t>(r) * w + c] = row[c];
+                queue.push_back(r * w + c);
+            }
+        }
+    }
+    for (size_t head = 0; head < queue.size(); ++head) {
+        const int idx = queue[head];
+        const int c = idx % w;
+        const int r = idx / w;
+        const int nc[4] = {c + 1, c - 1, c, c};
+        const int nr[4] = {r, r, r + 1, r - 1};
+        for (int k = 0; k < 4; ++k) {
+            if (g.isFree(nc[k], nr[k])) {
+                const size_t j = static_cast<size_t>(nr[k]) * w + nc[k];
+                if (out[j] < 0) {
+                    out[j] = out[idx];
+                    queue.push_back(static_cast<int32_t>(j));
+                }
+            }
+        }
+    }
+    return out;
+}
+
+std::vector<Polygon> groupRings(std::vector<Ring> rings) {
+    // Outer rings have positive signed area in the mesh's orientation, holes negative.
+    std::vector<Polygon> polys;
+    std::vector<Ring> holes;
+    for (Ring &r : rings) {
+        if (mesh::ringArea2(r) > 0) {
+            polys.push_back({std::move(r), {}});
+        } else {
+            holes.push_back(std::move(r));
+        }
+    }
+    auto contains = [](const Ring &ring, Point2 pt) {
+        bool in = false;
+        for (size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+            if (((ring[i].y > pt.y) != (ring[j].y > pt.y)) &&
+                pt.x < (ring[j].x - ring[i].x) * (pt.y - ring[i].y) / (ring[j].y - ring[i].y) + ring[i].x) {
+                in = !in;
+            }
+        }
+        return in;
+    };
+    for (Ring &hole : holes) {
+        for (Polygon &poly : polys) {
+            if (contains(poly.outer, hole.front())) {
+                poly.holes.push_back(std::move(hole));
+                break;
+            }
+        }
+    }
+    return polys;
+}
+
+/// Outlines of every label of a label image (outer contours with holes), plus a well-inside label point.
+void contoursOf(const std::vector<int32_t> &labels, int w, int h, std::vector<Area> &areas) {
+    const auto n = static_cast<int32_t>(areas.size());
+    std::vector<cv::Rect> box(n, cv::Rect());
+    std::vector<int> minX(n, w), minY(n, h), maxX(n, -1), maxY(n, -1);
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            const int32_t l = labels[static_cast<size_t>(r) * w + c];
+            if (l >= 0) {
+                minX[l] = std::min(minX[l], c);
+                maxX[l] = std::max(maxX[l], c);
+                minY[l] = std::min(minY[l], r);
+                maxY[l] = std::max(maxY[l], r);
+            }
+        }
+    }
+    for (int32_t l = 0; l < n; ++l) {
+        if (maxX[l] < 0) {
+            continue;
+        }
+        // One-cell margin so contours never touch the ROI border.
+        const int x0 = minX[l] - 1;
+        const int y0 = minY[l] - 1;
+        const int bw = maxX[l] - minX[l] + 3;
+        const int bh = maxY[l] - minY[l] + 3;
+        cv::Mat mask(bh, bw, CV_8U, cv::Scalar(0));
+        for (int r = minY[l]; r <= maxY[l]; ++r) {
+            for (int c = minX[l]; c <= maxX[l]; ++c) {
+                if (labels[static_cast<size_t>(r) * w + c] == l) {
+                    mask.at<uint8_t>(r - y0, c - x0) = 255;
+                }
+            }
+        }
+        cv::Mat dt;
+        cv::distanceTransform(mask, dt, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+        cv::Point best;
+        double bestV = 0;
+        cv::minMaxLoc(dt, nullptr, &bestV, nullptr, &best);
+        areas[l].labelPoint = {best.x + x0 + 0.5, best.y + y0 + 0.5};
+        std::vector<std::vector<cv::Point>> contours;
+        std::vector<cv::Vec4i> hier;
+        cv::findContours(mask, contours, hier, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+        auto toRing = [&](const std::vector<cv::Point> &ct) {
+            std::vector<cv::Point> simple;
+            cv::approxPolyDP(ct, simple, 0.75, true);
+            Ring ring;
+            for (const cv::Point &pt : simple) {
+                ring.push_back({pt.x + x0 + 0.5, pt.y + y0 + 0.5});
+            }
+            return ring;
+        };
+        for (size_t k = 0; k < contours.size(); ++k) {
+            if (hier[k][3] >= 0) {
+                continue; // a hole; attached to its parent below
+            }
+            Polygon poly;
+            poly.outer = toRing(contours[k]);
+            for (int child = hier[k][2]; child >= 0; child = hier[child][0]) {
+                Ring hole = toRing(contours[child]);
+                if (hole.size() >= 3) {
+                    poly.holes.push_back(std::move(hole));
+                }
+            }
+            if (poly.outer.size() >= 3) {
+                areas[l].polygons.push_back(std::move(poly));
+            }
+        }
+    }
+}
+
+} // namespace
+
+AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const RoomSet &rooms, const AreaParams &p) {
+    AreaGraph ag;
+    const OccupancyGrid &grid = clean.grid;
+    ag.meta = grid.meta;
+    const int w = grid.meta.width;
+    const int h = grid.meta.height;
+    const double res = grid.meta.resolutionM;
+    const double pxPerM = 1.0 / res;
+    const DelaunayMesh &m = vor.mesh;
+    const auto nf = static_cast<int32_t>(m.faces.size());
+    ag.labels.assign(static_cast<size_t>(w) * h, -1);
+    if (nf == 0) {
+        return ag;
+    }
+
+    std::vector<std::array<char, 3>> pass(m.faces.size());
+    for (int32_t fi = 0; fi < nf; ++fi) {
+        for (int i = 0; i < 3; ++i) {
+            pass[fi][i] = m.faces[fi].nb[i] >= 0 && passable(m, grid, fi, i) ? 1 : 0;
+        }
+    }
+
+    // Markers: rooms first, then corridor parts of the Topology Graph.
+    std::vector<int32_t> label(m.faces.size(), -1);
+    std::vector<AreaKind> kind;
+    std::vector<int32_t> roomOf;
+    for (const AlphaRoom &r : rooms.rooms) {
+        kind.push_back(AreaKind::kRoom);
+        roomOf.push_back(r.id);
+    }
+    for (int32_t fi = 0; fi < nf; ++fi) {
+        label[fi] = rooms.faceRoom.empty() ? -1 : rooms.faceRoom[fi];
+    }
+    const TopologyGraph &tg = vor.graph;
+    {
+        // Non-room Voronoi vertices of the Topology Graph, grouped into connected parts.
+        UnionFind uf(m.faces.size());
+        std::vector<int32_t> vertexFace(tg.vertices.size(), -1);
+        std::vector<double> partArea(m.faces.size(), 0.0);
+        std::vector<char> touchesRoom(m.faces.size(), 0);
+        std::vector<char> isPart(m.faces.size(), 0);
+        for (size_t e = 0; e < tg.edges.size(); ++e) {
+            const TopoEdge &te = tg.edges[e];
+            const size_t n = te.faces.size();
+            for (size_t k = 0; k < n; ++k) {
+                const int32_t f = te.faces[k];
+                if (label[f] >= 0) {
+                    continue;
+                }
+                isPart[f] = 1;
+                if (p.splitCorridors) {
+                    continue; // one part per edge run, joined below
+                }
+                if (k > 0 && label[te.faces[k - 1]] < 0) {
+                    uf.unite(f, te.faces[k - 1]);
+                }
+            }
+            if (p.splitCorridors) {
+                for (size_t k = 1; k < n; ++k) {
+                    if (label[te.faces[k]] < 0 && label[te.faces[k - 1]] < 0) {
+                        uf.unite(te.faces[k], te.faces[k - 1]);
+                    }
+                }
+                continue;
+            }
+            for (int32_t end : {te.a, te.b}) {
+                const int32_t f = end == te.a ? te.faces.front() : te.faces.back();
+                if (label[f] >= 0) {
+                    continue;
+                }
+                if (vertexFace[end] < 0) {
+                    vertexFace[end] = f;
+                } else {
+                    uf.unite(vertexFace[end], f);
+                }
+            }
+        }
+        for (const TopoEdge &te : tg.edges) {
+            for (size_t k = 0; k < te.faces.size(); ++k) {
+                const int32_t f = te.faces[k];
+                if (!isPart[f]) {
+                    continue;
+                }
+                const bool prevRoom = k > 0 && label[te.faces[k - 1]] >= 0;
+                const bool nextRoom = k + 1 < te.faces.size() && label[te.faces[k + 1]] >= 0;
+                if (prevRoom || nextRoom) {
+                    touchesRoom[uf.find(f)] = 1;
+                }
+            }
+        }
+        for (int32_t f = 0; f < nf; ++f) {
+            if (isPart[f]) {
+                partArea[uf.find(f)] += mesh::faceArea(m, f);
+            }
+        }
+        const double minPx = p.corridorMinAreaM2 * pxPerM * pxPerM;
+        std::vector<int32_t> partLabel(m.faces.size(), -1);
+        for (int32_t f = 0; f < nf; ++f) {
+            if (!isPart[f]) {
+                continue;
+            }
+            const int32_t root = uf.find(f);
+            if (touchesRoom[root] && partArea[root] < minPx && !p.splitCorridors) {
+                continue; // a door gap: split between its rooms by the flood
+            }
+            if (partLabel[root] < 0) {
+                partLabel[root] = static_cast<int32_t>(kind.size());
+                kind.push_back(AreaKind::kCorridor);
+                roomOf.push_back(-1);
+            }
+            label[f] = partLabel[root];
+        }
+    }
+    floodFaces(m, pass, label);
+
+    // Label image, then merge areas that are too small into the neighbour they share most boundary with.
+    std::vector<int32_t> cellLabel = rasterize(m, grid, label);
+    const auto nLab = static_cast<int32_t>(kind.size());
+    std::vector<long> cells(nLab, 0);
+    std::map<std::pair<int32_t, int32_t>, long> border;
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            const int32_t l = cellLabel[static_cast<size_t>(r) * w + c];
+            if (l < 0) {
+                continue;
+            }
+            ++cells[l];
+            if (c + 1 < w) {
+                const int32_t o = cellLabel[static_cast<size_t>(r) * w + c + 1];
+                if (o >= 0 && o != l) {
+                    ++border[{std::min(l, o), std::max(l, o)}];
+                }
+            }
+            if (r + 1 < h) {
+                const int32_t o = cellLabel[static_cast<size_t>(r + 1) * w + c];
+                if (o >= 0 && o != l) {
+                    ++border[{std::min(l, o), std::max(l, o)}];
+                }
+            }
+        }
+    }
+    UnionFind merge(static_cast<size_t>(nLab));
+    std::vector<long> size = cells;
+    std::vector<int32_t> order(nLab);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return cells[a] < cells[b]; });
+    const double minCells = p.minAreaM2 * pxPerM * pxPerM;
+    for (int32_t l : order) {
+        const int32_t root = merge.find(l);
+        if (static_cast<double>(size[root]) >= minCells || size[root] == 0) {
+            continue;
+        }
+        std::map<int32_t, long> shared;
+        for (const auto &[pr, n] : border) {
+            const int32_t a = merge.find(pr.first);
+            const int32_t b = merge.find(pr.second);
+            if (a == root && b != root) {
+                shared[b] += n;
+            } else if (b == root && a != root) {
+                shared[a] += n;
+            }
+        }
+        int32_t best = -1;
+        long bestN = 0;
+        for (const auto &[o, n] : shared) {
+            if (n > bestN) {
+                best = o;
+                bestN = n;
+            }
+        }
+        if (best < 0) {
+            continue;
+        }
+        const int32_t into = best;
+        const long total = size[root] + size[into];
+        if (kind[root] == AreaKind::kRoom && kind[into] != AreaKind::kRoom) {
+            kind[into] = AreaKind::kRoom;
+            roomOf[into] = roomOf[root];
+        }
+        merge.parent[root] = into;
+        size[into] = total;
+    }
+    // Compact ids in raster order of first cell (deterministic, top-left first).
+    std::vector<int32_t> finalId(nLab, -1);
+    int32_t next = 0;
+    for (int32_t &l : cellLabel) {
+        if (l < 0) {
+            continue;
+        }
+        const int32_t root = merge.find(l);
+        if (finalId[root] < 0) {
+            finalId[root] = next++;
+            Area a;
+            a.id = finalId[root];
+            a.kind = kind[root];
+            a.roomId = roomOf[root];
+            ag.areas.push_back(a);
+        }
+        l = finalId[root];
+    }
+    for (int32_t &l : label) {
+        if (l >= 0) {
+            l = finalId[merge.find(l)];
+        }
+    }
+    ag.labels = std::move(cellLabel);
+    for (int32_t l : ag.labels) {
+        if (l >= 0) {
+            ++ag.areas[l].cells;
+        }
+    }
+    for (Area &a : ag.areas) {
+        a.areaM2 = static_cast<double>(a.cells) * res * res;
+    }
+
+    // Passages: connected groups of passable Delaunay edges between faces of two different areas.
+    struct Cut {
+        int32_t a, b, s0, s1;
+    };
+    std::vector<Cut> cuts;
+    for (int32_t fi = 0; fi < nf; ++fi) {
+        const auto &f = m.faces[fi];
+        for (int i = 0; i < 3; ++i) {
+            const int32_t g = f.nb[i];
+            if (g <= fi || !pass[fi][i] || label[fi] < 0 || label[g] < 0 || label[fi] == label[g]) {
+                continue;
+            }
+            cuts.push_back(
+                {std::min(label[fi], label[g]), std::max(label[fi], label[g]), f.v[(i + 1) % 3], f.v[(i + 2) % 3]});
+        }
+    }
+    std::sort(cuts.begin(), cuts.end(), [](const Cut &x, const Cut &y) {
+        return std::tie(x.a, x.b, x.s0, x.s1) < std::tie(y.a, y.b, y.s0, y.s1);
+    });
+    for (size_t i = 0; i < cuts.size();) {
+        size_t j = i;
+        while (j < cuts.size() && cuts[j].a == cuts[i].a && cuts[j].b == cuts[i].b) {
+            ++j;
+        }
+        // Group this pair's cut edges by shared sites.
+        std::unordered_map<int32_t, int32_t> siteIdx;
+        std::vector<int32_t> sites;
+        for (size_t k = i; k < j; ++k) {
+            for (int32_t s : {cuts[k].s0, cuts[k].s1}) {
+                if (siteIdx.emplace(s, static_cast<int32_t>(sites.size())).second) {
+                    sites.push_back(s);
+                }
+            }
+        }
+        UnionFind uf(sites.size());
+        for (size_t k = i; k < j; ++k) {
+            uf.unite(siteIdx[cuts[k].s0], siteIdx[cuts[k].s1]);
+        }
+        std::map<int32_t, std::vector<int32_t>> groups;
+        for (size_t k = 0; k < sites.size(); ++k) {
+            groups[uf.find(static_cast<int32_t>(k))].push_back(sites[k]);
+        }
+        for (const auto &[root, members] : groups) {
+            // The passage line joins the two farthest sites of the group (jamb to jamb).
+            Segment best{m.sites[members[0]], m.sites[members[0]]};
+            double bestD = -1;
+            for (size_t u = 0; u < members.size(); ++u) {
+                for (size_t v = u + 1; v < members.size(); ++v) {
+                    const double d = dist(m.sites[members[u]], m.sites[members[v]]);
+                    if (d > bestD) {
+                        bestD = d;
+                        best = {m.sites[members[u]], m.sites[members[v]]};
+                    }
+                }
+            }
+            if (bestD < 2.0) {
+                continue;
+            }
+            Passage ps;
+            ps.id = static_cast<int32_t>(ag.passages.size());
+            ps.line = best;
+            ps.areaA = cuts[i].a;
+            ps.areaB = cuts[i].b;
+            ps.center = {(best.a.x + best.b.x) / 2, (best.a.y + best.b.y) / 2};
+            ps.widthM = bestD * res;
+            ag.passages.push_back(ps);
+        }
+        i = j;
+    }
+    for (const Passage &ps : ag.passages) {
+        for (auto [x, y] : {std::pair{ps.areaA, ps.areaB}, std::pair{ps.areaB, ps.areaA}}) {
+            Area &a = ag.areas[x];
+            a.passages.push_back(ps.id);
+            if (std::find(a.neighbours.begin(), a.neighbours.end(), y) == a.neighbours.end()) {
+                a.neighbours.push_back(y);
+            }
+        }
+    }
+    for (Area &a : ag.areas) {
+        std::sort(a.neighbours.begin(), a.neighbours.end());
+    }
+    contoursOf(ag.labels, w, h, ag.areas);
+
+    // Edge polygons before the merge: the same flood seeded with each Topology Graph edge's vertices.
+    std::vector<int32_t> edgeLabel(m.faces.size(), -1);
+    for (int32_t fi = 0; fi < nf; ++fi) {
+        edgeLabel[fi] = vor.faceEdge.empty() ? -1 : vor.faceEdge[fi];
+    }
+    floodFaces(m, pass, edgeLabel);
+    const auto nEdges = static_cast<int32_t>(tg.edges.size());
+    auto rings = mesh::traceLabelRings(m, edgeLabel, nEdges);
+    std::vector<std::map<int32_t, long>> votes(static_cast<size_t>(nEdges));
+    for (int32_t fi = 0; fi < nf; ++fi) {
+        if (edgeLabel[fi] >= 0 && label[fi] >= 0) {
+            ++votes[edgeLabel[fi]][label[fi]];
+        }
+    }
+    for (int32_t e = 0; e < nEdges; ++e) {
+        EdgePolygon ep;
+        ep.topoEdge = e;
+        long bestN = 0;
+        for (const auto &[a, n] : votes[e]) {
+            if (n > bestN) {
+                bestN = n;
+                ep.area = a;
+            }
+        }
+        ep.polygons = groupRings(std::move(rings[e]));
+        ag.unmerged.push_back(std::move(ep));
+    }
+    return ag;
+}
+
+} // namespace ag

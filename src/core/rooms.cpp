@@ -1,0 +1,193 @@
+// Step 4: rooms as alpha shapes (Hou et al. 2019, Sec. III-C). With alpha = R^2 a disk of radius R rolls
+// through free space; it cannot pass a door narrower than 2R, so the exterior of the alpha complex falls
+// apart into one component per room.
+#include "ag/rooms.hpp"
+
+#include "mesh_util.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+namespace ag {
+
+namespace {
+
+struct UnionFind {
+    std::vector<int32_t> parent;
+    explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    int32_t find(int32_t x) {
+        while (parent[x] != x) {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        return x;
+    }
+};
+
+struct MeshEdge {
+    int32_t f = -1;
+    int32_t g = -1;
+    double clearance = 0.0;
+};
+
+/// Delaunay edges between two faces inside the mapped region, with their alpha-complex clearance.
+std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
+    std::vector<MeshEdge> edges;
+    edges.reserve(m.faces.size() * 3 / 2);
+    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+        const auto &f = m.faces[fi];
+        if (!f.inFree) {
+            continue;
+        }
+        for (int i = 0; i < 3; ++i) {
+            const int32_t g = f.nb[i];
+            if (g > fi && m.faces[g].inFree) {
+                edges.push_back({fi, g, mesh::edgeClearance(m, fi, i)});
+            }
+        }
+    }
+    return edges;
+}
+
+/// Door-like necks: while the exterior of the alpha complex shrinks (decreasing R), two components that are
+/// both room-sized and both much wider than the edge joining them meet through a neck. The neck clearances
+/// of these events are the door half-widths of the map.
+std::vector<double> findNecks(const DelaunayMesh &m, std::vector<MeshEdge> edges, double minAreaPx, double neckRatio,
+                              double maxNeckPx) {
+    std::sort(edges.begin(), edges.end(), [](const MeshEdge &a, const MeshEdge &b) {
+        return a.clearance != b.clearance ? a.clearance > b.clearance : (a.f != b.f ? a.f < b.f : a.g < b.g);
+    });
+    UnionFind uf(m.faces.size());
+    std::vector<double> area(m.faces.size());
+    std::vector<double> maxClear(m.faces.size());
+    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+        area[fi] = mesh::faceArea(m, fi);
+        maxClear[fi] = m.faces[fi].radiusPx;
+    }
+    std::vector<double> necks;
+    for (const MeshEdge &e : edges) {
+        int32_t a = uf.find(e.f);
+        int32_t b = uf.find(e.g);
+        if (a == b) {
+            continue;
+        }
+        if (area[a] >= minAreaPx && area[b] >= minAreaPx && e.clearance <= maxNeckPx &&
+            e.clearance <= neckRatio * std::min(maxClear[a], maxClear[b])) {
+            necks.push_back(e.clearance);
+        }
+        if (a > b) {
+            std::swap(a, b);
+        }
+        uf.parent[b] = a;
+        area[a] += area[b];
+        maxClear[a] = std::max(maxClear[a], maxClear[b]);
+    }
+    std::sort(necks.begin(), necks.end());
+    return necks;
+}
+
+std::string fmt(double v, int prec = 2) {
+    std::ostringstream os;
+    os.setf(std::ios::fixed);
+    os.precision(prec);
+    os << v;
+    return os.str();
+}
+
+} // namespace
+
+RoomSet findRooms(const VoronoiResult &vor, const MapMeta &meta, const RoomParams &p) {
+    RoomSet rs;
+    const DelaunayMesh &m = vor.mesh;
+    const double pxPerM = 1.0 / meta.resolutionM;
+    const double minAreaPx = p.minRoomAreaM2 * pxPerM * pxPerM;
+    auto edges = innerEdges(m);
+
+    // Choose R.
+    if (p.alphaRadiusM > 0) {
+        rs.radiusPx = p.alphaRadiusM * pxPerM;
+        rs.alphaSource = "explicit";
+        rs.alphaReason = "rooms.alpha_radius_m = " + fmt(p.alphaRadiusM) + " m given";
+    } else if (p.doorWidthM > 0 || p.corridorWidthM > 0) {
+        // The paper's rule: alpha >= (door/2)^2 closes doors, alpha <= (corridor/2)^2 keeps corridors whole.
+        // Its width strategy: 0.1 m wider than the widest door, unless that exceeds the narrowest corridor.
+        double w = 0;
+        if (p.doorWidthM > 0 && (p.corridorWidthM <= 0 || p.doorWidthM <= p.corridorWidthM)) {
+            w = p.doorWidthM + 0.1;
+        } else {
+            w = std::max(p.corridorWidthM - 0.1, 0.05);
+        }
+        rs.radiusPx = w / 2 * pxPerM;
+        rs.alphaSource = "widths";
+        rs.alphaReason = "from given widths (door " + fmt(p.doorWidthM) + " m, corridor " + fmt(p.corridorWidthM) +
+                         " m): disk diameter " + fmt(w) + " m";
+    } else {
+        rs.neckClearancesPx = findNecks(m, edges, minAreaPx, p.neckRatio, p.doorMaxWidthM / 2 * pxPerM);
+        const auto &n = rs.neckClearancesPx;
+        rs.alphaSource = "auto";
+        if (n.empty()) {
+            rs.radiusPx = 0.5 * pxPerM;
+            rs.alphaReason = "no door-like necks found in the clearance profile; default disk diameter 1.00 m";
+        } else {
+            // Close every door: just wider than the widest door-like neck (robust to one outlier).
+            const size_t k = n.size() >= 10 ? static_cast<size_t>(std::floor(0.9 * static_cast<double>(n.size() - 1)))
+                                            : n.size() - 1;
+            const double neck = n[k];
+            rs.radiusPx = neck + std::max(1.0, 0.05 * pxPerM);
+            rs.alphaReason = std::to_string(n.size()) + " door-like necks (clearance minima between room-sized " +
+                             "regions), widths " + fmt(2 * n.front() / pxPerM) + ".." + fmt(2 * n.back() / pxPerM) +
+                             " m; disk diameter just above neck #" + std::to_string(k + 1) + " (" +
+                             fmt(2 * neck / pxPerM) + " m): " + fmt(2 * rs.radiusPx / pxPerM) + " m";
+        }
+    }
+    rs.alphaPx2 = rs.radiusPx * rs.radiusPx;
+
+    // Exterior of the alpha complex: faces wider than R joined through edges wider than R.
+    const double R = rs.radiusPx;
+    UnionFind uf(m.faces.size());
+    for (const MeshEdge &e : edges) {
+        if (e.clearance > R && m.faces[e.f].radiusPx > R && m.faces[e.g].radiusPx > R) {
+            const int32_t a = uf.find(e.f);
+            const int32_t b = uf.find(e.g);
+            if (a != b) {
+                uf.parent[std::max(a, b)] = std::min(a, b);
+            }
+        }
+    }
+    std::vector<double> compArea(m.faces.size(), 0.0);
+    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+        if (m.faces[fi].inFree && m.faces[fi].radiusPx > R) {
+            compArea[uf.find(fi)] += mesh::faceArea(m, fi);
+        }
+    }
+    std::vector<int32_t> roomOfRoot(m.faces.size(), -1);
+    rs.faceRoom.assign(m.faces.size(), -1);
+    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+        if (!m.faces[fi].inFree || m.faces[fi].radiusPx <= R) {
+            continue;
+        }
+        const int32_t root = uf.find(fi);
+        if (compArea[root] < minAreaPx) {
+            continue;
+        }
+        if (roomOfRoot[root] < 0) {
+            roomOfRoot[root] = static_cast<int32_t>(rs.rooms.size());
+            AlphaRoom room;
+            room.id = roomOfRoot[root];
+            room.areaPx = compArea[root];
+            rs.rooms.push_back(room);
+        }
+        const int32_t id = roomOfRoot[root];
+        rs.faceRoom[fi] = id;
+        rs.rooms[id].maxClearancePx = std::max(rs.rooms[id].maxClearancePx, m.faces[fi].radiusPx);
+    }
+    auto rings = mesh::traceLabelRings(m, rs.faceRoom, static_cast<int32_t>(rs.rooms.size()));
+    for (size_t r = 0; r < rs.rooms.size(); ++r) {
+        rs.rooms[r].outlines = std::move(rings[r]);
+    }
+    return rs;
+}
+
+} // namespace ag

@@ -1,0 +1,698 @@
+#include "ag/map_io.hpp"
+
+#include "ag/errors.hpp"
+#include "ag/fs_util.hpp"
+
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <yaml-cpp/yaml.h>
+
+namespace ag::embedded {
+extern const unsigned char kDefaultMapPgm[];
+extern const std::size_t kDefaultMapPgmSize;
+extern const unsigned char kDefaultMapYaml[];
+extern const std::size_t kDefaultMapYamlSize;
+} // namespace ag::embedded
+
+namespace ag {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Rough peak memory of the whole pipeline per map cell (grid copies, distance fields, label images, Voronoi
+/// sites); measured peaks on the 4 MP benchmark map stay below this. [bytes/cell]
+constexpr double kPeakBytesPerCell = 200.0;
+
+/// Grey value written into `OccupancyGrid::grey` for transparent pixels (map_server's unknown grey).
+constexpr uint8_t kUnknownGrey = 205;
+
+enum class Mode { kTrinary, kScale, kRaw };
+
+struct Thresholds {
+    bool negate = false;
+    double occupied = 0.65;
+    double free = 0.196;
+    Mode mode = Mode::kTrinary;
+};
+
+std::string err(const std::string &file, const std::string &what) {
+    return "map_io: " + file + ": " + what;
+}
+
+// ---------------------------------------------------------------------------------------------- image headers
+
+enum class Format { kPng, kPnm, kUnknown };
+
+Format sniff(const std::string &bytes) {
+    static const char kPngMagic[] = "\x89PNG\r\n\x1a\n";
+    if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPngMagic, 8) == 0) {
+        return Format::kPng;
+    }
+    if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6') {
+        return Format::kPnm;
+    }
+    return Format::kUnknown;
+}
+
+uint32_t be32(const std::string &b, size_t off) {
+    return (static_cast<uint32_t>(static_cast<unsigned char>(b[off])) << 24) |
+           (static_cast<uint32_t>(static_cast<unsigned char>(b[off + 1])) << 16) |
+           (static_cast<uint32_t>(static_cast<unsigned char>(b[off + 2])) << 8) |
+           static_cast<uint32_t>(static_cast<unsigned char>(b[off + 3]));
+}
+
+uint32_t crc32(const char *data, size_t n, uint32_t crc = 0) {
+    static const std::array<uint32_t, 256> table = [] {
+        std::array<uint32_t, 256> t{};
+        for (uint32_t i = 0; i < 256; ++i) {
+            uint32_t c = i;
+            for (int k = 0; k < 8; ++k) {
+                c = (c & 1U) != 0 ? 0xEDB88320U ^ (c >> 1) : c >> 1;
+            }
+            t[i] = c;
+        }
+        return t;
+    }();
+    crc = ~crc;
+    for (size_t i = 0; i < n; ++i) {
+        crc = table[(crc ^ static_cast<unsigned char>(data[i])) & 0xFFU] ^ (crc >> 8);
+    }
+    return ~crc;
+}
+
+struct Header {
+    long long width = 0;
+    long long height = 0;
+};
+
+void checkSize(long long width, long long height, const std::string &name, const MapParams &p);
+
+/// Validates the PNG chunk structure (IHDR first, CRCs, IDAT present, IEND reached) without decoding pixels, so
+/// truncated or corrupt files are refused before libpng sees them.
+Header checkPng(const std::string &b, const std::string &name, const MapParams &p) {
+    if (b.size() < 8 + 25) {
+        throw InputError(err(name, "truncated PNG (" + std::to_string(b.size()) + " bytes, no complete header)"));
+    }
+    if (be32(b, 8) != 13 || b.compare(12, 4, "IHDR") != 0) {
+        throw InputError(err(name, "corrupt PNG: first chunk is not IHDR"));
+    }
+    Header h;
+    h.width = be32(b, 16);
+    h.height = be32(b, 20);
+    const int depth = static_cast<unsigned char>(b[24]);
+    const int colour = static_cast<unsigned char>(b[25]);
+    if (h.width == 0 || h.height == 0 || h.width > 0x7FFFFFFFLL || h.height > 0x7FFFFFFFLL) {
+        throw InputError(
+            err(name, "corrupt PNG: invalid size " + std::to_string(h.width) + " x " + std::to_string(h.height)));
+    }
+    const bool okDepth = (colour == 0 && (depth == 1 || depth == 2 || depth == 4 || depth == 8 || depth == 16)) ||
+                         (colour == 3 && (depth == 1 || depth == 2 || depth == 4 || depth == 8)) ||
+                         ((colour == 2 || colour == 4 || colour == 6) && (depth == 8 || depth == 16));
+    if (!okDepth) {
+        throw InputError(err(name, "corrupt PNG: invalid colour type " + std::to_string(colour) + " / bit depth " +
+                                       std::to_string(depth)));
+    }
+    // Refuse huge maps on the header's word, before reading (or letting libpng allocate) anything else.
+    checkSize(h.width, h.height, name, p);
+    size_t off = 8;
+    bool sawIdat = false;
+    while (true) {
+        if (off + 12 > b.size()) {
+            throw InputError(err(name, "truncated PNG (ends before the IEND chunk)"));
+        }
+        const uint32_t len = be32(b, off);
+        const std::string type = b.substr(off + 4, 4);
+        if (len > 0x7FFFFFFFU || off + 12 + static_cast<size_t>(len) > b.size()) {
+            throw InputError(err(name, "truncated PNG (chunk '" + type + "' runs past the end of the file)"));
+        }
+        for (char c : type) {
+            if (std::isalpha(static_cast<unsigned char>(c)) == 0) {
+                throw InputError(err(name, "corrupt PNG: bad chunk type at byte " + std::to_string(off + 4)));
+            }
+        }
+        const uint32_t stored = be32(b, off + 8 + len);
+        if (crc32(b.data() + off + 4, 4 + static_cast<size_t>(len)) != stored) {
+            throw InputError(err(name, "corrupt PNG: CRC mismatch in chunk '" + type + "'"));
+        }
+        if (type == "IDAT") {
+            sawIdat = true;
+        }
+        off += 12 + static_cast<size_t>(len);
+        if (type == "IEND") {
+            break;
+        }
+    }
+    if (!sawIdat) {
+        throw InputError(err(name, "corrupt PNG: no image data (IDAT)"));
+    }
+    return h;
+}
+
+struct PnmHeader {
+    char kind = '5';
+    long long width = 0;
+    long long height = 0;
+    long long maxval = 1;
+    size_t dataOffset = 0;
+};
+
+PnmHeader parsePnm(const std::string &b, const std::string &name) {
+    PnmHeader h;
+    h.kind = b[1];
+    size_t pos = 2;
+    auto token = [&](const char *what) -> long long {
+        // Skip whitespace and comments.
+        while (pos < b.size()) {
+            const char c = b[pos];
+            if (c == '#') {
+                while (pos < b.size() && b[pos] != '\n' && b[pos] != '\r') {
+                    ++pos;
+                }
+            } else if (std::isspace(static_cast<unsigned char>(c)) != 0) {
+                ++pos;
+            } else {
+                break;
+            }
+        }
+        long long v = 0;
+        size_t digits = 0;
+        while (pos < b.size() && std::isdigit(static_cast<unsigned char>(b[pos])) != 0) {
+            if (v > 1000000000LL) {
+                throw InputError(err(name, std::string("corrupt PNM header: ") + what + " too large"));
+            }
+            v = v * 10 + (b[pos] - '0');
+            ++pos;
+            ++digits;
+        }
+        if (digits == 0) {
+            throw InputError(err(name, std::string("corrupt or truncated PNM header: no ") + what));
+        }
+        return v;
+    };
+    h.width = token("width");
+    h.height = token("height");
+    h.maxval = (h.kind == '1' || h.kind == '4') ? 1 : token("maxval");
+    if (h.width <= 0 || h.height <= 0) {
+        throw InputError(err(name, "corrupt PNM header: invalid size " + std::to_string(h.width) + " x " +
+                                       std::to_string(h.height)));
+    }
+    if (h.maxval <= 0 || h.maxval > 65535) {
+        throw InputError(err(name, "corrupt PNM header: maxval " + std::to_string(h.maxval) + " not in 1..65535"));
+    }
+    // Exactly one whitespace character separates the header from the pixel data.
+    if (pos >= b.size()) {
+        throw InputError(err(name, "truncated PNM: no pixel data"));
+    }
+    if (std::isspace(static_cast<unsigned char>(b[pos])) == 0) {
+        throw InputError(err(name, "corrupt PNM header: unexpected character after the header"));
+    }
+    h.dataOffset = pos + 1;
+    return h;
+}
+
+void checkSize(long long width, long long height, const std::string &name, const MapParams &p) {
+    const double mp = static_cast<double>(width) * static_cast<double>(height) / 1e6;
+    if (mp > p.maxMegapixels) {
+        std::ostringstream os;
+        os << "map of " << width << " x " << height << " = " << mp
+           << " MP exceeds map.max_megapixels = " << p.maxMegapixels;
+        throw TooLargeError(err(name, os.str()));
+    }
+    const double gib = mp * 1e6 * kPeakBytesPerCell / (1024.0 * 1024.0 * 1024.0);
+    if (gib > p.maxMemoryGiB) {
+        std::ostringstream os;
+        os.precision(3);
+        os << "map of " << width << " x " << height << " needs an estimated " << gib
+           << " GiB, more than map.max_memory_gib = " << p.maxMemoryGiB;
+        throw TooLargeError(err(name, os.str()));
+    }
+}
+
+/// Checks the header and size limits of an encoded image. @return its size.
+Header checkImage(const std::string &bytes, const std::string &name, const MapParams &p) {
+    if (bytes.empty()) {
+        throw InputError(err(name, "empty file"));
+    }
+    Header h;
+    switch (sniff(bytes)) {
+    case Format::kPng:
+        h = checkPng(bytes, name, p);
+        break;
+    case Format::kPnm: {
+        const PnmHeader ph = parsePnm(bytes, name);
+        h.width = ph.width;
+        h.height = ph.height;
+        checkSize(h.width, h.height, name, p);
+        if (ph.kind >= '4') {
+            const long long bps = ph.maxval > 255 ? 2 : 1;
+            const long long rowBytes = ph.kind == '4' ? (ph.width + 7) / 8 : ph.width * (ph.kind == '6' ? 3 : 1) * bps;
+            const long long need = rowBytes * ph.height;
+            const long long have = static_cast<long long>(bytes.size()) - static_cast<long long>(ph.dataOffset);
+            if (have < need) {
+                throw InputError(err(name, "truncated PNM: " + std::to_string(std::max(0LL, have)) + " of " +
+                                               std::to_string(need) + " pixel bytes"));
+            }
+        }
+        break;
+    }
+    case Format::kUnknown:
+        throw InputError(err(name, "not a PNG or PGM image (unrecognised file header)"));
+    }
+    if (bytes.size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
+        throw TooLargeError(err(name, "image file larger than 2 GiB"));
+    }
+    return h;
+}
+
+/// Decodes P2/P5 grey maps ourselves (OpenCV does not rescale maxval != 255); other PNM kinds and PNG via OpenCV.
+cv::Mat decodePgm(const std::string &b, const std::string &name) {
+    const PnmHeader h = parsePnm(b, name);
+    const int w = static_cast<int>(h.width);
+    const int ht = static_cast<int>(h.height);
+    cv::Mat out(ht, w, CV_8UC1);
+    const size_t n = static_cast<size_t>(w) * static_cast<size_t>(ht);
+    auto scale = [&](long long v) -> uint8_t {
+        if (v > h.maxval) {
+            throw InputError(err(name, "corrupt PGM: pixel value " + std::to_string(v) + " above maxval"));
+        }
+        return static_cast<uint8_t>(h.maxval == 255 ? v : (v * 255 + h.maxval / 2) / h.maxval);
+    };
+    uint8_t *dst = out.ptr<uint8_t>();
+    if (h.kind == '5') {
+        const auto *src = reinterpret_cast<const unsigned char *>(b.data() + h.dataOffset);
+        if (h.maxval <= 255) {
+            if (h.maxval == 255) {
+                std::memcpy(dst, src, n);
+            } else {
+                for (size_t i = 0; i < n; ++i) {
+                    dst[i] = scale(src[i]);
+                }
+            }
+        } else {
+            for (size_t i = 0; i < n; ++i) {
+                dst[i] = scale((static_cast<long long>(src[2 * i]) << 8) | src[2 * i + 1]);
+            }
+        }
+        return out;
+    }
+    // P2: ASCII values.
+    size_t pos = h.dataOffset;
+    for (size_t i = 0; i < n; ++i) {
+        while (pos < b.size() && (std::isspace(static_cast<unsigned char>(b[pos])) != 0 || b[pos] == '#')) {
+            if (b[pos] == '#') {
+                while (pos < b.size() && b[pos] != '\n') {
+                    ++pos;
+                }
+            } else {
+                ++pos;
+            }
+        }
+        long long v = 0;
+        size_t digits = 0;
+        while (pos < b.size() && std::isdigit(static_cast<unsigned char>(b[pos])) != 0 && digits < 7) {
+            v = v * 10 + (b[pos] - '0');
+            ++pos;
+            ++digits;
+        }
+        if (digits == 0) {
+            throw InputError(err(name, "truncated or corrupt PGM: pixel " + std::to_string(i) + " of " +
+                                           std::to_string(n) + " missing"));
+        }
+        dst[i] = scale(v);
+    }
+    return out;
+}
+
+cv::Mat decodeRaw(const std::string &bytes, const std::string &name, const MapParams &limits) {
+    checkImage(bytes, name, limits);
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    if (sniff(bytes) == Format::kPnm && (bytes[1] == '2' || bytes[1] == '5')) {
+        return decodePgm(bytes, name);
+    }
+    cv::Mat img;
+    try {
+        const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8UC1,
+                          const_cast<void *>(static_cast<const void *>(bytes.data())));
+        img = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception &e) {
+        throw InputError(err(name, std::string("cannot decode image: ") + e.what()));
+    }
+    if (img.empty()) {
+        throw InputError(err(name, "cannot decode image (corrupt or unsupported pixel data)"));
+    }
+    if (img.depth() != CV_8U && img.depth() != CV_16U) {
+        throw InputError(err(name, "unsupported pixel depth (expected 8 or 16 bit)"));
+    }
+    return img;
+}
+
+/// Splits an image into 8-bit grey (colour averaged as map_server does) and an 8-bit alpha (255 if none).
+void flatten(const cv::Mat &in, cv::Mat &grey, cv::Mat &alpha, bool luminance) {
+    cv::Mat img8;
+    if (in.depth() == CV_16U) {
+        in.convertTo(img8, CV_8U, 1.0 / 257.0);
+    } else {
+        img8 = in;
+    }
+    const int ch = img8.channels();
+    std::vector<cv::Mat> planes;
+    cv::split(img8, planes);
+    alpha = (ch == 2 || ch == 4) ? planes.back() : cv::Mat(img8.size(), CV_8UC1, cv::Scalar(255));
+    if (ch <= 2) {
+        grey = planes[0];
+    } else if (luminance) {
+        cv::Mat bgr;
+        cv::merge(std::vector<cv::Mat>(planes.begin(), planes.begin() + 3), bgr);
+        cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    } else {
+        cv::Mat sum;
+        planes[0].convertTo(sum, CV_32S);
+        cv::add(sum, planes[1], sum, cv::noArray(), CV_32S);
+        cv::add(sum, planes[2], sum, cv::noArray(), CV_32S);
+        sum.convertTo(grey, CV_8U, 1.0 / 3.0);
+    }
+    if (!grey.isContinuous()) {
+        grey = grey.clone();
+    }
+    if (!alpha.isContinuous()) {
+        alpha = alpha.clone();
+    }
+}
+
+OccupancyGrid classify(const cv::Mat &img, const std::string &name, const Thresholds &t) {
+    cv::Mat grey;
+    cv::Mat alpha;
+    flatten(img, grey, alpha, false);
+    OccupancyGrid g;
+    g.meta.width = grey.cols;
+    g.meta.height = grey.rows;
+    const size_t n = static_cast<size_t>(grey.cols) * static_cast<size_t>(grey.rows);
+    g.cells.resize(n);
+    g.grey.resize(n);
+    // Per grey value lookup table; the classification depends only on the value.
+    std::array<Cell, 256> lut{};
+    for (int v = 0; v < 256; ++v) {
+        Cell c = Cell::kUnknown;
+        if (t.mode == Mode::kRaw) {
+            if (v <= 100) {
+                const double occ = v / 100.0;
+                c = occ > t.occupied ? Cell::kOccupied : (occ < t.free ? Cell::kFree : Cell::kUnknown);
+            }
+        } else {
+            const double occ = t.negate ? v / 255.0 : (255 - v) / 255.0;
+            c = occ > t.occupied ? Cell::kOccupied : (occ < t.free ? Cell::kFree : Cell::kUnknown);
+        }
+        lut[static_cast<size_t>(v)] = c;
+    }
+    const uint8_t *gp = grey.ptr<uint8_t>();
+    const uint8_t *ap = alpha.ptr<uint8_t>();
+    for (size_t i = 0; i < n; ++i) {
+        if (ap[i] == 0) {
+            g.cells[i] = Cell::kUnknown;
+            g.grey[i] = kUnknownGrey;
+        } else {
+            g.cells[i] = lut[gp[i]];
+            g.grey[i] = gp[i];
+        }
+    }
+    g.meta.name = fs::path(name).stem().string();
+    g.meta.sourcePath = name;
+    return g;
+}
+
+// ---------------------------------------------------------------------------------------------- YAML
+
+struct MapYaml {
+    std::string image;
+    double resolution = 0.0;
+    Point2 origin;
+    double yaw = 0.0;
+    Thresholds t;
+};
+
+std::string nodeKind(const YAML::Node &n) {
+    switch (n.Type()) {
+    case YAML::NodeType::Map:
+        return "a map";
+    case YAML::NodeType::Sequence:
+        return "a list";
+    case YAML::NodeType::Null:
+        return "nothing";
+    default:
+        return "'" + n.Scalar() + "'";
+    }
+}
+
+double number(const YAML::Node &n, const std::string &file, const std::string &key) {
+    if (!n.IsScalar()) {
+        throw InputError(err(file, "key '" + key + "': expected a number, got " + nodeKind(n)));
+    }
+    const std::string &s = n.Scalar();
+    const char *c = s.c_str();
+    char *end = nullptr;
+    double v = std::strtod(c, &end);
+    if (s.empty() || *end != '\0') {
+        // YAML spellings of special values.
+        if (s == ".nan" || s == ".NaN" || s == ".NAN") {
+            v = std::nan("");
+        } else if (s == ".inf" || s == "+.inf" || s == ".Inf" || s == "-.inf" || s == "-.Inf") {
+            v = s[0] == '-' ? -HUGE_VAL : HUGE_VAL;
+        } else {
+            throw InputError(err(file, "key '" + key + "': expected a number, got '" + s + "'"));
+        }
+    }
+    if (!std::isfinite(v)) {
+        throw InputError(err(file, "key '" + key + "': value '" + s + "' is not a finite number"));
+    }
+    return v;
+}
+
+MapYaml parseMapYaml(const std::string &text, const std::string &file) {
+    YAML::Node root;
+    try {
+        root = YAML::Load(text);
+    } catch (const YAML::Exception &e) {
+        throw InputError(err(file, "invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg));
+    }
+    if (!root.IsMap()) {
+        throw InputError(err(file, "not a map YAML (expected keys image, resolution, origin, ...)"));
+    }
+    MapYaml y;
+    const YAML::Node image = root["image"];
+    if (!image) {
+        throw InputError(err(file, "key 'image' missing"));
+    }
+    if (!image.IsScalar() || image.Scalar().empty()) {
+        throw InputError(err(file, "key 'image': expected a file name, got " + nodeKind(image)));
+    }
+    y.image = image.Scalar();
+    const YAML::Node res = root["resolution"];
+    if (!res) {
+        throw InputError(err(file, "key 'resolution' missing"));
+    }
+    y.resolution = number(res, file, "resolution");
+    if (y.resolution <= 0) {
+        throw InputError(err(file, "key 'resolution': must be > 0, got " + res.Scalar()));
+    }
+    if (const YAML::Node o = root["origin"]) {
+        if (!o.IsSequence() || o.size() < 2 || o.size() > 3) {
+            throw InputError(err(file, "key 'origin': expected [x, y, yaw], got " + nodeKind(o)));
+        }
+        y.origin.x = number(o[0], file, "origin[0]");
+        y.origin.y = number(o[1], file, "origin[1]");
+        y.yaw = o.size() == 3 ? number(o[2], file, "origin[2]") : 0.0;
+    }
+    if (const YAML::Node n = root["negate"]) {
+        if (!n.IsScalar()) {
+            throw InputError(err(file, "key 'negate': expected 0 or 1, got " + nodeKind(n)));
+        }
+        const std::string &s = n.Scalar();
+        if (s == "0" || s == "false" || s == "False") {
+            y.t.negate = false;
+        } else if (s == "1" || s == "true" || s == "True") {
+            y.t.negate = true;
+        } else {
+            throw InputError(err(file, "key 'negate': expected 0 or 1, got '" + s + "'"));
+        }
+    }
+    for (const char *key : {"occupied_thresh", "free_thresh"}) {
+        const YAML::Node n = root[key];
+        if (!n) {
+            continue;
+        }
+        const double v = number(n, file, key);
+        if (v < 0.0 || v > 1.0) {
+            throw InputError(err(file, std::string("key '") + key + "': " + n.Scalar() + " is outside [0, 1]"));
+        }
+        (std::strcmp(key, "free_thresh") == 0 ? y.t.free : y.t.occupied) = v;
+    }
+    if (y.t.free > y.t.occupied) {
+        std::ostringstream os;
+        os << "key 'free_thresh' (" << y.t.free << ") exceeds 'occupied_thresh' (" << y.t.occupied << ")";
+        throw InputError(err(file, os.str()));
+    }
+    if (const YAML::Node m = root["mode"]) {
+        if (!m.IsScalar()) {
+            throw InputError(err(file, "key 'mode': expected trinary, scale or raw, got " + nodeKind(m)));
+        }
+        const std::string &s = m.Scalar();
+        if (s == "trinary") {
+            y.t.mode = Mode::kTrinary;
+        } else if (s == "scale") {
+            y.t.mode = Mode::kScale;
+        } else if (s == "raw") {
+            y.t.mode = Mode::kRaw;
+        } else {
+            throw InputError(err(file, "key 'mode': unknown mode '" + s + "' (expected trinary, scale or raw)"));
+        }
+    }
+    return y;
+}
+
+OccupancyGrid gridFromYaml(const MapYaml &y, const std::string &imageBytes, const std::string &imageName,
+                           const std::string &yamlPath, const MapParams &p) {
+    OccupancyGrid g = classify(decodeRaw(imageBytes, imageName, p), imageName, y.t);
+    g.meta.name = fs::path(yamlPath).stem().string();
+    g.meta.sourcePath = yamlPath;
+    g.meta.resolutionM = y.resolution;
+    g.meta.originM = y.origin;
+    g.meta.originYawRad = y.yaw;
+    return g;
+}
+
+bool hasExt(const std::string &path, std::initializer_list<const char *> exts) {
+    std::string e = fs::path(path).extension().string();
+    for (char &c : e) {
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+    for (const char *x : exts) {
+        if (e == x) {
+            return true;
+        }
+    }
+    return false;
+}
+
+Thresholds bareThresholds(const MapParams &p, bool negate, double occ, double fr) {
+    Thresholds t;
+    t.negate = negate;
+    t.occupied = occ;
+    t.free = fr;
+    if (!(occ >= 0 && occ <= 1 && fr >= 0 && fr <= 1 && fr <= occ)) {
+        t.occupied = p.occupiedThresh;
+        t.free = p.freeThresh;
+    }
+    return t;
+}
+
+} // namespace
+
+OccupancyGrid decodeMapImage(const std::string &bytes, const std::string &name, const MapParams &p, double resolutionM,
+                             bool negate, double occupiedThresh, double freeThresh) {
+    OccupancyGrid g = classify(decodeRaw(bytes, name, p), name, bareThresholds(p, negate, occupiedThresh, freeThresh));
+    g.meta.resolutionM = resolutionM > 0 ? resolutionM : p.defaultResolutionM;
+    return g;
+}
+
+OccupancyGrid loadMap(const std::string &path, const MapParams &p, double resolutionM) {
+    const std::string bytes = readFile(path);
+    if (bytes.empty()) {
+        throw InputError(err(path, "empty file"));
+    }
+    const Format f = sniff(bytes);
+    const bool yamlName = hasExt(path, {".yaml", ".yml"});
+    if (f == Format::kUnknown && !hasExt(path, {".png", ".pgm", ".pnm", ".ppm", ".pbm"})) {
+        if (bytes.find('\0') != std::string::npos && !yamlName) {
+            throw InputError(err(path, "not a map YAML or a PNG/PGM image"));
+        }
+        const MapYaml y = parseMapYaml(bytes, path);
+        fs::path img(y.image);
+        if (img.is_relative()) {
+            img = fs::path(path).parent_path() / img;
+        }
+        std::error_code ec;
+        if (!fs::exists(img, ec)) {
+            throw InputError(err(path, "image '" + y.image + "' not found (looked for " + img.string() + ")"));
+        }
+        if (fs::is_directory(img, ec)) {
+            throw InputError(err(path, "image '" + y.image + "' is a directory"));
+        }
+        // The YAML's resolution wins over `resolutionM`, which is meant for bare images.
+        return gridFromYaml(y, readFile(img.string()), img.string(), path, p);
+    }
+    OccupancyGrid g = decodeMapImage(bytes, path, p, resolutionM, false, p.occupiedThresh, p.freeThresh);
+    return g;
+}
+
+OccupancyGrid defaultMap(const MapParams &p) {
+    const std::string yaml(reinterpret_cast<const char *>(embedded::kDefaultMapYaml), embedded::kDefaultMapYamlSize);
+    const std::string pgm(reinterpret_cast<const char *>(embedded::kDefaultMapPgm), embedded::kDefaultMapPgmSize);
+    const std::string yamlPath = "<embedded>/office.yaml";
+    const MapYaml y = parseMapYaml(yaml, yamlPath);
+    OccupancyGrid g = gridFromYaml(y, pgm, "<embedded>/" + y.image, yamlPath, p);
+    g.meta.name = "office";
+    return g;
+}
+
+std::vector<uint8_t> loadGreyImage(const std::string &path, int &width, int &height) {
+    const std::string bytes = readFile(path);
+    const cv::Mat img = decodeRaw(bytes, path, MapParams{});
+    cv::Mat grey;
+    cv::Mat alpha;
+    flatten(img, grey, alpha, true);
+    width = grey.cols;
+    height = grey.rows;
+    std::vector<uint8_t> out(grey.ptr<uint8_t>(), grey.ptr<uint8_t>() + grey.total());
+    // Fully transparent pixels carry no room.
+    const uint8_t *ap = alpha.ptr<uint8_t>();
+    for (size_t i = 0; i < out.size(); ++i) {
+        if (ap[i] == 0) {
+            out[i] = 0;
+        }
+    }
+    return out;
+}
+
+std::vector<uint16_t> loadLabelImage(const std::string &path, int &width, int &height) {
+    const std::string bytes = readFile(path);
+    const cv::Mat img = decodeRaw(bytes, path, MapParams{});
+    if (img.channels() != 1) {
+        throw InputError(
+            err(path, "label image must have one channel, this one has " + std::to_string(img.channels())));
+    }
+    cv::Mat img16;
+    if (img.depth() == CV_8U) {
+        img.convertTo(img16, CV_16U);
+    } else {
+        img16 = img.isContinuous() ? img : img.clone();
+    }
+    width = img16.cols;
+    height = img16.rows;
+    return {img16.ptr<uint16_t>(), img16.ptr<uint16_t>() + img16.total()};
+}
+
+std::string encodeLabelPng(const std::vector<uint16_t> &labels, int width, int height) {
+    if (width <= 0 || height <= 0 || labels.size() != static_cast<size_t>(width) * static_cast<size_t>(height)) {
+        throw InternalError("map_io: encodeLabelPng: " + std::to_string(labels.size()) + " labels for a " +
+                            std::to_string(width) + " x " + std::to_string(height) + " image");
+    }
+    const cv::Mat m(height, width, CV_16UC1, const_cast<uint16_t *>(labels.data()));
+    std::vector<uchar> buf;
+    if (!cv::imencode(".png", m, buf)) {
+        throw InternalError("map_io: encodeLabelPng: PNG encoding failed");
+    }
+    return {buf.begin(), buf.end()};
+}
+
+} // namespace ag

@@ -31,6 +31,11 @@ ag_add_test(cli_bad_input_tests e2e
   e2e/bad_input_test.cpp)
 add_dependencies(cli_bad_input_tests areagraph)
 
+# --- planning (issue 4) ---
+ag_add_test(plan_unit_tests unit
+  unit/plan_test.cpp
+  LIBS ag_plan)
+
 if(AG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

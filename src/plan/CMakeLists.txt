@@ -1,3 +1,7 @@
-# ag_plan: filled in by its issue; an interface target until then.
-add_library(ag_plan INTERFACE)
-target_link_libraries(ag_plan INTERFACE ag_core)
+# ag_plan: planning grid, Passage Graph (astar / voronoi variants) and path queries (issue 4).
+add_library(ag_plan STATIC
+  plan_grid.cpp
+  passage_graph.cpp
+  plan.cpp)
+target_include_directories(ag_plan PUBLIC ${AG_SOURCE_DIR}/include)
+target_link_libraries(ag_plan PUBLIC ag_core PRIVATE ag_warnings)

@@ -1,0 +1,126 @@
+#pragma once
+/// @file passage_graph.hpp
+/// Step 6 (build side): the planning grid (traversability, clearance, area labels, connected components) and the
+/// Passage Graph in its two variants: `astar` (edges are grid A* paths inside one area) and `voronoi` (edges are
+/// shortest paths along the Topology Graph inside one area). Both are built once per map and robot radius; queries
+/// (plan.hpp) only read them.
+#include "ag/area_graph.hpp"
+#include "ag/types.hpp"
+#include "ag/voronoi.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ag {
+
+/// The three planners of issue 4.
+enum class PlannerKind { kGrid, kAStar, kVoronoi };
+
+/// "grid", "astar" or "voronoi".
+const char *plannerName(PlannerKind k);
+
+/// Parses "grid", "astar" or "voronoi". @throws UsageError naming the value.
+PlannerKind parsePlannerKind(const std::string &name);
+
+/// Everything the planners need per cell, as flat row-major arrays (meta.width x meta.height).
+struct PlanGrid {
+    MapMeta meta;
+    double robotRadiusM = 0.0;        ///< inflation used for `traversable` [m]
+    std::vector<uint8_t> traversable; ///< 1 = free and farther than the robot radius from every non-free cell
+    std::vector<float> clearancePx;   ///< distance from the cell centre to the nearest non-free cell centre [px]
+    std::vector<int32_t> labels;      ///< area id on traversable cells, -1 elsewhere
+    std::vector<int32_t> component;   ///< connected component of traversable cells (moves without corner
+                                      ///< cutting, i.e. 4-connectivity), -1 on blocked cells
+    int32_t components = 0;
+    int32_t areaCount = 0;
+
+    [[nodiscard]] int32_t index(int c, int r) const { return r * meta.width + c; }
+    [[nodiscard]] bool free(int c, int r) const { return meta.inside(c, r) && traversable[index(c, r)] != 0; }
+};
+
+/// Builds the planning grid. Cells that are not Cell::kFree are obstacles; with robotRadiusM > 0 a free cell is
+/// traversable only if its distance to the nearest obstacle cell's edge is at least the radius.
+/// @param[in] grid    the (denoised) occupancy grid
+/// @param[in] labels  per cell area id or -1 (AreaGraph::labels); empty = no areas
+/// @param[in] robotRadiusM obstacle inflation [m] [>= 0]
+/// @throws InternalError if labels has the wrong size.
+PlanGrid buildPlanGrid(const OccupancyGrid &grid, const std::vector<int32_t> &labels, int32_t areaCount,
+                       double robotRadiusM);
+
+/// A Passage Graph vertex: one passage of the Area Graph.
+struct PassageNode {
+    int32_t passage = -1; ///< passage id in the Area Graph
+    int32_t areaA = -1;   ///< the two areas the passage joins
+    int32_t areaB = -1;
+    Point2 p;               ///< where paths cross the passage [px] (port cell centre or snapped Topology point)
+    int32_t cell = -1;      ///< cell index of p; -1 = the passage could not be placed (no edges)
+    int32_t topoPoint = -1; ///< voronoi: index into PassageGraph::topo.points
+    bool operator==(const PassageNode &) const = default;
+};
+
+/// A Passage Graph edge: a path between two passages of one area, inside that area.
+struct PassageEdge {
+    int32_t a = -1; ///< node ids
+    int32_t b = -1;
+    int32_t area = -1;         ///< the area it runs through
+    double lengthM = 0.0;      ///< path length [m]
+    std::vector<int32_t> path; ///< from a to b: cell indices (astar) or Topology point indices (voronoi)
+    bool operator==(const PassageEdge &) const = default;
+};
+
+/// The Topology Graph flattened into one point graph (every polyline point a vertex), for the voronoi planner.
+/// Points on blocked cells and links that leave traversable space are dropped.
+struct TopoPointGraph {
+    std::vector<Point2> points;      ///< [px]
+    std::vector<int32_t> cell;       ///< cell index of each point
+    std::vector<int32_t> label;      ///< area id of the point's cell, -1 = none
+    std::vector<int32_t> adjOffset;  ///< CSR offsets, size points + 1
+    std::vector<int32_t> adjTarget;  ///< neighbour point ids
+    std::vector<float> adjLengthPx;  ///< link lengths [px]
+    std::vector<int32_t> areaOffset; ///< CSR offsets, size areaCount + 1: points per area
+    std::vector<int32_t> areaPoints;
+    bool operator==(const TopoPointGraph &) const = default;
+};
+
+struct PassageGraph {
+    PlannerKind kind = PlannerKind::kVoronoi; ///< kAStar or kVoronoi
+    MapMeta meta;
+    std::vector<PassageNode> nodes; ///< one per Area Graph passage, same order (node id = passage id)
+    std::vector<PassageEdge> edges;
+    std::vector<int32_t> adjOffset;      ///< CSR over nodes, size nodes + 1
+    std::vector<int32_t> adjEdge;        ///< edge ids
+    std::vector<int32_t> areaNodeOffset; ///< CSR over areas, size areaCount + 1: nodes of each area
+    std::vector<int32_t> areaNodes;
+    TopoPointGraph topo;       ///< voronoi only
+    std::vector<int32_t> zone; ///< per cell (astar) or per Topology point (voronoi): the node whose
+                               ///< port zone (the few cells/points around where paths cross the
+                               ///< passage, on both sides) contains it, -1 = none. Searches inside
+                               ///< an area may also use the zones of that area's passages.
+    int32_t missingPairs = 0;  ///< passage pairs of one area not joined inside that area
+    double buildMs = 0.0;      ///< wall time of buildPassageGraph [ms]
+};
+
+/// Builds the Passage Graph of the given kind (kAStar or kVoronoi) on a planning grid.
+/// @param[in] topo the Topology Graph (used by kVoronoi only)
+/// @throws InternalError for kGrid.
+PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const AreaGraph &areaGraph,
+                               const TopologyGraph &topo);
+
+/// True if a cell (astar) or Topology point (voronoi) with this label and zone entry may be used by a search
+/// inside `area`.
+inline bool usableInArea(const PassageGraph &g, int32_t area, int32_t label, int32_t zone) {
+    if (label == area || (g.kind == PlannerKind::kVoronoi && label < 0)) {
+        return true;
+    }
+    if (zone < 0) {
+        return false;
+    }
+    const PassageNode &n = g.nodes[static_cast<size_t>(zone)];
+    return n.areaA == area || n.areaB == area;
+}
+
+/// The points of an edge in the pixel frame, from node a to node b.
+std::vector<Point2> edgePoints(const PassageGraph &g, const PassageEdge &e);
+
+} // namespace ag

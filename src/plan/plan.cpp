@@ -1,0 +1,736 @@
+// Path queries on the planning grid and the Passage Graph, and path shortening.
+//
+// A Passage Graph query (paper, step 6) adds the start and the goal as virtual passages of their areas: their
+// costs to every passage of their area come from one search inside that area, then A* runs on the Passage Graph,
+// and the path is the concatenation of the stored edge paths. Same-area queries are planned directly inside the
+// area. Everything a query touches is a flat array reused through PlanWorkspace.
+#include "ag/plan.hpp"
+
+#include "ag/errors.hpp"
+#include "plan_internal.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace ag {
+
+using namespace plan_detail;
+
+namespace {
+
+struct NodeCost {
+    int32_t node;
+    float cost; ///< [m]
+};
+
+void appendPoint(std::vector<Point2> &out, Point2 p) {
+    if (out.empty() || out.back() != p) {
+        out.push_back(p);
+    }
+}
+
+void appendPoints(std::vector<Point2> &out, const std::vector<Point2> &pts, bool reversed = false) {
+    if (reversed) {
+        for (auto it = pts.rbegin(); it != pts.rend(); ++it) {
+            appendPoint(out, *it);
+        }
+    } else {
+        for (const Point2 &p : pts) {
+            appendPoint(out, p);
+        }
+    }
+}
+
+void appendCells(std::vector<Point2> &out, const PlanGrid &g, const std::vector<int32_t> &cells,
+                 bool reversed = false) {
+    if (reversed) {
+        for (auto it = cells.rbegin(); it != cells.rend(); ++it) {
+            appendPoint(out, cellCentre(g, *it));
+        }
+    } else {
+        for (const int32_t c : cells) {
+            appendPoint(out, cellCentre(g, c));
+        }
+    }
+}
+
+std::string fmtPt(const PlanGrid &g, int32_t cell) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "(%d, %d)", cell % g.meta.width, cell / g.meta.width);
+    return buf;
+}
+
+/// Grid A* restricted by `allowed`; fills `cells` (start..goal). @return false if unreachable.
+template <class Allowed>
+bool gridPath(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &ws, Allowed &&allowed,
+              std::vector<int32_t> &cells) {
+    const int w = g.meta.width;
+    const int32_t hit = gridSearch(
+        g, ws, &s, nullptr, 1, [&](int32_t u) { return u == t || allowed(u); },
+        [&](int32_t u) { return octile(u, t, w); }, [&](int32_t u) { return u == t; }, 1);
+    if (hit != t) {
+        cells.clear();
+        return false;
+    }
+    traceCells(ws, t, cells);
+    return true;
+}
+
+/// A cell outside every area is joined to the nearest area cell it can reach (grid Dijkstra over free space).
+/// @return the area cell, or -1 if none is reachable; `cells` runs from `cell` to it.
+int32_t joinArea(const PlanGrid &g, int32_t cell, PlanWorkspace &ws, std::vector<int32_t> &cells) {
+    if (g.labels[cell] >= 0) {
+        cells.assign(1, cell);
+        return cell;
+    }
+    const int32_t hit = gridSearch(
+        g, ws, &cell, nullptr, 1, [](int32_t) { return true; }, [](int32_t) { return 0.0f; },
+        [&](int32_t u) { return g.labels[u] >= 0; }, 1);
+    if (hit < 0) {
+        cells.clear();
+        return -1;
+    }
+    traceCells(ws, hit, cells);
+    return hit;
+}
+
+/// Costs from a search tree (already run, in ws.g for grid or ws.pg for points) to the nodes of one area.
+std::vector<NodeCost> collectGridCosts(const PassageGraph &pg, int32_t area, const PlanWorkspace &ws, double res,
+                                       float extra) {
+    std::vector<NodeCost> out;
+    for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+        const int32_t n = pg.areaNodes[k];
+        const int32_t c = pg.nodes[n].cell;
+        if (ws.seen[c] == ws.stamp && ws.closed[c] == ws.stamp) {
+            out.push_back({n, static_cast<float>(ws.g[c] * res) + extra});
+        }
+    }
+    return out;
+}
+
+std::vector<NodeCost> collectPointCosts(const PassageGraph &pg, int32_t area, const PlanWorkspace &ws, double res,
+                                        float extra) {
+    std::vector<NodeCost> out;
+    for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+        const int32_t n = pg.areaNodes[k];
+        const int32_t tp = pg.nodes[n].topoPoint;
+        if (ws.pseen[tp] == ws.pstamp && ws.pclosed[tp] == ws.pstamp) {
+            out.push_back({n, static_cast<float>(ws.pg[tp] * res) + extra});
+        }
+    }
+    return out;
+}
+
+/// A* over the Passage Graph from the virtual start (costs `fromStart`) to the virtual goal (`toGoal`).
+/// @return node sequence with the edge used to enter each node (-1 for the first); empty if no route.
+struct RouteStep {
+    int32_t node;
+    int32_t edge;
+};
+
+std::vector<RouteStep> passageRoute(const PassageGraph &pg, const std::vector<NodeCost> &fromStart,
+                                    const std::vector<NodeCost> &toGoal, Point2 goalPx, PlanWorkspace &ws) {
+    const auto n = static_cast<int32_t>(pg.nodes.size());
+    const int32_t goalNode = n;
+    ensurePointBuffers(ws, static_cast<size_t>(n) + 1);
+    if (ws.scratch.size() < static_cast<size_t>(n) + 1) {
+        ws.scratch.resize(static_cast<size_t>(n) + 1);
+    }
+    std::vector<int32_t> &parentEdge = ws.scratch;
+    const uint32_t st = nextStamp(ws.pseen, ws.pstamp);
+    if (st == 1) {
+        std::fill(ws.pclosed.begin(), ws.pclosed.end(), 0u);
+    }
+    const uint32_t gt = nextStamp(ws.ptarget, ws.ptargetStamp);
+    for (const NodeCost &t : toGoal) {
+        ws.ptarget[t.node] = gt; // "has a cost to the virtual goal"
+    }
+    const double res = pg.meta.resolutionM;
+    auto heur = [&](int32_t v) { return v == goalNode ? 0.0f : static_cast<float>(dist(pg.nodes[v].p, goalPx) * res); };
+    auto &heap = ws.heap;
+    heap.clear();
+    for (const NodeCost &s : fromStart) {
+        if (ws.pseen[s.node] == st && ws.pg[s.node] <= s.cost) {
+            continue;
+        }
+        ws.pseen[s.node] = st;
+        ws.pg[s.node] = s.cost;
+        ws.pparent[s.node] = -1;
+        parentEdge[s.node] = -1;
+        heapPush(heap, s.cost + heur(s.node), s.node);
+    }
+    auto relax = [&](int32_t u, float gu, int32_t from, int32_t edge) {
+        if (ws.pclosed[u] == st) {
+            return;
+        }
+        if (ws.pseen[u] != st || gu < ws.pg[u]) {
+            ws.pseen[u] = st;
+            ws.pg[u] = gu;
+            ws.pparent[u] = from;
+            parentEdge[u] = edge;
+            heapPush(heap, gu + heur(u), u);
+        }
+    };
+    bool reached = false;
+    while (!heap.empty()) {
+        const auto top = heapPop(heap);
+        const int32_t v = top.v;
+        if (ws.pclosed[v] == st) {
+            continue;
+        }
+        ws.pclosed[v] = st;
+        if (v == goalNode) {
+            reached = true;
+            break;
+        }
+        const float gv = ws.pg[v];
+        if (ws.ptarget[v] == gt) {
+            for (const NodeCost &t : toGoal) {
+                if (t.node == v) {
+                    relax(goalNode, gv + t.cost, v, -1);
+                }
+            }
+        }
+        for (int32_t k = pg.adjOffset[v]; k < pg.adjOffset[v + 1]; ++k) {
+            const int32_t e = pg.adjEdge[k];
+            const PassageEdge &edge = pg.edges[e];
+            const int32_t u = edge.a == v ? edge.b : edge.a;
+            relax(u, gv + static_cast<float>(edge.lengthM), v, e);
+        }
+    }
+    std::vector<RouteStep> route;
+    if (!reached) {
+        return route;
+    }
+    for (int32_t v = ws.pparent[goalNode]; v >= 0; v = ws.pparent[v]) {
+        route.push_back({v, parentEdge[v]});
+    }
+    std::reverse(route.begin(), route.end());
+    return route;
+}
+
+/// Appends the stored edge paths of a route (nodes after the first entered through route[i].edge).
+void appendRoute(std::vector<Point2> &out, const PassageGraph &pg, const std::vector<RouteStep> &route) {
+    for (size_t i = 1; i < route.size(); ++i) {
+        const PassageEdge &e = pg.edges[route[i].edge];
+        appendPoints(out, edgePoints(pg, e), e.a != route[i - 1].node);
+    }
+}
+
+/// Result of connecting a cell to the Topology point graph inside its area.
+struct TopoLink {
+    int32_t point = -1;
+    std::vector<Point2> path; ///< from the cell centre to the point
+    double lengthPx = 0.0;
+};
+
+/// Joins an area cell to the Topology Graph: a straight segment to one of the nearest points of its area if one
+/// is visible, else a grid path inside the area to the first point reached.
+TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, PlanWorkspace &ws) {
+    const TopoPointGraph &t = pg.topo;
+    TopoLink link;
+    const Point2 c = cellCentre(g, cell);
+    const int32_t *ids = t.areaPoints.data() + t.areaOffset[area];
+    const int32_t cnt = t.areaOffset[area + 1] - t.areaOffset[area];
+    constexpr int kCandidates = 8;
+    std::pair<double, int32_t> best[kCandidates];
+    int nb = 0;
+    for (int32_t k = 0; k < cnt; ++k) {
+        const int32_t i = ids[k];
+        if (t.adjOffset[i + 1] == t.adjOffset[i]) {
+            continue;
+        }
+        const double d = (t.points[i].x - c.x) * (t.points[i].x - c.x) + (t.points[i].y - c.y) * (t.points[i].y - c.y);
+        if (nb < kCandidates) {
+            best[nb++] = {d, i};
+            std::push_heap(best, best + nb);
+        } else if (d < best[0].first) {
+            std::pop_heap(best, best + nb);
+            best[nb - 1] = {d, i};
+            std::push_heap(best, best + nb);
+        }
+    }
+    std::sort_heap(best, best + nb);
+    for (int k = 0; k < nb; ++k) {
+        const int32_t i = best[k].second;
+        if (segmentTraversable(g, c, t.points[i])) {
+            link.point = i;
+            link.path = {c, t.points[i]};
+            link.lengthPx = std::sqrt(best[k].first);
+            return link;
+        }
+    }
+    if (nb == 0) {
+        return link;
+    }
+    // No point in sight: walk the grid inside the area to the nearest cell that holds a point of the area.
+    ensureGridBuffers(ws, g.traversable.size());
+    const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
+    for (int32_t k = 0; k < cnt; ++k) {
+        const int32_t i = ids[k];
+        if (t.adjOffset[i + 1] != t.adjOffset[i]) {
+            ws.target[t.cell[i]] = ts;
+        }
+    }
+    const int32_t hit = gridSearch(
+        g, ws, &cell, nullptr, 1, [&](int32_t u) { return g.labels[u] == area || ws.target[u] == ts; },
+        [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, 1);
+    if (hit < 0) {
+        return link;
+    }
+    std::vector<int32_t> cells;
+    traceCells(ws, hit, cells);
+    for (int32_t k = 0; k < cnt; ++k) {
+        const int32_t i = ids[k];
+        if (t.cell[i] == hit && t.adjOffset[i + 1] != t.adjOffset[i]) {
+            link.point = i;
+            break;
+        }
+    }
+    appendCells(link.path, g, cells);
+    appendPoint(link.path, t.points[link.point]);
+    link.lengthPx = polylineLengthPx(link.path);
+    return link;
+}
+
+/// Topology point path inside an area (A* with the Euclidean heuristic); empty if none.
+std::vector<Point2> topoPath(const PassageGraph &pg, int32_t from, int32_t to, int32_t area, PlanWorkspace &ws) {
+    const TopoPointGraph &t = pg.topo;
+    const Point2 goal = t.points[to];
+    const int32_t hit = csrSearch(
+        t.points.size(), t.adjOffset, t.adjTarget, [&](int32_t k) { return t.adjLengthPx[k]; }, ws, &from, nullptr, 1,
+        [&](int32_t u) { return u == to || usableInArea(pg, area, t.label[u], pg.zone[u]); },
+        [&](int32_t u) { return static_cast<float>(dist(t.points[u], goal)); }, [&](int32_t u) { return u == to; }, 1);
+    std::vector<Point2> out;
+    if (hit != to) {
+        return out;
+    }
+    std::vector<int32_t> ids;
+    tracePoints(ws, to, ids);
+    out.reserve(ids.size());
+    for (const int32_t i : ids) {
+        out.push_back(t.points[i]);
+    }
+    return out;
+}
+
+struct Endpoints {
+    int32_t s = -1;  ///< start cell
+    int32_t g = -1;  ///< goal cell
+    int32_t s1 = -1; ///< start area cell (after joining)
+    int32_t g1 = -1;
+    std::vector<int32_t> prefix; ///< s .. s1
+    std::vector<int32_t> suffix; ///< g .. g1 (reverse it to append)
+};
+
+PlanResult fallbackGrid(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &ws, PlanResult r,
+                        const std::string &why) {
+    r.path = gridAStar(g, s, t, ws);
+    r.found = !r.path.empty();
+    r.fallback = true;
+    r.note = why + "; fell back to grid A* on the whole grid";
+    return r;
+}
+
+PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, PlanWorkspace &ws) {
+    PlanResult r;
+    r.planner = PlannerKind::kAStar;
+    const int32_t as = g.labels[ep.s1];
+    const int32_t ag = g.labels[ep.g1];
+    std::vector<int32_t> cells;
+    auto finish = [&](std::vector<Point2> mid) {
+        appendCells(r.path, g, ep.prefix);
+        appendPoints(r.path, mid);
+        appendCells(r.path, g, ep.suffix, true);
+        r.found = true;
+        return r;
+    };
+    if (as == ag) {
+        if (gridPath(
+                g, ep.s1, ep.g1, ws, [&](int32_t u) { return usableInArea(pg, as, g.labels[u], pg.zone[u]); }, cells)) {
+            std::vector<Point2> mid;
+            appendCells(mid, g, cells);
+            return finish(std::move(mid));
+        }
+    }
+    const double res = g.meta.resolutionM;
+    auto areaSearch = [&](int32_t from, int32_t area) {
+        ensureGridBuffers(ws, g.traversable.size());
+        const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
+        int goals = 0;
+        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+            const int32_t c = pg.nodes[pg.areaNodes[k]].cell;
+            if (ws.target[c] != ts) {
+                ws.target[c] = ts;
+                ++goals;
+            }
+        }
+        gridSearch(
+            g, ws, &from, nullptr, 1,
+            [&](int32_t u) { return ws.target[u] == ts || usableInArea(pg, area, g.labels[u], pg.zone[u]); },
+            [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, goals);
+        return collectGridCosts(pg, area, ws, res, 0.0f);
+    };
+    const std::vector<NodeCost> fromStart = areaSearch(ep.s1, as);
+    const std::vector<NodeCost> toGoal = areaSearch(ep.g1, ag);
+    const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, cellCentre(g, ep.g1), ws);
+    if (route.empty()) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the astar Passage Graph");
+    }
+    std::vector<Point2> mid;
+    const PassageNode &first = pg.nodes[route.front().node];
+    const PassageNode &last = pg.nodes[route.back().node];
+    auto inArea = [&](int32_t area) {
+        return [&, area](int32_t u) { return usableInArea(pg, area, g.labels[u], pg.zone[u]); };
+    };
+    if (!gridPath(g, ep.s1, first.cell, ws, inArea(as), cells)) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: start leg vanished");
+    }
+    appendCells(mid, g, cells);
+    appendRoute(mid, pg, route);
+    if (!gridPath(g, last.cell, ep.g1, ws, inArea(ag), cells)) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: goal leg vanished");
+    }
+    appendCells(mid, g, cells);
+    return finish(std::move(mid));
+}
+
+PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, const PlanParams &params,
+                       PlanWorkspace &ws) {
+    PlanResult r;
+    r.planner = PlannerKind::kVoronoi;
+    const int32_t as = g.labels[ep.s1];
+    const int32_t ag = g.labels[ep.g1];
+    const double res = g.meta.resolutionM;
+    const TopoLink ls = linkToTopology(g, pg, ep.s1, as, ws);
+    const TopoLink lg = linkToTopology(g, pg, ep.g1, ag, ws);
+    if (ls.point < 0 || lg.point < 0) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r,
+                            std::string("no Topology Graph point reachable in the ") +
+                                (ls.point < 0 ? "start" : "goal") + " area");
+    }
+    std::vector<Point2> mid;
+    bool ok = false;
+    if (as == ag) {
+        std::vector<Point2> direct = topoPath(pg, ls.point, lg.point, as, ws);
+        if (!direct.empty()) {
+            appendPoints(mid, direct);
+            ok = true;
+        }
+    }
+    if (!ok) {
+        const TopoPointGraph &t = pg.topo;
+        auto areaSearch = [&](int32_t from, int32_t area, double extraPx) {
+            ensurePointBuffers(ws, t.points.size());
+            const uint32_t ts = nextStamp(ws.ptarget, ws.ptargetStamp);
+            int goals = 0;
+            for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+                const int32_t tp = pg.nodes[pg.areaNodes[k]].topoPoint;
+                if (ws.ptarget[tp] != ts) {
+                    ws.ptarget[tp] = ts;
+                    ++goals;
+                }
+            }
+            csrSearch(
+                t.points.size(), t.adjOffset, t.adjTarget, [&](int32_t k) { return t.adjLengthPx[k]; }, ws, &from,
+                nullptr, 1,
+                [&](int32_t u) { return ws.ptarget[u] == ts || usableInArea(pg, area, t.label[u], pg.zone[u]); },
+                [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.ptarget[u] == ts; }, goals);
+            return collectPointCosts(pg, area, ws, res, static_cast<float>(extraPx * res));
+        };
+        const std::vector<NodeCost> fromStart = areaSearch(ls.point, as, ls.lengthPx);
+        const std::vector<NodeCost> toGoal = areaSearch(lg.point, ag, lg.lengthPx);
+        const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, t.points[lg.point], ws);
+        if (route.empty()) {
+            return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the voronoi Passage Graph");
+        }
+        const std::vector<Point2> legS = topoPath(pg, ls.point, pg.nodes[route.front().node].topoPoint, as, ws);
+        const std::vector<Point2> legG = topoPath(pg, pg.nodes[route.back().node].topoPoint, lg.point, ag, ws);
+        if (legS.empty() || legG.empty()) {
+            return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: a Topology leg vanished");
+        }
+        appendPoints(mid, legS);
+        appendRoute(mid, pg, route);
+        appendPoints(mid, legG);
+    }
+    appendCells(r.path, g, ep.prefix);
+    appendPoints(r.path, ls.path);
+    appendPoints(r.path, mid);
+    appendPoints(r.path, lg.path, true);
+    appendCells(r.path, g, ep.suffix, true);
+    r.found = true;
+    if (params.shorten) {
+        r.path = shortenPath(g, r.path, params.minClearanceM / res);
+    }
+    return r;
+}
+
+} // namespace
+
+int32_t queryCell(const PlanGrid &grid, Point2 px, const std::string &what) {
+    const MapMeta &m = grid.meta;
+    char where[160];
+    const Point2 w = m.toWorld(px);
+    std::snprintf(where, sizeof where, "pixel (%.2f, %.2f) = world (%.3f, %.3f) m", px.x, px.y, w.x, w.y);
+    if (!std::isfinite(px.x) || !std::isfinite(px.y) || px.x < 0.0 || px.y < 0.0 || px.x >= m.width ||
+        px.y >= m.height) {
+        char size[96];
+        std::snprintf(size, sizeof size, "%d x %d px", m.width, m.height);
+        throw QueryError("plan: " + what + " " + where + " is outside the map (" + size + ")");
+    }
+    const int32_t cell = cellOf(grid, px);
+    if (grid.traversable[cell] == 0) {
+        if (grid.robotRadiusM > 0.0 && grid.clearancePx[cell] > 0.0f) {
+            char rr[64];
+            std::snprintf(rr, sizeof rr, "%.3f m", grid.robotRadiusM);
+            throw QueryError("plan: " + what + " " + where + " is closer to an obstacle than the robot radius " + rr);
+        }
+        throw QueryError("plan: " + what + " " + where + " is in an obstacle or unknown space");
+    }
+    return cell;
+}
+
+std::vector<Point2> gridAStar(const PlanGrid &grid, int32_t startCell, int32_t goalCell, PlanWorkspace &ws) {
+    std::vector<int32_t> cells;
+    std::vector<Point2> out;
+    if (gridPath(
+            grid, startCell, goalCell, ws, [](int32_t) { return true; }, cells)) {
+        appendCells(out, grid, cells);
+    }
+    return out;
+}
+
+PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *graph, Point2 startPx, Point2 goalPx,
+                    const PlanParams &params, PlanWorkspace &ws) {
+    if (kind != PlannerKind::kGrid && (graph == nullptr || graph->kind != kind)) {
+        throw InternalError(std::string("plan: planner ") + plannerName(kind) + " needs its Passage Graph");
+    }
+    const int32_t s = queryCell(grid, startPx, "start");
+    const int32_t t = queryCell(grid, goalPx, "goal");
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanResult r;
+    r.planner = kind;
+    if (kind == PlannerKind::kGrid) {
+        r.path = gridAStar(grid, s, t, ws);
+        r.found = !r.path.empty();
+        if (!r.found) {
+            r.note = "goal unreachable from start";
+        }
+    } else if (grid.component[s] != grid.component[t]) {
+        r.note = "goal unreachable from start (different connected components of free space)";
+    } else {
+        Endpoints ep;
+        ep.s = s;
+        ep.g = t;
+        ep.s1 = joinArea(grid, s, ws, ep.prefix);
+        ep.g1 = joinArea(grid, t, ws, ep.suffix);
+        if (ep.s1 < 0 || ep.g1 < 0) {
+            r = fallbackGrid(grid, s, t, ws, r,
+                             std::string("the ") + (ep.s1 < 0 ? "start " + fmtPt(grid, s) : "goal " + fmtPt(grid, t)) +
+                                 " cannot reach any area");
+        } else if (kind == PlannerKind::kAStar) {
+            r = planAStar(grid, *graph, ep, ws);
+        } else {
+            r = planVoronoi(grid, *graph, ep, params, ws);
+        }
+        r.planner = kind;
+        if (!r.found && r.note.empty()) {
+            r.note = "goal unreachable from start";
+        }
+    }
+    if (r.found) {
+        r.lengthM = polylineLengthPx(r.path) * grid.meta.resolutionM;
+        r.areas = areasAlong(grid, r.path);
+    }
+    r.timeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+}
+
+bool segmentTraversable(const PlanGrid &grid, Point2 a, Point2 b) {
+    const MapMeta &m = grid.meta;
+    return walkSegment(a, b, [&](int c, int r) { return m.inside(c, r) && grid.traversable[grid.index(c, r)] != 0; });
+}
+
+std::vector<int32_t> areasAlong(const PlanGrid &grid, const std::vector<Point2> &path) {
+    std::vector<int32_t> out;
+    const MapMeta &m = grid.meta;
+    auto visit = [&](int c, int r) {
+        if (m.inside(c, r)) {
+            const int32_t a = grid.labels[grid.index(c, r)];
+            if (a >= 0 && std::find(out.begin(), out.end(), a) == out.end()) {
+                out.push_back(a);
+            }
+        }
+        return true;
+    };
+    if (path.size() == 1) {
+        walkSegment(path[0], path[0], visit);
+    }
+    for (size_t i = 1; i < path.size(); ++i) {
+        walkSegment(path[i - 1], path[i], visit);
+    }
+    return out;
+}
+
+double polylineLengthPx(const std::vector<Point2> &path) {
+    double len = 0.0;
+    for (size_t i = 1; i < path.size(); ++i) {
+        len += dist(path[i - 1], path[i]);
+    }
+    return len;
+}
+
+namespace {
+
+/// One greedy string-pulling pass (see shortenPath). `floor[k]` is the clearance the path is allowed to drop to
+/// around point k (from the input path, never from the clearance a shortcut happened to reach, so repeated passes
+/// cannot ratchet it down). On return `segFloor` holds the floor of each output segment.
+/// Clearance the path may drop to at `q` because one of its two ends lies that close to a wall: the end's own
+/// clearance plus half the distance from it (clearance grows at most 1 px per px away from a wall).
+struct EndRamp {
+    Point2 s;
+    Point2 g;
+    float cs;
+    float cg;
+    [[nodiscard]] float at(Point2 q) const {
+        return std::min(cs + 0.5f * static_cast<float>(dist(q, s)), cg + 0.5f * static_cast<float>(dist(q, g)));
+    }
+};
+
+std::vector<Point2> pullString(const PlanGrid &g, const std::vector<Point2> &p, const std::vector<float> &floor,
+                               const EndRamp &ends, std::vector<float> &segFloor, std::vector<float> &cl,
+                               std::vector<float> &runMin) {
+    const size_t n = p.size();
+    cl.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        const int32_t c = cellOf(g, p[i]);
+        cl[i] = c >= 0 ? g.clearancePx[c] : 0.0f;
+    }
+    const MapMeta &m = g.meta;
+    // Clearance needed at distance dA / dB from the segment ends: the ends' own clearance plus half the distance
+    // (clearance grows at most 1 px per px away from a wall), capped by thr.
+    auto visible = [&](size_t i, size_t j, float thr) {
+        const Point2 a = p[i];
+        const Point2 b = p[j];
+        const float ca = cl[i];
+        const float cb = cl[j];
+        return walkSegment(a, b, [&](int c, int r) {
+            if (!m.inside(c, r)) {
+                return false;
+            }
+            const int32_t idx = g.index(c, r);
+            if (g.traversable[idx] == 0) {
+                return false;
+            }
+            const float have = g.clearancePx[idx];
+            if (have >= thr) {
+                return true;
+            }
+            const Point2 cc{c + 0.5, r + 0.5};
+            const float need = std::min({thr, ca + 0.5f * static_cast<float>(dist(cc, a)),
+                                         cb + 0.5f * static_cast<float>(dist(cc, b)), ends.at(cc)});
+            return have >= need;
+        });
+    };
+    std::vector<Point2> out;
+    segFloor.clear();
+    out.push_back(p[0]);
+    size_t i = 0;
+    while (i + 1 < n) {
+        // runMin[k - i - 1] = least floor of p[i+1 .. k-1] (k = i + 1: none, i.e. +inf), computed lazily.
+        runMin.clear();
+        runMin.push_back(kInf);
+        auto thrAt = [&](size_t j) {
+            while (runMin.size() <= j - i - 1) {
+                const size_t k = i + runMin.size();
+                runMin.push_back(std::min(runMin.back(), floor[k]));
+            }
+            return runMin[j - i - 1];
+        };
+        size_t good = i + 1;
+        size_t bad = n;
+        size_t step = 2;
+        while (good + 1 < n) {
+            const size_t j = std::min(i + step, n - 1);
+            if (visible(i, j, thrAt(j))) {
+                good = j;
+                step *= 2;
+            } else {
+                bad = j;
+                break;
+            }
+        }
+        while (bad < n && bad - good > 1) {
+            const size_t mid = good + (bad - good) / 2;
+            if (visible(i, mid, thrAt(mid))) {
+                good = mid;
+            } else {
+                bad = mid;
+            }
+        }
+        segFloor.push_back(good == i + 1 ? std::min(floor[i], floor[good]) : thrAt(good));
+        out.push_back(p[good]);
+        i = good;
+    }
+    return out;
+}
+
+} // namespace
+
+std::vector<Point2> shortenPath(const PlanGrid &grid, const std::vector<Point2> &path, double minClearancePx) {
+    if (path.size() < 3) {
+        return path;
+    }
+    std::vector<float> cl;
+    std::vector<float> runMin;
+    std::vector<float> segFloor;
+    const auto thr = static_cast<float>(minClearancePx);
+    auto clearanceAt = [&](Point2 q) {
+        const int32_t c = cellOf(grid, q);
+        return c >= 0 ? grid.clearancePx[c] : 0.0f;
+    };
+    const EndRamp ends{path.front(), path.back(), clearanceAt(path.front()), clearanceAt(path.back())};
+    // Where the input path is closer to obstacles than asked (a narrow door) the shortcut may be too; closeness
+    // that only comes from a path end touching a wall is covered by the end ramps instead.
+    std::vector<float> floor(path.size());
+    for (size_t i = 0; i < path.size(); ++i) {
+        const float c = clearanceAt(path[i]);
+        floor[i] = c >= std::min(thr, ends.at(path[i])) ? thr : std::min(thr, c);
+    }
+    std::vector<Point2> cur = pullString(grid, path, floor, ends, segFloor, cl, runMin);
+    // Further passes over the pulled path, resampled, let corners slide off the original (Voronoi) vertices
+    // towards the obstacles they wrap around.
+    constexpr double kStepPx = 3.0;
+    std::vector<Point2> dense;
+    std::vector<float> denseFloor;
+    std::vector<float> nextFloor;
+    for (int pass = 0; pass < 2 && cur.size() > 2; ++pass) {
+        dense.assign(1, cur[0]);
+        denseFloor.assign(1, segFloor[0]);
+        for (size_t k = 1; k < cur.size(); ++k) {
+            const double len = dist(cur[k - 1], cur[k]);
+            const int pieces = std::max(1, static_cast<int>(len / kStepPx));
+            for (int q = 1; q <= pieces; ++q) {
+                const double f = static_cast<double>(q) / pieces;
+                dense.push_back(
+                    {cur[k - 1].x + f * (cur[k].x - cur[k - 1].x), cur[k - 1].y + f * (cur[k].y - cur[k - 1].y)});
+                // A vertex between two segments takes the lower floor of both.
+                denseFloor.push_back(q == pieces && k < segFloor.size() ? std::min(segFloor[k - 1], segFloor[k])
+                                                                        : segFloor[k - 1]);
+            }
+        }
+        std::vector<Point2> next = pullString(grid, dense, denseFloor, ends, nextFloor, cl, runMin);
+        if (polylineLengthPx(next) >= polylineLengthPx(cur) - 1e-9) {
+            break;
+        }
+        cur.swap(next);
+        segFloor.swap(nextFloor);
+    }
+    return cur;
+}
+
+} // namespace ag

@@ -1,0 +1,300 @@
+#pragma once
+// Private helpers shared by the planning sources: the segment cell walk and the generic grid search.
+#include "ag/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace ag::plan_detail {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kSqrt2 = 1.41421356237f;
+
+/// Calls visit(c, r) for every cell the segment a-b passes through (supercover; at an exact corner crossing both
+/// side cells are visited too). Stops and returns false as soon as visit returns false.
+template <class Visit> bool walkSegment(Point2 a, Point2 b, Visit &&visit) {
+    int cx = static_cast<int>(std::floor(a.x));
+    int cy = static_cast<int>(std::floor(a.y));
+    const int ex = static_cast<int>(std::floor(b.x));
+    const int ey = static_cast<int>(std::floor(b.y));
+    if (!visit(cx, cy)) {
+        return false;
+    }
+    const double dx = b.x - a.x;
+    const double dy = b.y - a.y;
+    const int sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0);
+    const int sy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+    const double inf = std::numeric_limits<double>::infinity();
+    double tMaxX = sx != 0 ? ((sx > 0 ? cx + 1.0 : static_cast<double>(cx)) - a.x) / dx : inf;
+    double tMaxY = sy != 0 ? ((sy > 0 ? cy + 1.0 : static_cast<double>(cy)) - a.y) / dy : inf;
+    const double tDeltaX = sx != 0 ? 1.0 / std::abs(dx) : inf;
+    const double tDeltaY = sy != 0 ? 1.0 / std::abs(dy) : inf;
+    int guard = std::abs(ex - cx) + std::abs(ey - cy) + 2;
+    constexpr double kEps = 1e-9;
+    while ((cx != ex || cy != ey) && guard-- > 0) {
+        if (std::abs(tMaxX - tMaxY) < kEps) {
+            if (tMaxX > 1.0 + kEps) {
+                break;
+            }
+            if (!visit(cx + sx, cy) || !visit(cx, cy + sy)) {
+                return false;
+            }
+            cx += sx;
+            cy += sy;
+            tMaxX += tDeltaX;
+            tMaxY += tDeltaY;
+        } else if (tMaxX < tMaxY) {
+            if (tMaxX > 1.0 + kEps) {
+                break;
+            }
+            cx += sx;
+            tMaxX += tDeltaX;
+        } else {
+            if (tMaxY > 1.0 + kEps) {
+                break;
+            }
+            cy += sy;
+            tMaxY += tDeltaY;
+        }
+        if (!visit(cx, cy)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+inline Point2 cellCentre(const PlanGrid &g, int32_t idx) {
+    const int w = g.meta.width;
+    return {idx % w + 0.5, idx / w + 0.5};
+}
+
+inline int32_t cellOf(const PlanGrid &g, Point2 p) {
+    const int c = static_cast<int>(std::floor(p.x));
+    const int r = static_cast<int>(std::floor(p.y));
+    if (!g.meta.inside(c, r)) {
+        return -1;
+    }
+    return g.index(c, r);
+}
+
+inline void ensureGridBuffers(PlanWorkspace &ws, size_t n) {
+    if (ws.g.size() != n) {
+        ws.g.assign(n, 0.0f);
+        ws.parent.assign(n, -1);
+        ws.seen.assign(n, 0);
+        ws.closed.assign(n, 0);
+        ws.target.assign(n, 0);
+        ws.stamp = 0;
+        ws.targetStamp = 0;
+    }
+}
+
+inline uint32_t nextStamp(std::vector<uint32_t> &marks, uint32_t &stamp) {
+    if (++stamp == 0) {
+        std::fill(marks.begin(), marks.end(), 0u);
+        stamp = 1;
+    }
+    return stamp;
+}
+
+inline void heapPush(std::vector<PlanWorkspace::HeapItem> &h, float f, int32_t v) {
+    h.push_back({f, v});
+    std::push_heap(h.begin(), h.end(), [](const auto &x, const auto &y) { return x.f > y.f; });
+}
+
+inline PlanWorkspace::HeapItem heapPop(std::vector<PlanWorkspace::HeapItem> &h) {
+    std::pop_heap(h.begin(), h.end(), [](const auto &x, const auto &y) { return x.f > y.f; });
+    const auto top = h.back();
+    h.pop_back();
+    return top;
+}
+
+/// Best-first search on the grid (8-connected, no corner cutting, step costs 1 / sqrt 2 px).
+/// `allowed(idx)` says whether a traversable cell may be entered (sources are always in); `heur(idx)` is an
+/// admissible estimate (return 0 for Dijkstra); `isGoal(idx)` is tested when a cell is settled and the search stops
+/// once `goalsNeeded` goals are settled. Afterwards ws.g / ws.parent hold the search tree for cells with
+/// ws.seen == ws.stamp. @return the last goal settled, or -1.
+template <class Allowed, class Heur, class IsGoal>
+int32_t gridSearch(const PlanGrid &grid, PlanWorkspace &ws, const int32_t *sources, const float *sourceCost,
+                   int nSources, Allowed &&allowed, Heur &&heur, IsGoal &&isGoal, int goalsNeeded) {
+    const int w = grid.meta.width;
+    const int h = grid.meta.height;
+    ensureGridBuffers(ws, static_cast<size_t>(w) * static_cast<size_t>(h));
+    const uint32_t st = nextStamp(ws.seen, ws.stamp);
+    if (st == 1) {
+        std::fill(ws.closed.begin(), ws.closed.end(), 0u);
+    }
+    auto &heap = ws.heap;
+    heap.clear();
+    for (int i = 0; i < nSources; ++i) {
+        const int32_t s = sources[i];
+        const float c0 = sourceCost != nullptr ? sourceCost[i] : 0.0f;
+        if (ws.seen[s] == st && ws.g[s] <= c0) {
+            continue;
+        }
+        ws.seen[s] = st;
+        ws.g[s] = c0;
+        ws.parent[s] = -1;
+        heapPush(heap, c0 + heur(s), s);
+    }
+    const uint8_t *trav = grid.traversable.data();
+    int found = 0;
+    int32_t last = -1;
+    while (!heap.empty()) {
+        const auto top = heapPop(heap);
+        const int32_t v = top.v;
+        if (ws.closed[v] == st) {
+            continue;
+        }
+        ws.closed[v] = st;
+        if (isGoal(v)) {
+            last = v;
+            if (++found >= goalsNeeded) {
+                break;
+            }
+        }
+        const float gv = ws.g[v];
+        const int r = v / w;
+        const int c = v - r * w;
+        const bool left = c > 0 && trav[v - 1] != 0;
+        const bool right = c + 1 < w && trav[v + 1] != 0;
+        const bool up = r > 0 && trav[v - w] != 0;
+        const bool down = r + 1 < h && trav[v + w] != 0;
+        auto relax = [&](int32_t u, float step) {
+            if (ws.closed[u] == st || !allowed(u)) {
+                return;
+            }
+            const float gu = gv + step;
+            if (ws.seen[u] != st || gu < ws.g[u]) {
+                ws.seen[u] = st;
+                ws.g[u] = gu;
+                ws.parent[u] = v;
+                heapPush(heap, gu + heur(u), u);
+            }
+        };
+        if (left) {
+            relax(v - 1, 1.0f);
+        }
+        if (right) {
+            relax(v + 1, 1.0f);
+        }
+        if (up) {
+            relax(v - w, 1.0f);
+            if (left && trav[v - w - 1] != 0) {
+                relax(v - w - 1, kSqrt2);
+            }
+            if (right && trav[v - w + 1] != 0) {
+                relax(v - w + 1, kSqrt2);
+            }
+        }
+        if (down) {
+            relax(v + w, 1.0f);
+            if (left && trav[v + w - 1] != 0) {
+                relax(v + w - 1, kSqrt2);
+            }
+            if (right && trav[v + w + 1] != 0) {
+                relax(v + w + 1, kSqrt2);
+            }
+        }
+    }
+    return last;
+}
+
+/// Cells from the search root to `cell` (following ws.parent), as cell indices.
+inline void traceCells(const PlanWorkspace &ws, int32_t cell, std::vector<int32_t> &out) {
+    out.clear();
+    for (int32_t v = cell; v >= 0; v = ws.parent[v]) {
+        out.push_back(v);
+    }
+    std::reverse(out.begin(), out.end());
+}
+
+inline float octile(int32_t a, int32_t b, int w) {
+    const int ar = a / w;
+    const int br = b / w;
+    const float dx = static_cast<float>(std::abs((a - ar * w) - (b - br * w)));
+    const float dy = static_cast<float>(std::abs(ar - br));
+    return std::max(dx, dy) + (kSqrt2 - 1.0f) * std::min(dx, dy);
+}
+
+inline void ensurePointBuffers(PlanWorkspace &ws, size_t n) {
+    if (ws.pg.size() < n) {
+        ws.pg.assign(n, 0.0f);
+        ws.pparent.assign(n, -1);
+        ws.pseen.assign(n, 0);
+        ws.pclosed.assign(n, 0);
+        ws.ptarget.assign(n, 0);
+        ws.pstamp = 0;
+        ws.ptargetStamp = 0;
+    }
+}
+
+/// Best-first search on a CSR graph (the Topology point graph or the Passage Graph), same contract as gridSearch
+/// but on ws.pg / ws.pparent / ws.pseen. `weight(k)` is the length of adjacency slot k.
+template <class Allowed, class Heur, class IsGoal, class Weight>
+int32_t csrSearch(size_t nVertices, const std::vector<int32_t> &adjOffset, const std::vector<int32_t> &adjTarget,
+                  Weight &&weight, PlanWorkspace &ws, const int32_t *sources, const float *sourceCost, int nSources,
+                  Allowed &&allowed, Heur &&heur, IsGoal &&isGoal, int goalsNeeded) {
+    ensurePointBuffers(ws, nVertices);
+    const uint32_t st = nextStamp(ws.pseen, ws.pstamp);
+    if (st == 1) {
+        std::fill(ws.pclosed.begin(), ws.pclosed.end(), 0u);
+    }
+    auto &heap = ws.heap;
+    heap.clear();
+    for (int i = 0; i < nSources; ++i) {
+        const int32_t s = sources[i];
+        const float c0 = sourceCost != nullptr ? sourceCost[i] : 0.0f;
+        if (ws.pseen[s] == st && ws.pg[s] <= c0) {
+            continue;
+        }
+        ws.pseen[s] = st;
+        ws.pg[s] = c0;
+        ws.pparent[s] = -1;
+        heapPush(heap, c0 + heur(s), s);
+    }
+    int found = 0;
+    int32_t last = -1;
+    while (!heap.empty()) {
+        const auto top = heapPop(heap);
+        const int32_t v = top.v;
+        if (ws.pclosed[v] == st) {
+            continue;
+        }
+        ws.pclosed[v] = st;
+        if (isGoal(v)) {
+            last = v;
+            if (++found >= goalsNeeded) {
+                break;
+            }
+        }
+        const float gv = ws.pg[v];
+        for (int32_t k = adjOffset[v]; k < adjOffset[v + 1]; ++k) {
+            const int32_t u = adjTarget[k];
+            if (ws.pclosed[u] == st || !allowed(u)) {
+                continue;
+            }
+            const float gu = gv + weight(k);
+            if (ws.pseen[u] != st || gu < ws.pg[u]) {
+                ws.pseen[u] = st;
+                ws.pg[u] = gu;
+                ws.pparent[u] = v;
+                heapPush(heap, gu + heur(u), u);
+            }
+        }
+    }
+    return last;
+}
+
+inline void tracePoints(const PlanWorkspace &ws, int32_t v0, std::vector<int32_t> &out) {
+    out.clear();
+    for (int32_t v = v0; v >= 0; v = ws.pparent[v]) {
+        out.push_back(v);
+    }
+    std::reverse(out.begin(), out.end());
+}
+
+} // namespace ag::plan_detail

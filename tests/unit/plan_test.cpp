@@ -1,0 +1,452 @@
+// Unit tests of the planners (issue 4) on tiny hand-built grids and Area Graphs (no pipeline involved).
+#include "ag/errors.hpp"
+#include "ag/passage_graph.hpp"
+#include "ag/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <gtest/gtest.h>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using ag::Cell;
+using ag::PlannerKind;
+using ag::Point2;
+
+/// Map built from ASCII rows: '#' obstacle, '?' unknown, digits = free cell of that area, '.' = free, no area.
+struct TinyMap {
+    ag::OccupancyGrid grid;
+    std::vector<int32_t> labels;
+    int32_t areaCount = 0;
+};
+
+TinyMap fromAscii(const std::vector<std::string> &rows) {
+    TinyMap m;
+    m.grid.meta.name = "tiny";
+    m.grid.meta.width = static_cast<int>(rows[0].size());
+    m.grid.meta.height = static_cast<int>(rows.size());
+    m.grid.meta.resolutionM = 0.05;
+    for (const std::string &row : rows) {
+        for (const char ch : row) {
+            m.grid.cells.push_back(ch == '#' ? Cell::kOccupied : (ch == '?' ? Cell::kUnknown : Cell::kFree));
+            const int32_t lab = (ch >= '0' && ch <= '9') ? ch - '0' : -1;
+            m.labels.push_back(lab);
+            m.areaCount = std::max(m.areaCount, lab + 1);
+        }
+    }
+    return m;
+}
+
+std::vector<Point2> line(Point2 a, Point2 b) {
+    std::vector<Point2> out;
+    const int n = std::max(1, static_cast<int>(std::ceil(ag::dist(a, b))));
+    for (int i = 0; i <= n; ++i) {
+        const double f = static_cast<double>(i) / n;
+        out.push_back({a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)});
+    }
+    return out;
+}
+
+void addEdge(ag::TopologyGraph &t, int32_t a, int32_t b) {
+    ag::TopoEdge e;
+    e.a = a;
+    e.b = b;
+    e.polyline = line(t.vertices[a].p, t.vertices[b].p);
+    e.clearancePx.assign(e.polyline.size(), 3.0);
+    e.faces.assign(e.polyline.size(), -1);
+    e.lengthPx = ag::dist(t.vertices[a].p, t.vertices[b].p);
+    t.edges.push_back(e);
+}
+
+/// Three rooms side by side (areas 0, 1, 2) joined by two doors; a free pocket without area in the top-left
+/// corner; a closed box inside room 2 (its inside labelled 2 but cut off); a dead-end branch in room 1.
+struct ThreeRooms {
+    TinyMap map;
+    ag::AreaGraph areas;
+    ag::TopologyGraph topo;
+};
+
+ThreeRooms threeRooms() {
+    std::vector<std::string> rows(24, std::string(60, '#'));
+    for (int r = 1; r < 23; ++r) {
+        for (int c = 1; c < 59; ++c) {
+            if (c == 20 || c == 40) {
+                continue;
+            }
+            rows[r][c] = c < 20 ? '0' : (c < 40 ? '1' : '2');
+        }
+    }
+    for (int r = 10; r <= 13; ++r) {
+        rows[r][20] = '0';
+    }
+    for (int r = 4; r <= 7; ++r) {
+        rows[r][40] = '1';
+    }
+    for (int r = 1; r <= 3; ++r) {
+        for (int c = 1; c <= 5; ++c) {
+            rows[r][c] = '.';
+        }
+    }
+    for (int r = 14; r <= 20; ++r) {
+        for (int c = 48; c <= 56; ++c) {
+            rows[r][c] = (r == 14 || r == 20 || c == 48 || c == 56) ? '#' : '2';
+        }
+    }
+    ThreeRooms t;
+    t.map = fromAscii(rows);
+    t.areas.meta = t.map.grid.meta;
+    t.areas.labels = t.map.labels;
+    for (int i = 0; i < 3; ++i) {
+        ag::Area a;
+        a.id = i;
+        t.areas.areas.push_back(a);
+    }
+    ag::Passage p0;
+    p0.id = 0;
+    p0.line = {{20.5, 9.5}, {20.5, 14.5}};
+    p0.areaA = 0;
+    p0.areaB = 1;
+    p0.center = {20.5, 12.0};
+    ag::Passage p1;
+    p1.id = 1;
+    p1.line = {{40.5, 3.5}, {40.5, 8.5}};
+    p1.areaA = 1;
+    p1.areaB = 2;
+    p1.center = {40.5, 6.0};
+    t.areas.passages = {p0, p1};
+    t.topo.meta = t.map.grid.meta;
+    for (const Point2 p : {Point2{10.5, 12.0}, Point2{20.5, 12.0}, Point2{30.5, 9.0}, Point2{40.5, 6.0},
+                           Point2{50.5, 6.0}, Point2{30.5, 20.0}, Point2{50.5, 11.0}}) {
+        t.topo.vertices.push_back({p, 3.0});
+    }
+    addEdge(t.topo, 0, 1);
+    addEdge(t.topo, 1, 2);
+    addEdge(t.topo, 2, 3);
+    addEdge(t.topo, 3, 4);
+    addEdge(t.topo, 2, 5);
+    addEdge(t.topo, 4, 6);
+    return t;
+}
+
+/// Independent collision check: samples every segment densely, requires every sampled cell to be traversable
+/// and, where consecutive samples change row and column at once, both side cells too (no corner cutting).
+bool collisionFree(const ag::PlanGrid &g, const std::vector<Point2> &path, std::string &why) {
+    auto ok = [&](int c, int r) { return g.meta.inside(c, r) && g.traversable[g.index(c, r)] != 0; };
+    for (size_t i = 0; i + 1 < path.size(); ++i) {
+        const Point2 a = path[i];
+        const Point2 b = path[i + 1];
+        const int n = std::max(2, static_cast<int>(ag::dist(a, b) / 0.01));
+        int pc = static_cast<int>(std::floor(a.x));
+        int pr = static_cast<int>(std::floor(a.y));
+        for (int k = 0; k <= n; ++k) {
+            const double f = static_cast<double>(k) / n;
+            const int c = static_cast<int>(std::floor(a.x + f * (b.x - a.x)));
+            const int r = static_cast<int>(std::floor(a.y + f * (b.y - a.y)));
+            if (!ok(c, r) || (c != pc && r != pr && (!ok(pc, r) || !ok(c, pr)))) {
+                why = "segment " + std::to_string(i) + " touches blocked cell (" + std::to_string(c) + ", " +
+                      std::to_string(r) + ")";
+                return false;
+            }
+            pc = c;
+            pr = r;
+        }
+    }
+    return true;
+}
+
+struct Planners {
+    ag::PlanGrid grid;
+    ag::PassageGraph astar;
+    ag::PassageGraph voronoi;
+};
+
+Planners makePlanners(const ThreeRooms &t, double robotRadiusM = 0.0) {
+    Planners p;
+    p.grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, robotRadiusM);
+    p.astar = ag::buildPassageGraph(PlannerKind::kAStar, p.grid, t.areas, t.topo);
+    p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo);
+    return p;
+}
+
+ag::PlanResult plan(const Planners &p, PlannerKind k, Point2 s, Point2 g, ag::PlanWorkspace &ws,
+                    ag::PlanParams params = {}) {
+    const ag::PassageGraph *pg =
+        k == PlannerKind::kAStar ? &p.astar : (k == PlannerKind::kVoronoi ? &p.voronoi : nullptr);
+    return ag::planPath(k, p.grid, pg, s, g, params, ws);
+}
+
+TEST(PlanGrid, ClearanceMatchesBruteForce) {
+    std::mt19937 rng(7);
+    std::vector<std::string> rows(17, std::string(23, '.'));
+    for (auto &row : rows) {
+        for (char &ch : row) {
+            ch = (rng() % 9 == 0) ? '#' : '.';
+        }
+    }
+    const TinyMap m = fromAscii(rows);
+    const ag::PlanGrid g = ag::buildPlanGrid(m.grid, m.labels, 0, 0.0);
+    for (int r = 0; r < 17; ++r) {
+        for (int c = 0; c < 23; ++c) {
+            double best = 1e30;
+            for (int rr = 0; rr < 17; ++rr) {
+                for (int cc = 0; cc < 23; ++cc) {
+                    if (rows[rr][cc] == '#') {
+                        best = std::min(best, std::hypot(rr - r, cc - c));
+                    }
+                }
+            }
+            ASSERT_NEAR(g.clearancePx[g.index(c, r)], best, 1e-3) << c << "," << r;
+        }
+    }
+}
+
+TEST(PlanGrid, RobotRadiusInflatesObstaclesAndComponentsFollowIt) {
+    // A 3-cell-wide gap between two halves: passable without radius, closed with a 0.1 m (2 px) radius.
+    std::vector<std::string> rows = {
+        "###########", "#....#....#", "#....#....#", "#.........#", "#.........#",
+        "#.........#", "#....#....#", "#....#....#", "###########",
+    };
+    const TinyMap m = fromAscii(rows);
+    const ag::PlanGrid g0 = ag::buildPlanGrid(m.grid, m.labels, 0, 0.0);
+    EXPECT_EQ(g0.components, 1);
+    EXPECT_TRUE(g0.free(5, 4));
+    const ag::PlanGrid g2 = ag::buildPlanGrid(m.grid, m.labels, 0, 0.1);
+    EXPECT_FALSE(g2.free(5, 4));
+    EXPECT_FALSE(g2.free(1, 1));
+    EXPECT_TRUE(g2.free(3, 4));
+    EXPECT_TRUE(g2.free(7, 4));
+    EXPECT_NE(g2.component[g2.index(3, 4)], g2.component[g2.index(7, 4)]);
+}
+
+TEST(GridAStar, OctileLengthOnOpenGridAndNoCornerCutting) {
+    std::vector<std::string> rows(12, std::string(15, '.'));
+    const TinyMap open = fromAscii(rows);
+    const ag::PlanGrid g = ag::buildPlanGrid(open.grid, open.labels, 0, 0.0);
+    ag::PlanWorkspace ws;
+    const auto path = ag::gridAStar(g, g.index(1, 1), g.index(11, 5), ws);
+    ASSERT_FALSE(path.empty());
+    EXPECT_NEAR(ag::polylineLengthPx(path), 6.0 + 4.0 * std::sqrt(2.0), 1e-6);
+    // Two obstacles touching at a corner: the diagonal between them is closed.
+    std::vector<std::string> corner = {"...", ".#.", "#..", "..."};
+    corner = {"....", ".#..", "#...", "...."};
+    const TinyMap cm = fromAscii({"##.", "#..", "..."});
+    const ag::PlanGrid cg = ag::buildPlanGrid(cm.grid, cm.labels, 0, 0.0);
+    const TinyMap diag = fromAscii({".#", "#."});
+    const ag::PlanGrid dg = ag::buildPlanGrid(diag.grid, diag.labels, 0, 0.0);
+    EXPECT_TRUE(ag::gridAStar(dg, dg.index(0, 0), dg.index(1, 1), ws).empty());
+    EXPECT_FALSE(ag::segmentTraversable(dg, {0.5, 0.5}, {1.5, 1.5}));
+    EXPECT_TRUE(ag::segmentTraversable(cg, {2.5, 0.5}, {0.5, 2.5}) == false);
+    EXPECT_TRUE(ag::segmentTraversable(cg, {2.5, 1.5}, {1.5, 2.5}));
+}
+
+TEST(PassageGraph, BuildsNodesAndEdgesForBothVariants) {
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    for (const ag::PassageGraph *pg : {&p.astar, &p.voronoi}) {
+        ASSERT_EQ(pg->nodes.size(), 2u);
+        EXPECT_GE(pg->nodes[0].cell, 0);
+        EXPECT_GE(pg->nodes[1].cell, 0);
+        // Area 1 holds both passages: exactly one edge, through area 1, about as long as the straight line.
+        ASSERT_EQ(pg->edges.size(), 1u) << ag::plannerName(pg->kind);
+        EXPECT_EQ(pg->edges[0].area, 1);
+        EXPECT_EQ(pg->missingPairs, 0);
+        const double straight = ag::dist(pg->nodes[0].p, pg->nodes[1].p) * 0.05;
+        EXPECT_GE(pg->edges[0].lengthM, straight - 1e-6);
+        EXPECT_LT(pg->edges[0].lengthM, straight * 1.3);
+        std::string why;
+        EXPECT_TRUE(collisionFree(p.grid, ag::edgePoints(*pg, pg->edges[0]), why)) << why;
+    }
+    EXPECT_EQ(p.voronoi.nodes[0].p, (Point2{20.5, 12.0}));
+}
+
+TEST(Plan, AllPlannersCrossThreeRoomsCollisionFree) {
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    const Point2 s{8.5, 18.5};
+    const Point2 g{45.5, 3.5};
+    const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
+    ASSERT_TRUE(grid.found);
+    for (const PlannerKind k : {PlannerKind::kGrid, PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PlanResult r = plan(p, k, s, g, ws);
+        ASSERT_TRUE(r.found) << ag::plannerName(k);
+        EXPECT_FALSE(r.fallback) << r.note;
+        EXPECT_EQ(r.path.front(), (Point2{8.5, 18.5}));
+        EXPECT_EQ(r.path.back(), (Point2{45.5, 3.5}));
+        EXPECT_EQ(r.areas, (std::vector<int32_t>{0, 1, 2})) << ag::plannerName(k);
+        std::string why;
+        EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << ag::plannerName(k) << ": " << why;
+        EXPECT_NEAR(r.lengthM, ag::polylineLengthPx(r.path) * 0.05, 1e-9);
+        EXPECT_GE(r.timeMs, 0.0);
+    }
+    const ag::PlanResult astar = plan(p, PlannerKind::kAStar, s, g, ws);
+    const ag::PlanResult vor = plan(p, PlannerKind::kVoronoi, s, g, ws);
+    EXPECT_LE(astar.lengthM, grid.lengthM * 1.03);
+    EXPECT_LE(vor.lengthM, grid.lengthM * 1.05);
+    ag::PlanParams raw;
+    raw.shorten = false;
+    const ag::PlanResult vorRaw = plan(p, PlannerKind::kVoronoi, s, g, ws, raw);
+    ASSERT_TRUE(vorRaw.found);
+    EXPECT_GT(vorRaw.lengthM, vor.lengthM * 1.05) << "shortening should matter on this map";
+}
+
+TEST(Plan, SameAreaQueryStaysInsideTheArea) {
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PlanResult r = plan(p, k, {22.5, 2.5}, {38.5, 21.5}, ws);
+        ASSERT_TRUE(r.found);
+        EXPECT_EQ(r.areas, (std::vector<int32_t>{1}));
+        std::string why;
+        EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
+    }
+}
+
+TEST(Plan, StartOutsideEveryAreaIsJoinedToTheNearestArea) {
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PlanResult r = plan(p, k, {1.5, 1.5}, {30.5, 15.5}, ws);
+        ASSERT_TRUE(r.found);
+        EXPECT_FALSE(r.fallback) << r.note;
+        EXPECT_EQ(r.areas, (std::vector<int32_t>{0, 1}));
+        std::string why;
+        EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
+    }
+}
+
+TEST(Plan, UnreachableGoalIsNotFoundByAnyPlanner) {
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    for (const PlannerKind k : {PlannerKind::kGrid, PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PlanResult r = plan(p, k, {10.5, 10.5}, {52.5, 17.5}, ws);
+        EXPECT_FALSE(r.found) << ag::plannerName(k);
+        EXPECT_TRUE(r.path.empty());
+        EXPECT_FALSE(r.note.empty());
+    }
+}
+
+TEST(Plan, CutOffPartOfAnAreaFallsBackAndSaysSo) {
+    // Both cells in area 2 but inside the closed box: no Topology point in reach, so voronoi uses the grid.
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    const ag::PlanResult v = plan(p, PlannerKind::kVoronoi, {49.5, 15.5}, {55.5, 19.5}, ws);
+    ASSERT_TRUE(v.found);
+    EXPECT_TRUE(v.fallback);
+    EXPECT_NE(v.note.find("fell back"), std::string::npos);
+    const ag::PlanResult a = plan(p, PlannerKind::kAStar, {49.5, 15.5}, {55.5, 19.5}, ws);
+    ASSERT_TRUE(a.found); // same-area query, planned inside the area
+    EXPECT_FALSE(a.fallback);
+}
+
+TEST(Plan, BadQueriesThrowQueryError) {
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    for (const PlannerKind k : {PlannerKind::kGrid, PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        EXPECT_THROW(plan(p, k, {-1.0, 3.0}, {10.5, 10.5}, ws), ag::QueryError);
+        EXPECT_THROW(plan(p, k, {10.5, 10.5}, {60.0, 3.0}, ws), ag::QueryError);
+        EXPECT_THROW(plan(p, k, {0.5, 0.5}, {10.5, 10.5}, ws), ag::QueryError);  // wall
+        EXPECT_THROW(plan(p, k, {10.5, 10.5}, {20.5, 3.5}, ws), ag::QueryError); // wall
+    }
+    try {
+        plan(p, PlannerKind::kGrid, {0.5, 0.5}, {10.5, 10.5}, ws);
+    } catch (const ag::QueryError &e) {
+        EXPECT_NE(std::string(e.what()).find("start"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("obstacle"), std::string::npos);
+    }
+    const Planners inflated = makePlanners(t, 0.1);
+    EXPECT_THROW(plan(inflated, PlannerKind::kGrid, {1.5, 12.5}, {10.5, 10.5}, ws), ag::QueryError);
+}
+
+TEST(Plan, ConnectivityParityWithGridOnRandomPairs) {
+    const ThreeRooms t = threeRooms();
+    for (const double radius : {0.0, 0.05}) {
+        const Planners p = makePlanners(t, radius);
+        ag::PlanWorkspace ws;
+        std::mt19937 rng(42);
+        std::vector<int32_t> freeCells;
+        for (int32_t i = 0; i < static_cast<int32_t>(p.grid.traversable.size()); ++i) {
+            if (p.grid.traversable[i] != 0) {
+                freeCells.push_back(i);
+            }
+        }
+        int found = 0;
+        for (int q = 0; q < 150; ++q) {
+            const int32_t a = freeCells[rng() % freeCells.size()];
+            const int32_t b = freeCells[rng() % freeCells.size()];
+            const Point2 s{a % 60 + 0.5, a / 60 + 0.5};
+            const Point2 g{b % 60 + 0.5, b / 60 + 0.5};
+            const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
+            found += grid.found ? 1 : 0;
+            for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+                const ag::PlanResult r = plan(p, k, s, g, ws);
+                ASSERT_EQ(r.found, grid.found) << ag::plannerName(k) << " query " << q;
+                if (r.found) {
+                    std::string why;
+                    ASSERT_TRUE(collisionFree(p.grid, r.path, why)) << ag::plannerName(k) << " query " << q << why;
+                    EXPECT_GE(r.lengthM, ag::dist(s, g) * 0.05 - 1e-9);
+                }
+            }
+        }
+        EXPECT_GT(found, 100);
+    }
+}
+
+TEST(ShortenPath, PullsAroundACornerAndKeepsClearance) {
+    // L-shaped corridor 9 cells wide; the raw path follows its centre line.
+    std::vector<std::string> rows(40, std::string(40, '#'));
+    for (int r = 1; r < 39; ++r) {
+        for (int c = 1; c < 39; ++c) {
+            if (c <= 9 || r >= 29) {
+                rows[r][c] = '.';
+            }
+        }
+    }
+    const TinyMap m = fromAscii(rows);
+    const ag::PlanGrid g = ag::buildPlanGrid(m.grid, m.labels, 0, 0.0);
+    std::vector<Point2> raw = line({5.5, 1.5}, {5.5, 33.5});
+    const auto leg = line({5.5, 33.5}, {37.5, 33.5});
+    raw.insert(raw.end(), leg.begin() + 1, leg.end());
+    const double minClear = 3.0;
+    const auto s = ag::shortenPath(g, raw, minClear);
+    EXPECT_EQ(s.front(), raw.front());
+    EXPECT_EQ(s.back(), raw.back());
+    EXPECT_LT(s.size(), 8u);
+    // The taut path around the inner corner at clearance 3 is about 58.5 px; the raw centre line is 64 px.
+    EXPECT_LT(ag::polylineLengthPx(s), 62.5);
+    std::string why;
+    EXPECT_TRUE(collisionFree(g, s, why)) << why;
+    // Sampled points keep the clearance asked for, except next to the two ends, which touch a wall (clearance 1)
+    // and may leave it on a ramp of 0.5 px clearance per px.
+    for (size_t i = 0; i + 1 < s.size(); ++i) {
+        for (int k = 0; k <= 100; ++k) {
+            const double f = k / 100.0;
+            const Point2 q{s[i].x + f * (s[i + 1].x - s[i].x), s[i].y + f * (s[i + 1].y - s[i].y)};
+            if (ag::dist(q, raw.front()) < 5.0 || ag::dist(q, raw.back()) < 5.0) {
+                continue;
+            }
+            const int32_t idx = g.index(static_cast<int>(q.x), static_cast<int>(q.y));
+            EXPECT_GE(g.clearancePx[idx], minClear - 1e-6) << q.x << "," << q.y;
+        }
+    }
+    // Without a clearance demand the path may go closer to the inner corner: it is shorter still.
+    const auto tight = ag::shortenPath(g, raw, 0.0);
+    EXPECT_LE(ag::polylineLengthPx(tight), ag::polylineLengthPx(s) + 1e-9);
+}
+
+TEST(PlannerKind, NamesRoundTripAndUnknownIsAUsageError) {
+    for (const PlannerKind k : {PlannerKind::kGrid, PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        EXPECT_EQ(ag::parsePlannerKind(ag::plannerName(k)), k);
+    }
+    EXPECT_THROW(ag::parsePlannerKind("dijkstra"), ag::UsageError);
+}
+
+} // namespace

@@ -1,3 +1,28 @@
-# ag_render: filled in by its issue; an interface target until then.
-add_library(ag_render INTERFACE)
-target_link_libraries(ag_render INTERFACE ag_core)
+# ag_render: figure layers, Cairo/SVG canvases, styles. Links ag_core; Cairo/Pango/yaml-cpp stay private.
+set(_styles
+  ${AG_SOURCE_DIR}/styles/paper.yaml
+  ${AG_SOURCE_DIR}/styles/debug.yaml
+  ${AG_SOURCE_DIR}/styles/slides.yaml
+  ${AG_SOURCE_DIR}/styles/test.yaml)
+set(_styles_cpp "${CMAKE_CURRENT_BINARY_DIR}/styles_data.cpp")
+string(REPLACE ";" "|" _styles_arg "${_styles}")
+add_custom_command(
+  OUTPUT ${_styles_cpp}
+  COMMAND ${CMAKE_COMMAND} "-DIN_FILES=${_styles_arg}" -DOUT=${_styles_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_styles.cmake
+  DEPENDS ${_styles} ${CMAKE_CURRENT_SOURCE_DIR}/embed_styles.cmake
+  COMMENT "Embedding built-in styles"
+  VERBATIM)
+
+add_library(ag_render STATIC
+  canvas.cpp
+  cairo_canvas.cpp
+  svg_canvas.cpp
+  style_yaml.cpp
+  layers.cpp
+  figure.cpp
+  ${_styles_cpp})
+target_include_directories(ag_render PUBLIC ${AG_SOURCE_DIR}/include)
+target_link_libraries(ag_render
+  PUBLIC ag_core
+  PRIVATE ag_warnings PkgConfig::CAIRO PkgConfig::PANGOCAIRO yaml-cpp)

@@ -1,0 +1,57 @@
+#pragma once
+/// @file figure.hpp
+/// Whole figures: figure.svg / figure.pdf / figure.png, layers/NAME.png and overview.png.
+#include "ag/render/canvas.hpp"
+#include "ag/render/layers.hpp"
+#include "ag/render/style.hpp"
+
+#include <string>
+#include <vector>
+
+namespace ag {
+struct PipelineResult;
+}
+
+namespace ag::render {
+
+struct FigureOptions {
+    Style style;                     ///< appearance
+    std::vector<std::string> layers; ///< layers to draw (any order; drawn in layerNames() order); empty = style's
+    std::vector<std::string> formats = {"png", "svg", "pdf"}; ///< any of png, svg, pdf
+    double scale = 0.0;                                       ///< figure units per map cell; 0 = the style's
+    double dpi = 0.0;                                         ///< PNG pixels per inch; 0 = the style's
+    bool crop = false;                                        ///< crop to the mapped region plus style.cropMarginM
+    bool layerPngs = true;                                    ///< also write layers/NAME.png (when png is a format)
+};
+
+/// Parses a comma-separated list ("a,b,c"); empty items are dropped.
+std::vector<std::string> splitList(const std::string &text);
+
+/// Checks layer and format names. @throws UsageError naming every unknown one.
+void validateFigureOptions(const FigureOptions &opt);
+
+/// The layers that will be drawn, in drawing order.
+std::vector<std::string> effectiveLayers(const FigureOptions &opt);
+
+/// The frame of the figure: map region shown, scale, size and raster density.
+View figureView(const PipelineResult &r, const FigureOptions &opt);
+
+/// Renders the chosen layers into one file's bytes.
+std::string renderFigure(Format format, const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt);
+
+/// Renders one layer alone on a transparent background, same size and frame as the figure PNG.
+std::string renderLayerPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &plan,
+                           const FigureOptions &opt);
+
+/// Writes figure.{png,svg,pdf} (the chosen formats) and layers/NAME.png into outDir, atomically.
+/// @return the file names written, relative to outDir. @throws UsageError, OutputError.
+std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt,
+                                      const std::string &outDir);
+
+/// The overview: map + areas filled + passages, as PNG bytes (style scale/dpi/crop apply).
+std::string renderOverviewPng(const PipelineResult &r, const FigureOptions &opt);
+
+/// Writes outDir/overview.png atomically. @return "overview.png".
+std::string writeOverview(const PipelineResult &r, const FigureOptions &opt, const std::string &outDir);
+
+} // namespace ag::render

@@ -1,0 +1,58 @@
+#pragma once
+/// @file layers.hpp
+/// One free function per figure layer. Each takes const stage data and a Style and draws into a Canvas; none
+/// computes geometry (label placement and colour choice only).
+#include "ag/area_graph.hpp"
+#include "ag/render/canvas.hpp"
+#include "ag/render/style.hpp"
+#include "ag/rooms.hpp"
+#include "ag/types.hpp"
+#include "ag/voronoi.hpp"
+
+#include <string>
+#include <vector>
+
+namespace ag {
+struct PipelineResult;
+}
+
+namespace ag::render {
+
+/// Data of the `paths` and `passage-graph` layers, filled by the planner. Empty -> the layers are empty.
+struct PlanOverlay {
+    std::vector<std::vector<Point2>> paths; ///< planned paths [map px]
+    std::vector<std::string> names;         ///< one name per path (legend), may be shorter than paths
+    std::vector<Point2> passageVertices;    ///< Passage Graph vertices [map px]
+    std::vector<Segment> passageEdges;      ///< Passage Graph edges as straight segments [map px]
+};
+
+/// Greedy colouring of the Area Graph: colour index per area such that areas that are neighbours (by
+/// Area::neighbours or a passage between them) never share an index. Largest-degree areas first.
+/// @return one index per area (indices may exceed paletteSize - 1 when the palette is too small).
+std::vector<int> colourAreas(const AreaGraph &graph, int paletteSize);
+
+void drawMap(Canvas &c, const OccupancyGrid &grid, const Style &s);
+void drawVoronoi(Canvas &c, const VoronoiResult &vor, const Style &s);
+void drawTopology(Canvas &c, const TopologyGraph &graph, const Style &s);
+void drawBoundary(Canvas &c, const std::vector<Ring> &boundary, const Style &s);
+void drawAlphaRooms(Canvas &c, const RoomSet &rooms, const AreaGraph &graph, const Style &s);
+void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &topo, const Style &s);
+void drawAreas(Canvas &c, const AreaGraph &graph, const Style &s);
+void drawPassages(Canvas &c, const AreaGraph &graph, const Style &s);
+void drawPassageGraph(Canvas &c, const PlanOverlay &plan, const Style &s);
+void drawPaths(Canvas &c, const PlanOverlay &plan, const Style &s);
+void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s);
+/// Legend for the `shown` layers that have content in `r` / `plan`.
+void drawLegend(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
+                const Style &s);
+void drawScalebar(Canvas &c, const MapMeta &meta, const Style &s);
+
+/// True if layer `name` draws anything for this data (legend: if any other shown layer has content).
+bool layerHasContent(const std::string &name, const PipelineResult &r, const PlanOverlay &plan);
+
+/// Draws layer `name` (one of layerNames()) wrapped in beginLayer/endLayer. `shown` feeds the legend.
+/// @throws UsageError on an unknown layer name.
+void drawLayer(Canvas &c, const std::string &name, const PipelineResult &r, const PlanOverlay &plan,
+               const std::vector<std::string> &shown, const Style &s);
+
+} // namespace ag::render

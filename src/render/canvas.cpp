@@ -1,0 +1,352 @@
+// Canvas helpers shared by every backend: colours, text measurement (Pango), PNG codec (Cairo), RecordingCanvas.
+#include "ag/render/canvas.hpp"
+
+#include "ag/errors.hpp"
+#include "text_layout.hpp"
+
+#include <cairo.h>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <pango/pangocairo.h>
+
+namespace ag::render {
+
+namespace {
+
+int hexDigit(char ch) {
+    if (ch >= '0' && ch <= '9') {
+        return ch - '0';
+    }
+    if (ch >= 'a' && ch <= 'f') {
+        return ch - 'a' + 10;
+    }
+    if (ch >= 'A' && ch <= 'F') {
+        return ch - 'A' + 10;
+    }
+    return -1;
+}
+
+cairo_status_t appendToString(void *closure, const unsigned char *data, unsigned int length) {
+    static_cast<std::string *>(closure)->append(reinterpret_cast<const char *>(data), length);
+    return CAIRO_STATUS_SUCCESS;
+}
+
+struct ReadState {
+    const std::string *bytes;
+    size_t pos;
+};
+
+cairo_status_t readFromString(void *closure, unsigned char *data, unsigned int length) {
+    auto *st = static_cast<ReadState *>(closure);
+    if (st->pos + length > st->bytes->size()) {
+        return CAIRO_STATUS_READ_ERROR;
+    }
+    std::memcpy(data, st->bytes->data() + st->pos, length);
+    st->pos += length;
+    return CAIRO_STATUS_SUCCESS;
+}
+
+} // namespace
+
+bool parseColor(const std::string &text, Color &out) {
+    if (text == "none" || text == "transparent") {
+        out = Color{0, 0, 0, 0};
+        return true;
+    }
+    if (text.size() < 2 || text[0] != '#') {
+        return false;
+    }
+    std::vector<int> d;
+    for (size_t i = 1; i < text.size(); ++i) {
+        const int v = hexDigit(text[i]);
+        if (v < 0) {
+            return false;
+        }
+        d.push_back(v);
+    }
+    auto byte = [&](size_t i) { return static_cast<uint8_t>(d[i] * 16 + d[i + 1]); };
+    if (d.size() == 3) {
+        out = Color{static_cast<uint8_t>(d[0] * 17), static_cast<uint8_t>(d[1] * 17), static_cast<uint8_t>(d[2] * 17),
+                    255};
+        return true;
+    }
+    if (d.size() == 6 || d.size() == 8) {
+        out = Color{byte(0), byte(2), byte(4), d.size() == 8 ? byte(6) : uint8_t{255}};
+        return true;
+    }
+    return false;
+}
+
+std::string toHex(Color c) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c.r, c.g, c.b);
+    return buf;
+}
+
+int View::rasterWidth() const {
+    return std::max(1, static_cast<int>(std::lround(width * pixelRatio)));
+}
+int View::rasterHeight() const {
+    return std::max(1, static_cast<int>(std::lround(height * pixelRatio)));
+}
+
+// ---- text ----
+
+namespace detail {
+
+void applyFontOptions(cairo_t *cr) {
+    // Unhinted metrics so a text measures the same on every surface (PNG, PDF, SVG layout, measurement).
+    cairo_font_options_t *fo = cairo_font_options_create();
+    cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
+    cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_NONE);
+    cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
+    cairo_set_font_options(cr, fo);
+    cairo_font_options_destroy(fo);
+}
+
+PangoLayout *makeLayout(cairo_t *cr, const std::string &text, const TextStyle &style) {
+    PangoLayout *layout = pango_cairo_create_layout(cr);
+    PangoFontDescription *fd = pango_font_description_new();
+    pango_font_description_set_family(fd, style.family.c_str());
+    pango_font_description_set_absolute_size(fd, std::max(1.0, style.size) * PANGO_SCALE);
+    pango_font_description_set_weight(fd, style.bold ? PANGO_WEIGHT_BOLD : PANGO_WEIGHT_NORMAL);
+    pango_layout_set_font_description(layout, fd);
+    pango_font_description_free(fd);
+    pango_layout_set_text(layout, text.c_str(), static_cast<int>(text.size()));
+    return layout;
+}
+
+TextBox layoutBox(PangoLayout *layout) {
+    PangoRectangle logical;
+    pango_layout_get_extents(layout, nullptr, &logical);
+    TextBox b;
+    b.width = static_cast<double>(logical.width) / PANGO_SCALE;
+    b.height = static_cast<double>(logical.height) / PANGO_SCALE;
+    b.baseline = static_cast<double>(pango_layout_get_baseline(layout)) / PANGO_SCALE;
+    return b;
+}
+
+TextBox measure(const std::string &text, const TextStyle &style) {
+    // One small scratch surface per thread: Pango layouts need a context to measure against.
+    thread_local cairo_surface_t *surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+    thread_local cairo_t *cr = [] {
+        cairo_t *c = cairo_create(surface);
+        applyFontOptions(c);
+        return c;
+    }();
+    PangoLayout *layout = makeLayout(cr, text, style);
+    const TextBox b = layoutBox(layout);
+    g_object_unref(layout);
+    return b;
+}
+
+Point2 boxTopLeft(Point2 anchorFig, const TextBox &b, Anchor anchor) {
+    switch (anchor) {
+    case Anchor::kCenter:
+        return {anchorFig.x - b.width / 2, anchorFig.y - b.height / 2};
+    case Anchor::kLeft:
+        return {anchorFig.x, anchorFig.y - b.height / 2};
+    case Anchor::kRight:
+        return {anchorFig.x - b.width, anchorFig.y - b.height / 2};
+    case Anchor::kTopLeft:
+        return anchorFig;
+    case Anchor::kBottomLeft:
+        return {anchorFig.x, anchorFig.y - b.height};
+    case Anchor::kBottomCenter:
+        return {anchorFig.x - b.width / 2, anchorFig.y - b.height};
+    }
+    return anchorFig;
+}
+
+} // namespace detail
+
+TextExtent measureText(const std::string &text, const TextStyle &style) {
+    const detail::TextBox b = detail::measure(text, style);
+    return {b.width, b.height};
+}
+
+// ---- PNG codec ----
+
+namespace detail {
+
+cairo_surface_t *toSurface(const RasterImage &img) {
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, img.width, img.height);
+    if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+        cairo_surface_destroy(s);
+        throw InternalError("render: cannot create a " + std::to_string(img.width) + " x " +
+                            std::to_string(img.height) + " image surface");
+    }
+    cairo_surface_flush(s);
+    unsigned char *data = cairo_image_surface_get_data(s);
+    const int stride = cairo_image_surface_get_stride(s);
+    for (int y = 0; y < img.height; ++y) {
+        auto *row = reinterpret_cast<uint32_t *>(data + static_cast<size_t>(y) * stride);
+        const uint8_t *src = img.rgba.data() + static_cast<size_t>(y) * img.width * 4;
+        for (int x = 0; x < img.width; ++x) {
+            const uint32_t a = src[4 * x + 3];
+            const uint32_t r = src[4 * x] * a / 255;
+            const uint32_t g = src[4 * x + 1] * a / 255;
+            const uint32_t b = src[4 * x + 2] * a / 255;
+            row[x] = (a << 24) | (r << 16) | (g << 8) | b;
+        }
+    }
+    cairo_surface_mark_dirty(s);
+    return s;
+}
+
+RasterImage fromSurface(cairo_surface_t *s) {
+    cairo_surface_flush(s);
+    RasterImage img;
+    img.width = cairo_image_surface_get_width(s);
+    img.height = cairo_image_surface_get_height(s);
+    img.rgba.resize(static_cast<size_t>(img.width) * img.height * 4);
+    const unsigned char *data = cairo_image_surface_get_data(s);
+    const int stride = cairo_image_surface_get_stride(s);
+    const cairo_format_t fmt = cairo_image_surface_get_format(s);
+    for (int y = 0; y < img.height; ++y) {
+        const auto *row = reinterpret_cast<const uint32_t *>(data + static_cast<size_t>(y) * stride);
+        uint8_t *dst = img.rgba.data() + static_cast<size_t>(y) * img.width * 4;
+        for (int x = 0; x < img.width; ++x) {
+            const uint32_t p = row[x];
+            const uint32_t a = fmt == CAIRO_FORMAT_RGB24 ? 255 : (p >> 24) & 0xff;
+            uint32_t r = (p >> 16) & 0xff;
+            uint32_t g = (p >> 8) & 0xff;
+            uint32_t b = p & 0xff;
+            if (a > 0 && a < 255) {
+                r = std::min<uint32_t>(255, (r * 255 + a / 2) / a);
+                g = std::min<uint32_t>(255, (g * 255 + a / 2) / a);
+                b = std::min<uint32_t>(255, (b * 255 + a / 2) / a);
+            }
+            dst[4 * x] = static_cast<uint8_t>(r);
+            dst[4 * x + 1] = static_cast<uint8_t>(g);
+            dst[4 * x + 2] = static_cast<uint8_t>(b);
+            dst[4 * x + 3] = static_cast<uint8_t>(a);
+        }
+    }
+    return img;
+}
+
+std::string surfaceToPng(cairo_surface_t *s) {
+    std::string out;
+    if (cairo_surface_write_to_png_stream(s, appendToString, &out) != CAIRO_STATUS_SUCCESS) {
+        throw InternalError("render: PNG encoding failed");
+    }
+    return out;
+}
+
+} // namespace detail
+
+std::string encodePng(const RasterImage &img) {
+    cairo_surface_t *s = detail::toSurface(img);
+    std::string out;
+    try {
+        out = detail::surfaceToPng(s);
+    } catch (...) {
+        cairo_surface_destroy(s);
+        throw;
+    }
+    cairo_surface_destroy(s);
+    return out;
+}
+
+RasterImage decodePng(const std::string &bytes, const std::string &name) {
+    ReadState st{&bytes, 0};
+    cairo_surface_t *s = cairo_image_surface_create_from_png_stream(readFromString, &st);
+    if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+        cairo_surface_destroy(s);
+        throw InputError("render: " + name + ": not a readable PNG");
+    }
+    RasterImage img = detail::fromSurface(s);
+    cairo_surface_destroy(s);
+    return img;
+}
+
+// ---- RecordingCanvas ----
+
+void RecordingCanvas::beginLayer(const std::string &name) {
+    current_ = name;
+    layers.push_back(name);
+}
+
+void RecordingCanvas::endLayer() {
+    current_.clear();
+}
+
+void RecordingCanvas::polyline(const std::vector<Point2> &pts, const Stroke &stroke, bool closed) {
+    DrawOp op;
+    op.kind = DrawOp::Kind::kPolyline;
+    op.layer = current_;
+    op.points = pts;
+    if (closed && !pts.empty()) {
+        op.points.push_back(pts.front());
+    }
+    op.stroke = stroke;
+    ops.push_back(std::move(op));
+}
+
+void RecordingCanvas::segments(const std::vector<Segment> &segs, const Stroke &stroke) {
+    DrawOp op;
+    op.kind = DrawOp::Kind::kSegments;
+    op.layer = current_;
+    for (const Segment &s : segs) {
+        op.points.push_back(s.a);
+        op.points.push_back(s.b);
+    }
+    op.stroke = stroke;
+    ops.push_back(std::move(op));
+}
+
+void RecordingCanvas::polygon(const Polygon &poly, const Fill &fill, const Stroke &stroke) {
+    DrawOp op;
+    op.kind = DrawOp::Kind::kPolygon;
+    op.layer = current_;
+    op.points = poly.outer;
+    op.holes = poly.holes.size();
+    op.fill = fill;
+    op.stroke = stroke;
+    ops.push_back(std::move(op));
+}
+
+void RecordingCanvas::circle(Point2 center, double radius, const Fill &fill, const Stroke &stroke) {
+    DrawOp op;
+    op.kind = DrawOp::Kind::kCircle;
+    op.layer = current_;
+    op.points = {center};
+    op.radius = radius;
+    op.fill = fill;
+    op.stroke = stroke;
+    ops.push_back(std::move(op));
+}
+
+void RecordingCanvas::text(Point2 at, const std::string &text, const TextStyle &style) {
+    DrawOp op;
+    op.kind = DrawOp::Kind::kText;
+    op.layer = current_;
+    op.points = {at};
+    op.text = text;
+    op.textStyle = style;
+    ops.push_back(std::move(op));
+}
+
+void RecordingCanvas::image(const RasterImage &img, Point2 topLeft, double /*cellSize*/) {
+    DrawOp op;
+    op.kind = DrawOp::Kind::kImage;
+    op.layer = current_;
+    op.points = {topLeft};
+    op.imageWidth = img.width;
+    op.imageHeight = img.height;
+    ops.push_back(std::move(op));
+}
+
+std::vector<DrawOp> RecordingCanvas::opsIn(const std::string &layer) const {
+    std::vector<DrawOp> out;
+    for (const DrawOp &op : ops) {
+        if (op.layer == layer) {
+            out.push_back(op);
+        }
+    }
+    return out;
+}
+
+} // namespace ag::render

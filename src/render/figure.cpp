@@ -1,0 +1,241 @@
+// Whole figures: frame, format dispatch, the files of `areagraph run`.
+#include "ag/render/figure.hpp"
+
+#include "ag/errors.hpp"
+#include "ag/fs_util.hpp"
+#include "ag/pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ag::render {
+
+namespace {
+
+const std::vector<std::string> kFormats = {"png", "svg", "pdf"};
+
+// Cairo image surfaces are limited to 32767 pixels a side; keep well inside and bound memory (4 bytes a pixel).
+constexpr int kMaxSide = 32000;
+constexpr double kMaxRasterPixels = 400e6;
+
+const MapMeta &metaOf(const PipelineResult &r) {
+    if (r.grid.meta.width > 0) {
+        return r.grid.meta;
+    }
+    if (r.clean.grid.meta.width > 0) {
+        return r.clean.grid.meta;
+    }
+    return r.areaGraph.meta;
+}
+
+bool has(const std::vector<std::string> &v, const std::string &x) {
+    return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+struct Region {
+    double x0, y0, x1, y1;
+};
+
+/// The mapped region: the boundary outline if there is one, else the known (free or occupied) cells.
+Region mappedRegion(const PipelineResult &r, const MapMeta &m) {
+    Region b{1e300, 1e300, -1e300, -1e300};
+    for (const Ring &ring : r.voronoi.boundary) {
+        for (const Point2 &p : ring) {
+            b = {std::min(b.x0, p.x), std::min(b.y0, p.y), std::max(b.x1, p.x), std::max(b.y1, p.y)};
+        }
+    }
+    if (b.x1 < b.x0 && r.grid.cells.size() == static_cast<size_t>(m.width) * m.height) {
+        for (int y = 0; y < m.height; ++y) {
+            for (int x = 0; x < m.width; ++x) {
+                if (r.grid.at(x, y) != Cell::kUnknown) {
+                    b = {std::min(b.x0, double(x)), std::min(b.y0, double(y)), std::max(b.x1, x + 1.0),
+                         std::max(b.y1, y + 1.0)};
+                }
+            }
+        }
+    }
+    if (b.x1 < b.x0) {
+        return {0.0, 0.0, double(m.width), double(m.height)};
+    }
+    return b;
+}
+
+std::string formatExt(Format f) {
+    return f == Format::kPng ? "png" : f == Format::kSvg ? "svg" : "pdf";
+}
+
+Format parseFormat(const std::string &s) {
+    return s == "png" ? Format::kPng : s == "svg" ? Format::kSvg : Format::kPdf;
+}
+
+} // namespace
+
+std::vector<std::string> splitList(const std::string &text) {
+    std::vector<std::string> out;
+    std::string cur;
+    auto flush = [&] {
+        const auto b = cur.find_first_not_of(" \t");
+        const auto e = cur.find_last_not_of(" \t");
+        if (b != std::string::npos) {
+            out.push_back(cur.substr(b, e - b + 1));
+        }
+        cur.clear();
+    };
+    for (char ch : text) {
+        if (ch == ',') {
+            flush();
+        } else {
+            cur += ch;
+        }
+    }
+    flush();
+    return out;
+}
+
+void validateFigureOptions(const FigureOptions &opt) {
+    std::vector<std::string> badLayers;
+    for (const std::string &l : opt.layers) {
+        if (!isLayerName(l)) {
+            badLayers.push_back("'" + l + "'");
+        }
+    }
+    std::vector<std::string> badFormats;
+    for (const std::string &f : opt.formats) {
+        if (!has(kFormats, f)) {
+            badFormats.push_back("'" + f + "'");
+        }
+    }
+    auto join = [](const std::vector<std::string> &v) {
+        std::string s;
+        for (const auto &x : v) {
+            s += (s.empty() ? "" : ", ") + x;
+        }
+        return s;
+    };
+    std::string msg;
+    if (!badLayers.empty()) {
+        msg += "--layers: unknown layer" + std::string(badLayers.size() > 1 ? "s " : " ") + join(badLayers) +
+               " (layers: " + join(layerNames()) + ")";
+    }
+    if (!badFormats.empty()) {
+        msg += std::string(msg.empty() ? "" : "; ") + "--format: unknown format" +
+               (badFormats.size() > 1 ? "s " : " ") + join(badFormats) + " (formats: png, svg, pdf)";
+    }
+    if (opt.scale < 0.0 || !std::isfinite(opt.scale)) {
+        msg += std::string(msg.empty() ? "" : "; ") + "--scale: must be > 0";
+    }
+    if (opt.dpi < 0.0 || !std::isfinite(opt.dpi)) {
+        msg += std::string(msg.empty() ? "" : "; ") + "--dpi: must be > 0";
+    }
+    if (!msg.empty()) {
+        throw UsageError(msg);
+    }
+}
+
+std::vector<std::string> effectiveLayers(const FigureOptions &opt) {
+    const std::vector<std::string> &want = opt.layers.empty() ? opt.style.layers : opt.layers;
+    std::vector<std::string> out;
+    for (const std::string &n : layerNames()) {
+        if (has(want, n)) {
+            out.push_back(n);
+        }
+    }
+    return out;
+}
+
+View figureView(const PipelineResult &r, const FigureOptions &opt) {
+    const MapMeta &m = metaOf(r);
+    const Style &s = opt.style;
+    Region reg{0.0, 0.0, double(std::max(1, m.width)), double(std::max(1, m.height))};
+    if (opt.crop) {
+        const Region mr = mappedRegion(r, m);
+        const double margin = m.resolutionM > 0.0 ? s.cropMarginM / m.resolutionM : 0.0;
+        reg = {std::max(0.0, std::floor(mr.x0 - margin)), std::max(0.0, std::floor(mr.y0 - margin)),
+               std::min(double(m.width), std::ceil(mr.x1 + margin)),
+               std::min(double(m.height), std::ceil(mr.y1 + margin))};
+        if (reg.x1 <= reg.x0 || reg.y1 <= reg.y0) {
+            reg = {0.0, 0.0, double(std::max(1, m.width)), double(std::max(1, m.height))};
+        }
+    }
+    const double rw = reg.x1 - reg.x0;
+    const double rh = reg.y1 - reg.y0;
+    View v;
+    v.pixelRatio = (opt.dpi > 0.0 ? opt.dpi : s.dpi) / 96.0;
+    if (opt.scale <= 0.0 && s.fitWidth > 0 && s.fitHeight > 0) {
+        v.scale = std::min(s.fitWidth / rw, s.fitHeight / rh);
+        v.width = s.fitWidth;
+        v.height = s.fitHeight;
+        v.originPx = {reg.x0 - (s.fitWidth / v.scale - rw) / 2.0, reg.y0 - (s.fitHeight / v.scale - rh) / 2.0};
+    } else {
+        v.scale = opt.scale > 0.0 ? opt.scale : s.scale;
+        v.width = std::max(1, static_cast<int>(std::ceil(rw * v.scale - 1e-9)));
+        v.height = std::max(1, static_cast<int>(std::ceil(rh * v.scale - 1e-9)));
+        v.originPx = {reg.x0, reg.y0};
+    }
+    const double rwPx = v.width * v.pixelRatio;
+    const double rhPx = v.height * v.pixelRatio;
+    if (rwPx > kMaxSide || rhPx > kMaxSide || rwPx * rhPx > kMaxRasterPixels) {
+        throw UsageError("--scale/--dpi: the figure would be " + std::to_string(static_cast<long>(rwPx)) + " x " +
+                         std::to_string(static_cast<long>(rhPx)) + " pixels (limit " + std::to_string(kMaxSide) +
+                         " a side, 400 MP); lower --scale or --dpi");
+    }
+    return v;
+}
+
+std::string renderFigure(Format format, const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt) {
+    validateFigureOptions(opt);
+    const View v = figureView(r, opt);
+    const std::vector<std::string> layers = effectiveLayers(opt);
+    auto canvas = makeCanvas(format, v, opt.style.background);
+    for (const std::string &l : layers) {
+        drawLayer(*canvas, l, r, plan, layers, opt.style);
+    }
+    return canvas->finish();
+}
+
+std::string renderLayerPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &plan,
+                           const FigureOptions &opt) {
+    validateFigureOptions(opt);
+    const View v = figureView(r, opt);
+    const std::vector<std::string> layers = effectiveLayers(opt);
+    auto canvas = makeCanvas(Format::kPng, v, Color{0, 0, 0, 0});
+    drawLayer(*canvas, layer, r, plan, layers, opt.style);
+    return canvas->finish();
+}
+
+std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt,
+                                      const std::string &outDir) {
+    validateFigureOptions(opt);
+    ensureDir(outDir);
+    std::vector<std::string> written;
+    for (const std::string &f : kFormats) {
+        if (has(opt.formats, f)) {
+            const std::string name = "figure." + formatExt(parseFormat(f));
+            writeFileAtomic(outDir + "/" + name, renderFigure(parseFormat(f), r, plan, opt));
+            written.push_back(name);
+        }
+    }
+    if (opt.layerPngs && has(opt.formats, "png")) {
+        ensureDir(outDir + "/layers");
+        for (const std::string &l : effectiveLayers(opt)) {
+            const std::string name = "layers/" + l + ".png";
+            writeFileAtomic(outDir + "/" + name, renderLayerPng(l, r, plan, opt));
+            written.push_back(name);
+        }
+    }
+    return written;
+}
+
+std::string renderOverviewPng(const PipelineResult &r, const FigureOptions &opt) {
+    FigureOptions o = opt;
+    o.layers = {"map", "areas", "passages"};
+    return renderFigure(Format::kPng, r, PlanOverlay{}, o);
+}
+
+std::string writeOverview(const PipelineResult &r, const FigureOptions &opt, const std::string &outDir) {
+    ensureDir(outDir);
+    writeFileAtomic(outDir + "/overview.png", renderOverviewPng(r, opt));
+    return "overview.png";
+}
+
+} // namespace ag::render

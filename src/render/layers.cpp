@@ -1,0 +1,712 @@
+// The figure layers. Pure consumers of stage results: they pick colours, place labels and draw, nothing else.
+#include "ag/render/layers.hpp"
+
+#include "ag/errors.hpp"
+#include "ag/pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <set>
+
+namespace ag::render {
+
+namespace {
+
+Color withOpacity(Color c, double opacity) {
+    c.a = static_cast<uint8_t>(std::lround(c.a * std::clamp(opacity, 0.0, 1.0)));
+    return c;
+}
+
+Polygon ringsAsPolygon(const std::vector<Ring> &rings) {
+    Polygon p;
+    if (rings.empty()) {
+        return p;
+    }
+    p.outer = rings.front();
+    p.holes.assign(rings.begin() + 1, rings.end());
+    return p;
+}
+
+/// Axis-aligned box in figure units.
+struct Box {
+    double x0, y0, x1, y1;
+    [[nodiscard]] bool overlaps(const Box &o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+};
+
+Box textBoxAt(Point2 centerFig, const TextExtent &e, double pad) {
+    return {centerFig.x - e.width / 2 - pad, centerFig.y - e.height / 2 - pad, centerFig.x + e.width / 2 + pad,
+            centerFig.y + e.height / 2 + pad};
+}
+
+/// Places centred texts without overlaps: each tries its own point, then nearby offsets (widening rings); a text
+/// moved far from its point gets a thin leader line. Earlier items have priority.
+void placeTexts(Canvas &c, const std::vector<std::pair<Point2, std::string>> &items, const TextStyle &ts,
+                const Stroke &leader) {
+    const View &v = c.view();
+    std::vector<Box> placed;
+    const Box frame{0.0, 0.0, static_cast<double>(v.width), static_cast<double>(v.height)};
+    for (const auto &[at, text] : items) {
+        const TextExtent e = measureText(text, ts);
+        const Point2 f = v.toFigure(at);
+        const double stepX = e.width * 0.75 + 2.0;
+        const double stepY = e.height * 0.75 + 2.0;
+        bool done = false;
+        for (int ring = 0; ring <= 3 && !done; ++ring) {
+            static const int kDirs[9][2] = {{0, 0},  {0, -1},  {0, 1}, {1, 0}, {-1, 0},
+                                            {1, -1}, {-1, -1}, {1, 1}, {-1, 1}};
+            for (int d = ring == 0 ? 0 : 1; d < (ring == 0 ? 1 : 9) && !done; ++d) {
+                const Point2 cand{f.x + kDirs[d][0] * stepX * ring, f.y + kDirs[d][1] * stepY * ring};
+                const Box b = textBoxAt(cand, e, 1.0);
+                if (b.x0 < frame.x0 || b.y0 < frame.y0 || b.x1 > frame.x1 || b.y1 > frame.y1) {
+                    continue;
+                }
+                if (std::any_of(placed.begin(), placed.end(), [&](const Box &o) { return o.overlaps(b); })) {
+                    continue;
+                }
+                placed.push_back(b);
+                if (ring >= 2 && leader.visible()) {
+                    // Leader from the anchor point to the nearest edge of the moved label.
+                    const Point2 edge{std::clamp(f.x, b.x0, b.x1), std::clamp(f.y, b.y0, b.y1)};
+                    c.polyline({at, v.fromFigure(edge)}, leader);
+                }
+                TextStyle centred = ts;
+                centred.anchor = Anchor::kCenter;
+                c.text(v.fromFigure(cand), text, centred);
+                done = true;
+            }
+        }
+        if (!done) {
+            // Nowhere free nearby: draw in place rather than drop the label (a dropped id is worse in a figure).
+            placed.push_back(textBoxAt(f, e, 1.0));
+            TextStyle centred = ts;
+            centred.anchor = Anchor::kCenter;
+            c.text(at, text, centred);
+        }
+    }
+}
+
+/// "v12" etc. (built by appending: GCC 12 warns falsely on `"v" + std::to_string(i)`).
+std::string prefixed(char prefix, long long id) {
+    std::string s(1, prefix);
+    s += std::to_string(id);
+    return s;
+}
+
+Point2 midPoint(const std::vector<Point2> &pl) {
+    return pl[pl.size() / 2];
+}
+
+std::vector<int> vertexDegrees(const TopologyGraph &g) {
+    std::vector<int> deg(g.vertices.size(), 0);
+    for (const TopoEdge &e : g.edges) {
+        for (int32_t v : {e.a, e.b}) {
+            if (v >= 0 && static_cast<size_t>(v) < deg.size()) {
+                ++deg[static_cast<size_t>(v)];
+            }
+        }
+    }
+    return deg;
+}
+
+/// Greedy colouring of an adjacency list, largest degree first, smallest free colour.
+std::vector<int> greedyColour(const std::vector<std::set<int>> &adj) {
+    const size_t n = adj.size();
+    std::vector<size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return adj[a].size() > adj[b].size(); });
+    std::vector<int> colour(n, -1);
+    for (size_t i : order) {
+        std::vector<bool> used(adj[i].size() + 1, false);
+        for (int j : adj[i]) {
+            const int cj = colour[static_cast<size_t>(j)];
+            if (cj >= 0 && static_cast<size_t>(cj) < used.size()) {
+                used[static_cast<size_t>(cj)] = true;
+            }
+        }
+        int c = 0;
+        while (used[static_cast<size_t>(c)]) {
+            ++c;
+        }
+        colour[i] = c;
+    }
+    return colour;
+}
+
+Stroke leaderStroke(const TextStyle &ts) {
+    Stroke s;
+    s.color = ts.color;
+    s.width = std::max(0.5, ts.size / 14.0);
+    return s;
+}
+
+} // namespace
+
+std::vector<int> colourAreas(const AreaGraph &graph, int paletteSize) {
+    const size_t n = graph.areas.size();
+    std::vector<std::set<int>> adj(n);
+    auto link = [&](int32_t a, int32_t b) {
+        if (a >= 0 && b >= 0 && a != b && static_cast<size_t>(a) < n && static_cast<size_t>(b) < n) {
+            adj[static_cast<size_t>(a)].insert(b);
+            adj[static_cast<size_t>(b)].insert(a);
+        }
+    };
+    for (size_t i = 0; i < n; ++i) {
+        for (int32_t nb : graph.areas[i].neighbours) {
+            link(static_cast<int32_t>(i), nb);
+        }
+    }
+    for (const Passage &p : graph.passages) {
+        link(p.areaA, p.areaB);
+    }
+    std::vector<int> colour = greedyColour(adj);
+    // Spread the colours over the palette: greedy colouring uses few low indices; rotating by id keeps neighbours
+    // distinct while using the whole palette, so far-apart areas do not all look the same.
+    if (paletteSize > 0) {
+        const int used = colour.empty() ? 0 : *std::max_element(colour.begin(), colour.end()) + 1;
+        if (used <= paletteSize && used > 0) {
+            // Re-colour greedily, this time preferring the least-used free colour of the palette.
+            std::vector<int> count(static_cast<size_t>(paletteSize), 0);
+            std::vector<int> out(n, -1);
+            std::vector<size_t> order(n);
+            std::iota(order.begin(), order.end(), 0);
+            std::stable_sort(order.begin(), order.end(),
+                             [&](size_t a, size_t b) { return adj[a].size() > adj[b].size(); });
+            bool ok = true;
+            for (size_t i : order) {
+                int best = -1;
+                for (int c = 0; c < paletteSize; ++c) {
+                    const bool clash = std::any_of(adj[i].begin(), adj[i].end(),
+                                                   [&](int j) { return out[static_cast<size_t>(j)] == c; });
+                    if (!clash && (best < 0 || count[static_cast<size_t>(c)] < count[static_cast<size_t>(best)])) {
+                        best = c;
+                    }
+                }
+                if (best < 0) {
+                    ok = false;
+                    break;
+                }
+                out[i] = best;
+                ++count[static_cast<size_t>(best)];
+            }
+            if (ok) {
+                colour = out;
+            }
+        }
+    }
+    return colour;
+}
+
+void drawMap(Canvas &c, const OccupancyGrid &grid, const Style &s) {
+    const MapMeta &m = grid.meta;
+    if (m.width <= 0 || m.height <= 0 || grid.cells.size() != static_cast<size_t>(m.width) * m.height) {
+        return;
+    }
+    RasterImage img;
+    img.width = m.width;
+    img.height = m.height;
+    img.rgba.resize(grid.cells.size() * 4);
+    const Color lut[3] = {s.mapFree, s.mapOccupied, s.mapUnknown};
+    for (size_t i = 0; i < grid.cells.size(); ++i) {
+        const Color col = lut[std::min<size_t>(2, static_cast<size_t>(grid.cells[i]))];
+        img.rgba[4 * i] = col.r;
+        img.rgba[4 * i + 1] = col.g;
+        img.rgba[4 * i + 2] = col.b;
+        img.rgba[4 * i + 3] = col.a;
+    }
+    c.image(img, {0.0, 0.0}, 1.0);
+}
+
+void drawVoronoi(Canvas &c, const VoronoiResult &vor, const Style &s) {
+    c.segments(vor.rawEdges, s.voronoi);
+}
+
+void drawTopology(Canvas &c, const TopologyGraph &graph, const Style &s) {
+    // Junction edges first, dead ends above them (they are thinner and dashed).
+    for (bool deadEnd : {false, true}) {
+        for (const TopoEdge &e : graph.edges) {
+            if (e.deadEnd == deadEnd) {
+                c.polyline(e.polyline, deadEnd ? s.topoDeadEnd : s.topoJunction);
+            }
+        }
+    }
+    const std::vector<int> deg = vertexDegrees(graph);
+    const Fill solid{s.topoVertexColor};
+    Stroke ring;
+    ring.color = s.topoVertexColor;
+    ring.width = std::max(0.75, s.topoVertexRadius / 2.5);
+    for (size_t i = 0; i < graph.vertices.size(); ++i) {
+        if (deg[i] == 1) {
+            // Dead-end vertices hollow, junctions solid (as in the paper's figure).
+            c.circle(graph.vertices[i].p, s.topoVertexRadius, Fill{s.mapFree}, ring);
+        } else if (deg[i] >= 3) {
+            c.circle(graph.vertices[i].p, s.topoVertexRadius, solid, Stroke{});
+        }
+    }
+    if (s.ids) {
+        std::vector<std::pair<Point2, std::string>> items;
+        for (size_t i = 0; i < graph.vertices.size(); ++i) {
+            items.emplace_back(graph.vertices[i].p, prefixed('v', i));
+        }
+        for (size_t i = 0; i < graph.edges.size(); ++i) {
+            if (!graph.edges[i].polyline.empty()) {
+                items.emplace_back(midPoint(graph.edges[i].polyline), prefixed('e', i));
+            }
+        }
+        placeTexts(c, items, s.idText, leaderStroke(s.idText));
+    }
+}
+
+void drawBoundary(Canvas &c, const std::vector<Ring> &boundary, const Style &s) {
+    for (const Ring &r : boundary) {
+        c.polyline(r, s.boundary, true);
+    }
+}
+
+void drawAlphaRooms(Canvas &c, const RoomSet &rooms, const AreaGraph &graph, const Style &s) {
+    for (const AlphaRoom &room : rooms.rooms) {
+        c.polygon(ringsAsPolygon(room.outlines), s.roomFill, s.roomOutline);
+    }
+    if (s.ids) {
+        std::vector<std::pair<Point2, std::string>> items;
+        for (const AlphaRoom &room : rooms.rooms) {
+            // The room's id goes at the label point of the area made from it (no centroid computed here).
+            for (const Area &a : graph.areas) {
+                if (a.roomId == room.id) {
+                    items.emplace_back(Point2{a.labelPoint.x, a.labelPoint.y}, prefixed('R', room.id));
+                    break;
+                }
+            }
+        }
+        TextStyle ts = s.idText;
+        ts.color = s.roomOutline.color;
+        placeTexts(c, items, ts, leaderStroke(ts));
+    }
+}
+
+void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &topo, const Style &s) {
+    // Colour edge polygons so polygons of Topology Graph edges meeting at a vertex differ.
+    const size_t n = graph.unmerged.size();
+    std::vector<std::vector<int>> byVertex(topo.vertices.size());
+    for (size_t i = 0; i < n; ++i) {
+        const int32_t e = graph.unmerged[i].topoEdge;
+        if (e < 0 || static_cast<size_t>(e) >= topo.edges.size()) {
+            continue;
+        }
+        for (int32_t v : {topo.edges[static_cast<size_t>(e)].a, topo.edges[static_cast<size_t>(e)].b}) {
+            if (v >= 0 && static_cast<size_t>(v) < byVertex.size()) {
+                byVertex[static_cast<size_t>(v)].push_back(static_cast<int>(i));
+            }
+        }
+    }
+    std::vector<std::set<int>> adj(n);
+    for (const auto &list : byVertex) {
+        for (int a : list) {
+            for (int b : list) {
+                if (a != b) {
+                    adj[static_cast<size_t>(a)].insert(b);
+                }
+            }
+        }
+    }
+    const std::vector<int> colour = greedyColour(adj);
+    for (size_t i = 0; i < n; ++i) {
+        const Fill fill{withOpacity(paletteColor(s, colour[i]), s.unmergedFillOpacity)};
+        for (const Polygon &p : graph.unmerged[i].polygons) {
+            c.polygon(p, fill, s.unmergedOutline);
+        }
+    }
+    if (s.ids) {
+        std::vector<std::pair<Point2, std::string>> items;
+        for (const EdgePolygon &ep : graph.unmerged) {
+            if (ep.topoEdge >= 0 && static_cast<size_t>(ep.topoEdge) < topo.edges.size() &&
+                !topo.edges[static_cast<size_t>(ep.topoEdge)].polyline.empty()) {
+                items.emplace_back(midPoint(topo.edges[static_cast<size_t>(ep.topoEdge)].polyline),
+                                   prefixed('e', ep.topoEdge));
+            }
+        }
+        placeTexts(c, items, s.idText, leaderStroke(s.idText));
+    }
+}
+
+void drawAreas(Canvas &c, const AreaGraph &graph, const Style &s) {
+    const std::vector<int> colour = colourAreas(graph, static_cast<int>(s.palette.size()));
+    for (size_t i = 0; i < graph.areas.size(); ++i) {
+        const Fill fill{withOpacity(paletteColor(s, colour[i]), s.areaFillOpacity)};
+        for (const Polygon &p : graph.areas[i].polygons) {
+            c.polygon(p, fill, s.areaOutline);
+        }
+    }
+}
+
+void drawPassages(Canvas &c, const AreaGraph &graph, const Style &s) {
+    std::vector<Segment> segs;
+    segs.reserve(graph.passages.size());
+    for (const Passage &p : graph.passages) {
+        segs.push_back(p.line);
+    }
+    // All casings below all lines, so a casing never cuts through a neighbouring passage.
+    c.segments(segs, s.passage.casing);
+    c.segments(segs, s.passage.line);
+    if (s.passageEndRadius > 0.0) {
+        for (const Segment &g : segs) {
+            c.circle(g.a, s.passageEndRadius, Fill{s.passage.line.color}, Stroke{});
+            c.circle(g.b, s.passageEndRadius, Fill{s.passage.line.color}, Stroke{});
+        }
+    }
+    if (s.ids) {
+        std::vector<std::pair<Point2, std::string>> items;
+        for (const Passage &p : graph.passages) {
+            items.emplace_back(p.center, prefixed('p', p.id));
+        }
+        TextStyle ts = s.idText;
+        ts.color = s.passage.line.color;
+        placeTexts(c, items, ts, leaderStroke(ts));
+    }
+}
+
+void drawPassageGraph(Canvas &c, const PlanOverlay &plan, const Style &s) {
+    c.segments(plan.passageEdges, s.passageGraphEdge);
+    Stroke outline;
+    outline.color = Color{255, 255, 255, 255};
+    outline.width = std::max(0.5, s.passageGraphVertexRadius / 3.0);
+    for (const Point2 &p : plan.passageVertices) {
+        c.circle(p, s.passageGraphVertexRadius, Fill{s.passageGraphVertexColor}, outline);
+    }
+    if (s.ids) {
+        std::vector<std::pair<Point2, std::string>> items;
+        for (size_t i = 0; i < plan.passageVertices.size(); ++i) {
+            items.emplace_back(plan.passageVertices[i], prefixed('n', i));
+        }
+        placeTexts(c, items, s.idText, leaderStroke(s.idText));
+    }
+}
+
+void drawPaths(Canvas &c, const PlanOverlay &plan, const Style &s) {
+    for (const auto &path : plan.paths) {
+        c.polyline(path, s.path.casing);
+    }
+    for (size_t i = 0; i < plan.paths.size(); ++i) {
+        const auto &path = plan.paths[i];
+        if (path.empty()) {
+            continue;
+        }
+        Stroke line = s.path.line;
+        if (!s.pathPalette.empty()) {
+            line.color = s.pathPalette[i % s.pathPalette.size()];
+        }
+        c.polyline(path, line);
+        if (s.pathEndRadius > 0.0) {
+            Stroke ring;
+            ring.color = line.color;
+            ring.width = std::max(1.0, line.width * 0.6);
+            c.circle(path.front(), s.pathEndRadius, Fill{line.color}, s.path.casing.visible() ? s.path.casing : ring);
+            c.circle(path.back(), s.pathEndRadius, Fill{Color{255, 255, 255, 255}}, ring);
+        }
+    }
+}
+
+void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
+    // Largest areas first: they get their own point, small ones move aside.
+    std::vector<size_t> order(graph.areas.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return graph.areas[a].cells > graph.areas[b].cells; });
+    std::vector<std::pair<Point2, std::string>> items;
+    for (size_t i : order) {
+        const Area &a = graph.areas[i];
+        items.emplace_back(a.labelPoint, std::to_string(a.id));
+    }
+    placeTexts(c, items, s.label, leaderStroke(s.label));
+}
+
+namespace {
+
+struct LegendEntry {
+    enum class Symbol { kLine, kCasedLine, kSwatch, kSwatches, kDots, kHollowDot } symbol = Symbol::kLine;
+    std::string text;
+    Stroke stroke;
+    Stroke casing;
+    Fill fill;
+    std::vector<Color> colors;
+};
+
+Point2 cornerOrigin(const std::string &pos, double w, double h, const View &v, double margin) {
+    const bool right = pos.find("right") != std::string::npos;
+    const bool bottom = pos.find("bottom") != std::string::npos;
+    return {right ? v.width - margin - w : margin, bottom ? v.height - margin - h : margin};
+}
+
+Polygon rectPolygon(const View &v, double x0, double y0, double x1, double y1) {
+    Polygon p;
+    p.outer = {v.fromFigure({x0, y0}), v.fromFigure({x1, y0}), v.fromFigure({x1, y1}), v.fromFigure({x0, y1})};
+    return p;
+}
+
+} // namespace
+
+void drawLegend(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
+                const Style &s) {
+    auto on = [&](const std::string &n) {
+        return std::find(shown.begin(), shown.end(), n) != shown.end() && layerHasContent(n, r, plan);
+    };
+    using Sym = LegendEntry::Symbol;
+    std::vector<LegendEntry> entries;
+    const AreaGraph &g = r.areaGraph;
+    if (on("voronoi")) {
+        entries.push_back({Sym::kLine, "Voronoi diagram", s.voronoi, {}, {}, {}});
+    }
+    if (on("topology")) {
+        entries.push_back({Sym::kLine, "Topology Graph", s.topoJunction, {}, {}, {}});
+        entries.push_back({Sym::kLine, "dead-end edges", s.topoDeadEnd, {}, {}, {}});
+    }
+    if (on("boundary")) {
+        entries.push_back({Sym::kLine, "mapped region", s.boundary, {}, {}, {}});
+    }
+    if (on("alpha-rooms")) {
+        entries.push_back({Sym::kSwatch,
+                           "alpha-shape rooms (" + std::to_string(r.rooms.rooms.size()) + ")",
+                           s.roomOutline,
+                           {},
+                           s.roomFill,
+                           {}});
+    }
+    if (on("areas-unmerged")) {
+        entries.push_back({Sym::kSwatch,
+                           "edge polygons",
+                           s.unmergedOutline,
+                           {},
+                           Fill{withOpacity(paletteColor(s, 0), s.unmergedFillOpacity)},
+                           {}});
+    }
+    if (on("areas")) {
+        LegendEntry e{Sym::kSwatches, "areas (" + std::to_string(g.areas.size()) + ")", s.areaOutline, {}, {}, {}};
+        for (int i = 0; i < 3; ++i) {
+            e.colors.push_back(withOpacity(paletteColor(s, i), s.areaFillOpacity));
+        }
+        entries.push_back(e);
+    }
+    if (on("passages")) {
+        entries.push_back({Sym::kCasedLine,
+                           "passages (" + std::to_string(g.passages.size()) + ")",
+                           s.passage.line,
+                           s.passage.casing,
+                           {},
+                           {}});
+    }
+    if (on("passage-graph")) {
+        entries.push_back({Sym::kDots, "Passage Graph", s.passageGraphEdge, {}, Fill{s.passageGraphVertexColor}, {}});
+    }
+    if (on("paths")) {
+        for (size_t i = 0; i < plan.paths.size(); ++i) {
+            Stroke line = s.path.line;
+            if (!s.pathPalette.empty()) {
+                line.color = s.pathPalette[i % s.pathPalette.size()];
+            }
+            const std::string name =
+                i < plan.names.size() && !plan.names[i].empty() ? plan.names[i] : "path " + std::to_string(i + 1);
+            entries.push_back({Sym::kCasedLine, name, line, s.path.casing, {}, {}});
+        }
+    }
+    if (entries.empty()) {
+        return;
+    }
+    const View &v = c.view();
+    const TextStyle &ts = s.legendText;
+    const double rowH = std::max(ts.size * 1.45, 8.0);
+    const double symW = ts.size * 2.4;
+    const double pad = ts.size * 0.6;
+    double textW = 0.0;
+    for (const LegendEntry &e : entries) {
+        textW = std::max(textW, measureText(e.text, ts).width);
+    }
+    const double w = pad * 3 + symW + textW;
+    const double h = pad * 2 + rowH * static_cast<double>(entries.size());
+    const Point2 o = cornerOrigin(s.legendPosition, w, h, v, std::max(6.0, pad));
+    c.polygon(rectPolygon(v, o.x, o.y, o.x + w, o.y + h), s.legendBox, s.legendFrame);
+    for (size_t i = 0; i < entries.size(); ++i) {
+        const LegendEntry &e = entries[i];
+        const double cy = o.y + pad + rowH * (static_cast<double>(i) + 0.5);
+        const double x0 = o.x + pad;
+        const double x1 = x0 + symW;
+        const double hh = rowH * 0.32;
+        // Legend symbols are capped so a thick slide line still fits its row.
+        auto capped = [&](Stroke st) {
+            st.width = std::min(st.width, rowH * 0.5);
+            return st;
+        };
+        switch (e.symbol) {
+        case Sym::kLine:
+            c.polyline({v.fromFigure({x0, cy}), v.fromFigure({x1, cy})}, capped(e.stroke));
+            break;
+        case Sym::kCasedLine: {
+            Stroke casing = e.casing;
+            casing.width = std::min(casing.width, rowH * 0.75);
+            c.polyline({v.fromFigure({x0, cy}), v.fromFigure({x1, cy})}, casing);
+            c.polyline({v.fromFigure({x0, cy}), v.fromFigure({x1, cy})}, capped(e.stroke));
+            break;
+        }
+        case Sym::kSwatch:
+            c.polygon(rectPolygon(v, x0, cy - hh, x1, cy + hh), e.fill, capped(e.stroke));
+            break;
+        case Sym::kSwatches: {
+            const double sw = symW / static_cast<double>(e.colors.size());
+            for (size_t k = 0; k < e.colors.size(); ++k) {
+                c.polygon(rectPolygon(v, x0 + sw * static_cast<double>(k), cy - hh,
+                                      x0 + sw * static_cast<double>(k + 1), cy + hh),
+                          Fill{e.colors[k]}, capped(e.stroke));
+            }
+            break;
+        }
+        case Sym::kDots:
+            c.polyline({v.fromFigure({x0 + 3, cy}), v.fromFigure({x1 - 3, cy})}, capped(e.stroke));
+            c.circle(v.fromFigure({x0 + 3, cy}), std::min(hh, s.passageGraphVertexRadius), e.fill, Stroke{});
+            c.circle(v.fromFigure({x1 - 3, cy}), std::min(hh, s.passageGraphVertexRadius), e.fill, Stroke{});
+            break;
+        case Sym::kHollowDot:
+            break;
+        }
+        TextStyle left = ts;
+        left.anchor = Anchor::kLeft;
+        c.text(v.fromFigure({x1 + pad, cy}), e.text, left);
+    }
+}
+
+void drawScalebar(Canvas &c, const MapMeta &meta, const Style &s) {
+    const View &v = c.view();
+    if (meta.resolutionM <= 0.0 || v.width <= 0) {
+        return;
+    }
+    const double unitsPerM = v.scale / meta.resolutionM;
+    const double targetM = s.scalebarFraction * v.width / unitsPerM;
+    if (!(targetM > 0.0) || !std::isfinite(targetM)) {
+        return;
+    }
+    // Largest 1-2-5 step not longer than the target.
+    const double decade = std::pow(10.0, std::floor(std::log10(targetM)));
+    double lengthM = decade;
+    for (double k : {2.0, 5.0, 10.0}) {
+        if (k * decade <= targetM) {
+            lengthM = k * decade;
+        }
+    }
+    const double len = lengthM * unitsPerM;
+    const TextStyle &ts = s.scalebarText;
+    char buf[32];
+    if (lengthM >= 1.0) {
+        std::snprintf(buf, sizeof buf, "%g m", lengthM);
+    } else {
+        std::snprintf(buf, sizeof buf, "%g cm", lengthM * 100.0);
+    }
+    const TextExtent te = measureText(buf, ts);
+    const double margin = std::max(8.0, ts.size);
+    const double tick = std::max(4.0, ts.size * 0.5);
+    const double w = std::max(len, te.width);
+    const double h = te.height + tick + s.scalebar.width;
+    const Point2 o = cornerOrigin(s.scalebarPosition, w, h, v, margin);
+    const double y = o.y + h - s.scalebar.width / 2;
+    const double x0 = o.x;
+    const double x1 = o.x + len;
+    std::vector<std::vector<Point2>> parts = {
+        {v.fromFigure({x0, y - tick}), v.fromFigure({x0, y}), v.fromFigure({x1, y}), v.fromFigure({x1, y - tick})},
+        {v.fromFigure({(x0 + x1) / 2, y}), v.fromFigure({(x0 + x1) / 2, y - tick * 0.6})}};
+    // A light casing keeps the bar readable on dark walls and grey unknown space alike.
+    Stroke casing;
+    casing.color = ts.halo.visible() ? ts.halo : Color{255, 255, 255, 200};
+    casing.width = s.scalebar.width + 2.5;
+    for (const auto &p : parts) {
+        c.polyline(p, casing);
+    }
+    for (const auto &p : parts) {
+        c.polyline(p, s.scalebar);
+    }
+    TextStyle t = ts;
+    t.anchor = Anchor::kBottomLeft;
+    c.text(v.fromFigure({x0, y - tick - 1.0}), buf, t);
+}
+
+bool layerHasContent(const std::string &name, const PipelineResult &r, const PlanOverlay &plan) {
+    const AreaGraph &g = r.areaGraph;
+    if (name == "map") {
+        return !r.grid.cells.empty();
+    }
+    if (name == "voronoi") {
+        return !r.voronoi.rawEdges.empty();
+    }
+    if (name == "topology") {
+        return !r.voronoi.graph.edges.empty() || !r.voronoi.graph.vertices.empty();
+    }
+    if (name == "boundary") {
+        return !r.voronoi.boundary.empty();
+    }
+    if (name == "alpha-rooms") {
+        return !r.rooms.rooms.empty();
+    }
+    if (name == "areas-unmerged") {
+        return !g.unmerged.empty();
+    }
+    if (name == "areas" || name == "labels") {
+        return !g.areas.empty();
+    }
+    if (name == "passages") {
+        return !g.passages.empty();
+    }
+    if (name == "passage-graph") {
+        return !plan.passageVertices.empty() || !plan.passageEdges.empty();
+    }
+    if (name == "paths") {
+        return !plan.paths.empty();
+    }
+    if (name == "scalebar") {
+        return r.grid.meta.resolutionM > 0.0;
+    }
+    if (name == "legend") {
+        for (const char *n : {"voronoi", "topology", "boundary", "alpha-rooms", "areas-unmerged", "areas", "passages",
+                              "passage-graph", "paths"}) {
+            if (layerHasContent(n, r, plan)) {
+                return true;
+            }
+        }
+        return false;
+    }
+    return false;
+}
+
+void drawLayer(Canvas &c, const std::string &name, const PipelineResult &r, const PlanOverlay &plan,
+               const std::vector<std::string> &shown, const Style &s) {
+    if (!isLayerName(name)) {
+        throw UsageError("render: unknown layer '" + name + "'");
+    }
+    c.beginLayer(name);
+    const AreaGraph &g = r.areaGraph;
+    if (name == "map") {
+        drawMap(c, r.grid, s);
+    } else if (name == "voronoi") {
+        drawVoronoi(c, r.voronoi, s);
+    } else if (name == "topology") {
+        drawTopology(c, r.voronoi.graph, s);
+    } else if (name == "boundary") {
+        drawBoundary(c, r.voronoi.boundary, s);
+    } else if (name == "alpha-rooms") {
+        drawAlphaRooms(c, r.rooms, g, s);
+    } else if (name == "areas-unmerged") {
+        drawAreasUnmerged(c, g, r.voronoi.graph, s);
+    } else if (name == "areas") {
+        drawAreas(c, g, s);
+    } else if (name == "passages") {
+        drawPassages(c, g, s);
+    } else if (name == "passage-graph") {
+        drawPassageGraph(c, plan, s);
+    } else if (name == "paths") {
+        drawPaths(c, plan, s);
+    } else if (name == "labels") {
+        drawLabels(c, g, s);
+    } else if (name == "legend") {
+        drawLegend(c, r, plan, shown, s);
+    } else if (name == "scalebar") {
+        drawScalebar(c, r.grid.meta, s);
+    }
+    c.endLayer();
+}
+
+} // namespace ag::render

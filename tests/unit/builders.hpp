@@ -139,23 +139,51 @@ inline std::string pngIhdr(uint32_t width, uint32_t height, int bitDepth, int co
 
 /// Encodes a PNG. `samples` holds width*height*channels values (row-major, interleaved); colour type from
 /// channels: 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA. bitDepth 8 or 16 (16-bit samples written big-endian).
-inline std::string encodePng(int width, int height, int channels, int bitDepth, const std::vector<uint16_t> &samples) {
+/// `interlaced` writes the seven Adam7 passes. `extraChunks` go between IHDR and IDAT (e.g. PLTE, tRNS, tEXt);
+/// `colourType` >= 0 overrides the type derived from channels (3 = palette, with 1 channel of indices).
+inline std::string encodePng(int width, int height, int channels, int bitDepth, const std::vector<uint16_t> &samples,
+                             bool interlaced = false, const std::string &extraChunks = "", int colourType = -1) {
     static const std::array<int, 5> kColourType = {0, 0, 4, 2, 6};
     std::string raw;
-    const size_t rowSamples = static_cast<size_t>(width) * static_cast<size_t>(channels);
-    for (int r = 0; r < height; ++r) {
-        raw += '\0'; // filter: none
-        for (size_t i = 0; i < rowSamples; ++i) {
-            const uint16_t v = samples[static_cast<size_t>(r) * rowSamples + i];
-            if (bitDepth == 16) {
-                raw += static_cast<char>(v >> 8);
-            }
-            raw += static_cast<char>(v & 0xFF);
+    const auto px = [&](int c, int r, int k) {
+        return samples[(static_cast<size_t>(r) * static_cast<size_t>(width) + static_cast<size_t>(c)) *
+                           static_cast<size_t>(channels) +
+                       static_cast<size_t>(k)];
+    };
+    const auto pass = [&](int x0, int y0, int dx, int dy) {
+        if (x0 >= width || y0 >= height) {
+            return;
         }
+        for (int r = y0; r < height; r += dy) {
+            raw += '\0'; // filter: none
+            for (int c = x0; c < width; c += dx) {
+                for (int k = 0; k < channels; ++k) {
+                    const uint16_t v = px(c, r, k);
+                    if (bitDepth == 16) {
+                        raw += static_cast<char>(v >> 8);
+                    }
+                    raw += static_cast<char>(v & 0xFF);
+                }
+            }
+        }
+    };
+    if (interlaced) {
+        pass(0, 0, 8, 8);
+        pass(4, 0, 8, 8);
+        pass(0, 4, 4, 8);
+        pass(2, 0, 4, 4);
+        pass(0, 2, 2, 4);
+        pass(1, 0, 2, 2);
+        pass(0, 1, 1, 2);
+    } else {
+        pass(0, 0, 1, 1);
     }
-    return std::string("\x89PNG\r\n\x1a\n", 8) +
-           pngIhdr(static_cast<uint32_t>(width), static_cast<uint32_t>(height), bitDepth,
-                   kColourType[static_cast<size_t>(channels)]) +
+    std::string ihdr = be32(static_cast<uint32_t>(width)) + be32(static_cast<uint32_t>(height));
+    ihdr += static_cast<char>(bitDepth);
+    ihdr += static_cast<char>(colourType >= 0 ? colourType : kColourType[static_cast<size_t>(channels)]);
+    ihdr += std::string(2, '\0');
+    ihdr += static_cast<char>(interlaced ? 1 : 0);
+    return std::string("\x89PNG\r\n\x1a\n", 8) + pngChunk("IHDR", ihdr) + extraChunks +
            pngChunk("IDAT", zlibStored(raw)) + pngChunk("IEND", "");
 }
 

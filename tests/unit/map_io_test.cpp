@@ -150,6 +150,66 @@ TEST_F(MapIo, RgbaPng16Bit) {
     EXPECT_EQ(test::asciiFromGrid(g), (std::vector<std::string>{"#?."}));
 }
 
+TEST_F(MapIo, InterlacedPngMatchesPlain) {
+    std::vector<uint16_t> v;
+    for (int i = 0; i < 11 * 9; ++i) {
+        v.push_back(static_cast<uint16_t>((i * 37) % 3 == 0 ? 0 : ((i * 37) % 3 == 1 ? 254 : 205)));
+    }
+    const OccupancyGrid plain = loadMap(file("p.png", test::encodePng(11, 9, 1, 8, v)), p_);
+    const OccupancyGrid inter = loadMap(file("i.png", test::encodePng(11, 9, 1, 8, v, true)), p_);
+    EXPECT_EQ(plain.cells, inter.cells);
+    EXPECT_EQ(plain.grey, inter.grey);
+}
+
+TEST_F(MapIo, PalettePngWithAncillaryChunks) {
+    // Palette: 0 black, 1 white, 2 grey 205; a text chunk and a gamma chunk that must be ignored.
+    const std::string plte = test::pngChunk("PLTE", std::string("\0\0\0\xff\xff\xff\xcd\xcd\xcd", 9));
+    const std::string extra = test::pngChunk("tEXt", std::string("Comment\0hand made", 17)) +
+                              test::pngChunk("gAMA", test::be32(45455)) + plte;
+    const std::string img = file("pal.png", test::encodePng(3, 1, 1, 8, {1, 0, 2}, false, extra, 3));
+    EXPECT_EQ(test::asciiFromGrid(loadMap(img, p_)), (std::vector<std::string>{".#?"}));
+    // A palette image without PLTE is corrupt.
+    const std::string bad = file("nopal.png", test::encodePng(3, 1, 1, 8, {1, 0, 2}, false, "", 3));
+    expectError<InputError>([&] { loadMap(bad, p_); }, {bad, "PLTE"});
+}
+
+TEST_F(MapIo, UnknownCriticalChunkIsRefused) {
+    const std::string img = file("crit.png", test::encodePng(1, 1, 1, 8, {0}, false, test::pngChunk("ABCD", "x")));
+    expectError<InputError>([&] { loadMap(img, p_); }, {img, "ABCD"});
+}
+
+TEST_F(MapIo, CorruptCompressedDataNeverCrashes) {
+    // A real zlib stream (OpenCV's encoder), then single-byte corruptions of IDAT with the CRC made valid again:
+    // every variant must load or give an InputError, never crash or print.
+    std::vector<uint16_t> labels(64 * 48);
+    for (size_t i = 0; i < labels.size(); ++i) {
+        labels[i] = static_cast<uint16_t>((i / 7) % 5 == 0 ? 0 : 65535);
+    }
+    const std::string good = encodeLabelPng(labels, 64, 48);
+    const size_t idat = good.find("IDAT");
+    ASSERT_NE(idat, std::string::npos);
+    const uint32_t len = (static_cast<uint32_t>(static_cast<unsigned char>(good[idat - 4])) << 24) |
+                         (static_cast<uint32_t>(static_cast<unsigned char>(good[idat - 3])) << 16) |
+                         (static_cast<uint32_t>(static_cast<unsigned char>(good[idat - 2])) << 8) |
+                         static_cast<uint32_t>(static_cast<unsigned char>(good[idat - 1]));
+    int refused = 0;
+    uint32_t x = 7;
+    for (int round = 0; round < 150; ++round) {
+        std::string bad = good;
+        x = x * 1664525U + 1013904223U;
+        const size_t at = idat + 4 + (x >> 8) % len;
+        bad[at] = static_cast<char>(bad[at] ^ static_cast<char>(1 + (x >> 24) % 255));
+        const std::string crc = test::be32(test::crc32(bad.substr(idat, 4 + len)));
+        bad.replace(idat + 4 + len, 4, crc);
+        try {
+            decodeMapImage(bad, "fz.png", p_, 0.05, false, 0.65, 0.196);
+        } catch (const InputError &) {
+            ++refused;
+        }
+    }
+    EXPECT_GT(refused, 100); // nearly every corruption breaks the checksum or the stream
+}
+
 TEST_F(MapIo, OnePixelMapLoads) {
     const OccupancyGrid g = loadMap(file("one.png", test::greyPng(1, 1, {255})), p_);
     EXPECT_EQ(g.meta.width, 1);

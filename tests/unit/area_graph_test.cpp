@@ -1,0 +1,1 @@
+// Placeholder: the lead writes the area_graph unit tests here.

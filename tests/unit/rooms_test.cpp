@@ -1,0 +1,1 @@
+// Placeholder: the lead writes the rooms unit tests here.

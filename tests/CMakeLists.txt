@@ -36,6 +36,19 @@ ag_add_test(plan_unit_tests unit
   unit/plan_test.cpp
   LIBS ag_plan)
 
+# --- exports (issue 7): GeoJSON, osmAG, GraphML, dot, ROS label map; round trips ---
+ag_add_test(export_unit_tests unit
+  unit/export_test.cpp
+  LIBS ag_export pugixml::pugixml)
+
+# --- figures (issue 3): canvases, layers, styles on hand-built data; golden images on maps/office.yaml ---
+ag_add_test(render_unit_tests unit
+  unit/render_test.cpp
+  LIBS ag_render pugixml::pugixml)
+ag_add_test(render_golden_tests golden
+  golden/golden_test.cpp
+  LIBS ag_render)
+
 if(AG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

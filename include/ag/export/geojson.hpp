@@ -1,0 +1,29 @@
+#pragma once
+/// @file geojson.hpp
+/// The Area Graph as GeoJSON (RFC 7946 structure) in the map's world frame.
+///
+/// Coordinates are the ROS world frame of the map in metres (x east, y north; MapMeta::toWorld), not
+/// WGS84 degrees: viewers open the file as a local planar layer. Features, in order:
+///   one per area     geometry Polygon (MultiPolygon if the area has several outlines); outer rings
+///                    counter-clockwise, holes clockwise, every ring closed (first point repeated);
+///                    properties {feature: "area", id, kind: "room"|"corridor", area_m2, cells,
+///                    neighbours: [area ids], passages: [passage ids], centroid: [x, y]}
+///   one per passage  geometry LineString [a, b];
+///                    properties {feature: "passage", id, kind: "passage", areas: [a, b],
+///                    neighbours: [a, b], width_m, center: [x, y]}
+/// A feature's top-level "id" is "area/<id>" or "passage/<id>" (area and passage ids overlap).
+/// Coordinates are rounded to 1e-6 m.
+#include "ag/area_graph.hpp"
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace ag {
+
+/// Builds the FeatureCollection of `g` (see file comment for the layout).
+nlohmann::json areaGraphGeoJson(const AreaGraph &g);
+
+/// areagraph.geojson as written to disk (2-space indentation, trailing newline).
+std::string geoJsonText(const AreaGraph &g);
+
+} // namespace ag

@@ -41,7 +41,7 @@ std::string scoreText(const SegmentationScore &s);
 /// @throws InternalError if an area id does not fit into 16 bits.
 std::vector<uint16_t> labelsImage(const AreaGraph &g);
 
-/// Serialises `doc` as written to disk: 1-space indentation, trailing newline.
+/// Serialises `doc` as written to disk: one key per line (1-space indent), points and rings inline, final newline.
 std::string dumpJson(const nlohmann::json &doc);
 
 } // namespace ag

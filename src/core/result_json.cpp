@@ -277,9 +277,61 @@ std::vector<uint16_t> labelsImage(const AreaGraph &g) {
     return out;
 }
 
+namespace {
+
+bool isScalar(const json &j) {
+    return !j.is_array() && !j.is_object();
+}
+
+/// Arrays of scalars, or of arrays of scalars (points, rings), are written on one line.
+bool isFlat(const json &j) {
+    if (!j.is_array()) {
+        return false;
+    }
+    for (const json &e : j) {
+        if (e.is_object() || (e.is_array() && !std::all_of(e.begin(), e.end(), isScalar))) {
+            return false;
+        }
+    }
+    return true;
+}
+
+void write(const json &j, int depth, std::string &out) {
+    constexpr auto kReplace = json::error_handler_t::replace;
+    if (isScalar(j)) {
+        out += j.dump(-1, ' ', false, kReplace);
+        return;
+    }
+    if (j.empty()) {
+        out += j.is_array() ? "[]" : "{}";
+        return;
+    }
+    if (isFlat(j)) {
+        out += j.dump(-1, ' ', false, kReplace);
+        return;
+    }
+    const std::string pad(static_cast<size_t>(depth + 1), ' ');
+    out += j.is_array() ? "[\n" : "{\n";
+    bool first = true;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        out += first ? "" : ",\n";
+        first = false;
+        out += pad;
+        if (j.is_object()) {
+            out += json(it.key()).dump(-1, ' ', false, kReplace) + ": ";
+        }
+        write(*it, depth + 1, out);
+    }
+    out += "\n" + std::string(static_cast<size_t>(depth), ' ') + (j.is_array() ? "]" : "}");
+}
+
+} // namespace
+
 std::string dumpJson(const nlohmann::json &doc) {
-    // Invalid UTF-8 in a map name or path must not throw from dump(); replace it.
-    return doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+    // Objects one key per line; points and rings on one line, so the file stays small and readable.
+    std::string out;
+    write(doc, 0, out);
+    return out + "\n";
 }
 
 } // namespace ag

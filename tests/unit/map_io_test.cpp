@@ -451,6 +451,43 @@ TEST_F(MapIo, ImageFileErrorsInGtAndLabels) {
     expectError<InputError>([&] { loadLabelImage(t, w, h); }, {t});
 }
 
+// ------------------------------------------------------------------------------------------- tests/data
+
+TEST(MapIoData, GoodInputsLoad) {
+    const std::string dir = AG_SOURCE_DIR "/tests/data/good/";
+    const OccupancyGrid y = loadMap(dir + "two_rooms.yaml", MapParams{});
+    EXPECT_EQ(y.meta.width, 40);
+    EXPECT_EQ(y.meta.height, 20);
+    EXPECT_DOUBLE_EQ(y.meta.resolutionM, 0.1);
+    EXPECT_EQ(y.at(20, 10), Cell::kFree); // the door
+    EXPECT_EQ(y.at(20, 5), Cell::kOccupied);
+    EXPECT_EQ(y.at(0, 0), Cell::kUnknown);
+    EXPECT_EQ(loadMap(dir + "two_rooms.png", MapParams{}, 0.1).cells, y.cells);
+}
+
+TEST(MapIoData, EveryBadMapIsRefusedNamingTheFile) {
+    int checked = 0;
+    for (const auto &e : fs::directory_iterator(AG_SOURCE_DIR "/tests/data/bad")) {
+        const std::string path = e.path().string();
+        const std::string name = e.path().filename().string();
+        if (name.rfind("config_", 0) == 0) {
+            continue;
+        }
+        ++checked;
+        try {
+            loadMap(path, MapParams{});
+            ADD_FAILURE() << name << " was accepted";
+        } catch (const TooLargeError &err) {
+            EXPECT_NE(name.find("huge"), std::string::npos) << name << ": " << err.what();
+            EXPECT_NE(std::string(err.what()).find(path), std::string::npos) << err.what();
+        } catch (const InputError &err) {
+            EXPECT_EQ(name.find("huge"), std::string::npos) << name << ": " << err.what();
+            EXPECT_NE(std::string(err.what()).find(path), std::string::npos) << err.what();
+        }
+    }
+    EXPECT_GE(checked, 20);
+}
+
 // ------------------------------------------------------------------------------------------- fs_util
 
 TEST_F(MapIo, WriteFileAtomicLeavesNoTemporary) {

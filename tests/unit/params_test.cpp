@@ -166,5 +166,22 @@ TEST_F(ParamsYaml, MissingFileAndBadSyntax) {
     expectUsage([&] { loadParamsYaml(p_, bad); }, {"config " + bad, "YAML"});
 }
 
+TEST(ParamsYamlData, ShippedConfigsBehave) {
+    Params p;
+    loadParamsYaml(p, AG_SOURCE_DIR "/tests/data/good/config.yaml");
+    EXPECT_DOUBLE_EQ(p.voronoi.clearanceM, 0.2);
+    int checked = 0;
+    for (const auto &e : fs::directory_iterator(AG_SOURCE_DIR "/tests/data/bad")) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind("config_", 0) != 0) {
+            continue;
+        }
+        ++checked;
+        Params q;
+        expectUsage([&] { loadParamsYaml(q, e.path().string()); }, {"config " + e.path().string(), "'"});
+    }
+    EXPECT_GE(checked, 6);
+}
+
 } // namespace
 } // namespace ag

@@ -1,0 +1,2 @@
+areas:
+  split_corridors: sometimes

@@ -1,0 +1,2 @@
+voronoi:
+  clearance_m: -1

@@ -1,0 +1,2 @@
+voronoi:
+  clearence_m: 0.2

@@ -1,0 +1,2 @@
+voronio:
+  clearance_m: 0.2

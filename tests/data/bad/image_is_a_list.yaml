@@ -1,0 +1,2 @@
+image: [a.pgm, b.pgm]
+resolution: 0.1

@@ -1,0 +1,2 @@
+image: ../good/two_rooms.pgm
+resolution: [0.1

@@ -630,7 +630,8 @@ PnmHeader parsePnm(const std::string &b, const std::string &name) {
     h.width = token("width");
     h.height = token("height");
     h.maxval = (h.kind == '1' || h.kind == '4') ? 1 : token("maxval");
-    if (h.width <= 0 || h.height <= 0) {
+    if (h.width <= 0 || h.height <= 0 || h.width > std::numeric_limits<int>::max() ||
+        h.height > std::numeric_limits<int>::max()) {
         throw InputError(err(name, "corrupt PNM header: invalid size " + std::to_string(h.width) + " x " +
                                        std::to_string(h.height)));
     }

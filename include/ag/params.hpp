@@ -12,10 +12,11 @@ namespace ag {
 struct MapParams {
     double defaultResolutionM = 0.05; ///< resolution of a bare image when none is given [m/cell] [> 0]
     double occupiedThresh = 0.65;     ///< occupancy probability above which a cell is occupied [0..1]
-    double freeThresh = 0.196;        ///< occupancy probability below which a cell is free [0..1]
-    bool unknownIsObstacle = true;    ///< treat unknown cells as obstacles (Voronoi sites)
-    double maxMegapixels = 150.0;     ///< refuse maps larger than this [MP] [> 0]
-    double maxMemoryGiB = 8.0;        ///< refuse maps whose estimated peak memory exceeds this [GiB] [> 0]
+    double freeThresh = 0.08; ///< bare images: occupancy probability below which a cell is free (grey >= 235); YAML
+                              ///< maps use their own free_thresh [0..1]
+    bool unknownIsObstacle = true; ///< treat unknown cells as obstacles (Voronoi sites)
+    double maxMegapixels = 150.0;  ///< refuse maps larger than this [MP] [> 0]
+    double maxMemoryGiB = 8.0;     ///< refuse maps whose estimated peak memory exceeds this [GiB] [> 0]
 };
 
 /// Step 1: denoising.
@@ -34,12 +35,14 @@ struct VoronoiParams {
 
 /// Step 4: alpha-shape rooms. alpha = R^2 with R in pixels.
 struct RoomParams {
-    double doorWidthM = 0.0;     ///< widest door; 0 = derive from the map. alpha >= (door/2)^2 [m] [>= 0]
-    double corridorWidthM = 0.0; ///< narrowest corridor; 0 = derive. alpha <= (corridor/2)^2 [m] [>= 0]
-    double alphaRadiusM = 0.0;   ///< explicit R (overrides widths); 0 = not set [m] [>= 0]
-    double minRoomAreaM2 = 1.0;  ///< alpha-shape components smaller than this are not rooms [m^2] [>= 0]
-    double doorMaxWidthM = 2.2;  ///< auto mode: necks wider than this are not doors [m] [> 0]
-    double neckRatio = 0.7;      ///< auto mode: a neck is a door if narrower than this times both sides [0..1]
+    double doorWidthM = 0.0;        ///< widest door; 0 = derive from the map. alpha >= (door/2)^2 [m] [>= 0]
+    double corridorWidthM = 0.0;    ///< narrowest corridor; 0 = derive. alpha <= (corridor/2)^2 [m] [>= 0]
+    double alphaRadiusM = 0.0;      ///< explicit R (overrides widths); 0 = not set [m] [>= 0]
+    double minRoomAreaM2 = 1.0;     ///< alpha-shape components smaller than this are not rooms [m^2] [>= 0]
+    double clutterMaxAreaM2 = 1.5;  ///< obstacle blobs up to this size are furniture, not walls, for rooms [m^2] [>= 0]
+    double wallMinElongation = 4.0; ///< blobs at least this elongated (axis ratio) are walls, never clutter [>= 1]
+    double doorMaxWidthM = 2.2;     ///< auto mode: necks wider than this are not doors [m] [> 0]
+    double neckRatio = 0.7;         ///< auto mode: a neck is a door if narrower than this times both sides [0..1]
 };
 
 /// Step 5: areas and passages.

@@ -2,6 +2,7 @@
 /// @file rooms.hpp
 /// Step 4: rooms as alpha shapes with alpha = R^2, and the choice of R.
 #include "ag/params.hpp"
+#include "ag/preprocess.hpp"
 #include "ag/voronoi.hpp"
 
 #include <string>
@@ -11,23 +12,26 @@ namespace ag {
 
 struct AlphaRoom {
     int32_t id = -1;
-    std::vector<Ring> outlines;     ///< boundary rings of the room's alpha-shape region [px]
-    double areaPx = 0.0;            ///< [px^2]
-    double maxClearancePx = 0.0;    ///< largest empty disk radius inside [px]
+    std::vector<Ring> outlines;  ///< boundary rings of the room's alpha-shape region [px]
+    double areaPx = 0.0;         ///< [px^2]
+    double maxClearancePx = 0.0; ///< largest empty disk radius inside [px]
     bool operator==(const AlphaRoom &) const = default;
 };
 
 struct RoomSet {
-    double radiusPx = 0.0;            ///< R [px]
-    double alphaPx2 = 0.0;            ///< alpha = R^2 [px^2]
-    std::string alphaSource;          ///< "auto", "widths", "explicit"
-    std::string alphaReason;          ///< human-readable explanation of the choice
-    std::vector<double> neckClearancesPx;  ///< auto mode: door-like neck clearances found [px]
+    double radiusPx = 0.0;                ///< R [px]
+    double alphaPx2 = 0.0;                ///< alpha = R^2 [px^2]
+    std::string alphaSource;              ///< "auto", "widths", "explicit"
+    std::string alphaReason;              ///< human-readable explanation of the choice
+    std::vector<double> neckClearancesPx; ///< auto mode: door-like neck clearances found [px]
     std::vector<AlphaRoom> rooms;
-    std::vector<int32_t> faceRoom;    ///< per mesh face: room id or -1
+    std::vector<int32_t> faceRoom; ///< per mesh face: room id or -1
 };
 
 /// Chooses R (from widths, an explicit value, or the map's clearance profile) and extracts the rooms.
-RoomSet findRooms(const VoronoiResult &vor, const MapMeta &meta, const RoomParams &p);
+/// Rooms are alpha shapes of the building structure: obstacle components up to p.clutterMaxAreaM2 (furniture,
+/// bins, pillars) are left out, so the disk rolls over clutter and only walls and door jambs bound rooms.
+/// faceRoom is given for the faces of `vor.mesh` (the full map) by where their Voronoi vertex lies.
+RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const VoronoiParams &vp, const RoomParams &p);
 
 } // namespace ag

@@ -15,22 +15,22 @@ namespace ag {
 /// The Delaunay triangulation of the obstacle sites as plain arrays (exported from CGAL's Alpha_shape_2).
 struct DelaunayMesh {
     struct Face {
-        std::array<int32_t, 3> v{};        ///< site indices, counter-clockwise (y down: clockwise on screen)
-        std::array<int32_t, 3> nb{};       ///< neighbour face opposite v[i]; -1 = infinite face
-        Point2 circumcenter;               ///< the Voronoi vertex dual to this face [px]
-        double radiusPx = 0.0;             ///< circumradius = clearance of the Voronoi vertex [px]
-        double alpha = 0.0;                ///< CGAL alpha value of the face (squared radius) [px^2]
-        std::array<double, 3> edgeAlphaMin{};  ///< alpha at which edge opposite v[i] becomes singular; -1 if attached
-        bool inFree = false;               ///< circumcenter lies in a free cell inside the mapped region
+        std::array<int32_t, 3> v{};           ///< site indices, counter-clockwise (y down: clockwise on screen)
+        std::array<int32_t, 3> nb{};          ///< neighbour face opposite v[i]; -1 = infinite face
+        Point2 circumcenter;                  ///< the Voronoi vertex dual to this face [px]
+        double radiusPx = 0.0;                ///< circumradius = clearance of the Voronoi vertex [px]
+        double alpha = 0.0;                   ///< CGAL alpha value of the face (squared radius) [px^2]
+        std::array<double, 3> edgeAlphaMin{}; ///< alpha at which edge opposite v[i] becomes singular; -1 if attached
+        bool inFree = false;                  ///< circumcenter lies in a free cell inside the mapped region
     };
-    std::vector<Point2> sites;  ///< obstacle pixel centres used as sites [px]
-    std::vector<Face> faces;    ///< finite faces
+    std::vector<Point2> sites; ///< obstacle pixel centres used as sites [px]
+    std::vector<Face> faces;   ///< finite faces
 };
 
 /// A Topology Graph vertex (junction or dead end).
 struct TopoVertex {
-    Point2 p;                  ///< [px]
-    double clearancePx = 0.0;  ///< distance to the nearest obstacle site [px]
+    Point2 p;                 ///< [px]
+    double clearancePx = 0.0; ///< distance to the nearest obstacle site [px]
     bool operator==(const TopoVertex &) const = default;
 };
 
@@ -38,11 +38,11 @@ struct TopoVertex {
 struct TopoEdge {
     int32_t a = -1;
     int32_t b = -1;
-    std::vector<Point2> polyline;          ///< from a to b [px]
-    std::vector<double> clearancePx;       ///< clearance at each polyline point [px]
-    std::vector<int32_t> faces;            ///< DelaunayMesh face of each polyline point (-1 for merged points)
+    std::vector<Point2> polyline;    ///< from a to b [px]
+    std::vector<double> clearancePx; ///< clearance at each polyline point [px]
+    std::vector<int32_t> faces;      ///< DelaunayMesh face of each polyline point (-1 for merged points)
     double lengthPx = 0.0;
-    bool deadEnd = false;                  ///< one end has degree 1
+    bool deadEnd = false; ///< one end has degree 1
     bool operator==(const TopoEdge &) const = default;
 };
 
@@ -55,9 +55,9 @@ struct TopologyGraph {
 
 struct VoronoiStats {
     long sites = 0;
-    long rawVertices = 0;   ///< Voronoi vertices (finite Delaunay faces)
-    long rawEdges = 0;      ///< finite Voronoi edges
-    long keptVertices = 0;  ///< after clearance / boundary / component pruning
+    long rawVertices = 0;  ///< Voronoi vertices (finite Delaunay faces)
+    long rawEdges = 0;     ///< finite Voronoi edges
+    long keptVertices = 0; ///< after clearance / boundary / component pruning
     long keptEdges = 0;
     long deadEndsRemoved = 0;
     long verticesMerged = 0;
@@ -65,12 +65,17 @@ struct VoronoiStats {
 
 struct VoronoiResult {
     DelaunayMesh mesh;
-    std::vector<Segment> rawEdges;   ///< Voronoi edges with both ends in free space, before pruning [px]
-    std::vector<Ring> boundary;      ///< outline(s) of the mapped region (the largest alpha shape) [px]
-    TopologyGraph graph;             ///< the pruned Topology Graph
-    std::vector<int32_t> faceEdge;   ///< per mesh face: Topology Graph edge it belongs to, -1 if none
+    std::vector<Segment> rawEdges; ///< Voronoi edges with both ends in free space, before pruning [px]
+    std::vector<Ring> boundary;    ///< outline(s) of the mapped region (the largest alpha shape) [px]
+    TopologyGraph graph;           ///< the pruned Topology Graph
+    std::vector<int32_t> faceEdge; ///< per mesh face: Topology Graph edge it belongs to, -1 if none
     VoronoiStats stats;
 };
+
+/// Delaunay triangulation of the obstacle cells of `grid` that touch free space (plus virtual sites just outside
+/// the image next to free border cells). Faces outside the mapped region (the exterior of the alpha complex at
+/// `boundaryRadiusPx` reachable from the convex hull) get inFree = false; their outline goes to `boundary`.
+DelaunayMesh buildDelaunay(const OccupancyGrid &grid, double boundaryRadiusPx, std::vector<Ring> *boundary = nullptr);
 
 /// Builds the Delaunay triangulation / Voronoi diagram of the obstacle boundary pixels and prunes it.
 VoronoiResult buildTopology(const CleanGrid &clean, const VoronoiParams &p);

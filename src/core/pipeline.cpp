@@ -22,7 +22,7 @@ PipelineResult runPipeline(const OccupancyGrid &grid, const Params &params, Buil
     {
         // 4. Rooms: alpha shapes with alpha = R^2.
         ScopedTimer t(ctx, "rooms");
-        res.rooms = findRooms(res.voronoi, grid.meta, params.rooms);
+        res.rooms = findRooms(res.clean, res.voronoi, params.voronoi, params.rooms);
     }
     {
         // 5. Areas and passages: the Area Graph.

@@ -6,8 +6,10 @@
 #include "mesh_util.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 namespace ag {
@@ -88,6 +90,67 @@ std::vector<double> findNecks(const DelaunayMesh &m, std::vector<MeshEdge> edges
     return necks;
 }
 
+/// The building structure: the map without clutter. Clutter is a compact obstacle blob (furniture, bins,
+/// pillars): small and not elongated. Walls, even short stubs between two doors, are long and thin.
+OccupancyGrid structureGrid(const OccupancyGrid &g, double maxAreaPx, double minElongation) {
+    const int w = g.meta.width;
+    const int h = g.meta.height;
+    OccupancyGrid out = g;
+    if (w == 0 || h == 0 || maxAreaPx <= 0) {
+        return out;
+    }
+    cv::Mat occ(h, w, CV_8U);
+    for (int r = 0; r < h; ++r) {
+        auto *row = occ.ptr<uint8_t>(r);
+        for (int c = 0; c < w; ++c) {
+            row[c] = g.at(c, r) == Cell::kFree ? 0 : 255;
+        }
+    }
+    cv::Mat labels;
+    cv::Mat stats;
+    cv::Mat centroids;
+    const int n = cv::connectedComponentsWithStats(occ, labels, stats, centroids, 8, CV_32S);
+    // Second moments per component give its elongation (ratio of principal axes).
+    std::vector<std::array<double, 3>> mom(static_cast<size_t>(n), {0, 0, 0});
+    for (int r = 0; r < h; ++r) {
+        const auto *lr = labels.ptr<int32_t>(r);
+        for (int c = 0; c < w; ++c) {
+            const int l = lr[c];
+            if (l > 0) {
+                const double dx = c - centroids.at<double>(l, 0);
+                const double dy = r - centroids.at<double>(l, 1);
+                mom[l][0] += dx * dx;
+                mom[l][1] += dy * dy;
+                mom[l][2] += dx * dy;
+            }
+        }
+    }
+    std::vector<char> clutter(static_cast<size_t>(n), 0);
+    for (int l = 1; l < n; ++l) {
+        const double area = stats.at<int>(l, cv::CC_STAT_AREA);
+        if (area > maxAreaPx) {
+            continue;
+        }
+        const double a = mom[l][0] / area + 1.0 / 12;
+        const double b = mom[l][1] / area + 1.0 / 12;
+        const double cxy = mom[l][2] / area;
+        const double tr = a + b;
+        const double disc = std::sqrt(std::max(0.0, (a - b) * (a - b) / 4 + cxy * cxy));
+        const double l1 = tr / 2 + disc;
+        const double l2 = std::max(tr / 2 - disc, 1e-9);
+        clutter[l] = std::sqrt(l1 / l2) < minElongation ? 1 : 0;
+    }
+    for (int r = 0; r < h; ++r) {
+        const auto *lr = labels.ptr<int32_t>(r);
+        for (int c = 0; c < w; ++c) {
+            if (clutter[lr[c]]) {
+                out.cells[static_cast<size_t>(r) * w + c] = Cell::kFree;
+            }
+        }
+    }
+    return out;
+}
+
 std::string fmt(double v, int prec = 2) {
     std::ostringstream os;
     os.setf(std::ios::fixed);
@@ -98,10 +161,13 @@ std::string fmt(double v, int prec = 2) {
 
 } // namespace
 
-RoomSet findRooms(const VoronoiResult &vor, const MapMeta &meta, const RoomParams &p) {
+RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const VoronoiParams &vp, const RoomParams &p) {
     RoomSet rs;
-    const DelaunayMesh &m = vor.mesh;
+    const MapMeta &meta = clean.grid.meta;
     const double pxPerM = 1.0 / meta.resolutionM;
+    const OccupancyGrid structure =
+        structureGrid(clean.grid, p.clutterMaxAreaM2 * pxPerM * pxPerM, p.wallMinElongation);
+    const DelaunayMesh m = buildDelaunay(structure, vp.boundaryAlphaM * pxPerM);
     const double minAreaPx = p.minRoomAreaM2 * pxPerM * pxPerM;
     auto edges = innerEdges(m);
 
@@ -163,7 +229,7 @@ RoomSet findRooms(const VoronoiResult &vor, const MapMeta &meta, const RoomParam
         }
     }
     std::vector<int32_t> roomOfRoot(m.faces.size(), -1);
-    rs.faceRoom.assign(m.faces.size(), -1);
+    std::vector<int32_t> faceRoom(m.faces.size(), -1);
     for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
         if (!m.faces[fi].inFree || m.faces[fi].radiusPx <= R) {
             continue;
@@ -180,12 +246,38 @@ RoomSet findRooms(const VoronoiResult &vor, const MapMeta &meta, const RoomParam
             rs.rooms.push_back(room);
         }
         const int32_t id = roomOfRoot[root];
-        rs.faceRoom[fi] = id;
+        faceRoom[fi] = id;
         rs.rooms[id].maxClearancePx = std::max(rs.rooms[id].maxClearancePx, m.faces[fi].radiusPx);
     }
-    auto rings = mesh::traceLabelRings(m, rs.faceRoom, static_cast<int32_t>(rs.rooms.size()));
+    auto rings = mesh::traceLabelRings(m, faceRoom, static_cast<int32_t>(rs.rooms.size()));
     for (size_t r = 0; r < rs.rooms.size(); ++r) {
         rs.rooms[r].outlines = std::move(rings[r]);
+    }
+
+    // Transfer to the full map's faces: a face belongs to the room its Voronoi vertex lies in.
+    const int w = meta.width;
+    const int h = meta.height;
+    cv::Mat img(h, w, CV_32S, cv::Scalar(-1));
+    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+        if (faceRoom[fi] < 0) {
+            continue;
+        }
+        cv::Point pts[3];
+        for (int k = 0; k < 3; ++k) {
+            const Point2 s = m.sites[m.faces[fi].v[k]];
+            pts[k] = cv::Point(static_cast<int>(std::lround(s.x - 0.5)), static_cast<int>(std::lround(s.y - 0.5)));
+        }
+        cv::fillConvexPoly(img, pts, 3, cv::Scalar(faceRoom[fi]), cv::LINE_4);
+    }
+    const DelaunayMesh &full = vor.mesh;
+    rs.faceRoom.assign(full.faces.size(), -1);
+    for (size_t fi = 0; fi < full.faces.size(); ++fi) {
+        const auto &f = full.faces[fi];
+        const int c = static_cast<int>(std::floor(f.circumcenter.x));
+        const int r = static_cast<int>(std::floor(f.circumcenter.y));
+        if (f.inFree && c >= 0 && r >= 0 && c < w && r < h) {
+            rs.faceRoom[fi] = img.at<int32_t>(r, c);
+        }
     }
     return rs;
 }

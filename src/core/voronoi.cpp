@@ -153,10 +153,9 @@ std::vector<std::pair<cgal::CPoint, int32_t>> collectSites(const OccupancyGrid &
     return pts;
 }
 
-DelaunayMesh buildMesh(const OccupancyGrid &g, long &nSites) {
+DelaunayMesh buildMesh(const OccupancyGrid &g) {
     DelaunayMesh m;
     auto pts = collectSites(g);
-    nSites = static_cast<long>(pts.size());
     m.sites.resize(pts.size());
     for (const auto &[p, id] : pts) {
         m.sites[id] = {p.x(), p.y()};
@@ -320,25 +319,31 @@ void joinDegreeTwo(ChainGraph &g) {
 
 } // namespace
 
+DelaunayMesh buildDelaunay(const OccupancyGrid &grid, double boundaryRadiusPx, std::vector<Ring> *boundary) {
+    DelaunayMesh m = buildMesh(grid);
+    const auto outside = outsideFaces(m, boundaryRadiusPx);
+    if (boundary != nullptr) {
+        *boundary = mesh::traceRings(m, [&](int32_t f) { return !outside[f]; });
+    }
+    for (size_t fi = 0; fi < m.faces.size(); ++fi) {
+        m.faces[fi].inFree = m.faces[fi].inFree && !outside[fi];
+    }
+    return m;
+}
+
 VoronoiResult buildTopology(const CleanGrid &clean, const VoronoiParams &p) {
     VoronoiResult res;
     const OccupancyGrid &grid = clean.grid;
     res.graph.meta = grid.meta;
     const double pxPerM = 1.0 / grid.meta.resolutionM;
-    res.mesh = buildMesh(grid, res.stats.sites);
+    res.mesh = buildDelaunay(grid, p.boundaryAlphaM * pxPerM, &res.boundary);
     DelaunayMesh &m = res.mesh;
+    res.stats.sites = static_cast<long>(m.sites.size());
     const auto nf = static_cast<int32_t>(m.faces.size());
     res.faceEdge.assign(m.faces.size(), -1);
     res.stats.rawVertices = nf;
     if (nf == 0) {
         return res;
-    }
-
-    // Boundary of the mapped region: faces outside it carry no Voronoi vertices.
-    const auto outside = outsideFaces(m, p.boundaryAlphaM * pxPerM);
-    res.boundary = mesh::traceRings(m, [&](int32_t f) { return !outside[f]; });
-    for (int32_t fi = 0; fi < nf; ++fi) {
-        m.faces[fi].inFree = m.faces[fi].inFree && !outside[fi];
     }
 
     // Voronoi edges; keep those with enough clearance between kept vertices.

@@ -189,6 +189,8 @@ void runCommand(const RunOptions &opt) {
     // HOOK(export): exports
 
     // HOOK(report): report.html
+    // Written last, so it finds every figure; rebuilt any time by `areagraph report DIR`.
+    st.writeFile("report.html", report::runReportHtml(st.doc, report::scanFigures(st.outDir)));
 
     if (st.score) {
         std::cout << scoreText(*st.score);

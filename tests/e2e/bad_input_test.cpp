@@ -349,7 +349,8 @@ TEST(BadInputCatalogue, HasAtLeastTwentyFiveCases) {
 // --- plan queries (issue 4); skipped while `areagraph plan` does not exist yet.
 
 bool planAvailable() {
-    return runCli({"plan", "--help"}).code == 0;
+    const CliResult r = runCli({"plan", "--help"});
+    return r.code == 0 && r.out.find("--from") != std::string::npos;
 }
 
 TEST(BadInputPlan, StartOutsideTheMap) {

@@ -49,6 +49,13 @@ ag_add_test(render_golden_tests golden
   golden/golden_test.cpp
   LIBS ag_render)
 
+# --- reports, sweeps, galleries (issue 5): fixtures, fake job runner, real sweeps; headless Chromium ---
+ag_add_test(report_e2e_tests e2e
+  e2e/sweep_test.cpp
+  LIBS ag_report)
+add_dependencies(report_e2e_tests areagraph)
+add_subdirectory(browser)
+
 if(AG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

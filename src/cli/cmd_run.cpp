@@ -21,6 +21,7 @@
 #include "ag/result_json.hpp"
 #include "commands.hpp"
 // HOOK-INCLUDES: other parts add their headers below this line.
+#include "ag/report/report.hpp"
 
 #include <chrono>
 #include <cmath>

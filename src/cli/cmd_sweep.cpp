@@ -1,5 +1,165 @@
-// areagraph sweep / gallery (issue 5). Not yet implemented.
+// areagraph sweep / gallery / report (issue 5): argument parsing only; the work is in ag_report.
+#include "ag/errors.hpp"
+#include "ag/fs_util.hpp"
+#include "ag/report/gallery.hpp"
+#include "ag/report/report.hpp"
+#include "ag/report/sweep.hpp"
 #include "commands.hpp"
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
 namespace ag::cli {
-void registerSweep(CLI::App &) {}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SweepCliOptions {
+    std::vector<std::string> maps;
+    std::vector<std::string> params;
+    int jobs = 0; ///< 0 = number of cores
+    std::string gtDir;
+    std::string outDir = "sweep";
+    std::string shard = "1/1";
+    bool resume = false;
+    std::string config;
+    std::vector<std::string> sets;
+};
+
+std::string selfExe() {
+    std::error_code ec;
+    const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string("/proc/self/exe") : p.string();
+}
+
+void sweepCommand(const SweepCliOptions &o) {
+    std::vector<report::SweepParam> params;
+    for (const std::string &spec : o.params) {
+        params.push_back(report::parseSweepParam(spec));
+    }
+    report::checkSweepParams(params);
+    for (const std::string &kv : o.sets) {
+        if (kv.find('=') == std::string::npos || kv.front() == '=') {
+            throw UsageError("--set '" + kv + "': expected KEY=VALUE");
+        }
+    }
+    if (o.jobs < 0) {
+        throw UsageError("-j " + std::to_string(o.jobs) + ": must be >= 1");
+    }
+    report::SweepOptions opt;
+    opt.exe = selfExe();
+    opt.outDir = o.outDir;
+    while (opt.outDir.size() > 1 && opt.outDir.back() == '/') {
+        opt.outDir.pop_back();
+    }
+    opt.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    opt.resume = o.resume;
+    opt.shard = report::parseShard(o.shard);
+    if (!o.config.empty()) {
+        opt.extraArgs.insert(opt.extraArgs.end(), {"--config", o.config});
+    }
+    for (const std::string &kv : o.sets) {
+        opt.extraArgs.insert(opt.extraArgs.end(), {"--set", kv});
+    }
+    opt.progressBar = isatty(STDERR_FILENO) != 0;
+    opt.out = [bar = opt.progressBar](const std::string &s) {
+        if (bar) {
+            std::cerr << s << std::flush; // progress lines carry their own \r / \n
+        } else {
+            std::cerr << s << '\n';
+        }
+    };
+    if (opt.progressBar) {
+        opt.out = [](const std::string &s) { std::cerr << s << (s.empty() || s[0] == '\r' ? "" : "\n") << std::flush; };
+    }
+    const report::SweepSummary sum = report::runSweep(o.maps, params, o.gtDir, opt);
+    std::cerr << "sweep: " << sum.ok << " ok, " << sum.failed << " failed";
+    if (sum.skipped) {
+        std::cerr << " (" << sum.skipped << " skipped by --resume)";
+    }
+    std::cerr << "; wrote " << opt.outDir << "/index.html, results.csv, results.json\n";
+    if (sum.failed > 0) {
+        // The exit code of the first failed job tells a scheduler what went wrong; a crash counts as internal.
+        const int code = sum.firstFailedExit >= 2 && sum.firstFailedExit <= 7 ? sum.firstFailedExit : 1;
+        throw Error(static_cast<ExitCode>(code),
+                    "sweep: " + std::to_string(sum.failed) + " of " + std::to_string(sum.total) +
+                        " jobs failed (first: " + sum.firstFailure + "); see " + opt.outDir + "/results.csv");
+    }
+}
+
+/// The common parent folder of several folders (lexically, after making them absolute).
+std::string commonParent(const std::vector<std::string> &dirs) {
+    fs::path common = fs::absolute(dirs.front()).lexically_normal().parent_path();
+    for (const std::string &d : dirs) {
+        const fs::path p = fs::absolute(d).lexically_normal();
+        fs::path c;
+        auto a = common.begin();
+        auto b = p.begin();
+        for (; a != common.end() && b != p.end() && *a == *b; ++a, ++b) {
+            c /= *a;
+        }
+        common = c;
+    }
+    return common.empty() ? "." : common.string();
+}
+
+} // namespace
+
+void registerSweep(CLI::App &app) {
+    auto o = std::make_shared<SweepCliOptions>();
+    CLI::App *cmd = app.add_subcommand(
+        "sweep", "Run `areagraph run` over the cartesian product of parameter values on every MAP, in parallel; "
+                 "write results.csv, results.json and an index.html gallery into DIR");
+    cmd->add_option("MAP", o->maps, "maps (ROS YAML or PGM/PNG)")->required();
+    cmd->add_option("--param", o->params,
+                    "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included); repeatable, one axis each");
+    cmd->add_option("-j,--jobs", o->jobs, "jobs run in parallel (default: number of cores)");
+    cmd->add_option("--gt", o->gtDir, "folder with NAME_gt.png ground truth for map NAME (scores per job)");
+    cmd->add_option("-o,--out", o->outDir, "output folder (default: sweep); one sub-folder per job");
+    cmd->add_option("--shard", o->shard, "run only the K-th of N slices of the job list, K/N (default 1/1)");
+    cmd->add_flag("--resume", o->resume, "skip jobs whose folder holds a completed job.json (status ok)");
+    cmd->add_option("--config", o->config, "YAML configuration passed to every job");
+    cmd->add_option("--set", o->sets, "KEY=VALUE passed to every job (not swept); repeatable");
+    cmd->callback([o]() { sweepCommand(*o); });
+
+    auto dirs = std::make_shared<std::vector<std::string>>();
+    auto out = std::make_shared<std::string>();
+    CLI::App *gal = app.add_subcommand(
+        "gallery", "Merge sweep (shard) folders into one results.csv, results.json and index.html, from their "
+                   "results.json files (nothing is re-run)");
+    gal->add_option("DIR", *dirs, "sweep output folders")->required();
+    gal->add_option("-o,--out", *out,
+                    "where to write the merged gallery (default: DIR if one, else their common "
+                    "parent folder)");
+    gal->callback([dirs, out]() {
+        const std::string target = !out->empty() ? *out : dirs->size() == 1 ? dirs->front() : commonParent(*dirs);
+        const nlohmann::json merged = report::mergeSweeps(*dirs, target);
+        report::writeSweepOutputs(merged, target);
+        int ok = 0;
+        int failed = 0;
+        for (const auto &row : merged["jobs"]) {
+            ok += row.value("status", "") == "ok" ? 1 : 0;
+            failed += row.value("status", "") == "failed" ? 1 : 0;
+        }
+        std::cerr << "gallery: " << merged["jobs"].size() << " jobs (" << ok << " ok, " << failed << " failed) from "
+                  << dirs->size() << " folder(s); wrote " << target << "/index.html, results.csv, results.json\n";
+    });
+
+    auto runDirs = std::make_shared<std::vector<std::string>>();
+    CLI::App *rep = app.add_subcommand("report", "Rebuild report.html of run folders from their areagraph.json");
+    rep->add_option("DIR", *runDirs, "folders written by `areagraph run`")->required();
+    rep->callback([runDirs]() {
+        for (const std::string &d : *runDirs) {
+            report::writeRunReport(d);
+            std::cerr << "report: wrote " << d << "/report.html\n";
+        }
+    });
+}
+
 } // namespace ag::cli

@@ -1,3 +1,12 @@
-# ag_report: filled in by its issue; an interface target until then.
-add_library(ag_report INTERFACE)
-target_link_libraries(ag_report INTERFACE ag_core)
+# ag_report: per-run report.html, sweeps (job planning + process runner), results table and gallery (issue 5).
+add_library(ag_report STATIC
+  html_util.cpp
+  report_html.cpp
+  sweep.cpp
+  gallery.cpp
+  thumbnail.cpp)
+target_include_directories(ag_report PUBLIC ${AG_SOURCE_DIR}/include)
+find_package(Threads REQUIRED)
+target_link_libraries(ag_report
+  PUBLIC ag_core nlohmann_json::nlohmann_json
+  PRIVATE ag_warnings ag_opencv Threads::Threads)

@@ -1,0 +1,37 @@
+#pragma once
+/// @file report.hpp
+/// The per-run `report.html` (issue 5): one self-contained page generated from the `areagraph.json`
+/// document and the figure files found next to it, so it can be rebuilt from files at any time.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace ag::report {
+
+/// Figure files of one run folder, as paths relative to that folder ("" = absent).
+struct FigureFiles {
+    std::string figurePng;           ///< figure.png
+    std::string figureSvg;           ///< figure.svg
+    std::string figurePdf;           ///< figure.pdf
+    std::string overviewPng;         ///< overview.png
+    std::vector<std::string> layers; ///< layer names with a layers/NAME.png, in drawing order
+};
+
+/// The layer names of issue 3 in drawing order (map first, scalebar last).
+const std::vector<std::string> &layerOrder();
+
+/// Lists the figure files present in `runDir`. Unknown layer PNGs are appended in name order.
+FigureFiles scanFigures(const std::string &runDir);
+
+/// Builds report.html from an areagraph.json document (result_json.hpp layout) and the figure files.
+/// Missing optional sections (scores, plans, figures) are left out; never throws on a partial document.
+/// @param[in] doc   the areagraph.json document
+/// @param[in] figs  figure files relative to the folder the report is written into
+/// @return the complete HTML page (inline CSS and JS, no network access)
+std::string runReportHtml(const nlohmann::json &doc, const FigureFiles &figs);
+
+/// Reads `runDir`/areagraph.json, scans the figures and writes `runDir`/report.html atomically.
+/// @throws InputError if areagraph.json is missing or not JSON; OutputError if report.html cannot be written.
+void writeRunReport(const std::string &runDir);
+
+} // namespace ag::report

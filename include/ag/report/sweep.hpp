@@ -1,0 +1,107 @@
+#pragma once
+/// @file sweep.hpp
+/// Parameter sweeps (issue 5): the cartesian product of parameter values over maps, each job run as its own
+/// `areagraph run` process in its own folder, results collected into results.json / results.csv / index.html.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ag::report {
+
+/// One swept parameter: a dotted key of the parameter table and its values as text.
+struct SweepParam {
+    std::string key;
+    std::vector<std::string> values;
+    bool operator==(const SweepParam &) const = default;
+};
+
+/// Parses `KEY=V1,V2,...` or `KEY=START:STOP:STEP` (STOP included when it lies on the grid, within 1e-9 STEP).
+/// Does not check the key; see checkSweepParam.
+/// @throws UsageError naming the spec on bad syntax, an empty value, a non-positive/misdirected step or
+///         more than 10000 values.
+SweepParam parseSweepParam(const std::string &spec);
+
+/// Checks key and every value with ag::setParam on a copy of default Params.
+/// @throws UsageError naming the key (unknown key, wrong type, out of range) or a key given twice.
+void checkSweepParams(const std::vector<SweepParam> &params);
+
+/// `--shard K/N`: run the K-th (1-based) of N slices.
+struct Shard {
+    int index = 1;
+    int count = 1;
+    bool operator==(const Shard &) const = default;
+};
+
+/// Parses `K/N` with 1 <= K <= N. @throws UsageError naming the value.
+Shard parseShard(const std::string &text);
+
+/// One job of a sweep.
+struct SweepJob {
+    int index = 0;                                           ///< position in the full job order (0-based)
+    std::string id;                                          ///< folder name, stable for map + values
+    std::string mapPath;                                     ///< MAP argument as given
+    std::string mapName;                                     ///< map file stem
+    std::vector<std::pair<std::string, std::string>> values; ///< (key, value) in --param order
+    std::string gtPath;                                      ///< ground truth (GT DIR/NAME_gt.png) or ""
+    bool operator==(const SweepJob &) const = default;
+};
+
+/// The folder name of a job: `<map>__<key>=<value>__...`, characters outside [A-Za-z0-9._=+-] become '_'.
+std::string jobId(const std::string &mapName, const std::vector<std::pair<std::string, std::string>> &values);
+
+/// All jobs, deterministic order: maps in argument order, then the cartesian product with the last --param
+/// varying fastest. Maps with the same stem get a `-2`, `-3`... suffix (argument order).
+/// @param[in] gtDir  folder with NAME_gt.png files, or "" for no ground truth
+std::vector<SweepJob> planJobs(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
+                               const std::string &gtDir);
+
+/// The jobs of one shard: every job whose index % N == K - 1 (round robin, so slices are balanced).
+std::vector<SweepJob> shardJobs(const std::vector<SweepJob> &jobs, const Shard &shard);
+
+/// Options of runSweep.
+struct SweepOptions {
+    std::string exe;                    ///< the `areagraph` binary to run jobs with (the CLI passes /proc/self/exe)
+    std::vector<std::string> extraArgs; ///< appended to every `run` command line
+    std::string outDir = "sweep";
+    int jobs = 1;        ///< parallel jobs [>= 1]
+    bool resume = false; ///< skip jobs whose folder holds a completed job.json with status ok
+    Shard shard;
+    bool progressBar = false; ///< redraw one progress line (a terminal) instead of one log line per job
+    std::function<void(const std::string &)> out; ///< where progress goes (stderr in the CLI); may be empty
+};
+
+/// Counts of a finished sweep.
+struct SweepSummary {
+    int total = 0;   ///< jobs in this shard
+    int ran = 0;     ///< jobs run now
+    int skipped = 0; ///< jobs skipped by --resume
+    int ok = 0;      ///< jobs with status ok (ran or skipped)
+    int failed = 0;
+    int firstFailedExit = 0;  ///< exit code of the first failed job in job order (0 = none)
+    std::string firstFailure; ///< "<job id>: <error>" of that job
+};
+
+/// Runs the jobs of the shard, `opt.jobs` at a time, each as `exe run MAP -o DIR/<id> --set K=V... [--gt GT]`
+/// with stdout/stderr captured into the job folder. After every finished job results.json, results.csv and
+/// index.html in `opt.outDir` are rewritten atomically; each job folder gets a job.json marker.
+/// A failing job (non-zero exit, signal, missing areagraph.json) is recorded and never stops the others.
+/// @throws OutputError if the output folder cannot be written; InputError if a MAP does not exist.
+SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
+                      const std::string &gtDir, const SweepOptions &opt);
+
+/// The results row of a finished job, read from its folder: status, error, counts, timings, scores, alpha.
+/// @param[in] jobDir     the job folder (with areagraph.json when the job succeeded)
+/// @param[in] exitCode   process exit code, or 128 + signal number
+/// @param[in] error      error text (last stderr line) or "" when the process succeeded
+nlohmann::json jobRow(const SweepJob &job, const std::string &jobDir, int exitCode, const std::string &error,
+                      double elapsedS);
+
+/// The row of a job not run (yet): status "pending".
+nlohmann::json pendingRow(const SweepJob &job);
+
+/// The last non-empty line of a text (used for a job's error message from its stderr).
+std::string lastLine(const std::string &text);
+
+} // namespace ag::report

@@ -1,0 +1,145 @@
+#include "html_util.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace ag::report::detail {
+
+std::string esc(const std::string &s) {
+    std::string out;
+    out.reserve(s.size() + 8);
+    for (const char c : s) {
+        switch (c) {
+        case '&':
+            out += "&amp;";
+            break;
+        case '<':
+            out += "&lt;";
+            break;
+        case '>':
+            out += "&gt;";
+            break;
+        case '"':
+            out += "&quot;";
+            break;
+        case '\'':
+            out += "&#39;";
+            break;
+        default:
+            out += c;
+        }
+    }
+    return out;
+}
+
+std::string urlPath(const std::string &relPath) {
+    static const char *kHex = "0123456789ABCDEF";
+    std::string out;
+    for (const char ch : relPath) {
+        const auto c = static_cast<unsigned char>(ch);
+        if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '/' || c == '.' ||
+            c == '-' || c == '_' || c == '~') {
+            out += static_cast<char>(c);
+        } else {
+            out += '%';
+            out += kHex[c >> 4];
+            out += kHex[c & 15];
+        }
+    }
+    return out;
+}
+
+std::string scriptJson(const nlohmann::json &j) {
+    const std::string raw = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    std::string out;
+    out.reserve(raw.size());
+    for (size_t i = 0; i < raw.size(); ++i) {
+        // "<" only occurs inside JSON strings, where the escape \u003c means the same character.
+        if (raw[i] == '<') {
+            out += "\\u003c";
+        } else {
+            out += raw[i];
+        }
+    }
+    return out;
+}
+
+std::string num(double v, int decimals) {
+    if (!std::isfinite(v)) {
+        return "";
+    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return buf;
+}
+
+std::string text(const nlohmann::json &v) {
+    if (v.is_string()) {
+        return v.get<std::string>();
+    }
+    if (v.is_boolean()) {
+        return v.get<bool>() ? "true" : "false";
+    }
+    if (v.is_number_integer()) {
+        return std::to_string(v.get<long long>());
+    }
+    if (v.is_number()) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
+        return buf;
+    }
+    if (v.is_null()) {
+        return "";
+    }
+    return v.dump();
+}
+
+const nlohmann::json &field(const nlohmann::json &j, const std::string &key) {
+    static const nlohmann::json kNull;
+    if (!j.is_object()) {
+        return kNull;
+    }
+    const auto it = j.find(key);
+    return it == j.end() ? kNull : *it;
+}
+
+const char *baseCss() {
+    return R"CSS(
+:root { --fg:#1d2433; --muted:#5b6577; --line:#d5dae3; --bg:#ffffff; --panel:#f4f6f9; --accent:#1f6feb;
+        --bad:#b42318; --badbg:#fdecea; --good:#1a7f37; }
+* { box-sizing: border-box; }
+body { font: 14px/1.45 "DejaVu Sans", "Helvetica Neue", Arial, sans-serif; color: var(--fg); background: var(--bg);
+       margin: 0; padding: 18px 24px 40px; }
+h1 { font-size: 22px; margin: 0 0 4px; }
+h2 { font-size: 17px; margin: 26px 0 8px; border-bottom: 1px solid var(--line); padding-bottom: 4px; }
+h3 { font-size: 15px; margin: 16px 0 6px; }
+.muted { color: var(--muted); }
+table.t { border-collapse: collapse; margin: 4px 0 10px; }
+table.t th, table.t td { border: 1px solid var(--line); padding: 3px 8px; text-align: left; vertical-align: top; }
+table.t th { background: var(--panel); font-weight: 600; }
+table.t td.n { text-align: right; font-variant-numeric: tabular-nums; }
+.cols { display: flex; flex-wrap: wrap; gap: 8px 32px; align-items: flex-start; }
+.err { color: var(--bad); }
+.badge { display: inline-block; padding: 0 6px; border-radius: 8px; font-size: 12px; font-weight: 600; }
+.badge.ok { background: #e6f4ea; color: var(--good); }
+.badge.failed { background: var(--badbg); color: var(--bad); }
+.badge.pending { background: var(--panel); color: var(--muted); }
+a { color: var(--accent); }
+code { background: var(--panel); padding: 0 3px; border-radius: 3px; }
+)CSS";
+}
+
+std::string relativePath(const std::string &path, const std::string &base) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
+    const fs::path b = fs::weakly_canonical(fs::absolute(base, ec), ec);
+    fs::path rel = p.lexically_relative(b);
+    if (rel.empty()) {
+        return path;
+    }
+    return rel.generic_string();
+}
+
+} // namespace ag::report::detail

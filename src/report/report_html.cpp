@@ -1,0 +1,491 @@
+// report.html: the per-run page, generated from areagraph.json (+ the figure files next to it).
+#include "ag/errors.hpp"
+#include "ag/fs_util.hpp"
+#include "ag/params.hpp"
+#include "ag/report/report.hpp"
+#include "html_util.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace ag::report {
+
+namespace {
+
+namespace fs = std::filesystem;
+using detail::esc;
+using detail::field;
+using detail::num;
+using detail::text;
+using detail::urlPath;
+using nlohmann::json;
+
+double numOr(const json &v, double fallback) {
+    return v.is_number() ? v.get<double>() : fallback;
+}
+
+// Layers shown when the page opens; the rest are one click away. Chosen so the first view reads like the
+// paper's figure (map, areas, passages) instead of every debug layer at once.
+const std::set<std::string> kDefaultOn = {"map",   "topology", "areas",  "passages", "passage-graph",
+                                          "paths", "labels",   "legend", "scalebar"};
+
+// Stage order of the pipeline (timings are stored as an object, which sorts keys alphabetically).
+int stageRank(const std::string &stage) {
+    static const std::vector<std::string> kOrder = {"load_map", "load",  "preprocess", "voronoi", "topology",
+                                                    "prune",    "rooms", "alpha",      "areas",   "area_graph",
+                                                    "labels",   "plan",  "render",     "figures", "export"};
+    const auto it = std::find(kOrder.begin(), kOrder.end(), stage);
+    return it == kOrder.end() ? static_cast<int>(kOrder.size()) : static_cast<int>(it - kOrder.begin());
+}
+
+void row(std::ostringstream &o, const std::string &k, const std::string &v, bool numeric = false) {
+    o << "<tr><th>" << esc(k) << "</th><td" << (numeric ? " class=\"n\"" : "") << ">" << esc(v) << "</td></tr>\n";
+}
+
+std::string metres(const json &v, int decimals, const std::string &unit) {
+    return v.is_number() ? num(v.get<double>(), decimals) + " " + unit : "";
+}
+
+void figuresSection(std::ostringstream &o, const FigureFiles &figs) {
+    o << "<h2 id=\"figures\">Figures</h2>\n";
+    std::vector<std::pair<std::string, std::string>> links; // (label, file)
+    for (const auto &[label, file] :
+         std::vector<std::pair<std::string, std::string>>{{"figure.png", figs.figurePng},
+                                                          {"figure.svg (Inkscape layers)", figs.figureSvg},
+                                                          {"figure.pdf", figs.figurePdf},
+                                                          {"overview.png", figs.overviewPng}}) {
+        if (!file.empty()) {
+            links.emplace_back(label, file);
+        }
+    }
+    if (!links.empty()) {
+        o << "<p>Open: ";
+        for (size_t i = 0; i < links.size(); ++i) {
+            o << (i ? " · " : "") << "<a href=\"" << urlPath(links[i].second) << "\">" << esc(links[i].first) << "</a>";
+        }
+        o << "</p>\n";
+    }
+    if (!figs.layers.empty()) {
+        o << "<div class=\"layerbar\" id=\"layer-controls\"><b>Layers:</b>\n";
+        for (const std::string &l : figs.layers) {
+            o << "<label><input type=\"checkbox\" value=\"" << esc(l) << "\"" << (kDefaultOn.count(l) ? " checked" : "")
+              << "> " << esc(l) << "</label>\n";
+        }
+        o << "<button type=\"button\" id=\"layers-all\">all</button><button type=\"button\" id=\"layers-none\">none"
+             "</button></div>\n<div class=\"stack\" id=\"layer-stack\">\n";
+        for (const std::string &l : figs.layers) {
+            o << "<img id=\"L-" << esc(l) << "\" src=\"" << urlPath("layers/" + l + ".png") << "\" alt=\"layer "
+              << esc(l) << "\"" << (kDefaultOn.count(l) ? "" : " style=\"visibility:hidden\"") << ">\n";
+        }
+        o << "</div>\n";
+    } else if (!figs.figurePng.empty() || !figs.overviewPng.empty()) {
+        const std::string f = figs.figurePng.empty() ? figs.overviewPng : figs.figurePng;
+        o << "<p class=\"muted\">No per-layer images (layers/NAME.png) in this folder.</p>\n<a href=\"" << urlPath(f)
+          << "\"><img class=\"fig\" src=\"" << urlPath(f) << "\" alt=\"figure\"></a>\n";
+    } else {
+        o << "<p class=\"muted\">No figures were written for this run.</p>\n";
+    }
+}
+
+void mapSection(std::ostringstream &o, const json &doc) {
+    const json &m = field(doc, "map");
+    const json &c = field(doc, "counts");
+    o << "<div><h3>Map</h3><table class=\"t\">\n";
+    row(o, "name", text(field(m, "name")));
+    row(o, "source",
+        field(m, "source").is_string() && !field(m, "source").get<std::string>().empty()
+            ? field(m, "source").get<std::string>()
+            : "(embedded default map)");
+    const double w = numOr(field(m, "width"), 0.0);
+    const double h = numOr(field(m, "height"), 0.0);
+    const double res = numOr(field(m, "resolution"), 0.0);
+    row(o, "size", num(w, 0) + " × " + num(h, 0) + " cells (" + num(w * h / 1e6, 2) + " MP)");
+    row(o, "resolution", num(res, 4) + " m/cell");
+    row(o, "extent", num(w * res, 2) + " × " + num(h * res, 2) + " m");
+    const json &org = field(m, "origin");
+    if (org.is_array() && org.size() >= 2) {
+        row(o, "origin",
+            "(" + text(org[0]) + ", " + text(org[1]) + ") m" +
+                (org.size() > 2 ? ", yaw " + text(org[2]) + " rad" : ""));
+    }
+    if (field(c, "free_cells").is_number()) {
+        row(o, "free space",
+            text(field(c, "free_cells")) + " cells (" + num(numOr(field(c, "free_cells"), 0.0) * res * res, 1) +
+                " m²)");
+    }
+    o << "</table></div>\n";
+}
+
+void alphaSection(std::ostringstream &o, const json &doc) {
+    const json &a = field(field(doc, "params"), "alpha");
+    const double res = numOr(field(field(doc, "map"), "resolution"), 0.0);
+    o << "<div><h3>α (room alpha shapes)</h3><table class=\"t\">\n";
+    row(o, "R", metres(field(a, "radius_m"), 3, "m") + " = " + metres(field(a, "radius_px"), 2, "px"));
+    row(o, "α = R²", metres(field(a, "alpha_px2"), 2, "px²"));
+    row(o, "chosen by", text(field(a, "source")));
+    row(o, "why", text(field(a, "reason")));
+    const json &necks = field(a, "neck_clearances_px");
+    if (necks.is_array() && !necks.empty()) {
+        std::string s;
+        for (size_t i = 0; i < necks.size() && i < 40; ++i) {
+            s += (i ? ", " : "") + num(2.0 * numOr(necks[i], 0.0) * res, 2);
+        }
+        if (necks.size() > 40) {
+            s += ", … (" + std::to_string(necks.size()) + " in all)";
+        }
+        row(o, "door-like necks (width, m)", s);
+    }
+    o << "</table></div>\n";
+}
+
+void countsSection(std::ostringstream &o, const json &doc) {
+    const json &c = field(doc, "counts");
+    o << "<div><h3>Counts</h3><table class=\"t\">\n<tr><th></th><th>before pruning</th><th>after pruning</th>"
+         "<th>Topology Graph</th></tr>\n";
+    o << "<tr><th>Voronoi vertices</th><td class=\"n\">" << text(field(c, "voronoi_raw_vertices"))
+      << "</td><td class=\"n\">" << text(field(c, "voronoi_kept_vertices")) << "</td><td class=\"n\">"
+      << text(field(c, "topology_vertices")) << "</td></tr>\n";
+    o << "<tr><th>Voronoi edges</th><td class=\"n\">" << text(field(c, "voronoi_raw_edges")) << "</td><td class=\"n\">"
+      << text(field(c, "voronoi_kept_edges")) << "</td><td class=\"n\">" << text(field(c, "topology_edges"))
+      << "</td></tr>\n</table>\n<table class=\"t\">\n";
+    const std::vector<std::pair<std::string, std::string>> keys = {{"voronoi_sites", "obstacle sites"},
+                                                                   {"dead_ends_removed", "dead ends removed"},
+                                                                   {"vertices_merged", "vertices merged"},
+                                                                   {"specks_removed", "noise specks removed"},
+                                                                   {"rooms", "alpha-shape rooms"},
+                                                                   {"areas", "areas"},
+                                                                   {"room_areas", "room areas"},
+                                                                   {"corridor_areas", "corridor areas"},
+                                                                   {"passages", "passages"}};
+    std::set<std::string> shown = {"voronoi_raw_vertices", "voronoi_kept_vertices", "topology_vertices",
+                                   "voronoi_raw_edges",    "voronoi_kept_edges",    "topology_edges",
+                                   "free_cells",           "obstacle_cells",        "cells_cleared"};
+    for (const auto &[k, label] : keys) {
+        if (c.contains(k)) {
+            row(o, label, text(c[k]), true);
+            shown.insert(k);
+        }
+    }
+    if (c.is_object()) {
+        for (const auto &[k, v] : c.items()) {
+            if (!shown.count(k)) {
+                row(o, k, text(v), true);
+            }
+        }
+    }
+    o << "</table></div>\n";
+}
+
+void timingSection(std::ostringstream &o, const json &doc) {
+    const json &t = field(doc, "timings");
+    if (!t.is_object() || t.empty()) {
+        return;
+    }
+    std::vector<std::pair<std::string, double>> stages;
+    for (const auto &[k, v] : t.items()) {
+        if (k != "total" && v.is_number()) {
+            stages.emplace_back(k, v.get<double>());
+        }
+    }
+    std::stable_sort(stages.begin(), stages.end(),
+                     [](const auto &a, const auto &b) { return stageRank(a.first) < stageRank(b.first); });
+    double total = numOr(field(t, "total"), 0.0);
+    if (total <= 0.0) {
+        for (const auto &s : stages) {
+            total += s.second;
+        }
+    }
+    o << "<div><h3>Stage timings</h3><table class=\"t\" id=\"timings\">\n<tr><th>stage</th><th>ms</th><th>share"
+         "</th></tr>\n";
+    for (const auto &[stage, ms] : stages) {
+        const double share = total > 0.0 ? ms / total : 0.0;
+        o << "<tr><td>" << esc(stage) << "</td><td class=\"n\">" << num(ms, 1) << "</td><td><span class=\"bar\" "
+          << "style=\"width:" << num(std::clamp(share, 0.0, 1.0) * 160.0, 0) << "px\"></span> " << num(share * 100, 0)
+          << " %</td></tr>\n";
+    }
+    o << "<tr><th>total</th><th class=\"n\">" << num(total, 1) << "</th><th></th></tr>\n</table></div>\n";
+}
+
+void scoresSection(std::ostringstream &o, const json &doc) {
+    const json &s = field(doc, "scores");
+    if (!s.is_object()) {
+        return;
+    }
+    o << "<div><h3>Ground-truth scores</h3><table class=\"t\" id=\"scores\">\n<tr><th></th><th>recall</th>"
+         "<th>precision</th></tr>\n";
+    o << "<tr><th>per room</th><td class=\"n\">" << num(numOr(field(s, "recall_per_room"), NAN), 4)
+      << "</td><td class=\"n\">" << num(numOr(field(s, "precision_per_room"), NAN), 4) << "</td></tr>\n";
+    o << "<tr><th>pixel-weighted</th><td class=\"n\">" << num(numOr(field(s, "recall_pixel"), NAN), 4)
+      << "</td><td class=\"n\">" << num(numOr(field(s, "precision_pixel"), NAN), 4) << "</td></tr>\n</table>\n";
+    o << "<p class=\"muted\">" << text(field(s, "gt_rooms")) << " ground-truth rooms, " << text(field(s, "segments"))
+      << " segments.</p></div>\n";
+}
+
+// Plans are added to the document by the planning step; their exact shape belongs to that step, so they are
+// shown generically: an array of objects becomes a table of its scalar fields.
+void objectTable(std::ostringstream &o, const json &arr) {
+    std::vector<std::string> cols;
+    for (const json &r : arr) {
+        if (!r.is_object()) {
+            continue;
+        }
+        for (const auto &[k, v] : r.items()) {
+            if ((v.is_primitive() ||
+                 (v.is_array() && v.size() <= 8 &&
+                  std::all_of(v.begin(), v.end(), [](const json &e) { return e.is_primitive(); }))) &&
+                std::find(cols.begin(), cols.end(), k) == cols.end()) {
+                cols.push_back(k);
+            }
+        }
+    }
+    o << "<table class=\"t\">\n<tr>";
+    for (const std::string &c : cols) {
+        o << "<th>" << esc(c) << "</th>";
+    }
+    o << "</tr>\n";
+    for (const json &r : arr) {
+        o << "<tr>";
+        for (const std::string &c : cols) {
+            const json &v = field(r, c);
+            if (v.is_array()) {
+                std::string s;
+                for (size_t i = 0; i < v.size(); ++i) {
+                    s += (i ? ", " : "") + text(v[i]);
+                }
+                o << "<td>" << esc(s) << "</td>";
+            } else {
+                o << "<td" << (v.is_number() ? " class=\"n\"" : "") << ">" << esc(text(v)) << "</td>";
+            }
+        }
+        o << "</tr>\n";
+    }
+    o << "</table>\n";
+}
+
+void plansSection(std::ostringstream &o, const json &doc) {
+    for (const char *key : {"plans", "plan", "paths"}) {
+        const json &p = field(doc, key);
+        if (p.is_null()) {
+            continue;
+        }
+        o << "<h2 id=\"plans\">Plans</h2>\n";
+        if (p.is_array()) {
+            objectTable(o, p);
+        } else if (p.is_object()) {
+            std::vector<std::pair<std::string, const json *>> scalars;
+            for (const auto &[k, v] : p.items()) {
+                if (v.is_array() && !v.empty() && v[0].is_object()) {
+                    o << "<h3>" << esc(k) << "</h3>\n";
+                    objectTable(o, v);
+                } else if (v.is_primitive()) {
+                    scalars.emplace_back(k, &v);
+                }
+            }
+            if (!scalars.empty()) {
+                o << "<table class=\"t\">\n";
+                for (const auto &[k, v] : scalars) {
+                    row(o, k, text(*v));
+                }
+                o << "</table>\n";
+            }
+        }
+        return;
+    }
+}
+
+std::string idList(const json &arr) {
+    std::string s;
+    if (arr.is_array()) {
+        for (size_t i = 0; i < arr.size(); ++i) {
+            s += (i ? ", " : "") + text(arr[i]);
+        }
+    }
+    return s;
+}
+
+void areasSection(std::ostringstream &o, const json &doc) {
+    const json &areas = field(doc, "areas");
+    const json &passages = field(doc, "passages");
+    o << "<h2 id=\"areas\">Areas (" << (areas.is_array() ? areas.size() : 0) << ")</h2>\n";
+    if (!areas.is_array() || areas.empty()) {
+        o << "<p class=\"muted\">No areas.</p>\n";
+    } else {
+        double sum = 0.0;
+        o << "<table class=\"t\" id=\"area-table\">\n<tr><th>id</th><th>kind</th><th>area m²</th><th>cells</th>"
+             "<th>neighbours</th><th>passages</th></tr>\n";
+        for (const json &a : areas) {
+            sum += numOr(field(a, "area_m2"), 0.0);
+            o << "<tr><td class=\"n\">" << text(field(a, "id")) << "</td><td>" << esc(text(field(a, "kind")))
+              << "</td><td class=\"n\">" << num(numOr(field(a, "area_m2"), NAN), 2) << "</td><td class=\"n\">"
+              << text(field(a, "cells")) << "</td><td>" << esc(idList(field(a, "neighbours"))) << "</td><td>"
+              << esc(idList(field(a, "passages"))) << "</td></tr>\n";
+        }
+        o << "<tr><th colspan=\"2\">total</th><th class=\"n\">" << num(sum, 2) << "</th><th colspan=\"3\"></th></tr>\n"
+          << "</table>\n";
+    }
+    o << "<h2 id=\"passages\">Passages (" << (passages.is_array() ? passages.size() : 0) << ")</h2>\n";
+    if (!passages.is_array() || passages.empty()) {
+        o << "<p class=\"muted\">No passages.</p>\n";
+        return;
+    }
+    o << "<table class=\"t\">\n<tr><th>id</th><th>areas</th><th>width m</th><th>centre (world, m)</th></tr>\n";
+    for (const json &p : passages) {
+        const json &c = field(p, "center_world");
+        o << "<tr><td class=\"n\">" << text(field(p, "id")) << "</td><td>" << esc(idList(field(p, "areas")))
+          << "</td><td class=\"n\">" << num(numOr(field(p, "width_m"), NAN), 2) << "</td><td>"
+          << (c.is_array() && c.size() == 2 ? "(" + num(numOr(c[0], NAN), 2) + ", " + num(numOr(c[1], NAN), 2) + ")"
+                                            : "")
+          << "</td></tr>\n";
+    }
+    o << "</table>\n";
+}
+
+void paramsSection(std::ostringstream &o, const json &doc) {
+    const json &p = field(doc, "params");
+    if (!p.is_object()) {
+        return;
+    }
+    Params defaults;
+    std::map<std::string, std::string> defText;
+    for (const auto &[k, v] : paramValues(defaults)) {
+        defText[k] = v;
+    }
+    o << "<h2 id=\"params\">Effective parameters</h2>\n<p class=\"muted\">Values that differ from the defaults are "
+         "<b>bold</b>.</p>\n<table class=\"t\" id=\"param-table\">\n<tr><th>key</th><th>value</th><th>default</th>"
+         "</tr>\n";
+    for (const auto &[k, v] : p.items()) {
+        if (k == "alpha") {
+            continue;
+        }
+        const auto it = defText.find(k);
+        bool changed = false;
+        std::string def;
+        if (it != defText.end()) {
+            def = it->second;
+            Params probe;
+            // Compare as the table parses values, so 0.5 and 0.50 are the same value.
+            try {
+                setParam(probe, k, text(v));
+                changed = paramValues(probe) != paramValues(defaults);
+            } catch (const Error &) {
+                changed = true;
+            }
+        }
+        o << "<tr" << (changed ? " class=\"changed\"" : "") << "><td><code>" << esc(k) << "</code></td><td class=\"n\">"
+          << esc(text(v)) << "</td><td class=\"n muted\">" << esc(def) << "</td></tr>\n";
+    }
+    o << "</table>\n";
+}
+
+const char *kReportCss = R"CSS(
+.layerbar { display: flex; flex-wrap: wrap; gap: 4px 14px; align-items: center; margin: 6px 0 8px;
+            padding: 6px 10px; background: var(--panel); border: 1px solid var(--line); border-radius: 6px; }
+.layerbar label { white-space: nowrap; cursor: pointer; }
+.layerbar button { font: inherit; padding: 0 8px; }
+.stack { display: inline-grid; max-width: 100%; border: 1px solid var(--line); background: #fff; }
+.stack img { grid-area: 1 / 1; max-width: 100%; height: auto; display: block; }
+img.fig { max-width: 100%; border: 1px solid var(--line); }
+tr.changed td { font-weight: 700; }
+.bar { display: inline-block; height: 10px; background: var(--accent); vertical-align: middle; border-radius: 2px; }
+nav a { margin-right: 12px; }
+)CSS";
+
+const char *kReportJs = R"JS(
+(function () {
+  var bar = document.getElementById('layer-controls');
+  if (!bar) { return; }
+  var boxes = bar.querySelectorAll('input[type=checkbox]');
+  function apply() {
+    boxes.forEach(function (cb) {
+      var img = document.getElementById('L-' + cb.value);
+      if (img) { img.style.visibility = cb.checked ? 'visible' : 'hidden'; }
+    });
+  }
+  boxes.forEach(function (cb) { cb.addEventListener('change', apply); });
+  function setAll(on) { boxes.forEach(function (cb) { cb.checked = on; }); apply(); }
+  document.getElementById('layers-all').addEventListener('click', function () { setAll(true); });
+  document.getElementById('layers-none').addEventListener('click', function () { setAll(false); });
+  apply();
+})();
+)JS";
+
+} // namespace
+
+const std::vector<std::string> &layerOrder() {
+    static const std::vector<std::string> kLayers = {
+        "map",      "voronoi",       "topology", "boundary", "alpha-rooms", "areas-unmerged", "areas",
+        "passages", "passage-graph", "paths",    "labels",   "legend",      "scalebar"};
+    return kLayers;
+}
+
+FigureFiles scanFigures(const std::string &runDir) {
+    FigureFiles f;
+    std::error_code ec;
+    auto has = [&](const std::string &name) { return fs::is_regular_file(fs::path(runDir) / name, ec); };
+    f.figurePng = has("figure.png") ? "figure.png" : "";
+    f.figureSvg = has("figure.svg") ? "figure.svg" : "";
+    f.figurePdf = has("figure.pdf") ? "figure.pdf" : "";
+    f.overviewPng = has("overview.png") ? "overview.png" : "";
+    std::set<std::string> found;
+    const fs::path layers = fs::path(runDir) / "layers";
+    if (fs::is_directory(layers, ec)) {
+        for (const auto &e : fs::directory_iterator(layers, ec)) {
+            if (e.is_regular_file(ec) && e.path().extension() == ".png") {
+                found.insert(e.path().stem().string());
+            }
+        }
+    }
+    for (const std::string &l : layerOrder()) {
+        if (found.erase(l)) {
+            f.layers.push_back(l);
+        }
+    }
+    f.layers.insert(f.layers.end(), found.begin(), found.end());
+    return f;
+}
+
+std::string runReportHtml(const json &doc, const FigureFiles &figs) {
+    std::ostringstream o;
+    const std::string name = text(field(field(doc, "map"), "name"));
+    o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>areagraph report: "
+      << esc(name) << "</title>\n<style>" << detail::baseCss() << kReportCss << "</style>\n</head>\n<body>\n";
+    o << "<h1>Area Graph report: " << esc(name) << "</h1>\n";
+    const json &c = field(doc, "counts");
+    o << "<p class=\"muted\">" << text(field(c, "areas")) << " areas, " << text(field(c, "passages"))
+      << " passages, α chosen by " << esc(text(field(field(field(doc, "params"), "alpha"), "source")))
+      << ". Generated from <a href=\"areagraph.json\">areagraph.json</a>.</p>\n";
+    o << "<nav><a href=\"#figures\">figures</a><a href=\"#summary\">summary</a>"
+      << (field(doc, "plans").is_null() ? "" : "<a href=\"#plans\">plans</a>")
+      << "<a href=\"#areas\">areas</a><a href=\"#passages\">passages</a><a href=\"#params\">parameters</a></nav>\n";
+    figuresSection(o, figs);
+    o << "<h2 id=\"summary\">Summary</h2>\n<div class=\"cols\">\n";
+    mapSection(o, doc);
+    alphaSection(o, doc);
+    countsSection(o, doc);
+    timingSection(o, doc);
+    scoresSection(o, doc);
+    o << "</div>\n";
+    plansSection(o, doc);
+    areasSection(o, doc);
+    paramsSection(o, doc);
+    o << "<script>" << kReportJs << "</script>\n</body>\n</html>\n";
+    return o.str();
+}
+
+void writeRunReport(const std::string &runDir) {
+    const std::string path = runDir + "/areagraph.json";
+    json doc;
+    try {
+        doc = json::parse(readFile(path));
+    } catch (const json::exception &e) {
+        throw InputError("report: " + path + ": not valid JSON (" + e.what() + ")");
+    }
+    writeFileAtomic(runDir + "/report.html", runReportHtml(doc, scanFigures(runDir)));
+}
+
+} // namespace ag::report

@@ -1,0 +1,646 @@
+// areagraph sweep: job planning, running each job as its own `areagraph run` process, collecting results.
+#include "ag/report/sweep.hpp"
+
+#include "ag/errors.hpp"
+#include "ag/fs_util.hpp"
+#include "ag/params.hpp"
+#include "ag/report/gallery.hpp"
+#include "thumbnail.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <set>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+extern char **environ;
+
+namespace ag::report {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr size_t kMaxValues = 10000;
+constexpr int kThumbW = 360;
+constexpr int kThumbH = 270;
+
+std::string trim(const std::string &s) {
+    const auto b = s.find_first_not_of(" \t");
+    if (b == std::string::npos) {
+        return "";
+    }
+    const auto e = s.find_last_not_of(" \t");
+    return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string &s, char sep) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (true) {
+        const size_t p = s.find(sep, start);
+        out.push_back(trim(s.substr(start, p == std::string::npos ? std::string::npos : p - start)));
+        if (p == std::string::npos) {
+            return out;
+        }
+        start = p + 1;
+    }
+}
+
+bool parseNumber(const std::string &s, double &v) {
+    if (s.empty()) {
+        return false;
+    }
+    char *end = nullptr;
+    errno = 0;
+    v = std::strtod(s.c_str(), &end);
+    return errno == 0 && end == s.c_str() + s.size() && std::isfinite(v);
+}
+
+/// Decimals written in a number's text ("0.25" -> 2, "3" -> 0); -1 when it uses an exponent.
+int decimalsOf(const std::string &s) {
+    if (s.find_first_of("eE") != std::string::npos) {
+        return -1;
+    }
+    const auto dot = s.find('.');
+    return dot == std::string::npos ? 0 : static_cast<int>(s.size() - dot - 1);
+}
+
+std::string formatValue(double v, int decimals) {
+    char buf[64];
+    if (decimals < 0) {
+        std::snprintf(buf, sizeof buf, "%.12g", v);
+    } else {
+        std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    }
+    std::string s = buf;
+    if (s == "-0" || (s.rfind("-0.", 0) == 0 && s.find_first_not_of("-0.") == std::string::npos)) {
+        s.erase(0, 1); // no "-0.0" from rounding
+    }
+    return s;
+}
+
+std::string sanitize(const std::string &s) {
+    std::string out;
+    for (const char c : s) {
+        const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                        c == '_' || c == '=' || c == '+' || c == '-';
+        out += ok ? c : '_';
+    }
+    return out;
+}
+
+std::string mapStem(const std::string &path) {
+    const std::string stem = fs::path(path).stem().string();
+    return stem.empty() ? "map" : stem;
+}
+
+std::string fmtDuration(double s) {
+    if (!std::isfinite(s) || s < 0) {
+        return "--:--";
+    }
+    const long t = std::lround(s);
+    char buf[32];
+    if (t >= 3600) {
+        std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+    } else {
+        std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+    }
+    return buf;
+}
+
+std::string signalName(int sig) {
+    const char *n = strsignal(sig);
+    return n ? n : "unknown signal";
+}
+
+struct Outcome {
+    int exitCode = 0;
+    std::string error;
+    double elapsedS = 0.0;
+};
+
+/// Runs one job as a child process; never throws for a job's own failure.
+Outcome runProcess(const SweepJob &job, const std::string &jobDir, const SweepOptions &opt) {
+    std::vector<std::string> args = {opt.exe, "run", job.mapPath, "-o", jobDir};
+    for (const auto &[k, v] : job.values) {
+        args.push_back("--set");
+        args.push_back(k + "=" + v);
+    }
+    if (!job.gtPath.empty()) {
+        args.push_back("--gt");
+        args.push_back(job.gtPath);
+    }
+    args.insert(args.end(), opt.extraArgs.begin(), opt.extraArgs.end());
+    std::vector<char *> argv;
+    for (std::string &a : args) {
+        argv.push_back(a.data());
+    }
+    argv.push_back(nullptr);
+
+    const std::string outLog = jobDir + "/stdout.log";
+    const std::string errLog = jobDir + "/stderr.log";
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 1, outLog.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, errLog.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+
+    Outcome out;
+    const auto t0 = std::chrono::steady_clock::now();
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, opt.exe.c_str(), &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) {
+        out.exitCode = 127;
+        out.error = "cannot start " + opt.exe + ": " + std::strerror(rc);
+        return out;
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0) {
+        if (errno != EINTR) {
+            out.exitCode = 127;
+            out.error = std::string("waitpid failed: ") + std::strerror(errno);
+            return out;
+        }
+    }
+    out.elapsedS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::string errText;
+    try {
+        errText = readFile(errLog);
+    } catch (const Error &) {
+        errText.clear();
+    }
+    if (WIFEXITED(status)) {
+        out.exitCode = WEXITSTATUS(status);
+        if (out.exitCode != 0) {
+            out.error = lastLine(errText);
+            if (out.error.empty()) {
+                out.error = "exited with code " + std::to_string(out.exitCode) + " and no message";
+            }
+        }
+    } else if (WIFSIGNALED(status)) {
+        const int sig = WTERMSIG(status);
+        out.exitCode = 128 + sig;
+        const std::string last = lastLine(errText);
+        out.error = "crashed: " + signalName(sig) + " (signal " + std::to_string(sig) + ")" +
+                    (last.empty() ? "" : "; last message: " + last);
+    }
+    return out;
+}
+
+json readJsonFile(const std::string &path) {
+    try {
+        return json::parse(readFile(path));
+    } catch (const json::exception &) {
+        return json();
+    } catch (const Error &) {
+        return json();
+    }
+}
+
+std::string progressLine(int done, int total, int failed, double elapsed, int ranNow) {
+    const int width = 28;
+    const double frac = total > 0 ? static_cast<double>(done) / total : 1.0;
+    const int filled = static_cast<int>(frac * width);
+    std::string bar = "[" + std::string(static_cast<size_t>(filled), '#') +
+                      std::string(static_cast<size_t>(width - filled), '.') + "]";
+    const double rate = elapsed > 0 && ranNow > 0 ? ranNow / elapsed : 0.0;
+    const int left = total - done;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "sweep %s %d/%d %3.0f%% | %.2f jobs/s | left %s | %s elapsed%s", bar.c_str(), done,
+                  total, frac * 100.0, rate, rate > 0 ? fmtDuration(left / rate).c_str() : "--:--",
+                  fmtDuration(elapsed).c_str(), failed ? (" | " + std::to_string(failed) + " failed").c_str() : "");
+    return buf;
+}
+
+} // namespace
+
+std::string lastLine(const std::string &textIn) {
+    size_t end = textIn.size();
+    while (end > 0) {
+        while (end > 0 && (textIn[end - 1] == '\n' || textIn[end - 1] == '\r')) {
+            --end;
+        }
+        const size_t nl = textIn.rfind('\n', end == 0 ? 0 : end - 1);
+        const size_t begin = nl == std::string::npos ? 0 : nl + 1;
+        std::string line = textIn.substr(begin, end - begin);
+        // A progress redraw ends in carriage returns; only the text after the last one is shown.
+        const auto cr = line.rfind('\r');
+        if (cr != std::string::npos) {
+            line = line.substr(cr + 1);
+        }
+        if (!trim(line).empty()) {
+            return trim(line);
+        }
+        end = begin;
+    }
+    return "";
+}
+
+SweepParam parseSweepParam(const std::string &spec) {
+    const std::string usage = "--param '" + spec + "': expected KEY=V1,V2,... or KEY=START:STOP:STEP";
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos) {
+        throw UsageError(usage);
+    }
+    SweepParam p;
+    p.key = trim(spec.substr(0, eq));
+    const std::string rhs = trim(spec.substr(eq + 1));
+    if (p.key.empty() || rhs.empty()) {
+        throw UsageError(usage);
+    }
+    if (rhs.find(':') != std::string::npos) {
+        const std::vector<std::string> parts = split(rhs, ':');
+        double start = 0;
+        double stop = 0;
+        double step = 0;
+        if (parts.size() != 3 || !parseNumber(parts[0], start) || !parseNumber(parts[1], stop) ||
+            !parseNumber(parts[2], step)) {
+            throw UsageError("--param " + p.key + ": range '" + rhs + "' must be START:STOP:STEP with three numbers");
+        }
+        if (step == 0.0 || (stop - start) / step < -1e-9) {
+            throw UsageError("--param " + p.key + ": range '" + rhs + "': STEP must be non-zero and lead from START " +
+                             "to STOP");
+        }
+        const double steps = std::floor((stop - start) / step + 1e-9);
+        if (steps + 1 > static_cast<double>(kMaxValues)) {
+            throw UsageError("--param " + p.key + ": range '" + rhs + "' gives more than " +
+                             std::to_string(kMaxValues) + " values");
+        }
+        int decimals = 0;
+        for (const std::string &t : parts) {
+            const int d = decimalsOf(t);
+            decimals = (d < 0 || decimals < 0) ? -1 : std::max(decimals, d);
+        }
+        for (long i = 0; i <= static_cast<long>(steps); ++i) {
+            p.values.push_back(formatValue(start + static_cast<double>(i) * step, decimals));
+        }
+    } else {
+        p.values = split(rhs, ',');
+        if (p.values.size() > kMaxValues) {
+            throw UsageError("--param " + p.key + ": more than " + std::to_string(kMaxValues) + " values");
+        }
+    }
+    std::set<std::string> seen;
+    for (const std::string &v : p.values) {
+        if (v.empty()) {
+            throw UsageError("--param " + p.key + ": empty value in '" + rhs + "'");
+        }
+        if (!seen.insert(v).second) {
+            throw UsageError("--param " + p.key + ": value '" + v + "' given twice");
+        }
+    }
+    return p;
+}
+
+void checkSweepParams(const std::vector<SweepParam> &params) {
+    std::set<std::string> keys;
+    for (const SweepParam &sp : params) {
+        if (!keys.insert(sp.key).second) {
+            throw UsageError("--param " + sp.key + ": key given twice; list all its values in one --param");
+        }
+        for (const std::string &v : sp.values) {
+            Params probe;
+            try {
+                setParam(probe, sp.key, v);
+            } catch (const UsageError &e) {
+                throw UsageError(std::string("--param ") + sp.key + "=" + v + ": " + e.what());
+            }
+        }
+    }
+}
+
+Shard parseShard(const std::string &textIn) {
+    const std::string usage = "--shard '" + textIn + "': expected K/N with 1 <= K <= N, e.g. 2/8";
+    const auto slash = textIn.find('/');
+    if (slash == std::string::npos) {
+        throw UsageError(usage);
+    }
+    const std::string k = trim(textIn.substr(0, slash));
+    const std::string n = trim(textIn.substr(slash + 1));
+    auto isInt = [](const std::string &s) {
+        return !s.empty() && s.size() < 8 &&
+               std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+    };
+    if (!isInt(k) || !isInt(n)) {
+        throw UsageError(usage);
+    }
+    Shard s{std::stoi(k), std::stoi(n)};
+    if (s.count < 1 || s.index < 1 || s.index > s.count) {
+        throw UsageError(usage);
+    }
+    return s;
+}
+
+std::string jobId(const std::string &mapName, const std::vector<std::pair<std::string, std::string>> &values) {
+    std::string id = sanitize(mapName);
+    for (const auto &[k, v] : values) {
+        id += "__" + sanitize(k) + "=" + sanitize(v);
+    }
+    return id;
+}
+
+std::vector<SweepJob> planJobs(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
+                               const std::string &gtDir) {
+    std::vector<SweepJob> jobs;
+    std::map<std::string, int> stemCount;
+    size_t combos = 1;
+    for (const SweepParam &p : params) {
+        combos *= p.values.size();
+    }
+    for (const std::string &mapPath : maps) {
+        const std::string stem = mapStem(mapPath);
+        const int n = ++stemCount[stem];
+        const std::string name = n == 1 ? stem : stem + "-" + std::to_string(n);
+        std::string gt;
+        if (!gtDir.empty()) {
+            const fs::path g = fs::path(gtDir) / (stem + "_gt.png");
+            std::error_code ec;
+            if (fs::is_regular_file(g, ec)) {
+                gt = g.string();
+            }
+        }
+        for (size_t c = 0; c < combos; ++c) {
+            SweepJob job;
+            job.index = static_cast<int>(jobs.size());
+            job.mapPath = mapPath;
+            job.mapName = name;
+            job.gtPath = gt;
+            // Mixed-radix digits of c, the last parameter varying fastest.
+            std::vector<size_t> digit(params.size());
+            size_t rest = c;
+            for (size_t i = params.size(); i-- > 0;) {
+                digit[i] = rest % params[i].values.size();
+                rest /= params[i].values.size();
+            }
+            for (size_t i = 0; i < params.size(); ++i) {
+                job.values.emplace_back(params[i].key, params[i].values[digit[i]]);
+            }
+            job.id = jobId(name, job.values);
+            jobs.push_back(std::move(job));
+        }
+    }
+    return jobs;
+}
+
+std::vector<SweepJob> shardJobs(const std::vector<SweepJob> &jobs, const Shard &shard) {
+    std::vector<SweepJob> out;
+    for (const SweepJob &j : jobs) {
+        if (j.index % shard.count == shard.index - 1) {
+            out.push_back(j);
+        }
+    }
+    return out;
+}
+
+json pendingRow(const SweepJob &job) {
+    json params = json::object();
+    for (const auto &[k, v] : job.values) {
+        params[k] = v;
+    }
+    return {{"id", job.id},  {"index", job.index},   {"map", job.mapName},  {"map_path", job.mapPath},
+            {"dir", job.id}, {"params", params},     {"status", "pending"}, {"exit_code", nullptr},
+            {"error", ""},   {"elapsed_s", nullptr}, {"gt", job.gtPath},    {"files", json::object()}};
+}
+
+json jobRow(const SweepJob &job, const std::string &jobDir, int exitCode, const std::string &error, double elapsedS) {
+    json row = pendingRow(job);
+    row["exit_code"] = exitCode;
+    row["elapsed_s"] = std::round(elapsedS * 1000.0) / 1000.0;
+    std::string err = error;
+    const json doc = exitCode == 0 ? readJsonFile(jobDir + "/areagraph.json") : json();
+    if (exitCode == 0 && !doc.is_object()) {
+        err = "the job exited successfully but wrote no readable areagraph.json";
+    }
+    row["status"] = err.empty() ? "ok" : "failed";
+    row["error"] = err;
+    if (doc.is_object()) {
+        const json &alpha = doc.value(json::json_pointer("/params/alpha"), json::object());
+        row["alpha"] = {{"radius_m", alpha.value("radius_m", json())},
+                        {"radius_px", alpha.value("radius_px", json())},
+                        {"source", alpha.value("source", json())}};
+        row["counts"] = doc.value("counts", json::object());
+        row["timings"] = doc.value("timings", json::object());
+        if (doc.contains("scores")) {
+            row["scores"] = doc["scores"];
+        }
+    }
+    json files = json::object();
+    std::error_code ec;
+    auto has = [&](const char *name) { return fs::is_regular_file(fs::path(jobDir) / name, ec); };
+    if (has("figure.png")) {
+        files["figure"] = "figure.png";
+    } else if (has("overview.png")) {
+        files["figure"] = "overview.png";
+    }
+    if (has("figure.svg")) {
+        files["svg"] = "figure.svg";
+    }
+    if (has("thumb.png")) {
+        files["thumb"] = "thumb.png";
+    }
+    if (has("report.html")) {
+        files["report"] = "report.html";
+    }
+    if (has("stderr.log")) {
+        files["log"] = "stderr.log";
+    }
+    row["files"] = files;
+    return row;
+}
+
+SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
+                      const std::string &gtDir, const SweepOptions &opt) {
+    for (const std::string &m : maps) {
+        std::error_code ec;
+        if (!fs::is_regular_file(m, ec)) {
+            throw InputError("sweep: " + m + ": " + (fs::exists(m, ec) ? "not a regular file" : "no such file"));
+        }
+    }
+    if (!gtDir.empty()) {
+        std::error_code ec;
+        if (!fs::is_directory(gtDir, ec)) {
+            throw InputError("sweep: --gt " + gtDir + ": not a directory");
+        }
+    }
+    const std::vector<SweepJob> jobs = shardJobs(planJobs(maps, params, gtDir), opt.shard);
+    ensureDir(opt.outDir);
+    auto say = [&](const std::string &s) {
+        if (opt.out) {
+            opt.out(s);
+        }
+    };
+
+    json doc = {{"format", "areagraph-sweep"}, {"version", 1}};
+    json jp = json::array();
+    for (const SweepParam &p : params) {
+        jp.push_back({{"key", p.key}, {"values", p.values}});
+    }
+    doc["params"] = jp;
+    json jm = json::array();
+    for (const SweepJob &j : planJobs(maps, {}, "")) {
+        jm.push_back(j.mapName);
+    }
+    doc["maps"] = jm;
+    doc["shards"] = json::array({std::to_string(opt.shard.index) + "/" + std::to_string(opt.shard.count)});
+    doc["jobs"] = json::array();
+
+    SweepSummary sum;
+    sum.total = static_cast<int>(jobs.size());
+    std::vector<json> rows(jobs.size());
+    std::vector<size_t> todo;
+    for (size_t i = 0; i < jobs.size(); ++i) {
+        const std::string jobDir = opt.outDir + "/" + jobs[i].id;
+        if (opt.resume) {
+            const json marker = readJsonFile(jobDir + "/job.json");
+            if (marker.is_object() && marker.value("status", "") == "ok" && marker.value("id", "") == jobs[i].id) {
+                rows[i] = marker;
+                rows[i]["index"] = jobs[i].index; // the order may differ when maps were added
+                ++sum.skipped;
+                ++sum.ok;
+                continue;
+            }
+        }
+        rows[i] = pendingRow(jobs[i]);
+        todo.push_back(i);
+    }
+
+    std::mutex mu;
+    std::condition_variable cv;
+    int finished = sum.skipped;
+    int running = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    auto publish = [&]() { // caller holds mu
+        doc["jobs"] = json(rows);
+        writeSweepOutputs(doc, opt.outDir);
+    };
+    {
+        std::lock_guard<std::mutex> lock(mu);
+        publish();
+    }
+    if (sum.skipped > 0) {
+        say("sweep: --resume: " + std::to_string(sum.skipped) + " of " + std::to_string(sum.total) +
+            " jobs already done, skipped");
+    }
+    say("sweep: " + std::to_string(todo.size()) + " jobs to run, " + std::to_string(std::max(1, opt.jobs)) +
+        " at a time, into " + opt.outDir + "/");
+
+    std::atomic<size_t> next{0};
+    std::string outputError;
+    auto worker = [&]() {
+        while (true) {
+            const size_t k = next.fetch_add(1);
+            if (k >= todo.size()) {
+                return;
+            }
+            const size_t i = todo[k];
+            const SweepJob &job = jobs[i];
+            const std::string jobDir = opt.outDir + "/" + job.id;
+            Outcome res;
+            try {
+                ensureDir(jobDir);
+                std::error_code ec;
+                fs::remove(fs::path(jobDir) / "job.json", ec);
+                fs::remove(fs::path(jobDir) / "thumb.png", ec);
+                {
+                    std::lock_guard<std::mutex> lock(mu);
+                    rows[i]["status"] = "running";
+                    ++running;
+                }
+                res = runProcess(job, jobDir, opt);
+                if (res.exitCode == 0) {
+                    std::string src = (fs::path(jobDir) / "figure.png").string();
+                    if (!fs::is_regular_file(src, ec)) {
+                        src = (fs::path(jobDir) / "overview.png").string();
+                    }
+                    detail::makeThumbnail(src, jobDir + "/thumb.png", kThumbW, kThumbH);
+                }
+            } catch (const Error &e) {
+                res.exitCode = static_cast<int>(e.code());
+                res.error = e.what();
+            }
+            json row = jobRow(job, jobDir, res.exitCode, res.error, res.elapsedS);
+            try {
+                writeFileAtomic(jobDir + "/job.json", row.dump(1) + "\n");
+            } catch (const Error &) {
+                // The row still reaches results.json; only --resume loses this job.
+            }
+            std::lock_guard<std::mutex> lock(mu);
+            --running;
+            rows[i] = row;
+            ++finished;
+            ++sum.ran;
+            const bool ok = row["status"] == "ok";
+            ok ? ++sum.ok : ++sum.failed;
+            try {
+                publish();
+            } catch (const Error &e) {
+                if (outputError.empty()) {
+                    outputError = e.what();
+                }
+            }
+            char tbuf[32];
+            std::snprintf(tbuf, sizeof tbuf, "%.1f s", res.elapsedS);
+            const std::string line = "sweep: [" + std::to_string(finished) + "/" + std::to_string(sum.total) + "] " +
+                                     (ok ? "ok     " : "FAILED ") + job.id + " (" + tbuf + ")" +
+                                     (ok ? "" : ": " + row["error"].get<std::string>());
+            if (opt.progressBar) {
+                if (!ok) {
+                    say("\r\033[K" + line + "\n");
+                }
+            } else {
+                say(line);
+            }
+            cv.notify_all();
+        }
+    };
+
+    const int nWorkers = std::max(1, std::min<int>(opt.jobs, static_cast<int>(todo.size())));
+    std::vector<std::thread> threads;
+    if (!todo.empty()) {
+        for (int w = 0; w < nWorkers; ++w) {
+            threads.emplace_back(worker);
+        }
+    }
+    if (opt.progressBar) {
+        std::unique_lock<std::mutex> lock(mu);
+        while (finished < sum.total) {
+            say("\r\033[K" + progressLine(finished, sum.total, sum.failed, elapsed(), sum.ran));
+            cv.wait_for(lock, std::chrono::milliseconds(500));
+        }
+        say("\r\033[K" + progressLine(finished, sum.total, sum.failed, elapsed(), sum.ran) + "\n");
+    }
+    for (std::thread &t : threads) {
+        t.join();
+    }
+    if (!outputError.empty()) {
+        throw OutputError(outputError);
+    }
+    for (size_t i = 0; i < jobs.size(); ++i) {
+        if (rows[i].value("status", "") == "failed") {
+            sum.firstFailedExit = rows[i].value("exit_code", 1);
+            sum.firstFailure = jobs[i].id + ": " + rows[i].value("error", "");
+            break;
+        }
+    }
+    return sum;
+}
+
+} // namespace ag::report

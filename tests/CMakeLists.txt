@@ -40,6 +40,10 @@ ag_add_test(plan_unit_tests unit
 ag_add_test(export_unit_tests unit
   unit/export_test.cpp
   LIBS ag_export pugixml::pugixml)
+ag_add_test(export_e2e_tests e2e
+  e2e/export_e2e_test.cpp
+  LIBS ag_export pugixml::pugixml)
+add_dependencies(export_e2e_tests areagraph)
 
 # --- figures (issue 3): canvases, layers, styles on hand-built data; golden images on maps/office.yaml ---
 ag_add_test(render_unit_tests unit

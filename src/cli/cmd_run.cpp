@@ -21,6 +21,7 @@
 #include "ag/result_json.hpp"
 #include "commands.hpp"
 // HOOK-INCLUDES: other parts add their headers below this line.
+#include "ag/export/export.hpp"
 #include "ag/report/report.hpp"
 
 #include <chrono>
@@ -49,6 +50,8 @@ struct RunOptions {
     // HOOK-FIELDS(render)
     // HOOK-FIELDS(plan)
     // HOOK-FIELDS(export)
+    std::string exportList = "all"; ///< --export: formats written next to areagraph.json
+    std::string osmOrigin;          ///< --osm-origin LAT,LON of the world origin in areagraph.osm
     // HOOK-FIELDS(report)
 };
 
@@ -188,6 +191,16 @@ void runCommand(const RunOptions &opt) {
     // HOOK(render): figures
 
     // HOOK(export): exports
+    {
+        ExportOptions ex;
+        ex.formats = parseExportFormats(opt.exportList);
+        if (!opt.osmOrigin.empty()) {
+            ex.osm = parseOsmOrigin(opt.osmOrigin);
+        }
+        for (const std::string &name : writeExports(st.result, st.outDir, ex)) {
+            st.written.push_back(name);
+        }
+    }
 
     // HOOK(report): report.html
     // Written last, so it finds every figure; rebuilt any time by `areagraph report DIR`.
@@ -224,6 +237,14 @@ void registerRun(CLI::App &app) {
     // HOOK-OPTIONS(render)
     // HOOK-OPTIONS(plan)
     // HOOK-OPTIONS(export)
+    // The checks run while parsing, so a bad value is a usage error before any pipeline work.
+    cmd->add_option("--export", opt->exportList,
+                    "exports next to areagraph.json: comma-separated geojson,osmag,graphml,dot,rosmap, "
+                    "or all (default) or none")
+        ->each([](const std::string &v) { parseExportFormats(v); });
+    cmd->add_option("--osm-origin", opt->osmOrigin,
+                    "LAT,LON [deg] of the world-frame origin in areagraph.osm (default 0,0)")
+        ->each([](const std::string &v) { parseOsmOrigin(v); });
     // HOOK-OPTIONS(report)
     cmd->callback([opt]() { runCommand(*opt); });
 }

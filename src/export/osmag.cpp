@@ -130,6 +130,34 @@ void validateOsmAgOptions(const OsmAgOptions &o) {
     }
 }
 
+OsmAgOptions parseOsmOrigin(const std::string &text) {
+    const size_t comma = text.find(',');
+    auto number = [&](const std::string &part, const char *what) {
+        size_t used = 0;
+        double v = 0.0;
+        try {
+            v = std::stod(part, &used);
+        } catch (const std::exception &) {
+            used = 0;
+        }
+        while (used < part.size() && part[used] == ' ') {
+            ++used;
+        }
+        if (used == 0 || used != part.size()) {
+            throw UsageError("--osm-origin '" + text + "': " + what + " is not a number (expected LAT,LON in degrees)");
+        }
+        return v;
+    };
+    if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos) {
+        throw UsageError("--osm-origin '" + text + "': expected LAT,LON in degrees, e.g. 31.17947,121.59086");
+    }
+    OsmAgOptions o;
+    o.refLatDeg = number(text.substr(0, comma), "latitude");
+    o.refLonDeg = number(text.substr(comma + 1), "longitude");
+    validateOsmAgOptions(o);
+    return o;
+}
+
 std::string osmAgXml(const AreaGraph &g, const OsmAgOptions &o) {
     validateOsmAgOptions(o);
     const MapMeta &meta = g.meta;

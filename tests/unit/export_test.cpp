@@ -243,6 +243,16 @@ TEST(ExportOsmAg, BadReferenceIsAUsageError) {
     EXPECT_NO_THROW(validateOsmAgOptions({-33.9, 151.2}));
 }
 
+TEST(ExportOsmAg, ParseOrigin) {
+    const OsmAgOptions o = parseOsmOrigin("31.17947, 121.59086");
+    EXPECT_DOUBLE_EQ(o.refLatDeg, 31.17947);
+    EXPECT_DOUBLE_EQ(o.refLonDeg, 121.59086);
+    EXPECT_DOUBLE_EQ(parseOsmOrigin("-33.9,151.2").refLonDeg, 151.2);
+    for (const char *bad : {"", "31.1", "31.1,", "a,b", "1,2,3", "95,0", "0,200", "1x,2", "nan,0"}) {
+        EXPECT_THROW(parseOsmOrigin(bad), UsageError) << bad;
+    }
+}
+
 struct OsmFile {
     std::map<int64_t, LatLon> nodes;
     std::map<int64_t, pugi::xml_node> ways;

@@ -46,6 +46,10 @@ Point2 latLonToWorld(LatLon ll, const OsmAgOptions &o);
 /// Checks the reference. @throws UsageError naming the value (`--osm-origin`) if out of range.
 void validateOsmAgOptions(const OsmAgOptions &o);
 
+/// Parses the value of `--osm-origin`: "LAT,LON" in decimal degrees, e.g. "31.17947,121.59086".
+/// @throws UsageError naming `--osm-origin` if the text is malformed or out of range.
+OsmAgOptions parseOsmOrigin(const std::string &text);
+
 /// areagraph.osm as written to disk (see file comment for the layout).
 std::string osmAgXml(const AreaGraph &g, const OsmAgOptions &o);
 

@@ -73,6 +73,11 @@ uint32_t be32(const std::string &b, size_t off) {
            static_cast<uint32_t>(static_cast<unsigned char>(b[off + 3]));
 }
 
+std::string be32Text(uint32_t v) {
+    return {static_cast<char>(v >> 24), static_cast<char>((v >> 16) & 0xFFU), static_cast<char>((v >> 8) & 0xFFU),
+            static_cast<char>(v & 0xFFU)};
+}
+
 uint32_t crc32(const char *data, size_t n, uint32_t crc = 0) {
     static const std::array<uint32_t, 256> table = [] {
         std::array<uint32_t, 256> t{};
@@ -164,6 +169,8 @@ class Inflater {
         return {};
     }
     [[nodiscard]] const std::vector<uint8_t> &out() const { return out_; }
+    /// Bytes of the input the stream occupies (valid after a successful run()).
+    [[nodiscard]] size_t consumed() const { return pos_ + 4; }
 
   private:
     struct Huffman {
@@ -503,7 +510,6 @@ PngInfo checkPng(const std::string &b, const std::string &name, const MapParams 
             }
             sawIdat = true;
             idat.append(chunk, 8, len);
-            info.clean += chunk;
             continue;
         }
         idatDone = sawIdat;
@@ -536,7 +542,6 @@ PngInfo checkPng(const std::string &b, const std::string &name, const MapParams 
     if (!sawIdat) {
         throw InputError(err(name, "corrupt PNG: no image data (IDAT)"));
     }
-    info.clean += b.substr(off - 12, 12); // IEND
 
     // Size of the filtered image data, per interlace pass.
     const long long channels = colour == 0 || colour == 3 ? 1 : (colour == 4 ? 2 : (colour == 2 ? 3 : 4));
@@ -569,6 +574,11 @@ PngInfo checkPng(const std::string &b, const std::string &name, const MapParams 
     if (const std::string e = inflater.run(); !e.empty()) {
         throw InputError(err(name, "corrupt PNG: " + e));
     }
+    // One IDAT holding exactly the zlib stream: bytes after its end would only make libpng print a warning.
+    const std::string stream = idat.substr(0, inflater.consumed());
+    info.clean += be32Text(static_cast<uint32_t>(stream.size())) + "IDAT" + stream;
+    info.clean += be32Text(crc32(("IDAT" + stream).data(), 4 + stream.size()));
+    info.clean += b.substr(off - 12, 12); // IEND
     const std::vector<uint8_t> &raw = inflater.out();
     if (static_cast<long long>(raw.size()) != expected) {
         throw InputError(err(name, "corrupt PNG: image data has " + std::to_string(raw.size()) + " of " +

@@ -31,8 +31,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Rough peak memory of the whole pipeline per map cell (grid copies, distance fields, label images, Voronoi
-/// sites); measured peaks on the 4 MP benchmark map stay below this. [bytes/cell]
+/// Rough upper bound of the whole pipeline's peak memory per map cell. Measured peak RSS: ~42 bytes/cell on
+/// Freiburg101 scaled x2 (4.3 MP, 179 MB), ~160 bytes/cell on 1 MP of 30 % random obstacle noise (190 MB).
 constexpr double kPeakBytesPerCell = 200.0;
 
 /// Grey value written into `OccupancyGrid::grey` for transparent pixels (map_server's unknown grey).
@@ -664,7 +664,7 @@ void checkSize(long long width, long long height, const std::string &name, const
     if (mp > p.maxMegapixels) {
         std::ostringstream os;
         os << "map of " << width << " x " << height << " = " << mp
-           << " MP exceeds map.max_megapixels = " << p.maxMegapixels;
+           << " MP exceeds map.max_megapixels = " << p.maxMegapixels << " (raise it with --set map.max_megapixels=N)";
         throw TooLargeError(err(name, os.str()));
     }
     const double gib = mp * 1e6 * kPeakBytesPerCell / (1024.0 * 1024.0 * 1024.0);
@@ -672,7 +672,8 @@ void checkSize(long long width, long long height, const std::string &name, const
         std::ostringstream os;
         os.precision(3);
         os << "map of " << width << " x " << height << " needs an estimated " << gib
-           << " GiB, more than map.max_memory_gib = " << p.maxMemoryGiB;
+           << " GiB, more than map.max_memory_gib = " << p.maxMemoryGiB
+           << " (raise it with --set map.max_memory_gib=N)";
         throw TooLargeError(err(name, os.str()));
     }
 }

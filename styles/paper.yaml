@@ -44,10 +44,10 @@ legend:
   text: {size: 10, color: "#000000"}
   box: "#ffffffe6"
   frame: {color: "#808080", width: 0.75}
-  position: top-right
+  position: below      # a strip under the map: never hides map content
 scalebar:
   line: {color: "#000000", width: 2.0}
   text: {size: 10, color: "#000000", halo: "#ffffffdd", halo_width: 2.5}
   fraction: 0.2
-  position: bottom-left
+  position: below
 id_text: {size: 8, color: "#333333", halo: "#ffffffcc", halo_width: 2.0}

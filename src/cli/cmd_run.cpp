@@ -21,6 +21,7 @@
 #include "ag/result_json.hpp"
 #include "commands.hpp"
 // HOOK-INCLUDES: other parts add their headers below this line.
+#include "ag/render/figure.hpp"
 #include "ag/export/export.hpp"
 #include "ag/report/report.hpp"
 
@@ -48,6 +49,12 @@ struct RunOptions {
     double corridorWidthM = -1.0;  ///< < 0 = not given
     std::string gt;                ///< ground-truth image
     // HOOK-FIELDS(render)
+    std::string figStyle = "paper";         ///< --style NAME|FILE
+    std::string figLayers;                  ///< --layers a,b,c; empty = the style's layers
+    std::string figFormats = "png,svg,pdf"; ///< --format
+    double figScale = 0.0;                  ///< --scale: figure px per map cell; 0 = the style's
+    double figDpi = 0.0;                    ///< --dpi: PNG density; 0 = the style's
+    bool figCrop = false;                   ///< --crop: crop figures to the mapped region plus a margin
     // HOOK-FIELDS(plan)
     // HOOK-FIELDS(export)
     std::string exportList = "all"; ///< --export: formats written next to areagraph.json
@@ -189,6 +196,22 @@ void runCommand(const RunOptions &opt) {
     st.writeFile("areagraph.json", dumpJson(st.doc));
 
     // HOOK(render): figures
+    {
+        const render::FigureOptions fo = render::makeFigureOptions(opt.figStyle, opt.figLayers, opt.figFormats,
+                                                                   opt.figScale, opt.figDpi, opt.figCrop);
+        st.written.push_back(render::writeOverview(st.result, fo, st.outDir));
+        size_t layerPngs = 0;
+        for (const std::string &name : render::writeFigures(st.result, render::PlanOverlay{}, fo, st.outDir)) {
+            if (name.rfind("layers/", 0) == 0) {
+                ++layerPngs;
+            } else {
+                st.written.push_back(name);
+            }
+        }
+        if (layerPngs > 0) {
+            st.written.push_back("layers/*.png (" + std::to_string(layerPngs) + ")");
+        }
+    }
 
     // HOOK(export): exports
     {
@@ -235,6 +258,21 @@ void registerRun(CLI::App &app) {
                     "narrowest corridor [m] (sets rooms.corridor_width_m; default: derived)");
     cmd->add_option("--gt", opt->gt, "ground-truth image (scoring format) to score the segmentation against");
     // HOOK-OPTIONS(render)
+    // Checked while parsing, so a bad style, layer or format is a usage error before any pipeline work.
+    cmd->add_option("--style", opt->figStyle,
+                    "figure style: paper (default), debug, slides, test, or a style YAML file")
+        ->each([](const std::string &v) { render::loadStyle(v); });
+    cmd->add_option("--layers", opt->figLayers,
+                    "figure layers, comma-separated (default: the style's): map,voronoi,topology,boundary,"
+                    "alpha-rooms,areas-unmerged,areas,passages,passage-graph,paths,labels,legend,scalebar")
+        ->each([](const std::string &v) { render::makeFigureOptions("paper", v, "png", 0.0, 0.0, false); });
+    cmd->add_option("--format", opt->figFormats, "figure formats, comma-separated: png,svg,pdf (default all)")
+        ->each([](const std::string &v) { render::makeFigureOptions("paper", "", v, 0.0, 0.0, false); });
+    cmd->add_option("--scale", opt->figScale, "figure pixels per map cell (default: the style's, 1 for paper)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--dpi", opt->figDpi, "PNG resolution; 96 = one pixel per figure pixel (default: the style's)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_flag("--crop", opt->figCrop, "crop figures to the mapped region plus the style's margin");
     // HOOK-OPTIONS(plan)
     // HOOK-OPTIONS(export)
     // The checks run while parsing, so a bad value is a usage error before any pipeline work.

@@ -132,6 +132,19 @@ void validateFigureOptions(const FigureOptions &opt) {
     }
 }
 
+FigureOptions makeFigureOptions(const std::string &style, const std::string &layers, const std::string &formats,
+                                double scale, double dpi, bool crop) {
+    FigureOptions o;
+    o.layers = splitList(layers);
+    o.formats = splitList(formats);
+    o.scale = scale;
+    o.dpi = dpi;
+    o.crop = crop;
+    validateFigureOptions(o);
+    o.style = loadStyle(style);
+    return o;
+}
+
 std::vector<std::string> effectiveLayers(const FigureOptions &opt) {
     const std::vector<std::string> &want = opt.layers.empty() ? opt.style.layers : opt.layers;
     std::vector<std::string> out;
@@ -143,7 +156,7 @@ std::vector<std::string> effectiveLayers(const FigureOptions &opt) {
     return out;
 }
 
-View figureView(const PipelineResult &r, const FigureOptions &opt) {
+View figureView(const PipelineResult &r, const FigureOptions &opt, const PlanOverlay &plan) {
     const MapMeta &m = metaOf(r);
     const Style &s = opt.style;
     Region reg{0.0, 0.0, double(std::max(1, m.width)), double(std::max(1, m.height))};
@@ -161,15 +174,20 @@ View figureView(const PipelineResult &r, const FigureOptions &opt) {
     const double rh = reg.y1 - reg.y0;
     View v;
     v.pixelRatio = (opt.dpi > 0.0 ? opt.dpi : s.dpi) / 96.0;
+    const std::vector<std::string> layers = effectiveLayers(opt);
     if (opt.scale <= 0.0 && s.fitWidth > 0 && s.fitHeight > 0) {
-        v.scale = std::min(s.fitWidth / rw, s.fitHeight / rh);
+        // The strip under the map (legend, scalebar) comes out of the fixed height.
+        const double strip = belowStripHeight(r, plan, layers, s, s.fitWidth);
+        const double mapH = std::max(1.0, s.fitHeight - strip);
+        v.scale = std::min(s.fitWidth / rw, mapH / rh);
         v.width = s.fitWidth;
         v.height = s.fitHeight;
-        v.originPx = {reg.x0 - (s.fitWidth / v.scale - rw) / 2.0, reg.y0 - (s.fitHeight / v.scale - rh) / 2.0};
+        v.originPx = {reg.x0 - (s.fitWidth / v.scale - rw) / 2.0, reg.y0 - (mapH / v.scale - rh) / 2.0};
     } else {
         v.scale = opt.scale > 0.0 ? opt.scale : s.scale;
         v.width = std::max(1, static_cast<int>(std::ceil(rw * v.scale - 1e-9)));
-        v.height = std::max(1, static_cast<int>(std::ceil(rh * v.scale - 1e-9)));
+        const double strip = belowStripHeight(r, plan, layers, s, v.width);
+        v.height = std::max(1, static_cast<int>(std::ceil(rh * v.scale + strip - 1e-9)));
         v.originPx = {reg.x0, reg.y0};
     }
     const double rwPx = v.width * v.pixelRatio;
@@ -184,7 +202,7 @@ View figureView(const PipelineResult &r, const FigureOptions &opt) {
 
 std::string renderFigure(Format format, const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt) {
     validateFigureOptions(opt);
-    const View v = figureView(r, opt);
+    const View v = figureView(r, opt, plan);
     const std::vector<std::string> layers = effectiveLayers(opt);
     auto canvas = makeCanvas(format, v, opt.style.background);
     for (const std::string &l : layers) {
@@ -196,7 +214,7 @@ std::string renderFigure(Format format, const PipelineResult &r, const PlanOverl
 std::string renderLayerPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &plan,
                            const FigureOptions &opt) {
     validateFigureOptions(opt);
-    const View v = figureView(r, opt);
+    const View v = figureView(r, opt, plan);
     const std::vector<std::string> layers = effectiveLayers(opt);
     auto canvas = makeCanvas(Format::kPng, v, Color{0, 0, 0, 0});
     drawLayer(*canvas, layer, r, plan, layers, opt.style);

@@ -423,7 +423,7 @@ void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
 namespace {
 
 struct LegendEntry {
-    enum class Symbol { kLine, kCasedLine, kSwatch, kSwatches, kDots, kHollowDot } symbol = Symbol::kLine;
+    enum class Symbol { kLine, kCasedLine, kSwatch, kSwatches, kDots } symbol = Symbol::kLine;
     std::string text;
     Stroke stroke;
     Stroke casing;
@@ -431,25 +431,19 @@ struct LegendEntry {
     std::vector<Color> colors;
 };
 
-Point2 cornerOrigin(const std::string &pos, double w, double h, const View &v, double margin) {
-    const bool right = pos.find("right") != std::string::npos;
-    const bool bottom = pos.find("bottom") != std::string::npos;
-    return {right ? v.width - margin - w : margin, bottom ? v.height - margin - h : margin};
-}
-
 Polygon rectPolygon(const View &v, double x0, double y0, double x1, double y1) {
     Polygon p;
     p.outer = {v.fromFigure({x0, y0}), v.fromFigure({x1, y0}), v.fromFigure({x1, y1}), v.fromFigure({x0, y1})};
     return p;
 }
 
-} // namespace
+bool isShown(const std::vector<std::string> &shown, const std::string &n) {
+    return std::find(shown.begin(), shown.end(), n) != shown.end();
+}
 
-void drawLegend(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
-                const Style &s) {
-    auto on = [&](const std::string &n) {
-        return std::find(shown.begin(), shown.end(), n) != shown.end() && layerHasContent(n, r, plan);
-    };
+std::vector<LegendEntry> legendEntries(const PipelineResult &r, const PlanOverlay &plan,
+                                       const std::vector<std::string> &shown, const Style &s) {
+    auto on = [&](const std::string &n) { return isShown(shown, n) && layerHasContent(n, r, plan); };
     using Sym = LegendEntry::Symbol;
     std::vector<LegendEntry> entries;
     const AreaGraph &g = r.areaGraph;
@@ -508,71 +502,163 @@ void drawLegend(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, con
             entries.push_back({Sym::kCasedLine, name, line, s.path.casing, {}, {}});
         }
     }
+    return entries;
+}
+
+/// Legend metrics [figure units].
+struct LegendMetrics {
+    double rowH, symW, pad;
+};
+
+LegendMetrics legendMetrics(const Style &s) {
+    const double size = s.legendText.size;
+    return {std::max(size * 1.45, 8.0), size * 2.4, size * 0.6};
+}
+
+/// Where the legend entries and the scalebar go. "below" places them in a strip under the map, so they never
+/// hide map content; the figure frame grows by `stripHeight`.
+struct Layout {
+    double stripHeight = 0.0;
+    std::vector<Point2> entryOrigin; ///< top-left of each entry's row cell
+    double legendWidth = 0.0;        ///< inside corner boxes
+    double legendHeight = 0.0;
+    double scalebarX = 0.0; ///< strip: left end of the bar
+};
+
+double scalebarBlockWidth(const Style &s, double figureWidth) {
+    return s.scalebarFraction * figureWidth + s.scalebarText.size * 2.0;
+}
+
+double scalebarBlockHeight(const Style &s) {
+    const double tick = std::max(4.0, s.scalebarText.size * 0.5);
+    return s.scalebarText.size * 1.3 + tick + s.scalebar.width;
+}
+
+Layout layout(const std::vector<LegendEntry> &entries, bool legendShown, bool scalebarShown, const Style &s,
+              double figureWidth) {
+    Layout L;
+    const LegendMetrics m = legendMetrics(s);
+    const bool legendBelow = legendShown && !entries.empty() && s.legendPosition == "below";
+    const bool barBelow = scalebarShown && s.scalebarPosition == "below";
+    double x0 = m.pad;
+    if (barBelow) {
+        L.scalebarX = m.pad * 1.5;
+        x0 = L.scalebarX + scalebarBlockWidth(s, figureWidth);
+    }
+    if (legendBelow) {
+        double x = x0;
+        double y = m.pad;
+        for (const LegendEntry &e : entries) {
+            const double w = m.symW + m.pad + measureText(e.text, s.legendText).width + m.pad * 2.5;
+            if (x > x0 && x + w > figureWidth) {
+                x = x0;
+                y += m.rowH;
+            }
+            L.entryOrigin.push_back({x, y});
+            x += w;
+        }
+        L.stripHeight = y + m.rowH + m.pad;
+    } else if (legendShown && !entries.empty()) {
+        double textW = 0.0;
+        for (const LegendEntry &e : entries) {
+            textW = std::max(textW, measureText(e.text, s.legendText).width);
+        }
+        L.legendWidth = m.pad * 3 + m.symW + textW;
+        L.legendHeight = m.pad * 2 + m.rowH * static_cast<double>(entries.size());
+        for (size_t i = 0; i < entries.size(); ++i) {
+            L.entryOrigin.push_back({m.pad, m.pad + m.rowH * static_cast<double>(i)});
+        }
+    }
+    if (barBelow) {
+        L.stripHeight = std::max(L.stripHeight, scalebarBlockHeight(s) + 2.0 * m.pad);
+    }
+    return L;
+}
+
+Point2 cornerOrigin(const std::string &pos, double w, double h, const View &v, double mapBottom, double margin) {
+    const bool right = pos.find("right") != std::string::npos;
+    const bool bottom = pos.find("bottom") != std::string::npos;
+    return {right ? v.width - margin - w : margin, bottom ? mapBottom - margin - h : margin};
+}
+
+void drawLegendEntry(Canvas &c, const LegendEntry &e, Point2 o, const Style &s) {
+    using Sym = LegendEntry::Symbol;
+    const View &v = c.view();
+    const LegendMetrics m = legendMetrics(s);
+    const double cy = o.y + m.rowH * 0.5;
+    const double x0 = o.x;
+    const double x1 = x0 + m.symW;
+    const double hh = m.rowH * 0.32;
+    // Legend symbols are capped so a thick slide line still fits its row.
+    auto capped = [&](Stroke st) {
+        st.width = std::min(st.width, m.rowH * 0.5);
+        return st;
+    };
+    switch (e.symbol) {
+    case Sym::kLine:
+        c.polyline({v.fromFigure({x0, cy}), v.fromFigure({x1, cy})}, capped(e.stroke));
+        break;
+    case Sym::kCasedLine: {
+        Stroke casing = e.casing;
+        casing.width = std::min(casing.width, m.rowH * 0.75);
+        c.polyline({v.fromFigure({x0, cy}), v.fromFigure({x1, cy})}, casing);
+        c.polyline({v.fromFigure({x0, cy}), v.fromFigure({x1, cy})}, capped(e.stroke));
+        break;
+    }
+    case Sym::kSwatch:
+        c.polygon(rectPolygon(v, x0, cy - hh, x1, cy + hh), e.fill, capped(e.stroke));
+        break;
+    case Sym::kSwatches: {
+        const double sw = m.symW / static_cast<double>(e.colors.size());
+        for (size_t k = 0; k < e.colors.size(); ++k) {
+            c.polygon(rectPolygon(v, x0 + sw * static_cast<double>(k), cy - hh, x0 + sw * static_cast<double>(k + 1),
+                                  cy + hh),
+                      Fill{e.colors[k]}, capped(e.stroke));
+        }
+        break;
+    }
+    case Sym::kDots:
+        c.polyline({v.fromFigure({x0 + 3, cy}), v.fromFigure({x1 - 3, cy})}, capped(e.stroke));
+        c.circle(v.fromFigure({x0 + 3, cy}), std::min(hh, s.passageGraphVertexRadius), e.fill, Stroke{});
+        c.circle(v.fromFigure({x1 - 3, cy}), std::min(hh, s.passageGraphVertexRadius), e.fill, Stroke{});
+        break;
+    }
+    TextStyle left = s.legendText;
+    left.anchor = Anchor::kLeft;
+    c.text(v.fromFigure({x1 + m.pad, cy}), e.text, left);
+}
+
+} // namespace
+
+double belowStripHeight(const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
+                        const Style &s, double figureWidth) {
+    return layout(legendEntries(r, plan, shown, s), isShown(shown, "legend"), isShown(shown, "scalebar"), s,
+                  figureWidth)
+        .stripHeight;
+}
+
+void drawLegend(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
+                const Style &s) {
+    const std::vector<LegendEntry> entries = legendEntries(r, plan, shown, s);
     if (entries.empty()) {
         return;
     }
     const View &v = c.view();
-    const TextStyle &ts = s.legendText;
-    const double rowH = std::max(ts.size * 1.45, 8.0);
-    const double symW = ts.size * 2.4;
-    const double pad = ts.size * 0.6;
-    double textW = 0.0;
-    for (const LegendEntry &e : entries) {
-        textW = std::max(textW, measureText(e.text, ts).width);
+    const Layout L = layout(entries, true, isShown(shown, "scalebar"), s, v.width);
+    const double mapBottom = v.height - L.stripHeight;
+    Point2 o{0.0, mapBottom};
+    if (s.legendPosition != "below") {
+        const LegendMetrics m = legendMetrics(s);
+        o = cornerOrigin(s.legendPosition, L.legendWidth, L.legendHeight, v, mapBottom, std::max(6.0, m.pad));
+        c.polygon(rectPolygon(v, o.x, o.y, o.x + L.legendWidth, o.y + L.legendHeight), s.legendBox, s.legendFrame);
     }
-    const double w = pad * 3 + symW + textW;
-    const double h = pad * 2 + rowH * static_cast<double>(entries.size());
-    const Point2 o = cornerOrigin(s.legendPosition, w, h, v, std::max(6.0, pad));
-    c.polygon(rectPolygon(v, o.x, o.y, o.x + w, o.y + h), s.legendBox, s.legendFrame);
     for (size_t i = 0; i < entries.size(); ++i) {
-        const LegendEntry &e = entries[i];
-        const double cy = o.y + pad + rowH * (static_cast<double>(i) + 0.5);
-        const double x0 = o.x + pad;
-        const double x1 = x0 + symW;
-        const double hh = rowH * 0.32;
-        // Legend symbols are capped so a thick slide line still fits its row.
-        auto capped = [&](Stroke st) {
-            st.width = std::min(st.width, rowH * 0.5);
-            return st;
-        };
-        switch (e.symbol) {
-        case Sym::kLine:
-            c.polyline({v.fromFigure({x0, cy}), v.fromFigure({x1, cy})}, capped(e.stroke));
-            break;
-        case Sym::kCasedLine: {
-            Stroke casing = e.casing;
-            casing.width = std::min(casing.width, rowH * 0.75);
-            c.polyline({v.fromFigure({x0, cy}), v.fromFigure({x1, cy})}, casing);
-            c.polyline({v.fromFigure({x0, cy}), v.fromFigure({x1, cy})}, capped(e.stroke));
-            break;
-        }
-        case Sym::kSwatch:
-            c.polygon(rectPolygon(v, x0, cy - hh, x1, cy + hh), e.fill, capped(e.stroke));
-            break;
-        case Sym::kSwatches: {
-            const double sw = symW / static_cast<double>(e.colors.size());
-            for (size_t k = 0; k < e.colors.size(); ++k) {
-                c.polygon(rectPolygon(v, x0 + sw * static_cast<double>(k), cy - hh,
-                                      x0 + sw * static_cast<double>(k + 1), cy + hh),
-                          Fill{e.colors[k]}, capped(e.stroke));
-            }
-            break;
-        }
-        case Sym::kDots:
-            c.polyline({v.fromFigure({x0 + 3, cy}), v.fromFigure({x1 - 3, cy})}, capped(e.stroke));
-            c.circle(v.fromFigure({x0 + 3, cy}), std::min(hh, s.passageGraphVertexRadius), e.fill, Stroke{});
-            c.circle(v.fromFigure({x1 - 3, cy}), std::min(hh, s.passageGraphVertexRadius), e.fill, Stroke{});
-            break;
-        case Sym::kHollowDot:
-            break;
-        }
-        TextStyle left = ts;
-        left.anchor = Anchor::kLeft;
-        c.text(v.fromFigure({x1 + pad, cy}), e.text, left);
+        drawLegendEntry(c, entries[i], {o.x + L.entryOrigin[i].x, o.y + L.entryOrigin[i].y}, s);
     }
 }
 
-void drawScalebar(Canvas &c, const MapMeta &meta, const Style &s) {
+void drawScalebar(Canvas &c, const MapMeta &meta, const PipelineResult &r, const PlanOverlay &plan,
+                  const std::vector<std::string> &shown, const Style &s) {
     const View &v = c.view();
     if (meta.resolutionM <= 0.0 || v.width <= 0) {
         return;
@@ -598,21 +684,28 @@ void drawScalebar(Canvas &c, const MapMeta &meta, const Style &s) {
     } else {
         std::snprintf(buf, sizeof buf, "%g cm", lengthM * 100.0);
     }
-    const TextExtent te = measureText(buf, ts);
-    const double margin = std::max(8.0, ts.size);
     const double tick = std::max(4.0, ts.size * 0.5);
-    const double w = std::max(len, te.width);
-    const double h = te.height + tick + s.scalebar.width;
-    const Point2 o = cornerOrigin(s.scalebarPosition, w, h, v, margin);
+    const double h = scalebarBlockHeight(s);
+    Point2 o;
+    if (s.scalebarPosition == "below") {
+        const Layout L = layout(legendEntries(r, plan, shown, s), isShown(shown, "legend"), true, s, v.width);
+        const double mapBottom = v.height - L.stripHeight;
+        o = {L.scalebarX, mapBottom + (L.stripHeight - h) / 2.0};
+    } else {
+        const TextExtent te = measureText(buf, ts);
+        const double margin = std::max(8.0, ts.size);
+        const double mapBottom = v.height - belowStripHeight(r, plan, shown, s, v.width);
+        o = cornerOrigin(s.scalebarPosition, std::max(len, te.width), h, v, mapBottom, margin);
+    }
     const double y = o.y + h - s.scalebar.width / 2;
     const double x0 = o.x;
     const double x1 = o.x + len;
     std::vector<std::vector<Point2>> parts = {
         {v.fromFigure({x0, y - tick}), v.fromFigure({x0, y}), v.fromFigure({x1, y}), v.fromFigure({x1, y - tick})},
         {v.fromFigure({(x0 + x1) / 2, y}), v.fromFigure({(x0 + x1) / 2, y - tick * 0.6})}};
-    // A light casing keeps the bar readable on dark walls and grey unknown space alike.
+    // A casing keeps the bar readable on dark walls and grey unknown space alike.
     Stroke casing;
-    casing.color = ts.halo.visible() ? ts.halo : Color{255, 255, 255, 200};
+    casing.color = ts.halo;
     casing.width = s.scalebar.width + 2.5;
     for (const auto &p : parts) {
         c.polyline(p, casing);
@@ -704,7 +797,7 @@ void drawLayer(Canvas &c, const std::string &name, const PipelineResult &r, cons
     } else if (name == "legend") {
         drawLegend(c, r, plan, shown, s);
     } else if (name == "scalebar") {
-        drawScalebar(c, r.grid.meta, s);
+        drawScalebar(c, r.grid.meta, r, plan, shown, s);
     }
     c.endLayer();
 }

@@ -382,33 +382,33 @@ class Parser {
         } else if (key == "id_text") {
             text(s.idText, v, key);
         } else if (key == "legend") {
-            section(
-                v, key, {"text", "box", "frame", "position"},
-                [&](const std::string &k, const YAML::Node &x, const std::string &full) {
-                    if (k == "text") {
-                        text(s.legendText, x, full);
-                    } else if (k == "box") {
-                        s.legendBox.color = color(x, full);
-                    } else if (k == "frame") {
-                        stroke(s.legendFrame, x, full);
-                    } else {
-                        s.legendPosition = choice(x, full, {"top-left", "top-right", "bottom-left", "bottom-right"});
-                    }
-                });
+            section(v, key, {"text", "box", "frame", "position"},
+                    [&](const std::string &k, const YAML::Node &x, const std::string &full) {
+                        if (k == "text") {
+                            text(s.legendText, x, full);
+                        } else if (k == "box") {
+                            s.legendBox.color = color(x, full);
+                        } else if (k == "frame") {
+                            stroke(s.legendFrame, x, full);
+                        } else {
+                            s.legendPosition =
+                                choice(x, full, {"below", "top-left", "top-right", "bottom-left", "bottom-right"});
+                        }
+                    });
         } else if (key == "scalebar") {
-            section(
-                v, key, {"line", "text", "fraction", "position"},
-                [&](const std::string &k, const YAML::Node &x, const std::string &full) {
-                    if (k == "line") {
-                        stroke(s.scalebar, x, full);
-                    } else if (k == "text") {
-                        text(s.scalebarText, x, full);
-                    } else if (k == "fraction") {
-                        s.scalebarFraction = number(x, full, 0.0, 1.0, true);
-                    } else {
-                        s.scalebarPosition = choice(x, full, {"top-left", "top-right", "bottom-left", "bottom-right"});
-                    }
-                });
+            section(v, key, {"line", "text", "fraction", "position"},
+                    [&](const std::string &k, const YAML::Node &x, const std::string &full) {
+                        if (k == "line") {
+                            stroke(s.scalebar, x, full);
+                        } else if (k == "text") {
+                            text(s.scalebarText, x, full);
+                        } else if (k == "fraction") {
+                            s.scalebarFraction = number(x, full, 0.0, 1.0, true);
+                        } else {
+                            s.scalebarPosition =
+                                choice(x, full, {"below", "top-left", "top-right", "bottom-left", "bottom-right"});
+                        }
+                    });
         } else {
             fail(key, "unknown key (known: extends, scale, dpi, size, crop_margin_m, background, font, palette, "
                       "path_palette, layers, ids, map, voronoi, topology, boundary, alpha_rooms, areas_unmerged, "

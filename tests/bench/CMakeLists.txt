@@ -2,3 +2,8 @@ find_package(benchmark REQUIRED)
 add_executable(ag_bench bench_pipeline.cpp)
 target_link_libraries(ag_bench PRIVATE ag_warnings ag_core benchmark::benchmark)
 target_compile_definitions(ag_bench PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}")
+
+# Rendering (issue 3): all layers of a ~4 MP map; ratio vs PNG-encoding the bare map, same run.
+add_executable(ag_bench_render bench_render.cpp)
+target_link_libraries(ag_bench_render PRIVATE ag_warnings ag_render benchmark::benchmark)
+target_compile_definitions(ag_bench_render PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}")

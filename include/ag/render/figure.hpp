@@ -30,11 +30,18 @@ std::vector<std::string> splitList(const std::string &text);
 /// Checks layer and format names. @throws UsageError naming every unknown one.
 void validateFigureOptions(const FigureOptions &opt);
 
+/// Figure options from command-line values (`--style`, `--layers`, `--format`, `--scale`, `--dpi`, `--crop`):
+/// loads the style and checks every name. Empty `layers` = the style's layers.
+/// @throws UsageError naming the bad style key, layer(s) or format(s).
+FigureOptions makeFigureOptions(const std::string &style, const std::string &layers, const std::string &formats,
+                                double scale, double dpi, bool crop);
+
 /// The layers that will be drawn, in drawing order.
 std::vector<std::string> effectiveLayers(const FigureOptions &opt);
 
-/// The frame of the figure: map region shown, scale, size and raster density.
-View figureView(const PipelineResult &r, const FigureOptions &opt);
+/// The frame of the figure: map region shown, scale, size and raster density. The figure is the map region plus,
+/// when the legend or scalebar sits "below", a strip under it.
+View figureView(const PipelineResult &r, const FigureOptions &opt, const PlanOverlay &plan = PlanOverlay{});
 
 /// Renders the chosen layers into one file's bytes.
 std::string renderFigure(Format format, const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt);

@@ -45,7 +45,13 @@ void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s);
 /// Legend for the `shown` layers that have content in `r` / `plan`.
 void drawLegend(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
                 const Style &s);
-void drawScalebar(Canvas &c, const MapMeta &meta, const Style &s);
+/// Scale bar in metres (a 1-2-5 length near style.scalebarFraction of the figure width).
+void drawScalebar(Canvas &c, const MapMeta &meta, const PipelineResult &r, const PlanOverlay &plan,
+                  const std::vector<std::string> &shown, const Style &s);
+
+/// Height of the strip under the map that holds a legend / scalebar placed "below" [figure units]; 0 if none.
+double belowStripHeight(const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
+                        const Style &s, double figureWidth);
 
 /// True if layer `name` draws anything for this data (legend: if any other shown layer has content).
 bool layerHasContent(const std::string &name, const PipelineResult &r, const PlanOverlay &plan);

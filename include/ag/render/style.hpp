@@ -75,12 +75,13 @@ struct Style {
     TextStyle legendText{"DejaVu Sans", 11.0, false, {0, 0, 0, 255}, {255, 255, 255, 0}, 0.0, Anchor::kLeft};
     Fill legendBox{{255, 255, 255, 230}};
     Stroke legendFrame{{120, 120, 120, 255}, 0.75, {}};
-    std::string legendPosition = "top-right"; ///< top-left, top-right, bottom-left, bottom-right
+    std::string legendPosition =
+        "below"; ///< below (a strip under the map), top-left, top-right, bottom-left, bottom-right
     // scalebar
     Stroke scalebar{{0, 0, 0, 255}, 2.0, {}};
     TextStyle scalebarText{"DejaVu Sans", 11.0, false, {0, 0, 0, 255}, {255, 255, 255, 220}, 2.5, Anchor::kBottomLeft};
-    double scalebarFraction = 0.2; ///< target bar length as a fraction of the figure width (0..1]
-    std::string scalebarPosition = "bottom-left";
+    double scalebarFraction = 0.2;          ///< target bar length as a fraction of the figure width (0..1]
+    std::string scalebarPosition = "below"; ///< as legendPosition
     // ids (debug)
     TextStyle idText{"DejaVu Sans", 8.0, false, {40, 40, 40, 255}, {255, 255, 255, 200}, 2.0, Anchor::kCenter};
 };

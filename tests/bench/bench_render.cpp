@@ -1,0 +1,154 @@
+// Rendering benchmark (issue 3): every layer of a ~4 MP map to PNG, SVG and PDF, and everything `areagraph run`
+// writes. Baseline measured in the same run: encoding the bare map raster as PNG (the least any PNG figure costs).
+// Map: the largest dev map (Freiburg101, 1344 x 800) scaled x2 by nearest neighbour = 4.3 MP; without
+// ../shared, maps/office.pgm scaled x3 (3.6 MP).
+// Run: build-*/tests/bench/ag_bench_render [--benchmark_min_time=...]
+#include "ag/map_io.hpp"
+#include "ag/pipeline.hpp"
+#include "ag/render/figure.hpp"
+
+#include <benchmark/benchmark.h>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <unistd.h>
+
+namespace {
+
+using namespace ag;
+using namespace ag::render;
+
+OccupancyGrid scaled(const OccupancyGrid &g, int k) {
+    OccupancyGrid out;
+    out.meta = g.meta;
+    out.meta.width = g.meta.width * k;
+    out.meta.height = g.meta.height * k;
+    out.meta.resolutionM = g.meta.resolutionM / k;
+    out.meta.name = g.meta.name + "_x" + std::to_string(k);
+    out.cells.resize(static_cast<size_t>(out.meta.width) * out.meta.height);
+    out.grey.resize(out.cells.size());
+    for (int y = 0; y < out.meta.height; ++y) {
+        for (int x = 0; x < out.meta.width; ++x) {
+            const size_t src = static_cast<size_t>(y / k) * g.meta.width + x / k;
+            const size_t dst = static_cast<size_t>(y) * out.meta.width + x;
+            out.cells[dst] = g.cells[src];
+            out.grey[dst] = g.grey.empty() ? 0 : g.grey[src];
+        }
+    }
+    return out;
+}
+
+const PipelineResult &bigMap() {
+    static const PipelineResult r = [] {
+        Params p;
+        const std::string shared = AG_SOURCE_DIR "/../shared/maps/bormann/Freiburg101_scan.png";
+        OccupancyGrid g = std::filesystem::exists(shared)
+                              ? scaled(loadMap(shared, p.map), 2)
+                              : scaled(loadMap(AG_SOURCE_DIR "/maps/office.yaml", p.map), 3);
+        BuildContext ctx;
+        PipelineResult res = runPipeline(g, p, ctx);
+        std::fprintf(stderr,
+                     "map %s: %d x %d = %.2f MP; %zu raw Voronoi edges, %zu topology edges, %zu areas, %zu "
+                     "passages\n",
+                     g.meta.name.c_str(), g.meta.width, g.meta.height, g.meta.width * double(g.meta.height) / 1e6,
+                     res.voronoi.rawEdges.size(), res.voronoi.graph.edges.size(), res.areaGraph.areas.size(),
+                     res.areaGraph.passages.size());
+        return res;
+    }();
+    return r;
+}
+
+FigureOptions allLayers() {
+    FigureOptions o;
+    o.style = loadStyle("paper");
+    o.layers = layerNames();
+    return o;
+}
+
+void BM_Baseline_EncodeMapPng(benchmark::State &state) {
+    const PipelineResult &r = bigMap();
+    const MapMeta &m = r.grid.meta;
+    for (auto _ : state) {
+        RasterImage img;
+        img.width = m.width;
+        img.height = m.height;
+        img.rgba.resize(r.grid.cells.size() * 4);
+        for (size_t i = 0; i < r.grid.cells.size(); ++i) {
+            const uint8_t v = r.grid.grey[i];
+            img.rgba[4 * i] = img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = v;
+            img.rgba[4 * i + 3] = 255;
+        }
+        benchmark::DoNotOptimize(encodePng(img));
+    }
+}
+BENCHMARK(BM_Baseline_EncodeMapPng)->Unit(benchmark::kMillisecond);
+
+void BM_AllLayers(benchmark::State &state, Format f) {
+    const PipelineResult &r = bigMap();
+    const FigureOptions o = allLayers();
+    size_t bytes = 0;
+    for (auto _ : state) {
+        const std::string out = renderFigure(f, r, PlanOverlay{}, o);
+        bytes = out.size();
+        benchmark::DoNotOptimize(out.data());
+    }
+    state.counters["MB"] = static_cast<double>(bytes) / 1e6;
+}
+BENCHMARK_CAPTURE(BM_AllLayers, png, Format::kPng)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AllLayers, svg, Format::kSvg)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AllLayers, pdf, Format::kPdf)->Unit(benchmark::kMillisecond);
+
+/// Everything `areagraph run` renders with --layers of every layer: figure.{png,svg,pdf}, 13 layer PNGs, overview.
+void BM_WriteFiguresAndOverview(benchmark::State &state) {
+    const PipelineResult &r = bigMap();
+    const FigureOptions o = allLayers();
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / ("ag_bench_render_" + std::to_string(::getpid()))).string();
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(writeFigures(r, PlanOverlay{}, o, dir));
+        benchmark::DoNotOptimize(writeOverview(r, o, dir));
+    }
+    std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_WriteFiguresAndOverview)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+/// Console output plus, at the end, each benchmark's time as a ratio of the baseline from the same run.
+class RatioReporter : public benchmark::ConsoleReporter {
+  public:
+    void ReportRuns(const std::vector<Run> &runs) override {
+        ConsoleReporter::ReportRuns(runs);
+        for (const Run &run : runs) {
+            if (run.run_type == Run::RT_Iteration) {
+                ms_[run.benchmark_name()] = run.GetAdjustedRealTime();
+            }
+        }
+    }
+    void Finalize() override {
+        ConsoleReporter::Finalize();
+        const auto base = ms_.find("BM_Baseline_EncodeMapPng");
+        if (base == ms_.end() || base->second <= 0.0) {
+            return;
+        }
+        std::printf("\nratio vs baseline (PNG encoding of the bare map, %.1f ms):\n", base->second);
+        for (const auto &[name, ms] : ms_) {
+            std::printf("  %-36s %9.1f ms  %6.2fx%s\n", name.c_str(), ms, ms / base->second,
+                        name.rfind("BM_AllLayers", 0) == 0
+                            ? (ms < 1000.0 ? "  (target < 1 s: met)" : "  (target < 1 s: MISSED)")
+                            : "");
+        }
+    }
+
+  private:
+    std::map<std::string, double> ms_;
+};
+
+} // namespace
+
+int main(int argc, char **argv) {
+    benchmark::Initialize(&argc, argv);
+    bigMap();
+    RatioReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    benchmark::Shutdown();
+    return 0;
+}

@@ -1,0 +1,573 @@
+// Rendering on a hand-built PipelineResult (two rooms and a door): canvas backends, layers, styles, files.
+#include "ag/errors.hpp"
+#include "ag/fs_util.hpp"
+#include "ag/pipeline.hpp"
+#include "ag/render/figure.hpp"
+#include "ag/render/layers.hpp"
+#include "ag/render/style.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <gtest/gtest.h>
+#include <pugixml.hpp>
+#include <set>
+#include <unistd.h>
+
+namespace ag::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+Polygon rect(double x0, double y0, double x1, double y1) {
+    return {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+}
+
+/// Two 29 x 38 rooms side by side, a wall at x = 30 with a door at y 15..25, 0.05 m per cell.
+PipelineResult twoRooms() {
+    PipelineResult r;
+    MapMeta m;
+    m.name = "two_rooms";
+    m.width = 60;
+    m.height = 40;
+    m.resolutionM = 0.05;
+    r.grid.meta = m;
+    r.grid.cells.assign(60 * 40, Cell::kFree);
+    for (int y = 0; y < 40; ++y) {
+        for (int x = 0; x < 60; ++x) {
+            const bool border = x == 0 || y == 0 || x == 59 || y == 39;
+            const bool wall = x == 30 && (y < 15 || y >= 25);
+            if (border || wall) {
+                r.grid.cells[static_cast<size_t>(y) * 60 + x] = Cell::kOccupied;
+            }
+        }
+    }
+    r.grid.grey.assign(r.grid.cells.size(), 254);
+    r.clean.grid = r.grid;
+    r.voronoi.rawEdges = {{{15, 20}, {30, 20}}, {{30, 20}, {45, 20}}, {{15, 20}, {5, 5}}, {{45, 20}, {55, 35}}};
+    r.voronoi.boundary = {{{1, 1}, {59, 1}, {59, 39}, {1, 39}}};
+    TopologyGraph &g = r.voronoi.graph;
+    g.meta = m;
+    g.vertices = {{{15, 20}, 10}, {{45, 20}, 10}, {{5, 5}, 4}, {{15, 35}, 4}, {{45, 5}, 4}};
+    TopoEdge main;
+    main.a = 0;
+    main.b = 1;
+    main.polyline = {{15, 20}, {30, 20}, {45, 20}};
+    TopoEdge d1{0, 2, {{15, 20}, {5, 5}}, {}, {}, 18, true};
+    TopoEdge d2{0, 3, {{15, 20}, {15, 35}}, {}, {}, 15, true};
+    TopoEdge d3{1, 4, {{45, 20}, {45, 5}}, {}, {}, 15, true};
+    g.edges = {main, d1, d2, d3};
+    AlphaRoom r0{0, {{{1, 1}, {30, 1}, {30, 39}, {1, 39}}}, 1100, 10};
+    AlphaRoom r1{1, {{{31, 1}, {59, 1}, {59, 39}, {31, 39}}}, 1100, 10};
+    r.rooms.rooms = {r0, r1};
+    AreaGraph &ag = r.areaGraph;
+    ag.meta = m;
+    Area a0;
+    a0.id = 0;
+    a0.roomId = 0;
+    a0.polygons = {rect(1, 1, 30, 39)};
+    a0.polygons[0].holes = {{{10, 10}, {12, 10}, {12, 12}, {10, 12}}};
+    a0.cells = 1100;
+    a0.neighbours = {1};
+    a0.passages = {0};
+    a0.labelPoint = {15, 20};
+    Area a1 = a0;
+    a1.id = 1;
+    a1.roomId = 1;
+    a1.polygons = {rect(31, 1, 59, 39)};
+    a1.neighbours = {0};
+    a1.labelPoint = {45, 20};
+    ag.areas = {a0, a1};
+    ag.passages = {{0, {{30, 15}, {30, 25}}, 0, 1, {30, 20}, 0.5}};
+    ag.unmerged = {{0, 0, {rect(1, 1, 30, 39)}}, {1, 0, {rect(1, 1, 10, 10)}}, {3, 1, {rect(31, 1, 59, 39)}}};
+    return r;
+}
+
+PlanOverlay somePlan() {
+    PlanOverlay p;
+    p.paths = {{{10, 30}, {30, 20}, {50, 10}}};
+    p.names = {"voronoi"};
+    p.passageVertices = {{30, 20}, {10, 30}};
+    p.passageEdges = {{{30, 20}, {10, 30}}};
+    return p;
+}
+
+FigureOptions optionsFor(const std::string &style) {
+    FigureOptions o;
+    o.style = loadStyle(style);
+    return o;
+}
+
+struct TempDir {
+    fs::path path;
+    TempDir() {
+        path = fs::temp_directory_path() / ("ag_render_test_" + std::to_string(::getpid()) + "_" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~TempDir() { fs::remove_all(path); }
+};
+
+long opaquePixels(const RasterImage &img) {
+    long n = 0;
+    for (size_t i = 3; i < img.rgba.size(); i += 4) {
+        n += img.rgba[i] > 0 ? 1 : 0;
+    }
+    return n;
+}
+
+std::string expectUsageError(const std::function<void()> &f) {
+    try {
+        f();
+    } catch (const UsageError &e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no UsageError thrown";
+    return "";
+}
+
+// ---- colours and styles ----
+
+TEST(RenderStyle, ParsesColours) {
+    Color c;
+    ASSERT_TRUE(parseColor("#ff8000", c));
+    EXPECT_EQ(c, (Color{255, 128, 0, 255}));
+    ASSERT_TRUE(parseColor("#0f0", c));
+    EXPECT_EQ(c, (Color{0, 255, 0, 255}));
+    ASSERT_TRUE(parseColor("#11223344", c));
+    EXPECT_EQ(c, (Color{0x11, 0x22, 0x33, 0x44}));
+    ASSERT_TRUE(parseColor("none", c));
+    EXPECT_FALSE(c.visible());
+    for (const char *bad : {"red", "#12", "#12345", "#gggggg", "", "ff0000"}) {
+        EXPECT_FALSE(parseColor(bad, c)) << bad;
+    }
+}
+
+TEST(RenderStyle, BuiltinStylesLoadAndDiffer) {
+    const std::vector<std::string> names = builtinStyleNames();
+    for (const char *n : {"paper", "debug", "slides", "test"}) {
+        EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+        const Style s = loadStyle(n);
+        EXPECT_EQ(s.name, n);
+        EXPECT_FALSE(s.layers.empty());
+        EXPECT_GE(s.palette.size(), 2U);
+    }
+    EXPECT_EQ(loadStyle("debug").layers, layerNames()) << "debug turns every layer on";
+    EXPECT_TRUE(loadStyle("debug").ids);
+    const Style slides = loadStyle("slides");
+    const Style paper = loadStyle("paper");
+    EXPECT_GT(slides.label.size, paper.label.size * 1.5);
+    EXPECT_GT(slides.passage.line.width, paper.passage.line.width);
+    EXPECT_LT(slides.background.r + slides.background.g + slides.background.b, 150) << "dark background";
+    const Style test = loadStyle("test");
+    EXPECT_GT(test.fitWidth, 0);
+    for (const char *text : {"labels", "legend", "scalebar"}) {
+        EXPECT_EQ(std::find(test.layers.begin(), test.layers.end(), text), test.layers.end()) << text;
+    }
+}
+
+TEST(RenderStyle, ExtendsInheritsAndOverrides) {
+    TempDir d;
+    writeFileAtomic((d.path / "base.yaml").string(), "extends: paper\nscale: 3\nbackground: \"#102030\"\n");
+    writeFileAtomic((d.path / "child.yaml").string(),
+                    "extends: base\nscale: 2\npassages: {line: {width: 7}}\nlayers: [scalebar, map]\n");
+    const Style s = loadStyle((d.path / "child.yaml").string());
+    EXPECT_EQ(s.name, "child");
+    EXPECT_DOUBLE_EQ(s.scale, 2.0);
+    EXPECT_EQ(s.background, (Color{0x10, 0x20, 0x30, 255})) << "from base";
+    EXPECT_DOUBLE_EQ(s.passage.line.width, 7.0);
+    EXPECT_EQ(s.passage.line.color, loadStyle("paper").passage.line.color) << "unset keys keep the parent's value";
+    EXPECT_EQ(s.layers, (std::vector<std::string>{"map", "scalebar"})) << "drawing order, not file order";
+}
+
+TEST(RenderStyle, ErrorsNameFileAndKey) {
+    TempDir d;
+    const std::string f = (d.path / "bad.yaml").string();
+    writeFileAtomic(f, "extends: paper\nareas: {fil_opacity: 0.5}\n");
+    std::string msg = expectUsageError([&] { loadStyle(f); });
+    EXPECT_NE(msg.find(f), std::string::npos) << msg;
+    EXPECT_NE(msg.find("areas.fil_opacity"), std::string::npos) << msg;
+
+    writeFileAtomic(f, "voronoi: {color: \"#12345z\"}\n");
+    msg = expectUsageError([&] { loadStyle(f); });
+    EXPECT_NE(msg.find("voronoi.color"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("bad colour"), std::string::npos) << msg;
+
+    writeFileAtomic(f, "colour_scheme: 3\n");
+    msg = expectUsageError([&] { loadStyle(f); });
+    EXPECT_NE(msg.find("'colour_scheme'"), std::string::npos) << msg;
+
+    writeFileAtomic(f, "layers: [map, rooms]\n");
+    msg = expectUsageError([&] { loadStyle(f); });
+    EXPECT_NE(msg.find("'rooms'"), std::string::npos) << msg;
+
+    writeFileAtomic(f, "scale: -1\n");
+    msg = expectUsageError([&] { loadStyle(f); });
+    EXPECT_NE(msg.find("'scale'"), std::string::npos) << msg;
+
+    writeFileAtomic(f, "scale: [1\n");
+    msg = expectUsageError([&] { loadStyle(f); });
+    EXPECT_NE(msg.find(f), std::string::npos) << msg;
+
+    writeFileAtomic((d.path / "a.yaml").string(), "extends: b\n");
+    writeFileAtomic((d.path / "b.yaml").string(), "extends: a\n");
+    msg = expectUsageError([&] { loadStyle((d.path / "a.yaml").string()); });
+    EXPECT_NE(msg.find("cycle"), std::string::npos) << msg;
+
+    writeFileAtomic(f, "extends: nosuchstyle\n");
+    msg = expectUsageError([&] { loadStyle(f); });
+    EXPECT_NE(msg.find("nosuchstyle"), std::string::npos) << msg;
+
+    msg = expectUsageError([] { loadStyle("nosuchstyle"); });
+    EXPECT_NE(msg.find("nosuchstyle"), std::string::npos) << msg;
+    msg = expectUsageError([&] { loadStyle((d.path / "missing.yaml").string()); });
+    EXPECT_NE(msg.find("missing.yaml"), std::string::npos) << msg;
+}
+
+// ---- colouring ----
+
+TEST(RenderColour, NeighboursNeverShareAColour) {
+    // A wheel: hub 0 touching a ring of 7 (odd ring -> needs 3 colours + hub = 4).
+    AreaGraph g;
+    g.areas.resize(8);
+    for (int i = 0; i < 8; ++i) {
+        g.areas[static_cast<size_t>(i)].id = i;
+    }
+    auto link = [&](int a, int b) { g.areas[static_cast<size_t>(a)].neighbours.push_back(b); };
+    for (int i = 1; i <= 7; ++i) {
+        link(0, i);
+        link(i, i % 7 + 1);
+    }
+    // A passage-only adjacency (not listed in neighbours) must count too.
+    g.areas.push_back(Area{});
+    g.areas.back().id = 8;
+    g.passages.push_back({0, {}, 8, 1, {}, 1.0});
+    for (int palette : {9, 4, 2}) {
+        const std::vector<int> col = colourAreas(g, palette);
+        ASSERT_EQ(col.size(), g.areas.size());
+        for (size_t a = 0; a < g.areas.size(); ++a) {
+            for (int32_t b : g.areas[a].neighbours) {
+                EXPECT_NE(col[a], col[static_cast<size_t>(b)]) << a << "-" << b << " palette " << palette;
+                EXPECT_NE(paletteColor(loadStyle("paper"), col[a]),
+                          paletteColor(loadStyle("paper"), col[static_cast<size_t>(b)]));
+            }
+        }
+        EXPECT_NE(col[8], col[1]) << "passage adjacency";
+    }
+    // Beyond the palette, indices still give distinct colours.
+    Style s = loadStyle("paper");
+    s.palette.resize(2);
+    std::set<std::tuple<int, int, int>> seen;
+    for (int i = 0; i < 8; ++i) {
+        const Color c = paletteColor(s, i);
+        EXPECT_TRUE(seen.insert({c.r, c.g, c.b}).second) << i;
+    }
+}
+
+// ---- layers on a RecordingCanvas ----
+
+TEST(RenderLayers, EveryLayerDrawsIntoItsOwnGroup) {
+    const PipelineResult r = twoRooms();
+    const PlanOverlay plan = somePlan();
+    FigureOptions o = optionsFor("debug");
+    const View v = figureView(r, o);
+    RecordingCanvas c(v);
+    for (const std::string &l : layerNames()) {
+        drawLayer(c, l, r, plan, layerNames(), o.style);
+    }
+    EXPECT_EQ(c.layers, layerNames());
+    for (const std::string &l : layerNames()) {
+        EXPECT_FALSE(c.opsIn(l).empty()) << l << " drew nothing";
+    }
+    EXPECT_TRUE(c.opsIn("").empty()) << "nothing is drawn outside a layer";
+    const auto map = c.opsIn("map");
+    ASSERT_EQ(map.size(), 1U);
+    EXPECT_EQ(map[0].kind, DrawOp::Kind::kImage);
+    EXPECT_EQ(map[0].imageWidth, 60);
+    EXPECT_EQ(map[0].imageHeight, 40);
+}
+
+TEST(RenderLayers, TopologyTellsDeadEndsFromJunctionEdges) {
+    const PipelineResult r = twoRooms();
+    const Style s = loadStyle("paper");
+    RecordingCanvas c(figureView(r, optionsFor("paper")));
+    drawTopology(c, r.voronoi.graph, s);
+    int junction = 0;
+    int deadEnd = 0;
+    int hollow = 0;
+    int solid = 0;
+    for (const DrawOp &op : c.ops) {
+        if (op.kind == DrawOp::Kind::kPolyline) {
+            junction += op.stroke == s.topoJunction ? 1 : 0;
+            deadEnd += op.stroke == s.topoDeadEnd ? 1 : 0;
+        } else if (op.kind == DrawOp::Kind::kCircle) {
+            (op.stroke.visible() ? hollow : solid) += 1;
+        }
+    }
+    EXPECT_EQ(junction, 1);
+    EXPECT_EQ(deadEnd, 3);
+    EXPECT_FALSE(s.topoJunction == s.topoDeadEnd);
+    EXPECT_EQ(hollow, 3) << "dead-end vertices";
+    EXPECT_EQ(solid, 1) << "vertex 0 has degree 3; vertex 1 degree 2 is not marked";
+}
+
+TEST(RenderLayers, AreasGetDistinctColoursAndHoles) {
+    const PipelineResult r = twoRooms();
+    const Style s = loadStyle("paper");
+    RecordingCanvas c(figureView(r, optionsFor("paper")));
+    drawAreas(c, r.areaGraph, s);
+    ASSERT_EQ(c.ops.size(), 2U);
+    EXPECT_EQ(c.ops[0].holes, 1U);
+    EXPECT_FALSE(c.ops[0].fill.color == c.ops[1].fill.color);
+}
+
+TEST(RenderLayers, LabelsSitAtLabelPointsAndNeverOverlap) {
+    PipelineResult r = twoRooms();
+    const Style s = loadStyle("paper");
+    const View v = figureView(r, optionsFor("paper"));
+    {
+        RecordingCanvas c(v);
+        drawLabels(c, r.areaGraph, s);
+        ASSERT_EQ(c.ops.size(), 2U);
+        for (const DrawOp &op : c.ops) {
+            const Area &a = r.areaGraph.areas[static_cast<size_t>(std::stoi(op.text))];
+            EXPECT_EQ(op.points[0], a.labelPoint);
+        }
+    }
+    // Twelve areas whose label points crowd into one spot.
+    r.areaGraph.areas.clear();
+    for (int i = 0; i < 12; ++i) {
+        Area a;
+        a.id = 100 + i;
+        a.cells = 1000 - i;
+        a.labelPoint = {28.0 + (i % 4), 18.0 + (i / 4)};
+        r.areaGraph.areas.push_back(a);
+    }
+    FigureOptions o = optionsFor("paper");
+    o.scale = 8.0;
+    RecordingCanvas c(figureView(r, o));
+    drawLabels(c, r.areaGraph, s);
+    struct B {
+        double x0, y0, x1, y1;
+    };
+    std::vector<B> boxes;
+    for (const DrawOp &op : c.ops) {
+        if (op.kind != DrawOp::Kind::kText) {
+            continue;
+        }
+        const TextExtent e = measureText(op.text, op.textStyle);
+        const Point2 f = c.view().toFigure(op.points[0]);
+        boxes.push_back({f.x - e.width / 2, f.y - e.height / 2, f.x + e.width / 2, f.y + e.height / 2});
+    }
+    ASSERT_EQ(boxes.size(), 12U);
+    for (size_t i = 0; i < boxes.size(); ++i) {
+        for (size_t j = i + 1; j < boxes.size(); ++j) {
+            const bool overlap = boxes[i].x0 < boxes[j].x1 && boxes[j].x0 < boxes[i].x1 && boxes[i].y0 < boxes[j].y1 &&
+                                 boxes[j].y0 < boxes[i].y1;
+            EXPECT_FALSE(overlap) << i << " and " << j;
+        }
+    }
+}
+
+TEST(RenderLayers, PlanLayersAreEmptyWithoutAPlan) {
+    const PipelineResult r = twoRooms();
+    const Style s = loadStyle("debug");
+    RecordingCanvas c(figureView(r, optionsFor("debug")));
+    drawPaths(c, PlanOverlay{}, s);
+    drawPassageGraph(c, PlanOverlay{}, s);
+    for (const DrawOp &op : c.ops) {
+        EXPECT_TRUE(op.points.empty()) << "an empty overlay draws nothing visible";
+    }
+    EXPECT_FALSE(layerHasContent("paths", r, PlanOverlay{}));
+    EXPECT_TRUE(layerHasContent("paths", r, somePlan()));
+    RecordingCanvas c2(figureView(r, optionsFor("debug")));
+    drawPaths(c2, somePlan(), s);
+    EXPECT_FALSE(c2.ops.empty());
+}
+
+TEST(RenderLayers, ScalebarUsesARoundLengthInMetres) {
+    const PipelineResult r = twoRooms();
+    FigureOptions o = optionsFor("paper");
+    o.scale = 10.0; // 600 units wide, 0.05 m a cell -> 200 units per metre; 20 % = 0.6 m -> 50 cm
+    RecordingCanvas c(figureView(r, o));
+    drawScalebar(c, r.grid.meta, r, PlanOverlay{}, {"scalebar"}, o.style);
+    std::vector<std::string> texts;
+    for (const DrawOp &op : c.ops) {
+        if (op.kind == DrawOp::Kind::kText) {
+            texts.push_back(op.text);
+        }
+    }
+    ASSERT_EQ(texts.size(), 1U);
+    EXPECT_EQ(texts[0], "50 cm");
+}
+
+// ---- frames ----
+
+TEST(RenderFigure, FrameFollowsScaleDpiCropAndFixedSize) {
+    PipelineResult r = twoRooms();
+    FigureOptions o = optionsFor("paper");
+    o.layers = {"map", "areas"};
+    View v = figureView(r, o);
+    EXPECT_EQ(v.width, 60);
+    EXPECT_EQ(v.height, 40);
+    // Legend and scalebar go into a strip under the map: taller figure, same map frame.
+    o.layers = {"map", "areas", "legend", "scalebar"};
+    const View withStrip = figureView(r, o);
+    EXPECT_EQ(withStrip.width, 60);
+    EXPECT_GT(withStrip.height, 40 + 10);
+    EXPECT_EQ(withStrip.originPx, v.originPx);
+    EXPECT_DOUBLE_EQ(withStrip.scale, v.scale);
+    o.layers = {"map", "areas"};
+    o.scale = 2.5;
+    o.dpi = 192;
+    v = figureView(r, o);
+    EXPECT_EQ(v.width, 150);
+    EXPECT_EQ(v.rasterWidth(), 300);
+    o = optionsFor("test");
+    v = figureView(r, o);
+    EXPECT_EQ(v.width, 640);
+    EXPECT_EQ(v.height, 400);
+    // Crop: the mapped region is x 20..40, y 10..30 plus a 0.25 m (5 cell) margin.
+    r.voronoi.boundary = {{{20, 10}, {40, 10}, {40, 30}, {20, 30}}};
+    o = optionsFor("paper");
+    o.layers = {"map"};
+    o.style.cropMarginM = 0.25;
+    o.crop = true;
+    v = figureView(r, o);
+    EXPECT_EQ(v.width, 30);
+    EXPECT_EQ(v.height, 30);
+    EXPECT_EQ(v.originPx, (Point2{15, 5}));
+    o.scale = 5000;
+    EXPECT_NE(expectUsageError([&] { figureView(r, o); }).find("--scale"), std::string::npos);
+}
+
+TEST(RenderFigure, UnknownLayerAndFormatNamesAreUsageErrors) {
+    FigureOptions o = optionsFor("paper");
+    o.layers = splitList("map, areas,rooms,,labels,walls");
+    o.formats = splitList("png,jpeg");
+    const std::string msg = expectUsageError([&] { validateFigureOptions(o); });
+    EXPECT_NE(msg.find("'rooms'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("'walls'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("'jpeg'"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find("'map'"), std::string::npos) << msg;
+}
+
+// ---- backends ----
+
+TEST(RenderFigure, SvgHasEveryLayerAsAnInkscapeLayer) {
+    const PipelineResult r = twoRooms();
+    FigureOptions o = optionsFor("debug");
+    const std::string svg = renderFigure(Format::kSvg, r, somePlan(), o);
+    pugi::xml_document doc;
+    ASSERT_TRUE(doc.load_string(svg.c_str())) << svg.substr(0, 400);
+    pugi::xml_node root = doc.child("svg");
+    ASSERT_TRUE(root);
+    EXPECT_STREQ(root.attribute("xmlns:inkscape").value(), "http://www.inkscape.org/namespaces/inkscape");
+    std::vector<std::string> found;
+    for (pugi::xml_node g : root.children("g")) {
+        EXPECT_STREQ(g.attribute("inkscape:groupmode").value(), "layer");
+        EXPECT_STREQ(g.attribute("inkscape:label").value(), g.attribute("id").value());
+        found.emplace_back(g.attribute("id").value());
+    }
+    EXPECT_EQ(found, layerNames());
+    // Only the map is a raster; everything else is vector.
+    int images = 0;
+    for (pugi::xpath_node n : doc.select_nodes("//image")) {
+        ++images;
+        EXPECT_STREQ(n.node().parent().attribute("id").value(), "map");
+        EXPECT_EQ(std::string(n.node().attribute("xlink:href").value()).rfind("data:image/png;base64,", 0), 0U);
+    }
+    EXPECT_EQ(images, 1);
+    EXPECT_GE(doc.select_nodes("//g[@id='areas']/path").size(), 2U);
+    EXPECT_GE(doc.select_nodes("//g[@id='labels']/text").size(), 2U);
+    EXPECT_GE(doc.select_nodes("//g[@id='topology']/path").size(), 4U);
+}
+
+TEST(RenderFigure, PdfIsAPdf) {
+    const PipelineResult r = twoRooms();
+    const std::string pdf = renderFigure(Format::kPdf, r, somePlan(), optionsFor("paper"));
+    ASSERT_GT(pdf.size(), 500U);
+    EXPECT_EQ(pdf.rfind("%PDF-", 0), 0U);
+    const std::string tail = pdf.substr(pdf.size() - 16);
+    EXPECT_NE(tail.find("%%EOF"), std::string::npos);
+    EXPECT_NE(pdf.find("/Font"), std::string::npos) << "labels are real text with an embedded font";
+}
+
+TEST(RenderFigure, PngMatchesTheFrameAndLayersStack) {
+    const PipelineResult r = twoRooms();
+    FigureOptions o = optionsFor("paper");
+    o.scale = 4.0;
+    const View v = figureView(r, o, somePlan());
+    const RasterImage fig = decodePng(renderFigure(Format::kPng, r, somePlan(), o), "figure");
+    EXPECT_EQ(fig.width, v.rasterWidth());
+    EXPECT_EQ(fig.height, v.rasterHeight());
+    EXPECT_EQ(opaquePixels(fig), long(fig.width) * fig.height) << "opaque background";
+    const RasterImage map = decodePng(renderLayerPng("map", r, somePlan(), o), "map");
+    EXPECT_EQ(map.width, fig.width);
+    EXPECT_EQ(opaquePixels(map), long(60 * 4) * (40 * 4)) << "the map covers its frame, not the legend strip";
+    // A wall pixel is dark, a free one white.
+    auto px = [&](const RasterImage &img, int x, int y) {
+        return img.rgba[(static_cast<size_t>(y) * img.width + x) * 4];
+    };
+    EXPECT_LT(px(map, 1, 1), 60);
+    EXPECT_GT(px(map, 4 * 20 + 2, 4 * 5 + 2), 250);
+    const RasterImage passages = decodePng(renderLayerPng("passages", r, somePlan(), o), "passages");
+    EXPECT_GT(opaquePixels(passages), 0);
+    EXPECT_LT(opaquePixels(passages), long(fig.width) * fig.height / 4) << "transparent background";
+    const RasterImage none = decodePng(renderLayerPng("paths", r, PlanOverlay{}, o), "paths");
+    EXPECT_EQ(opaquePixels(none), 0);
+}
+
+TEST(RenderFigure, WriteFiguresWritesEveryFileAtomically) {
+    TempDir d;
+    const PipelineResult r = twoRooms();
+    FigureOptions o = optionsFor("debug");
+    const std::vector<std::string> written = writeFigures(r, PlanOverlay{}, o, d.path.string());
+    for (const char *f : {"figure.png", "figure.svg", "figure.pdf"}) {
+        EXPECT_TRUE(fs::is_regular_file(d.path / f)) << f;
+        EXPECT_NE(std::find(written.begin(), written.end(), f), written.end());
+    }
+    for (const std::string &l : layerNames()) {
+        const fs::path p = d.path / "layers" / (l + ".png");
+        ASSERT_TRUE(fs::is_regular_file(p)) << p;
+        const RasterImage img = decodePng(readFile(p.string()), p.string());
+        const bool content = layerHasContent(l, r, PlanOverlay{});
+        EXPECT_EQ(opaquePixels(img) > 0, content) << l;
+    }
+    for (const auto &e : fs::recursive_directory_iterator(d.path)) {
+        EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+    }
+    EXPECT_EQ(writeOverview(r, optionsFor("paper"), d.path.string()), "overview.png");
+    EXPECT_TRUE(fs::is_regular_file(d.path / "overview.png"));
+    // Only the chosen formats.
+    TempDir d2;
+    o.formats = {"svg"};
+    EXPECT_EQ(writeFigures(r, PlanOverlay{}, o, d2.path.string()), std::vector<std::string>{"figure.svg"});
+    EXPECT_FALSE(fs::exists(d2.path / "layers"));
+}
+
+TEST(RenderFigure, RenderingLeavesTheResultUntouched) {
+    const PipelineResult r = twoRooms();
+    const PipelineResult copy = r;
+    for (const char *style : {"paper", "debug", "slides", "test"}) {
+        for (Format f : {Format::kPng, Format::kSvg, Format::kPdf}) {
+            EXPECT_FALSE(renderFigure(f, r, somePlan(), optionsFor(style)).empty());
+        }
+    }
+    EXPECT_EQ(r.areaGraph, copy.areaGraph);
+    EXPECT_EQ(r.voronoi.graph, copy.voronoi.graph);
+    EXPECT_EQ(r.grid, copy.grid);
+}
+
+TEST(RenderFigure, EmptyResultRendersWithoutCrashing) {
+    PipelineResult r;
+    r.grid.meta.width = 1;
+    r.grid.meta.height = 1;
+    r.grid.cells = {Cell::kOccupied};
+    for (Format f : {Format::kPng, Format::kSvg, Format::kPdf}) {
+        EXPECT_FALSE(renderFigure(f, r, PlanOverlay{}, optionsFor("debug")).empty());
+    }
+}
+
+} // namespace
+} // namespace ag::render

@@ -7,3 +7,9 @@ target_compile_definitions(ag_bench PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}")
 add_executable(ag_bench_render bench_render.cpp)
 target_link_libraries(ag_bench_render PRIVATE ag_warnings ag_render benchmark::benchmark)
 target_compile_definitions(ag_bench_render PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}")
+
+# Sweeps (issue 5): 3 x 3 sweep on a ~1 MP map, -j 2 vs -j 1 in the same run (spawns the areagraph binary).
+add_executable(ag_bench_sweep bench_sweep.cpp)
+target_link_libraries(ag_bench_sweep PRIVATE ag_warnings ag_core benchmark::benchmark)
+target_compile_definitions(ag_bench_sweep PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}" AG_CLI="$<TARGET_FILE:areagraph>")
+add_dependencies(ag_bench_sweep areagraph)

@@ -30,6 +30,14 @@ add_dependencies(core_e2e_tests areagraph)
 ag_add_test(cli_bad_input_tests e2e
   e2e/bad_input_test.cpp)
 add_dependencies(cli_bad_input_tests areagraph)
+# Every fuzz seed (tests/fuzz/corpus/NAME) through its fuzz target without libFuzzer, in every build.
+foreach(_fz map_image map_yaml config pipeline)
+  add_executable(fuzz_replay_${_fz} fuzz/fuzz_${_fz}.cpp fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_replay_${_fz} PRIVATE ag_warnings ag_core)
+  target_include_directories(fuzz_replay_${_fz} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+  add_test(NAME fuzz_replay_${_fz} COMMAND fuzz_replay_${_fz} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${_fz})
+  set_tests_properties(fuzz_replay_${_fz} PROPERTIES LABELS unit)
+endforeach()
 
 # --- planning (issue 4) ---
 ag_add_test(plan_unit_tests unit

@@ -14,6 +14,9 @@ add_custom_command(
   COMMENT "Embedding built-in styles"
   VERBATIM)
 
+# libpng (a Cairo dependency, libpng-dev) writes the PNGs with a fast zlib level.
+pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
+
 add_library(ag_render STATIC
   canvas.cpp
   cairo_canvas.cpp
@@ -25,4 +28,4 @@ add_library(ag_render STATIC
 target_include_directories(ag_render PUBLIC ${AG_SOURCE_DIR}/include)
 target_link_libraries(ag_render
   PUBLIC ag_core
-  PRIVATE ag_warnings PkgConfig::CAIRO PkgConfig::PANGOCAIRO yaml-cpp)
+  PRIVATE ag_warnings PkgConfig::CAIRO PkgConfig::PANGOCAIRO PkgConfig::LIBPNG yaml-cpp)

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <pango/pangocairo.h>
+#include <png.h>
 
 namespace ag::render {
 
@@ -25,11 +27,6 @@ int hexDigit(char ch) {
         return ch - 'A' + 10;
     }
     return -1;
-}
-
-cairo_status_t appendToString(void *closure, const unsigned char *data, unsigned int length) {
-    static_cast<std::string *>(closure)->append(reinterpret_cast<const char *>(data), length);
-    return CAIRO_STATUS_SUCCESS;
 }
 
 struct ReadState {
@@ -227,27 +224,121 @@ RasterImage fromSurface(cairo_surface_t *s) {
     return img;
 }
 
-std::string surfaceToPng(cairo_surface_t *s) {
-    std::string out;
-    if (cairo_surface_write_to_png_stream(s, appendToString, &out) != CAIRO_STATUS_SUCCESS) {
-        throw InternalError("render: PNG encoding failed");
+namespace {
+
+void pngWrite(png_structp png, png_bytep data, png_size_t length) {
+    static_cast<std::string *>(png_get_io_ptr(png))->append(reinterpret_cast<const char *>(data), length);
+}
+
+void pngFlush(png_structp /*png*/) {}
+
+[[noreturn]] void pngError(png_structp /*png*/, png_const_charp msg) {
+    throw InternalError(std::string("render: PNG: ") + msg);
+}
+
+void pngWarning(png_structp /*png*/, png_const_charp /*msg*/) {}
+
+} // namespace
+
+std::string encodeRows(int width, int height, bool alpha, const std::function<void(int, uint8_t *)> &row) {
+    // libpng directly rather than Cairo's writer: figures are flat colours, which a fast zlib level with the
+    // "up" filter compresses about as well as the default at a fraction of the time (see tests/bench).
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, pngError, pngWarning);
+    if (png == nullptr) {
+        throw InternalError("render: PNG: cannot create the encoder");
     }
+    png_infop info = png_create_info_struct(png);
+    std::string out;
+    std::vector<uint8_t> buf(static_cast<size_t>(width) * (alpha ? 4 : 3));
+    try {
+        png_set_write_fn(png, &out, pngWrite, pngFlush);
+        png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+                     alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                     PNG_FILTER_TYPE_DEFAULT);
+        png_set_compression_level(png, 2);
+        png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+        png_write_info(png, info);
+        for (int y = 0; y < height; ++y) {
+            row(y, buf.data());
+            png_write_row(png, buf.data());
+        }
+        png_write_end(png, info);
+    } catch (...) {
+        png_destroy_write_struct(&png, &info);
+        throw;
+    }
+    png_destroy_write_struct(&png, &info);
     return out;
+}
+
+std::string surfaceToPng(cairo_surface_t *s) {
+    cairo_surface_flush(s);
+    const int w = cairo_image_surface_get_width(s);
+    const int h = cairo_image_surface_get_height(s);
+    const unsigned char *data = cairo_image_surface_get_data(s);
+    const int stride = cairo_image_surface_get_stride(s);
+    const bool hasAlpha = cairo_image_surface_get_format(s) == CAIRO_FORMAT_ARGB32;
+    bool opaque = true;
+    for (int y = 0; y < h && opaque && hasAlpha; ++y) {
+        const auto *px = reinterpret_cast<const uint32_t *>(data + static_cast<size_t>(y) * stride);
+        for (int x = 0; x < w; ++x) {
+            if ((px[x] >> 24) != 0xff) {
+                opaque = false;
+                break;
+            }
+        }
+    }
+    return encodeRows(w, h, !opaque, [&](int y, uint8_t *dst) {
+        const auto *px = reinterpret_cast<const uint32_t *>(data + static_cast<size_t>(y) * stride);
+        for (int x = 0; x < w; ++x) {
+            const uint32_t p = px[x];
+            const uint32_t a = hasAlpha ? (p >> 24) & 0xff : 255;
+            uint32_t r = (p >> 16) & 0xff;
+            uint32_t g = (p >> 8) & 0xff;
+            uint32_t b = p & 0xff;
+            if (a > 0 && a < 255) {
+                r = std::min<uint32_t>(255, (r * 255 + a / 2) / a);
+                g = std::min<uint32_t>(255, (g * 255 + a / 2) / a);
+                b = std::min<uint32_t>(255, (b * 255 + a / 2) / a);
+            }
+            if (opaque) {
+                dst[3 * x] = static_cast<uint8_t>(r);
+                dst[3 * x + 1] = static_cast<uint8_t>(g);
+                dst[3 * x + 2] = static_cast<uint8_t>(b);
+            } else {
+                dst[4 * x] = static_cast<uint8_t>(r);
+                dst[4 * x + 1] = static_cast<uint8_t>(g);
+                dst[4 * x + 2] = static_cast<uint8_t>(b);
+                dst[4 * x + 3] = static_cast<uint8_t>(a);
+            }
+        }
+    });
 }
 
 } // namespace detail
 
 std::string encodePng(const RasterImage &img) {
-    cairo_surface_t *s = detail::toSurface(img);
-    std::string out;
-    try {
-        out = detail::surfaceToPng(s);
-    } catch (...) {
-        cairo_surface_destroy(s);
-        throw;
+    if (img.width <= 0 || img.height <= 0 || img.rgba.size() != static_cast<size_t>(img.width) * img.height * 4) {
+        throw InternalError("render: encodePng: bad raster " + std::to_string(img.width) + " x " +
+                            std::to_string(img.height));
     }
-    cairo_surface_destroy(s);
-    return out;
+    bool opaque = true;
+    for (size_t i = 3; i < img.rgba.size() && opaque; i += 4) {
+        opaque = img.rgba[i] == 255;
+    }
+    const size_t rowBytes = static_cast<size_t>(img.width) * 4;
+    return detail::encodeRows(img.width, img.height, !opaque, [&](int y, uint8_t *dst) {
+        const uint8_t *src = img.rgba.data() + rowBytes * static_cast<size_t>(y);
+        if (!opaque) {
+            std::memcpy(dst, src, rowBytes);
+            return;
+        }
+        for (int x = 0; x < img.width; ++x) {
+            dst[3 * x] = src[4 * x];
+            dst[3 * x + 1] = src[4 * x + 1];
+            dst[3 * x + 2] = src[4 * x + 2];
+        }
+    });
 }
 
 RasterImage decodePng(const std::string &bytes, const std::string &name) {

@@ -3,6 +3,8 @@
 #include "ag/render/canvas.hpp"
 
 #include <cairo.h>
+#include <cstdint>
+#include <functional>
 #include <pango/pangocairo.h>
 #include <string>
 
@@ -26,5 +28,7 @@ Point2 boxTopLeft(Point2 anchorFig, const TextBox &b, Anchor anchor);
 cairo_surface_t *toSurface(const RasterImage &img);
 RasterImage fromSurface(cairo_surface_t *s);
 std::string surfaceToPng(cairo_surface_t *s);
+/// PNG from rows produced on demand (RGB or RGBA, 8 bit). @throws InternalError.
+std::string encodeRows(int width, int height, bool alpha, const std::function<void(int, uint8_t *)> &row);
 
 } // namespace ag::render::detail

@@ -5,7 +5,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config clang clang-format libclang-rt-14-dev
       libcgal-dev libgmp-dev libmpfr-dev libboost-dev
       libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-      libcairo2-dev libpango1.0-dev fonts-dejavu-core
+      libcairo2-dev libpango1.0-dev libpng-dev fonts-dejavu-core
       libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpugixml-dev libtbb-dev
       libgtest-dev libgmock-dev libbenchmark-dev)
 if [[ "${1:-}" == "--with-browser" ]]; then pkgs+=(chromium); fi

@@ -8,6 +8,7 @@
 #include "ag/types.hpp"
 #include "ag/voronoi.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -53,9 +54,10 @@ struct PassageNode {
     int32_t passage = -1; ///< passage id in the Area Graph
     int32_t areaA = -1;   ///< the two areas the passage joins
     int32_t areaB = -1;
-    Point2 p;               ///< where paths cross the passage [px] (port cell centre or snapped Topology point)
-    int32_t cell = -1;      ///< cell index of p; -1 = the passage could not be placed (no edges)
-    int32_t topoPoint = -1; ///< voronoi: index into PassageGraph::topo.points
+    Point2 p;          ///< where paths cross the passage [px] (port cell centre or snapped Topology point)
+    int32_t cell = -1; ///< cell index of p; -1 = the passage could not be placed (no edges)
+    std::array<int32_t, 2> port{-1, -1}; ///< voronoi: Topology point joined to the node inside areaA / areaB
+                                         ///< (-1 = none); PassageGraph::portPath holds the joining paths
     bool operator==(const PassageNode &) const = default;
 };
 
@@ -92,13 +94,16 @@ struct PassageGraph {
     std::vector<int32_t> adjEdge;        ///< edge ids
     std::vector<int32_t> areaNodeOffset; ///< CSR over areas, size areaCount + 1: nodes of each area
     std::vector<int32_t> areaNodes;
-    TopoPointGraph topo;       ///< voronoi only
-    std::vector<int32_t> zone; ///< per cell (astar) or per Topology point (voronoi): the node whose
-                               ///< port zone (the few cells/points around where paths cross the
-                               ///< passage, on both sides) contains it, -1 = none. Searches inside
-                               ///< an area may also use the zones of that area's passages.
-    int32_t missingPairs = 0;  ///< passage pairs of one area not joined inside that area
-    double buildMs = 0.0;      ///< wall time of buildPassageGraph [ms]
+    TopoPointGraph topo;                       ///< voronoi only
+    std::vector<std::vector<Point2>> portPath; ///< voronoi: per node and side (index 2 * node + side), the path
+                                               ///< from the node to its port point [px]
+    std::vector<double> portLengthPx;          ///< voronoi: lengths of portPath [px]
+    std::vector<int32_t> zone;                 ///< per cell (astar) or per Topology point (voronoi): the node whose
+                                               ///< port zone (the few cells/points around where paths cross the
+                                               ///< passage, on both sides) contains it, -1 = none. Searches inside
+                                               ///< an area may also use the zones of that area's passages.
+    int32_t missingPairs = 0;                  ///< passage pairs of one area not joined inside that area
+    double buildMs = 0.0;                      ///< wall time of buildPassageGraph [ms]
 };
 
 /// Builds the Passage Graph of the given kind (kAStar or kVoronoi) on a planning grid.
@@ -118,6 +123,11 @@ inline bool usableInArea(const PassageGraph &g, int32_t area, int32_t label, int
     }
     const PassageNode &n = g.nodes[static_cast<size_t>(zone)];
     return n.areaA == area || n.areaB == area;
+}
+
+/// Side (0 = areaA, 1 = areaB) of a node on which `area` lies.
+inline int sideOf(const PassageNode &n, int32_t area) {
+    return n.areaA == area ? 0 : 1;
 }
 
 /// The points of an edge in the pixel frame, from node a to node b.

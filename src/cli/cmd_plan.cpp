@@ -1,5 +1,542 @@
-// areagraph plan / bench-plan (issue 4). Not yet implemented.
+// areagraph plan / bench-plan (issue 4): path queries with the grid, astar and voronoi planners, and the
+// Table-I style benchmark over random start/goal pairs.
+#include "ag/errors.hpp"
+#include "ag/fs_util.hpp"
+#include "ag/map_io.hpp"
+#include "ag/params.hpp"
+#include "ag/passage_graph.hpp"
+#include "ag/pipeline.hpp"
+#include "ag/plan.hpp"
+#include "ag/render/figure.hpp"
+#include "ag/render/style.hpp"
 #include "commands.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
 namespace ag::cli {
-void registerPlan(CLI::App &) {}
+
+namespace {
+
+/// Options shared by plan and bench-plan (map, pipeline parameters, output folder).
+struct MapOptions {
+    std::string map;
+    std::string outDir;
+    std::string config;
+    std::vector<std::string> sets;
+    double resolutionM = 0.0;
+    double robotRadiusM = -1.0; ///< < 0 = plan.robot_radius_m
+};
+
+struct PlanOptions {
+    MapOptions m;
+    std::string from;
+    std::string to;
+    std::string units = "m";
+    std::string planner = "all";
+    bool json = false;
+};
+
+struct BenchOptions {
+    MapOptions m;
+    int pairs = 100;
+    unsigned seed = 1;
+};
+
+std::string fmt(double v, int decimals) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return buf;
+}
+
+void logLine(const std::string &msg) {
+    std::cerr << "areagraph: " << msg << '\n';
+}
+
+/// --config, then --robot-radius, then every --set in order, then validate() (the same order as `run`).
+Params effectiveParams(const MapOptions &opt) {
+    Params p;
+    if (!opt.config.empty()) {
+        loadParamsYaml(p, opt.config);
+    }
+    if (opt.robotRadiusM != -1.0) {
+        if (!std::isfinite(opt.robotRadiusM) || opt.robotRadiusM < 0.0) {
+            throw UsageError("--robot-radius: value " + fmt(opt.robotRadiusM, 6) + " must be >= 0");
+        }
+        setParam(p, "plan.robot_radius_m", fmt(opt.robotRadiusM, 9));
+    }
+    for (const std::string &kv : opt.sets) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0) {
+            throw UsageError("--set '" + kv + "': expected KEY=VALUE, e.g. plan.min_clearance_m=0.2");
+        }
+        setParam(p, kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    validate(p);
+    return p;
+}
+
+/// Everything a query needs, built once.
+struct Session {
+    Params params;
+    PipelineResult result;
+    std::string outDir;
+    PlanGrid grid;
+    PassageGraph astar;
+    PassageGraph voronoi;
+    double gridBuildMs = 0.0;
+};
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Loads the map, runs the pipeline and builds the planning grid and the Passage Graphs that are needed.
+Session prepare(const MapOptions &opt, bool needAStar, bool needVoronoi, BuildContext &ctx) {
+    if (opt.resolutionM != 0.0 && (!std::isfinite(opt.resolutionM) || opt.resolutionM <= 0.0)) {
+        throw UsageError("--resolution: value " + fmt(opt.resolutionM, 6) + " must be > 0");
+    }
+    Session s;
+    s.params = effectiveParams(opt);
+    const OccupancyGrid grid =
+        opt.map.empty() ? defaultMap(s.params.map) : loadMap(opt.map, s.params.map, opt.resolutionM);
+    s.outDir = opt.outDir.empty() ? "out/" + grid.meta.name : opt.outDir;
+    while (s.outDir.size() > 1 && s.outDir.back() == '/') {
+        s.outDir.pop_back();
+    }
+    ensureDir(s.outDir);
+    s.result = runPipeline(grid, s.params, ctx);
+    const AreaGraph &ag = s.result.areaGraph;
+    ctx.info("map " + grid.meta.name + ": " + std::to_string(grid.meta.width) + " x " +
+             std::to_string(grid.meta.height) + " cells, " + std::to_string(ag.areas.size()) + " areas, " +
+             std::to_string(ag.passages.size()) + " passages");
+    // Planning runs on the denoised grid the Area Graph was built from (specks removed, unknown = obstacle).
+    auto t0 = std::chrono::steady_clock::now();
+    s.grid = buildPlanGrid(s.result.clean.grid, ag.labels, static_cast<int32_t>(ag.areas.size()),
+                           s.params.plan.robotRadiusM);
+    s.gridBuildMs = msSince(t0);
+    ctx.info("planning grid: " + fmt(s.gridBuildMs, 1) + " ms (clearance transform, robot radius " +
+             fmt(s.params.plan.robotRadiusM, 3) + " m, " + std::to_string(s.grid.components) + " free components)");
+    auto build = [&](PlannerKind k, PassageGraph &out) {
+        out = buildPassageGraph(k, s.grid, ag, s.result.voronoi.graph);
+        ctx.info(std::string("passage graph ") + plannerName(k) + ": " + std::to_string(out.nodes.size()) +
+                 " vertices, " + std::to_string(out.edges.size()) + " edges, built in " + fmt(out.buildMs, 1) + " ms" +
+                 (out.missingPairs > 0
+                      ? " (" + std::to_string(out.missingPairs) + " passage pairs not joined inside their area)"
+                      : ""));
+    };
+    if (needAStar) {
+        build(PlannerKind::kAStar, s.astar);
+    }
+    if (needVoronoi) {
+        build(PlannerKind::kVoronoi, s.voronoi);
+    }
+    return s;
+}
+
+const PassageGraph *graphFor(const Session &s, PlannerKind k) {
+    if (k == PlannerKind::kAStar) {
+        return &s.astar;
+    }
+    if (k == PlannerKind::kVoronoi) {
+        return &s.voronoi;
+    }
+    return nullptr;
+}
+
+/// "X,Y" -> point. @throws UsageError naming the flag.
+Point2 parseXY(const std::string &flag, const std::string &text) {
+    const auto comma = text.find(',');
+    if (comma == std::string::npos) {
+        throw UsageError(flag + " '" + text + "': expected X,Y (e.g. 1.5,-2.0)");
+    }
+    auto num = [&](const std::string &part) {
+        size_t used = 0;
+        double v = 0.0;
+        try {
+            v = std::stod(part, &used);
+        } catch (const std::exception &) {
+            used = 0;
+        }
+        while (used < part.size() && part[used] == ' ') {
+            ++used;
+        }
+        if (used == 0 || used != part.size() || !std::isfinite(v)) {
+            throw UsageError(flag + " '" + text + "': '" + part + "' is not a number");
+        }
+        return v;
+    };
+    return {num(text.substr(0, comma)), num(text.substr(comma + 1))};
+}
+
+/// Units of --from/--to and of the printed path. Pixels are (column, row): integer values are cell centres.
+struct Units {
+    bool metres = true;
+    [[nodiscard]] Point2 toPx(const MapMeta &m, Point2 p) const {
+        return metres ? m.toPixel(p) : Point2{p.x + 0.5, p.y + 0.5};
+    }
+    [[nodiscard]] Point2 fromPx(const MapMeta &m, Point2 p) const {
+        return metres ? m.toWorld(p) : Point2{p.x - 0.5, p.y - 0.5};
+    }
+};
+
+double round6(double v) {
+    return std::round(v * 1e6) / 1e6;
+}
+
+nlohmann::json resultJson(const PlanResult &r, const MapMeta &m, const Units &u) {
+    nlohmann::json j;
+    j["name"] = plannerName(r.planner);
+    j["found"] = r.found;
+    j["length_m"] = r.found ? nlohmann::json(round6(r.lengthM)) : nlohmann::json(nullptr);
+    j["time_ms"] = round6(r.timeMs);
+    j["areas"] = r.areas;
+    nlohmann::json path = nlohmann::json::array();
+    for (const Point2 &p : r.path) {
+        const Point2 q = u.fromPx(m, p);
+        path.push_back({round6(q.x), round6(q.y)});
+    }
+    j["path"] = path;
+    j["fallback"] = r.fallback;
+    if (!r.note.empty()) {
+        j["note"] = r.note;
+    }
+    return j;
+}
+
+render::PlanOverlay overlayFor(const Session &s, const std::vector<PlanResult> &results) {
+    render::PlanOverlay ov;
+    for (const PlanResult &r : results) {
+        if (r.found) {
+            ov.paths.push_back(r.path);
+            ov.names.emplace_back(plannerName(r.planner));
+        }
+    }
+    const PassageGraph &pg = !s.voronoi.nodes.empty() || s.astar.nodes.empty() ? s.voronoi : s.astar;
+    for (const PassageNode &n : pg.nodes) {
+        if (n.cell >= 0) {
+            ov.passageVertices.push_back(n.p);
+        }
+    }
+    for (const PassageEdge &e : pg.edges) {
+        ov.passageEdges.push_back({pg.nodes[e.a].p, pg.nodes[e.b].p});
+    }
+    return ov;
+}
+
+/// Writes layers/paths.png (the `paths` layer alone, same frame as run's figure.png) and plan.png (the map with
+/// areas, passages, the Passage Graph and the paths).
+std::vector<std::string> writePlanFigures(const Session &s, const render::PlanOverlay &ov) {
+    render::FigureOptions fo;
+    fo.style = render::loadStyle("paper");
+    fo.formats = {"png"};
+    fo.layerPngs = false;
+    ensureDir(s.outDir + "/layers");
+    writeFileAtomic(s.outDir + "/layers/paths.png", render::renderLayerPng("paths", s.result, ov, fo));
+    fo.layers = {"map", "areas", "passages", "passage-graph", "paths", "legend", "scalebar"};
+    writeFileAtomic(s.outDir + "/plan.png", render::renderFigure(render::Format::kPng, s.result, ov, fo));
+    return {"layers/paths.png", "plan.png"};
+}
+
+void planCommand(const PlanOptions &opt) {
+    if (opt.units != "m" && opt.units != "px") {
+        throw UsageError("--units '" + opt.units + "': expected m or px");
+    }
+    std::vector<PlannerKind> kinds;
+    if (opt.planner == "all") {
+        kinds = {PlannerKind::kGrid, PlannerKind::kAStar, PlannerKind::kVoronoi};
+    } else {
+        kinds = {parsePlannerKind(opt.planner)};
+    }
+    const Point2 fromIn = parseXY("--from", opt.from);
+    const Point2 toIn = parseXY("--to", opt.to);
+    const Units units{opt.units == "m"};
+    BuildContext ctx;
+    ctx.log = logLine;
+    auto has = [&](PlannerKind k) { return std::find(kinds.begin(), kinds.end(), k) != kinds.end(); };
+    // The voronoi Passage Graph is cheap and feeds the passage-graph layer, so it is always built.
+    const Session s = prepare(opt.m, has(PlannerKind::kAStar), true, ctx);
+    const MapMeta &meta = s.grid.meta;
+    const Point2 startPx = units.toPx(meta, fromIn);
+    const Point2 goalPx = units.toPx(meta, toIn);
+    queryCell(s.grid, startPx, "start --from " + opt.from);
+    queryCell(s.grid, goalPx, "goal --to " + opt.to);
+
+    PlanWorkspace ws;
+    std::vector<PlanResult> results;
+    for (const PlannerKind k : kinds) {
+        results.push_back(planPath(k, s.grid, graphFor(s, k), startPx, goalPx, s.params.plan, ws));
+    }
+    nlohmann::json doc;
+    doc["planners"] = nlohmann::json::array();
+    for (const PlanResult &r : results) {
+        doc["planners"].push_back(resultJson(r, meta, units));
+    }
+    const std::vector<std::string> figs = writePlanFigures(s, overlayFor(s, results));
+    writeFileAtomic(s.outDir + "/plan.json", doc.dump(2) + "\n");
+    if (opt.json) {
+        std::cout << doc.dump() << std::endl;
+    } else {
+        std::printf("%-8s %-5s %10s %9s %6s  %s\n", "planner", "found", "length_m", "time_ms", "areas", "note");
+        for (const PlanResult &r : results) {
+            std::printf("%-8s %-5s %10s %9.3f %6zu  %s\n", plannerName(r.planner), r.found ? "yes" : "no",
+                        r.found ? fmt(r.lengthM, 3).c_str() : "-", r.timeMs, r.areas.size(), r.note.c_str());
+        }
+        std::fflush(stdout);
+    }
+    logLine("wrote " + s.outDir + "/: plan.json, " + figs[0] + ", " + figs[1]);
+    for (const PlanResult &r : results) {
+        if (!r.found) {
+            throw Error(ExitCode::kNoPath, std::string("plan: ") + plannerName(r.planner) + ": " + r.note);
+        }
+    }
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) {
+        return std::nan("");
+    }
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct BenchRow {
+    Point2 start; ///< [px]
+    Point2 goal;
+    double straightM = 0.0;
+    PlanResult r[3];
+};
+
+/// Summary of one planner over a set of rows (Table I of the paper, plus ratios to grid).
+nlohmann::json summarise(const std::vector<const BenchRow *> &rows, int k) {
+    std::vector<double> len;
+    std::vector<double> time;
+    std::vector<double> areas;
+    std::vector<double> lenRatio;
+    std::vector<double> speedup;
+    int found = 0;
+    int fallbacks = 0;
+    int parity = 0;
+    for (const BenchRow *row : rows) {
+        const PlanResult &r = row->r[k];
+        const PlanResult &g = row->r[0];
+        parity += r.found == g.found ? 1 : 0;
+        time.push_back(r.timeMs);
+        fallbacks += r.fallback ? 1 : 0;
+        if (!r.found) {
+            continue;
+        }
+        ++found;
+        len.push_back(r.lengthM);
+        areas.push_back(static_cast<double>(r.areas.size()));
+        if (g.found && g.lengthM > 0.0) {
+            lenRatio.push_back(r.lengthM / g.lengthM);
+        }
+        if (r.timeMs > 0.0) {
+            speedup.push_back(g.timeMs / r.timeMs);
+        }
+    }
+    nlohmann::json j;
+    j["queries"] = rows.size();
+    j["found"] = found;
+    j["same_found_as_grid"] = parity;
+    j["fallbacks"] = fallbacks;
+    j["median_length_m"] = median(len);
+    j["median_time_ms"] = median(time);
+    j["mean_time_ms"] =
+        time.empty() ? 0.0 : std::accumulate(time.begin(), time.end(), 0.0) / static_cast<double>(time.size());
+    j["max_time_ms"] = time.empty() ? 0.0 : *std::max_element(time.begin(), time.end());
+    j["median_areas_crossed"] = median(areas);
+    j["length_ratio_vs_grid_median"] = median(lenRatio);
+    j["length_ratio_vs_grid_worst"] =
+        lenRatio.empty() ? std::nan("") : *std::max_element(lenRatio.begin(), lenRatio.end());
+    j["speedup_vs_grid_median"] = median(speedup);
+    return j;
+}
+
+void benchCommand(const BenchOptions &opt) {
+    if (opt.pairs < 1 || opt.pairs > 1000000) {
+        throw UsageError("--pairs: value " + std::to_string(opt.pairs) + " must be in [1, 1000000]");
+    }
+    BuildContext ctx;
+    ctx.log = logLine;
+    const Session s = prepare(opt.m, true, true, ctx);
+    const MapMeta &meta = s.grid.meta;
+    // Pairs are drawn from the largest connected free region (the space a robot drives in), with a fixed seed.
+    std::vector<int32_t> compSize(static_cast<size_t>(s.grid.components), 0);
+    for (const int32_t c : s.grid.component) {
+        if (c >= 0) {
+            ++compSize[static_cast<size_t>(c)];
+        }
+    }
+    if (compSize.empty()) {
+        throw InputError("bench-plan: " + (opt.m.map.empty() ? std::string("default map") : opt.m.map) +
+                         ": no free space to plan in");
+    }
+    const auto big = static_cast<int32_t>(std::max_element(compSize.begin(), compSize.end()) - compSize.begin());
+    std::vector<int32_t> cells;
+    for (size_t i = 0; i < s.grid.component.size(); ++i) {
+        if (s.grid.component[i] == big) {
+            cells.push_back(static_cast<int32_t>(i));
+        }
+    }
+    std::mt19937_64 rng(opt.seed);
+    std::uniform_int_distribution<size_t> pick(0, cells.size() - 1);
+    const int w = meta.width;
+    PlanWorkspace ws;
+    std::vector<BenchRow> rows;
+    const PlannerKind kinds[3] = {PlannerKind::kGrid, PlannerKind::kAStar, PlannerKind::kVoronoi};
+    for (int q = 0; q < opt.pairs; ++q) {
+        const int32_t a = cells[pick(rng)];
+        const int32_t b = cells[pick(rng)];
+        BenchRow row;
+        row.start = {a % w + 0.5, a / w + 0.5};
+        row.goal = {b % w + 0.5, b / w + 0.5};
+        row.straightM = dist(row.start, row.goal) * meta.resolutionM;
+        for (int k = 0; k < 3; ++k) {
+            row.r[k] = planPath(kinds[k], s.grid, graphFor(s, kinds[k]), row.start, row.goal, s.params.plan, ws);
+        }
+        rows.push_back(std::move(row));
+    }
+    // "Long" queries: the quarter of pairs with the longest grid paths (across the building).
+    std::vector<double> gridLens;
+    for (const BenchRow &r : rows) {
+        if (r.r[0].found) {
+            gridLens.push_back(r.r[0].lengthM);
+        }
+    }
+    std::sort(gridLens.begin(), gridLens.end());
+    const double longCut = gridLens.empty() ? 0.0 : gridLens[gridLens.size() * 3 / 4];
+    std::vector<const BenchRow *> all;
+    std::vector<const BenchRow *> longRows;
+    for (const BenchRow &r : rows) {
+        all.push_back(&r);
+        if (r.r[0].found && r.r[0].lengthM >= longCut) {
+            longRows.push_back(&r);
+        }
+    }
+
+    std::ostringstream csv;
+    csv << "pair,start_x_m,start_y_m,goal_x_m,goal_y_m,straight_m";
+    for (const PlannerKind k : kinds) {
+        const std::string n = plannerName(k);
+        csv << ',' << n << "_found," << n << "_length_m," << n << "_time_ms," << n << "_areas," << n << "_fallback";
+    }
+    csv << '\n';
+    nlohmann::json jrows = nlohmann::json::array();
+    for (size_t i = 0; i < rows.size(); ++i) {
+        const BenchRow &r = rows[i];
+        const Point2 sw = meta.toWorld(r.start);
+        const Point2 gw = meta.toWorld(r.goal);
+        csv << i << ',' << fmt(sw.x, 3) << ',' << fmt(sw.y, 3) << ',' << fmt(gw.x, 3) << ',' << fmt(gw.y, 3) << ','
+            << fmt(r.straightM, 3);
+        nlohmann::json jr;
+        jr["pair"] = i;
+        jr["start_m"] = {round6(sw.x), round6(sw.y)};
+        jr["goal_m"] = {round6(gw.x), round6(gw.y)};
+        jr["straight_m"] = round6(r.straightM);
+        for (int k = 0; k < 3; ++k) {
+            const PlanResult &p = r.r[k];
+            csv << ',' << (p.found ? 1 : 0) << ',' << (p.found ? fmt(p.lengthM, 4) : "") << ',' << fmt(p.timeMs, 4)
+                << ',' << p.areas.size() << ',' << (p.fallback ? 1 : 0);
+            jr[plannerName(kinds[k])] = {{"found", p.found},
+                                         {"length_m", p.found ? nlohmann::json(round6(p.lengthM)) : nullptr},
+                                         {"time_ms", round6(p.timeMs)},
+                                         {"areas_crossed", p.areas.size()},
+                                         {"fallback", p.fallback}};
+        }
+        csv << '\n';
+        jrows.push_back(jr);
+    }
+    nlohmann::json doc;
+    doc["map"] = {
+        {"name", meta.name}, {"width", meta.width}, {"height", meta.height}, {"resolution", meta.resolutionM}};
+    doc["seed"] = opt.seed;
+    doc["pairs"] = opt.pairs;
+    doc["robot_radius_m"] = s.params.plan.robotRadiusM;
+    doc["shorten"] = s.params.plan.shorten;
+    doc["min_clearance_m"] = s.params.plan.minClearanceM;
+    doc["build_ms"] = {{"planning_grid", s.gridBuildMs}, {"astar", s.astar.buildMs}, {"voronoi", s.voronoi.buildMs}};
+    doc["long_query_min_grid_length_m"] = longCut;
+    for (int k = 0; k < 3; ++k) {
+        doc["summary"][plannerName(kinds[k])] = summarise(all, k);
+        doc["summary_long"][plannerName(kinds[k])] = summarise(longRows, k);
+    }
+    doc["rows"] = jrows;
+    writeFileAtomic(s.outDir + "/bench_plan.csv", csv.str());
+    writeFileAtomic(s.outDir + "/bench_plan.json", doc.dump(2) + "\n");
+
+    auto num = [](const nlohmann::json &j, const char *key, int d) {
+        return j[key].is_number() && std::isfinite(j[key].get<double>()) ? fmt(j[key].get<double>(), d)
+                                                                         : std::string("-");
+    };
+    std::printf("map %s (%d x %d, %.3f m/px), %d pairs, seed %u\n", meta.name.c_str(), meta.width, meta.height,
+                meta.resolutionM, opt.pairs, opt.seed);
+    std::printf("Passage Graph build: astar %.1f ms, voronoi %.1f ms (planning grid %.1f ms)\n", s.astar.buildMs,
+                s.voronoi.buildMs, s.gridBuildMs);
+    for (const auto &[title, key] : {std::pair<const char *, const char *>{"all pairs", "summary"},
+                                     {"long pairs (top quarter by grid length)", "summary_long"}}) {
+        std::printf("\n%s:\n%-8s %6s %6s %11s %11s %11s %7s %10s %10s %9s\n", title, "planner", "found", "fallbk",
+                    "med_len_m", "med_time_ms", "max_time_ms", "areas", "len/grid", "worst", "speedup");
+        for (const PlannerKind k : kinds) {
+            const nlohmann::json &j = doc[key][plannerName(k)];
+            std::printf("%-8s %6d %6d %11s %11s %11s %7s %10s %10s %9s\n", plannerName(k), j["found"].get<int>(),
+                        j["fallbacks"].get<int>(), num(j, "median_length_m", 3).c_str(),
+                        num(j, "median_time_ms", 4).c_str(), num(j, "max_time_ms", 3).c_str(),
+                        num(j, "median_areas_crossed", 1).c_str(), num(j, "length_ratio_vs_grid_median", 4).c_str(),
+                        num(j, "length_ratio_vs_grid_worst", 4).c_str(), num(j, "speedup_vs_grid_median", 1).c_str());
+        }
+    }
+    std::fflush(stdout);
+    logLine("wrote " + s.outDir + "/: bench_plan.csv, bench_plan.json");
+}
+
+void addMapOptions(CLI::App *cmd, MapOptions &m) {
+    cmd->add_option("MAP", m.map, "ROS map_server YAML or bare PGM/PNG (default: the embedded office map)");
+    cmd->add_option("-o,--out", m.outDir, "output folder (default: out/<map name>/)");
+    cmd->add_option("--config", m.config, "YAML configuration mirroring the parameter structs");
+    cmd->add_option("--set", m.sets, "override one parameter, KEY=VALUE (e.g. plan.min_clearance_m=0.2); repeatable")
+        ->allow_extra_args(false);
+    cmd->add_option("--resolution", m.resolutionM, "resolution of a bare image [m/cell] (default 0.05)");
+    cmd->add_option("--robot-radius", m.robotRadiusM,
+                    "robot radius [m]: obstacles are inflated by it (sets plan.robot_radius_m; default 0)");
+}
+
+} // namespace
+
+void registerPlan(CLI::App &app) {
+    auto opt = std::make_shared<PlanOptions>();
+    CLI::App *cmd = app.add_subcommand(
+        "plan", "Plan a path from --from to --to with the grid, astar and/or voronoi planner (runs the pipeline "
+                "first); writes plan.json, plan.png and layers/paths.png into DIR");
+    addMapOptions(cmd, opt->m);
+    cmd->add_option("--from", opt->from, "start X,Y (metres in the map's world frame, or column,row with --units px)")
+        ->required();
+    cmd->add_option("--to", opt->to, "goal X,Y")->required();
+    cmd->add_option("--units", opt->units, "units of --from/--to and of the printed path: m (default) or px");
+    cmd->add_option("--planner", opt->planner, "grid, astar, voronoi or all (default)");
+    cmd->add_flag("--json", opt->json, "print one JSON object {\"planners\":[...]} on stdout");
+    cmd->callback([opt]() { planCommand(*opt); });
+
+    auto bopt = std::make_shared<BenchOptions>();
+    CLI::App *bench = app.add_subcommand(
+        "bench-plan", "Benchmark the planners on random start/goal pairs in free space (Table I of the paper); "
+                      "writes bench_plan.csv and bench_plan.json into DIR");
+    addMapOptions(bench, bopt->m);
+    bench->add_option("--pairs", bopt->pairs, "number of random start/goal pairs (default 100)");
+    bench->add_option("--seed", bopt->seed, "random seed (default 1)");
+    bench->callback([bopt]() { benchCommand(*bopt); });
+}
+
 } // namespace ag::cli

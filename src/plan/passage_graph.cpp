@@ -17,6 +17,81 @@ namespace ag {
 
 using namespace plan_detail;
 
+namespace plan_detail {
+
+TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, PlanWorkspace &ws) {
+    const TopoPointGraph &t = pg.topo;
+    TopoLink link;
+    const Point2 c = cellCentre(g, cell);
+    const int32_t *ids = t.areaPoints.data() + t.areaOffset[area];
+    const int32_t cnt = t.areaOffset[area + 1] - t.areaOffset[area];
+    constexpr int kCandidates = 8;
+    std::pair<double, int32_t> best[kCandidates];
+    int nb = 0;
+    for (int32_t k = 0; k < cnt; ++k) {
+        const int32_t i = ids[k];
+        if (t.adjOffset[i + 1] == t.adjOffset[i]) {
+            continue;
+        }
+        const double d = (t.points[i].x - c.x) * (t.points[i].x - c.x) + (t.points[i].y - c.y) * (t.points[i].y - c.y);
+        if (nb < kCandidates) {
+            best[nb++] = {d, i};
+            std::push_heap(best, best + nb);
+        } else if (d < best[0].first) {
+            std::pop_heap(best, best + nb);
+            best[nb - 1] = {d, i};
+            std::push_heap(best, best + nb);
+        }
+    }
+    std::sort_heap(best, best + nb);
+    for (int k = 0; k < nb; ++k) {
+        const int32_t i = best[k].second;
+        if (segmentTraversable(g, c, t.points[i])) {
+            link.point = i;
+            link.path = {c, t.points[i]};
+            link.lengthPx = std::sqrt(best[k].first);
+            return link;
+        }
+    }
+    if (nb == 0) {
+        return link;
+    }
+    // No point in sight: walk the grid inside the area to the nearest cell that holds a point of the area.
+    ensureGridBuffers(ws, g.traversable.size());
+    const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
+    for (int32_t k = 0; k < cnt; ++k) {
+        const int32_t i = ids[k];
+        if (t.adjOffset[i + 1] != t.adjOffset[i]) {
+            ws.target[t.cell[i]] = ts;
+        }
+    }
+    const int32_t hit = gridSearch(
+        g, ws, &cell, nullptr, 1, [&](int32_t u) { return g.labels[u] == area || ws.target[u] == ts; },
+        [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, 1);
+    if (hit < 0) {
+        return link;
+    }
+    std::vector<int32_t> cells;
+    traceCells(ws, hit, cells);
+    for (int32_t k = 0; k < cnt; ++k) {
+        const int32_t i = ids[k];
+        if (t.cell[i] == hit && t.adjOffset[i + 1] != t.adjOffset[i]) {
+            link.point = i;
+            break;
+        }
+    }
+    for (const int32_t v : cells) {
+        link.path.push_back(cellCentre(g, v));
+    }
+    if (link.path.back() != t.points[link.point]) {
+        link.path.push_back(t.points[link.point]);
+    }
+    link.lengthPx = polylineLengthPx(link.path);
+    return link;
+}
+
+} // namespace plan_detail
+
 namespace {
 
 struct Link {
@@ -54,6 +129,122 @@ int32_t portCell(const PlanGrid &g, const Passage &p) {
         }
     }
     return best >= 0 ? best : bestAny;
+}
+
+/// Places where two areas touch (4-adjacent traversable cells with different areas) that no passage of that
+/// pair covers, one per connected stretch of contact, as extra passages (id -1). The Area Graph may miss a door;
+/// without these the planners would detour (or fall back) where the grid walks straight through.
+std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Passage> &passages) {
+    const int w = g.meta.width;
+    const int h = g.meta.height;
+    const size_t n = g.traversable.size();
+    // pair code per contact cell: a * areaCount + b with a < b; -1 = none
+    std::vector<int64_t> code(n, -1);
+    std::vector<int32_t> contactCells;
+    const int64_t ac = g.areaCount;
+    auto mark = [&](int32_t i, int32_t j) {
+        const int32_t a = g.labels[i];
+        const int32_t b = g.labels[j];
+        if (a < 0 || b < 0 || a == b) {
+            return;
+        }
+        const int64_t c = static_cast<int64_t>(std::min(a, b)) * ac + std::max(a, b);
+        for (const int32_t k : {i, j}) {
+            if (code[k] < 0) {
+                code[k] = c;
+                contactCells.push_back(k);
+            }
+        }
+    };
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            const int32_t i = r * w + c;
+            if (g.labels[i] < 0) {
+                continue;
+            }
+            if (c + 1 < w) {
+                mark(i, i + 1);
+            }
+            if (r + 1 < h) {
+                mark(i, i + w);
+            }
+        }
+    }
+    std::vector<Passage> out;
+    std::vector<uint8_t> done(n, 0);
+    std::vector<int32_t> cluster;
+    std::vector<int32_t> stack;
+    constexpr double kCoveredPx = 12.0;
+    for (const int32_t seed : contactCells) {
+        if (done[seed] != 0) {
+            continue;
+        }
+        const int64_t pc = code[seed];
+        cluster.clear();
+        stack.assign(1, seed);
+        done[seed] = 1;
+        while (!stack.empty()) {
+            const int32_t v = stack.back();
+            stack.pop_back();
+            cluster.push_back(v);
+            const int r = v / w;
+            const int c = v - r * w;
+            for (int dr = -1; dr <= 1; ++dr) {
+                for (int dc = -1; dc <= 1; ++dc) {
+                    if (!g.meta.inside(c + dc, r + dr)) {
+                        continue;
+                    }
+                    const int32_t u = v + dr * w + dc;
+                    if (done[u] == 0 && code[u] == pc) {
+                        done[u] = 1;
+                        stack.push_back(u);
+                    }
+                }
+            }
+        }
+        const auto a = static_cast<int32_t>(pc / ac);
+        const auto b = static_cast<int32_t>(pc % ac);
+        bool covered = false;
+        for (const Passage &p : passages) {
+            if (!((p.areaA == a && p.areaB == b) || (p.areaA == b && p.areaB == a))) {
+                continue;
+            }
+            for (const int32_t v : cluster) {
+                if (dist(cellCentre(g, v), p.center) <= kCoveredPx) {
+                    covered = true;
+                    break;
+                }
+            }
+            if (covered) {
+                break;
+            }
+        }
+        if (covered || cluster.size() < 2) {
+            continue;
+        }
+        Point2 mean{0.0, 0.0};
+        for (const int32_t v : cluster) {
+            const Point2 q = cellCentre(g, v);
+            mean.x += q.x;
+            mean.y += q.y;
+        }
+        mean.x /= static_cast<double>(cluster.size());
+        mean.y /= static_cast<double>(cluster.size());
+        int32_t best = cluster[0];
+        for (const int32_t v : cluster) {
+            if (dist(cellCentre(g, v), mean) < dist(cellCentre(g, best), mean)) {
+                best = v;
+            }
+        }
+        Passage p;
+        p.id = -1;
+        p.areaA = a;
+        p.areaB = b;
+        p.center = cellCentre(g, best);
+        p.line = {p.center, p.center};
+        out.push_back(p);
+    }
+    return out;
 }
 
 void buildAreaNodeIndex(PassageGraph &pg, int32_t areaCount) {
@@ -142,38 +333,6 @@ void buildGridZones(PassageGraph &pg, const PlanGrid &g) {
             }
             frontier.swap(next);
         }
-    }
-}
-
-/// Port zones on the Topology point graph: points reachable from the snapped point within a short distance
-/// along the graph through the passage's two areas (or no area).
-void buildTopoZones(PassageGraph &pg, const AreaGraph &ag) {
-    const TopoPointGraph &t = pg.topo;
-    pg.zone.assign(t.points.size(), -1);
-    PlanWorkspace ws;
-    for (size_t i = 0; i < pg.nodes.size(); ++i) {
-        const PassageNode &n = pg.nodes[i];
-        if (n.topoPoint < 0) {
-            continue;
-        }
-        const Passage &p = ag.passages[i];
-        const float radius = static_cast<float>(std::max(5.0, 0.5 * dist(p.line.a, p.line.b)) + 5.0);
-        const int32_t s = n.topoPoint;
-        csrSearch(
-            t.points.size(), t.adjOffset, t.adjTarget, [&](int32_t k) { return t.adjLengthPx[k]; }, ws, &s, nullptr, 1,
-            [&](int32_t u) {
-                const int32_t lab = t.label[u];
-                return lab < 0 || lab == n.areaA || lab == n.areaB;
-            },
-            [](int32_t) { return 0.0f; },
-            [&](int32_t u) {
-                // Dijkstra settles by distance: the first point beyond the radius ends the zone.
-                if (pg.zone[u] < 0) {
-                    pg.zone[u] = static_cast<int32_t>(i);
-                }
-                return ws.pg[u] > radius;
-            },
-            1);
     }
 }
 
@@ -304,76 +463,40 @@ TopoPointGraph buildPointGraph(const PlanGrid &g, const TopologyGraph &topo) {
     return t;
 }
 
-/// The Topology point nearest to a passage centre: first among linked points of its two areas, then among
-/// linked points without area, then any placed point.
-int32_t snapToTopology(const TopoPointGraph &t, const Passage &p) {
-    int32_t best = -1;
-    double bestD = 1e300;
-    auto scan = [&](const int32_t *ids, size_t n) {
-        for (size_t k = 0; k < n; ++k) {
-            const int32_t i = ids[k];
-            if (t.adjOffset[i + 1] == t.adjOffset[i]) {
-                continue;
-            }
-            const double d = dist(t.points[i], p.center);
-            if (d < bestD) {
-                bestD = d;
-                best = i;
-            }
-        }
-    };
-    const auto areaCount = static_cast<int32_t>(t.areaOffset.size()) - 1;
-    for (const int32_t a : {p.areaA, p.areaB}) {
-        if (a >= 0 && a < areaCount) {
-            scan(t.areaPoints.data() + t.areaOffset[a], static_cast<size_t>(t.areaOffset[a + 1] - t.areaOffset[a]));
-        }
-    }
-    if (best >= 0) {
-        return best;
-    }
-    for (size_t i = 0; i < t.points.size(); ++i) {
-        if (t.cell[i] < 0 || t.adjOffset[i + 1] == t.adjOffset[i]) {
-            continue;
-        }
-        const double d = dist(t.points[i], p.center) + (t.label[i] >= 0 ? 1e6 : 0.0);
-        if (d < bestD) {
-            bestD = d;
-            best = static_cast<int32_t>(i);
-        }
-    }
-    return best;
-}
-
 void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g) {
     const TopoPointGraph &t = pg.topo;
     PlanWorkspace ws;
     const double res = g.meta.resolutionM;
+    auto portOf = [&](int32_t node, int32_t area) { return pg.nodes[node].port[sideOf(pg.nodes[node], area)]; };
+    auto portLen = [&](int32_t node, int32_t area) {
+        return pg.portLengthPx[2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area)];
+    };
     for (int32_t area = 0; area < g.areaCount; ++area) {
         const int32_t *nb = pg.areaNodes.data() + pg.areaNodeOffset[area];
         const int32_t cnt = pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area];
         for (int32_t i = 0; i < cnt; ++i) {
-            const PassageNode &src = pg.nodes[nb[i]];
+            const int32_t s = portOf(nb[i], area);
             ensurePointBuffers(ws, t.points.size());
             const uint32_t ts = nextStamp(ws.ptarget, ws.ptargetStamp);
             int goals = 0;
             for (int32_t j = i + 1; j < cnt; ++j) {
-                const int32_t tp = pg.nodes[nb[j]].topoPoint;
-                if (ws.ptarget[tp] != ts) {
+                const int32_t tp = portOf(nb[j], area);
+                if (tp >= 0 && ws.ptarget[tp] != ts) {
                     ws.ptarget[tp] = ts;
                     ++goals;
                 }
             }
-            if (goals == 0) {
+            if (s < 0 || goals == 0) {
+                pg.missingPairs += s < 0 ? cnt - 1 - i : 0;
                 continue;
             }
-            const int32_t s = src.topoPoint;
             csrSearch(
                 t.points.size(), t.adjOffset, t.adjTarget, [&](int32_t k) { return t.adjLengthPx[k]; }, ws, &s, nullptr,
                 1, [&](int32_t u) { return usableInArea(pg, area, t.label[u], pg.zone[u]) || ws.ptarget[u] == ts; },
                 [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.ptarget[u] == ts; }, goals);
             for (int32_t j = i + 1; j < cnt; ++j) {
-                const int32_t tp = pg.nodes[nb[j]].topoPoint;
-                if (ws.pseen[tp] != ws.pstamp || ws.pclosed[tp] != ws.pstamp) {
+                const int32_t tp = portOf(nb[j], area);
+                if (tp < 0 || ws.pseen[tp] != ws.pstamp || ws.pclosed[tp] != ws.pstamp) {
                     ++pg.missingPairs;
                     continue;
                 }
@@ -381,7 +504,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g) {
                 e.a = nb[i];
                 e.b = nb[j];
                 e.area = area;
-                e.lengthM = ws.pg[tp] * res;
+                e.lengthM = (portLen(nb[i], area) + ws.pg[tp] + portLen(nb[j], area)) * res;
                 tracePoints(ws, tp, e.path);
                 pg.edges.push_back(std::move(e));
             }
@@ -403,32 +526,49 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
     if (kind == PlannerKind::kVoronoi) {
         pg.topo = buildPointGraph(grid, topo);
     }
-    pg.nodes.resize(areaGraph.passages.size());
-    for (size_t i = 0; i < areaGraph.passages.size(); ++i) {
-        const Passage &p = areaGraph.passages[i];
+    std::vector<Passage> passages = areaGraph.passages;
+    for (Passage &p : passages) {
+        p.id = static_cast<int32_t>(&p - passages.data());
+    }
+    const std::vector<Passage> extra = uncoveredContacts(grid, areaGraph.passages);
+    passages.insert(passages.end(), extra.begin(), extra.end());
+    pg.nodes.resize(passages.size());
+    for (size_t i = 0; i < passages.size(); ++i) {
+        const Passage &p = passages[i];
         PassageNode &n = pg.nodes[i];
-        n.passage = static_cast<int32_t>(i);
+        n.passage = p.id;
         n.areaA = p.areaA;
         n.areaB = p.areaB;
         n.p = p.center;
-        if (kind == PlannerKind::kAStar) {
-            n.cell = portCell(grid, p);
-            if (n.cell >= 0) {
-                n.p = cellCentre(grid, n.cell);
-            }
-        } else {
-            n.topoPoint = snapToTopology(pg.topo, p);
-            if (n.topoPoint >= 0) {
-                n.p = pg.topo.points[n.topoPoint];
-                n.cell = pg.topo.cell[n.topoPoint];
+        n.cell = portCell(grid, p);
+        if (n.cell >= 0) {
+            n.p = cellCentre(grid, n.cell);
+        }
+    }
+    if (kind == PlannerKind::kVoronoi) {
+        // Each node is joined to the Topology Graph on both of its sides (usually a zero-length join: the graph
+        // crosses the passage at its centre; a door the graph misses gets a short grid path).
+        PlanWorkspace ws;
+        pg.zone.assign(pg.topo.points.size(), -1);
+        pg.portPath.assign(2 * pg.nodes.size(), {});
+        pg.portLengthPx.assign(2 * pg.nodes.size(), 0.0);
+        for (size_t i = 0; i < pg.nodes.size(); ++i) {
+            PassageNode &n = pg.nodes[i];
+            for (int side = 0; side < 2 && n.cell >= 0; ++side) {
+                const int32_t area = side == 0 ? n.areaA : n.areaB;
+                if (area < 0 || area >= grid.areaCount) {
+                    continue;
+                }
+                TopoLink link = linkToTopology(grid, pg, n.cell, area, ws);
+                n.port[side] = link.point;
+                pg.portPath[2 * i + side] = std::move(link.path);
+                pg.portLengthPx[2 * i + side] = link.lengthPx;
             }
         }
     }
     buildAreaNodeIndex(pg, grid.areaCount);
     if (kind == PlannerKind::kAStar) {
         buildGridZones(pg, grid);
-    } else {
-        buildTopoZones(pg, areaGraph);
     }
     if (kind == PlannerKind::kAStar) {
         buildAStarEdges(pg, grid);
@@ -442,14 +582,28 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
 
 std::vector<Point2> edgePoints(const PassageGraph &g, const PassageEdge &e) {
     std::vector<Point2> out;
-    out.reserve(e.path.size());
+    out.reserve(e.path.size() + 8);
     const int w = g.meta.width;
-    for (const int32_t v : e.path) {
-        if (g.kind == PlannerKind::kAStar) {
+    if (g.kind == PlannerKind::kAStar) {
+        for (const int32_t v : e.path) {
             out.push_back({v % w + 0.5, v / w + 0.5});
-        } else {
-            out.push_back(g.topo.points[v]);
         }
+        return out;
+    }
+    auto add = [&](Point2 p) {
+        if (out.empty() || out.back() != p) {
+            out.push_back(p);
+        }
+    };
+    for (const Point2 &p : g.portPath[2 * static_cast<size_t>(e.a) + sideOf(g.nodes[e.a], e.area)]) {
+        add(p);
+    }
+    for (const int32_t v : e.path) {
+        add(g.topo.points[v]);
+    }
+    const auto &back = g.portPath[2 * static_cast<size_t>(e.b) + sideOf(g.nodes[e.b], e.area)];
+    for (auto it = back.rbegin(); it != back.rend(); ++it) {
+        add(*it);
     }
     return out;
 }

@@ -117,9 +117,11 @@ std::vector<NodeCost> collectPointCosts(const PassageGraph &pg, int32_t area, co
     std::vector<NodeCost> out;
     for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
         const int32_t n = pg.areaNodes[k];
-        const int32_t tp = pg.nodes[n].topoPoint;
-        if (ws.pseen[tp] == ws.pstamp && ws.pclosed[tp] == ws.pstamp) {
-            out.push_back({n, static_cast<float>(ws.pg[tp] * res) + extra});
+        const int side = sideOf(pg.nodes[n], area);
+        const int32_t tp = pg.nodes[n].port[side];
+        if (tp >= 0 && ws.pseen[tp] == ws.pstamp && ws.pclosed[tp] == ws.pstamp) {
+            const double px = ws.pg[tp] + pg.portLengthPx[2 * static_cast<size_t>(n) + side];
+            out.push_back({n, static_cast<float>(px * res) + extra});
         }
     }
     return out;
@@ -219,82 +221,6 @@ void appendRoute(std::vector<Point2> &out, const PassageGraph &pg, const std::ve
         const PassageEdge &e = pg.edges[route[i].edge];
         appendPoints(out, edgePoints(pg, e), e.a != route[i - 1].node);
     }
-}
-
-/// Result of connecting a cell to the Topology point graph inside its area.
-struct TopoLink {
-    int32_t point = -1;
-    std::vector<Point2> path; ///< from the cell centre to the point
-    double lengthPx = 0.0;
-};
-
-/// Joins an area cell to the Topology Graph: a straight segment to one of the nearest points of its area if one
-/// is visible, else a grid path inside the area to the first point reached.
-TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, PlanWorkspace &ws) {
-    const TopoPointGraph &t = pg.topo;
-    TopoLink link;
-    const Point2 c = cellCentre(g, cell);
-    const int32_t *ids = t.areaPoints.data() + t.areaOffset[area];
-    const int32_t cnt = t.areaOffset[area + 1] - t.areaOffset[area];
-    constexpr int kCandidates = 8;
-    std::pair<double, int32_t> best[kCandidates];
-    int nb = 0;
-    for (int32_t k = 0; k < cnt; ++k) {
-        const int32_t i = ids[k];
-        if (t.adjOffset[i + 1] == t.adjOffset[i]) {
-            continue;
-        }
-        const double d = (t.points[i].x - c.x) * (t.points[i].x - c.x) + (t.points[i].y - c.y) * (t.points[i].y - c.y);
-        if (nb < kCandidates) {
-            best[nb++] = {d, i};
-            std::push_heap(best, best + nb);
-        } else if (d < best[0].first) {
-            std::pop_heap(best, best + nb);
-            best[nb - 1] = {d, i};
-            std::push_heap(best, best + nb);
-        }
-    }
-    std::sort_heap(best, best + nb);
-    for (int k = 0; k < nb; ++k) {
-        const int32_t i = best[k].second;
-        if (segmentTraversable(g, c, t.points[i])) {
-            link.point = i;
-            link.path = {c, t.points[i]};
-            link.lengthPx = std::sqrt(best[k].first);
-            return link;
-        }
-    }
-    if (nb == 0) {
-        return link;
-    }
-    // No point in sight: walk the grid inside the area to the nearest cell that holds a point of the area.
-    ensureGridBuffers(ws, g.traversable.size());
-    const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
-    for (int32_t k = 0; k < cnt; ++k) {
-        const int32_t i = ids[k];
-        if (t.adjOffset[i + 1] != t.adjOffset[i]) {
-            ws.target[t.cell[i]] = ts;
-        }
-    }
-    const int32_t hit = gridSearch(
-        g, ws, &cell, nullptr, 1, [&](int32_t u) { return g.labels[u] == area || ws.target[u] == ts; },
-        [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, 1);
-    if (hit < 0) {
-        return link;
-    }
-    std::vector<int32_t> cells;
-    traceCells(ws, hit, cells);
-    for (int32_t k = 0; k < cnt; ++k) {
-        const int32_t i = ids[k];
-        if (t.cell[i] == hit && t.adjOffset[i + 1] != t.adjOffset[i]) {
-            link.point = i;
-            break;
-        }
-    }
-    appendCells(link.path, g, cells);
-    appendPoint(link.path, t.points[link.point]);
-    link.lengthPx = polylineLengthPx(link.path);
-    return link;
 }
 
 /// Topology point path inside an area (A* with the Euclidean heuristic); empty if none.
@@ -429,8 +355,9 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
             const uint32_t ts = nextStamp(ws.ptarget, ws.ptargetStamp);
             int goals = 0;
             for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
-                const int32_t tp = pg.nodes[pg.areaNodes[k]].topoPoint;
-                if (ws.ptarget[tp] != ts) {
+                const PassageNode &n = pg.nodes[pg.areaNodes[k]];
+                const int32_t tp = n.port[sideOf(n, area)];
+                if (tp >= 0 && ws.ptarget[tp] != ts) {
                     ws.ptarget[tp] = ts;
                     ++goals;
                 }
@@ -448,11 +375,19 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
         if (route.empty()) {
             return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the voronoi Passage Graph");
         }
-        const std::vector<Point2> legS = topoPath(pg, ls.point, pg.nodes[route.front().node].topoPoint, as, ws);
-        const std::vector<Point2> legG = topoPath(pg, pg.nodes[route.back().node].topoPoint, lg.point, ag, ws);
+        const int32_t first = route.front().node;
+        const int32_t last = route.back().node;
+        const int sideS = sideOf(pg.nodes[first], as);
+        const int sideG = sideOf(pg.nodes[last], ag);
+        std::vector<Point2> legS = topoPath(pg, ls.point, pg.nodes[first].port[sideS], as, ws);
+        std::vector<Point2> legG = topoPath(pg, pg.nodes[last].port[sideG], lg.point, ag, ws);
         if (legS.empty() || legG.empty()) {
             return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: a Topology leg vanished");
         }
+        appendPoints(legS, pg.portPath[2 * static_cast<size_t>(first) + sideS], true);
+        std::vector<Point2> portG = pg.portPath[2 * static_cast<size_t>(last) + sideG];
+        appendPoints(portG, legG);
+        legG.swap(portG);
         appendPoints(mid, legS);
         appendRoute(mid, pg, route);
         appendPoints(mid, legG);
@@ -601,6 +536,96 @@ struct EndRamp {
     }
 };
 
+/// The shortcut test: every cell the segment a-b passes is traversable and has clearance >= thr, relaxed near
+/// a and b (their own clearance ca / cb plus half the distance) and near the path ends.
+bool segmentOk(const PlanGrid &g, Point2 a, Point2 b, float ca, float cb, float thr, const EndRamp &ends) {
+    const MapMeta &m = g.meta;
+    return walkSegment(a, b, [&](int c, int r) {
+        if (!m.inside(c, r)) {
+            return false;
+        }
+        const int32_t idx = g.index(c, r);
+        if (g.traversable[idx] == 0) {
+            return false;
+        }
+        const float have = g.clearancePx[idx];
+        if (have >= thr) {
+            return true;
+        }
+        const Point2 cc{c + 0.5, r + 0.5};
+        const float need = std::min({thr, ca + 0.5f * static_cast<float>(dist(cc, a)),
+                                     cb + 0.5f * static_cast<float>(dist(cc, b)), ends.at(cc)});
+        return have >= need;
+    });
+}
+
+/// Corner cutting after string pulling: a vertex v between u and w is replaced by the two points at fraction t
+/// of the way towards u and w, for the largest t in {1/2, 1/4, 1/8} whose connecting segment passes the
+/// shortcut test (or dropped if u-w itself passes). Repeated, this tightens the path around the obstacles it
+/// wraps, which string pulling over the original vertices cannot do.
+void cutCorners(const PlanGrid &g, std::vector<Point2> &p, std::vector<float> &segFloor, const EndRamp &ends,
+                int rounds) {
+    auto clearanceAt = [&](Point2 q) {
+        const int32_t c = cellOf(g, q);
+        return c >= 0 ? g.clearancePx[c] : 0.0f;
+    };
+    std::vector<Point2> np;
+    std::vector<float> nf;
+    for (int round = 0; round < rounds && p.size() > 2; ++round) {
+        np.assign(1, p[0]);
+        nf.clear();
+        bool changed = false;
+        size_t k = 1;
+        Point2 u = p[0];
+        float uFloor = segFloor[0];
+        while (k + 1 < p.size()) {
+            const Point2 v = p[k];
+            const Point2 w = p[k + 1];
+            const float thr = std::min(uFloor, segFloor[k]);
+            if (segmentOk(g, u, w, clearanceAt(u), clearanceAt(w), thr, ends)) {
+                // v dropped: the segment u-w replaces u-v and v-w
+                uFloor = thr;
+                changed = true;
+                ++k;
+                continue;
+            }
+            bool cut = false;
+            for (double t = 0.5; t > 0.1; t *= 0.5) {
+                const Point2 a{v.x + t * (u.x - v.x), v.y + t * (u.y - v.y)};
+                const Point2 b{v.x + t * (w.x - v.x), v.y + t * (w.y - v.y)};
+                if (dist(a, b) < 0.5) {
+                    break;
+                }
+                if (segmentOk(g, a, b, clearanceAt(a), clearanceAt(b), thr, ends)) {
+                    np.push_back(a);
+                    nf.push_back(uFloor);
+                    np.push_back(b);
+                    nf.push_back(thr);
+                    u = b;
+                    uFloor = segFloor[k];
+                    cut = true;
+                    changed = true;
+                    break;
+                }
+            }
+            if (!cut) {
+                np.push_back(v);
+                nf.push_back(uFloor);
+                u = v;
+                uFloor = segFloor[k];
+            }
+            ++k;
+        }
+        np.push_back(p.back());
+        nf.push_back(uFloor);
+        p.swap(np);
+        segFloor.swap(nf);
+        if (!changed) {
+            break;
+        }
+    }
+}
+
 std::vector<Point2> pullString(const PlanGrid &g, const std::vector<Point2> &p, const std::vector<float> &floor,
                                const EndRamp &ends, std::vector<float> &segFloor, std::vector<float> &cl,
                                std::vector<float> &runMin) {
@@ -610,32 +635,7 @@ std::vector<Point2> pullString(const PlanGrid &g, const std::vector<Point2> &p, 
         const int32_t c = cellOf(g, p[i]);
         cl[i] = c >= 0 ? g.clearancePx[c] : 0.0f;
     }
-    const MapMeta &m = g.meta;
-    // Clearance needed at distance dA / dB from the segment ends: the ends' own clearance plus half the distance
-    // (clearance grows at most 1 px per px away from a wall), capped by thr.
-    auto visible = [&](size_t i, size_t j, float thr) {
-        const Point2 a = p[i];
-        const Point2 b = p[j];
-        const float ca = cl[i];
-        const float cb = cl[j];
-        return walkSegment(a, b, [&](int c, int r) {
-            if (!m.inside(c, r)) {
-                return false;
-            }
-            const int32_t idx = g.index(c, r);
-            if (g.traversable[idx] == 0) {
-                return false;
-            }
-            const float have = g.clearancePx[idx];
-            if (have >= thr) {
-                return true;
-            }
-            const Point2 cc{c + 0.5, r + 0.5};
-            const float need = std::min({thr, ca + 0.5f * static_cast<float>(dist(cc, a)),
-                                         cb + 0.5f * static_cast<float>(dist(cc, b)), ends.at(cc)});
-            return have >= need;
-        });
-    };
+    auto visible = [&](size_t i, size_t j, float thr) { return segmentOk(g, p[i], p[j], cl[i], cl[j], thr, ends); };
     std::vector<Point2> out;
     segFloor.clear();
     out.push_back(p[0]);
@@ -730,6 +730,7 @@ std::vector<Point2> shortenPath(const PlanGrid &grid, const std::vector<Point2> 
         cur.swap(next);
         segFloor.swap(nextFloor);
     }
+    cutCorners(grid, cur, segFloor, ends, 8);
     return cur;
 }
 

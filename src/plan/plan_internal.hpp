@@ -297,4 +297,15 @@ inline void tracePoints(const PlanWorkspace &ws, int32_t v0, std::vector<int32_t
     std::reverse(out.begin(), out.end());
 }
 
+/// Result of joining a cell to the Topology point graph inside its area.
+struct TopoLink {
+    int32_t point = -1;
+    std::vector<Point2> path; ///< from the cell centre to the point
+    double lengthPx = 0.0;
+};
+
+/// Joins a cell to the Topology Graph inside `area`: a straight segment to one of the nearest points of the area
+/// if one is visible, else a grid path inside the area to the first point reached. point = -1 if none.
+TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, PlanWorkspace &ws);
+
 } // namespace ag::plan_detail

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <gtest/gtest.h>
 #include <random>
 #include <string>
@@ -131,27 +132,52 @@ ThreeRooms threeRooms() {
     return t;
 }
 
-/// Independent collision check: samples every segment densely, requires every sampled cell to be traversable
-/// and, where consecutive samples change row and column at once, both side cells too (no corner cutting).
+/// Independent collision check: samples every segment densely and requires every sampled cell to be
+/// traversable. Where consecutive samples change row and column at once, the step is bisected to find the side
+/// cell the segment really crosses; a step through an exact cell corner needs both side cells (no corner cutting).
 bool collisionFree(const ag::PlanGrid &g, const std::vector<Point2> &path, std::string &why) {
     auto ok = [&](int c, int r) { return g.meta.inside(c, r) && g.traversable[g.index(c, r)] != 0; };
+    auto cellAt = [](Point2 q) {
+        return std::pair<int, int>{static_cast<int>(std::floor(q.x)), static_cast<int>(std::floor(q.y))};
+    };
+    // p in cell (c0, r0), q in the diagonal neighbour: which cells lie between?
+    std::function<bool(Point2, Point2, int)> diagonal = [&](Point2 p, Point2 q, int depth) {
+        const auto [c0, r0] = cellAt(p);
+        const auto [c1, r1] = cellAt(q);
+        if (c0 == c1 || r0 == r1) {
+            return ok(c1, r1);
+        }
+        if (depth > 40) {
+            return ok(c0, r1) && ok(c1, r0);
+        }
+        const Point2 m{0.5 * (p.x + q.x), 0.5 * (p.y + q.y)};
+        const auto [cm, rm] = cellAt(m);
+        if (!ok(cm, rm)) {
+            return false;
+        }
+        return diagonal(p, m, depth + 1) && diagonal(m, q, depth + 1);
+    };
     for (size_t i = 0; i + 1 < path.size(); ++i) {
         const Point2 a = path[i];
         const Point2 b = path[i + 1];
         const int n = std::max(2, static_cast<int>(ag::dist(a, b) / 0.01));
-        int pc = static_cast<int>(std::floor(a.x));
-        int pr = static_cast<int>(std::floor(a.y));
-        for (int k = 0; k <= n; ++k) {
+        Point2 prev = a;
+        if (!ok(cellAt(a).first, cellAt(a).second)) {
+            why = "point " + std::to_string(i) + " is on a blocked cell";
+            return false;
+        }
+        for (int k = 1; k <= n; ++k) {
             const double f = static_cast<double>(k) / n;
-            const int c = static_cast<int>(std::floor(a.x + f * (b.x - a.x)));
-            const int r = static_cast<int>(std::floor(a.y + f * (b.y - a.y)));
-            if (!ok(c, r) || (c != pc && r != pr && (!ok(pc, r) || !ok(c, pr)))) {
-                why = "segment " + std::to_string(i) + " touches blocked cell (" + std::to_string(c) + ", " +
+            const Point2 q{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
+            const auto [c, r] = cellAt(q);
+            const auto [pc, pr] = cellAt(prev);
+            const bool good = (c != pc && r != pr) ? diagonal(prev, q, 0) : ok(c, r);
+            if (!good) {
+                why = "segment " + std::to_string(i) + " touches a blocked cell near (" + std::to_string(c) + ", " +
                       std::to_string(r) + ")";
                 return false;
             }
-            pc = c;
-            pr = r;
+            prev = q;
         }
     }
     return true;
@@ -259,7 +285,13 @@ TEST(PassageGraph, BuildsNodesAndEdgesForBothVariants) {
         std::string why;
         EXPECT_TRUE(collisionFree(p.grid, ag::edgePoints(*pg, pg->edges[0]), why)) << why;
     }
-    EXPECT_EQ(p.voronoi.nodes[0].p, (Point2{20.5, 12.0}));
+    // Nodes sit at the passage centres; voronoi nodes are joined to the Topology Graph on both sides.
+    EXPECT_LE(ag::dist(p.voronoi.nodes[0].p, {20.5, 12.0}), 1.0);
+    EXPECT_LE(ag::dist(p.astar.nodes[1].p, {40.5, 6.0}), 1.0);
+    for (const ag::PassageNode &n : p.voronoi.nodes) {
+        EXPECT_GE(n.port[0], 0);
+        EXPECT_GE(n.port[1], 0);
+    }
 }
 
 TEST(Plan, AllPlannersCrossThreeRoomsCollisionFree) {

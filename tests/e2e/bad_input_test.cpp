@@ -127,6 +127,26 @@ std::vector<BadCase> catalogue() {
              return runMap(d, d / "huge.pgm");
          },
          kTooLarge, "huge.pgm"},
+        {"Real10000x10000MapOverMemoryLimit",
+         [](const TempDir &d) {
+             // A complete 100 MP image: refused from its header by the memory estimate, before decoding.
+             const std::string head = "P5\n10000 10000\n255\n";
+             std::string bytes(head.size() + 10000ULL * 10000ULL, '\xfe');
+             bytes.replace(0, head.size(), head);
+             writeAll(d / "big.pgm", bytes);
+             return runMap(d, d / "big.pgm");
+         },
+         kTooLarge, "big.pgm"},
+        {"MegapixelLimitLowered",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--set", "map.max_megapixels=0.1"};
+         },
+         kTooLarge, "map.max_megapixels"},
+        {"MemoryLimitLowered",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--set", "map.max_memory_gib=0.01"};
+         },
+         kTooLarge, "map.max_memory_gib"},
         {"YamlWithoutImage",
          [](const TempDir &d) {
              writeAll(d / "noimage.yaml", "resolution: 0.05\norigin: [0, 0, 0]\n");

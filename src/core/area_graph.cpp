@@ -278,7 +278,6 @@ AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const
         UnionFind uf(m.faces.size());
         std::vector<int32_t> vertexFace(tg.vertices.size(), -1);
         std::vector<double> partArea(m.faces.size(), 0.0);
-        std::vector<char> touchesRoom(m.faces.size(), 0);
         std::vector<char> isPart(m.faces.size(), 0);
         for (size_t e = 0; e < tg.edges.size(); ++e) {
             const TopoEdge &te = tg.edges[e];
@@ -316,16 +315,19 @@ AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const
                 }
             }
         }
+        std::vector<std::vector<int32_t>> roomsTouched(m.faces.size());
         for (const TopoEdge &te : tg.edges) {
             for (size_t k = 0; k < te.faces.size(); ++k) {
                 const int32_t f = te.faces[k];
                 if (!isPart[f]) {
                     continue;
                 }
-                const bool prevRoom = k > 0 && label[te.faces[k - 1]] >= 0;
-                const bool nextRoom = k + 1 < te.faces.size() && label[te.faces[k + 1]] >= 0;
-                if (prevRoom || nextRoom) {
-                    touchesRoom[uf.find(f)] = 1;
+                auto &touched = roomsTouched[uf.find(f)];
+                for (size_t nb : {k - 1, k + 1}) {
+                    if (nb < te.faces.size() && label[te.faces[nb]] >= 0 &&
+                        std::find(touched.begin(), touched.end(), label[te.faces[nb]]) == touched.end()) {
+                        touched.push_back(label[te.faces[nb]]);
+                    }
                 }
             }
         }
@@ -341,8 +343,12 @@ AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const
                 continue;
             }
             const int32_t root = uf.find(f);
-            if (touchesRoom[root] && partArea[root] < minPx && !p.splitCorridors) {
-                continue; // a door gap: split between its rooms by the flood
+            // A part hanging off one room is a dead end of that room (the paper's rule); a small part between
+            // rooms is a door gap, split between them by the flood. Larger parts joining rooms are corridors.
+            const size_t nRooms = roomsTouched[root].size();
+            if (!p.splitCorridors &&
+                ((nRooms == 1 && partArea[root] < 3 * minPx) || (nRooms >= 2 && partArea[root] < minPx))) {
+                continue;
             }
             if (partLabel[root] < 0) {
                 partLabel[root] = static_cast<int32_t>(kind.size());

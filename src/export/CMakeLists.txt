@@ -6,5 +6,5 @@ add_library(ag_export STATIC
   graph_export.cpp
   rosmap.cpp)
 target_link_libraries(ag_export
-  PUBLIC ag_core nlohmann_json::nlohmann_json
+  PUBLIC ag_core ag_plan nlohmann_json::nlohmann_json
   PRIVATE ag_warnings pugixml::pugixml)

@@ -5,6 +5,7 @@
 #include "ag/export/graph_export.hpp"
 #include "ag/export/rosmap.hpp"
 #include "ag/fs_util.hpp"
+#include "ag/passage_graph.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -113,6 +114,19 @@ std::vector<ExportFormat> parseExportFormats(const std::string &list) {
     return out;
 }
 
+bool planExportPassageGraph(const PipelineResult &r, PassageGraph &out) {
+    const AreaGraph &g = r.areaGraph;
+    const OccupancyGrid &grid = r.clean.grid;
+    const size_t cells = static_cast<size_t>(grid.meta.width) * static_cast<size_t>(grid.meta.height);
+    if (g.passages.empty() || cells == 0 || grid.cells.size() != cells || g.labels.size() != cells) {
+        return false;
+    }
+    const PlanGrid planGrid =
+        buildPlanGrid(grid, g.labels, static_cast<int32_t>(g.areas.size()), r.params.plan.robotRadiusM);
+    out = buildPassageGraph(PlannerKind::kVoronoi, planGrid, g, r.voronoi.graph);
+    return true;
+}
+
 std::vector<std::string> writeExports(const PipelineResult &r, const std::string &dir, const ExportOptions &opt) {
     validateOsmAgOptions(opt.osm);
     // An empty Area Graph (degenerate map) may carry no meta; the grid's is the same map.
@@ -124,6 +138,19 @@ std::vector<std::string> writeExports(const PipelineResult &r, const std::string
         gp = &withMeta;
     }
     const AreaGraph &g = *gp;
+    // The Passage Graph is built only if a graph file is written, and only once for GraphML and dot.
+    const bool graphs = std::any_of(opt.formats.begin(), opt.formats.end(), [](ExportFormat f) {
+        return f == ExportFormat::kGraphMl || f == ExportFormat::kDot;
+    });
+    PassageGraph planned;
+    const PassageGraph *pg = opt.passageGraph;
+    if (graphs && pg == nullptr && opt.planPassageGraph && planExportPassageGraph(r, planned)) {
+        pg = &planned;
+    }
+    const ExportGraph areaGraph = graphs ? areaGraphExport(g) : ExportGraph{};
+    const ExportGraph passageGraph = !graphs         ? ExportGraph{}
+                                     : pg != nullptr ? passageGraphExport(g, *pg)
+                                                     : passageGraphExport(g);
     std::vector<std::string> written;
     auto put = [&](const std::string &name, const std::string &bytes) {
         writeFileAtomic(dir + "/" + name, bytes);
@@ -138,12 +165,12 @@ std::vector<std::string> writeExports(const PipelineResult &r, const std::string
             put("areagraph.osm", osmAgXml(g, opt.osm));
             break;
         case ExportFormat::kGraphMl:
-            put("area_graph.graphml", graphMlText(areaGraphExport(g)));
-            put("passage_graph.graphml", graphMlText(passageGraphExport(g)));
+            put("area_graph.graphml", graphMlText(areaGraph));
+            put("passage_graph.graphml", graphMlText(passageGraph));
             break;
         case ExportFormat::kDot:
-            put("area_graph.dot", dotText(areaGraphExport(g)));
-            put("passage_graph.dot", dotText(passageGraphExport(g)));
+            put("area_graph.dot", dotText(areaGraph));
+            put("passage_graph.dot", dotText(passageGraph));
             break;
         case ExportFormat::kRosMap:
             put("labels.pgm", labelsPgm(g));

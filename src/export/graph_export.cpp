@@ -170,6 +170,7 @@ ExportGraph areaGraphExport(const AreaGraph &g) {
 ExportGraph passageGraphExport(const AreaGraph &g) {
     ExportGraph out;
     out.name = "passage_graph";
+    out.attrs = {{"planner", std::string("euclidean")}, {"missing_pairs", int64_t{0}}};
     std::map<int32_t, Point2> centreM;
     for (const Passage &p : g.passages) {
         const Point2 c = g.meta.toWorld(p.center);
@@ -200,6 +201,56 @@ ExportGraph passageGraphExport(const AreaGraph &g) {
     return out;
 }
 
+ExportGraph passageGraphExport(const AreaGraph &g, const PassageGraph &pg) {
+    if (pg.nodes.size() < g.passages.size()) {
+        throw InternalError("export: the Passage Graph has " + std::to_string(pg.nodes.size()) + " vertices for " +
+                            std::to_string(g.passages.size()) + " passages");
+    }
+    ExportGraph out;
+    out.name = "passage_graph";
+    out.attrs = {{"planner", std::string(plannerName(pg.kind))}, {"missing_pairs", int64_t{pg.missingPairs}}};
+    std::vector<Point2> posM(pg.nodes.size());
+    std::vector<std::string> keys(pg.nodes.size());
+    for (size_t i = 0; i < pg.nodes.size(); ++i) {
+        const PassageNode &n = pg.nodes[i];
+        const bool isPassage = i < g.passages.size();
+        if (isPassage && n.passage != g.passages[i].id) {
+            throw InternalError("export: Passage Graph vertex " + std::to_string(i) + " is passage " +
+                                std::to_string(n.passage) + ", expected " + std::to_string(g.passages[i].id));
+        }
+        // The planner may add vertices where two areas touch without a passage ("contact", passage id -1).
+        const auto node = static_cast<int32_t>(i);
+        keys[i] = isPassage ? vertexKey('p', n.passage) : vertexKey('c', node);
+        posM[i] = g.meta.toWorld(n.p);
+        ExportVertex v{keys[i],
+                       {{"id", int64_t{isPassage ? n.passage : node}},
+                        {"kind", std::string(isPassage ? "passage" : "contact")},
+                        {"area_a", int64_t{n.areaA}},
+                        {"area_b", int64_t{n.areaB}}}};
+        if (isPassage) {
+            v.attrs.push_back({"width_m", roundM(g.passages[i].widthM)});
+        }
+        v.attrs.push_back({"x", roundM(posM[i].x)});
+        v.attrs.push_back({"y", roundM(posM[i].y)});
+        v.attrs.push_back({"placed", int64_t{n.cell >= 0 ? 1 : 0}});
+        out.vertices.push_back(std::move(v));
+    }
+    for (const PassageEdge &e : pg.edges) {
+        if (e.a < 0 || e.b < 0 || static_cast<size_t>(e.a) >= pg.nodes.size() ||
+            static_cast<size_t>(e.b) >= pg.nodes.size()) {
+            throw InternalError("export: Passage Graph edge refers to a missing vertex");
+        }
+        const auto na = static_cast<size_t>(e.a);
+        const auto nb = static_cast<size_t>(e.b);
+        out.edges.push_back({keys[na],
+                             keys[nb],
+                             {{"area", int64_t{e.area}},
+                              {"weight", roundM(e.lengthM)},
+                              {"euclid_m", roundM(dist(posM[na], posM[nb]))}}});
+    }
+    return out;
+}
+
 std::string graphMlText(const ExportGraph &g) {
     // Keys: one per (domain, attribute name), declared before the graph as GraphML requires.
     struct Key {
@@ -213,12 +264,15 @@ std::string graphMlText(const ExportGraph &g) {
         const std::string type = typeName(a.value);
         auto it = keys.find(k);
         if (it == keys.end()) {
-            keys[k] = {(domain == "node" ? "v_" : "e_") + a.name, type};
+            keys[k] = {(domain == "node" ? "v_" : domain == "edge" ? "e_" : "g_") + a.name, type};
             keyOrder.push_back(k);
         } else if (it->second.type != type) {
             throw InternalError("export: graph " + g.name + ": attribute '" + a.name + "' has mixed types");
         }
     };
+    for (const GraphAttr &a : g.attrs) {
+        declare("graph", a);
+    }
     for (const ExportVertex &v : g.vertices) {
         for (const GraphAttr &a : v.attrs) {
             declare("node", a);
@@ -255,6 +309,9 @@ std::string graphMlText(const ExportGraph &g) {
         d.append_attribute("key") = keys[{domain, a.name}].id.c_str();
         d.text() = valueText(a.value).c_str();
     };
+    for (const GraphAttr &a : g.attrs) {
+        addData(graph, "graph", a);
+    }
     for (const ExportVertex &v : g.vertices) {
         pugi::xml_node n = graph.append_child("node");
         n.append_attribute("id") = v.key.c_str();
@@ -281,7 +338,8 @@ std::string dotText(const ExportGraph &g) {
     // Graphviz positions are in points; 1 m = 72 pt (one inch) keeps the map's proportions.
     constexpr double kPtPerM = 72.0;
     std::string out = "graph " + g.name + " {\n";
-    out += "  graph [overlap=false, splines=true];\n";
+    out +=
+        "  graph [" + dotAttrs({{"overlap", std::string("false")}, {"splines", std::string("true")}}, g.attrs) + "];\n";
     out += "  node [shape=ellipse, fontsize=10];\n";
     for (const ExportVertex &v : g.vertices) {
         const double x = asDouble(findAttr(v.attrs, "x")) * kPtPerM;

@@ -228,6 +228,7 @@ void checkOsm(const std::string &dir, const json &doc) {
 
 /// GraphML vertices (id -> attr.name -> text) and edges (source, target, attrs).
 struct GraphMl {
+    std::map<std::string, std::string> graph;
     std::map<std::string, std::map<std::string, std::string>> nodes;
     std::vector<std::tuple<std::string, std::string, std::map<std::string, std::string>>> edges;
 };
@@ -250,6 +251,7 @@ GraphMl readGraphMl(const std::string &path) {
         return d;
     };
     const pugi::xml_node graph = xml.child("graphml").child("graph");
+    g.graph = data(graph);
     for (pugi::xml_node n : graph.children("node")) {
         g.nodes[n.attribute("id").value()] = data(n);
     }
@@ -278,25 +280,52 @@ void checkGraphs(const std::string &dir, const json &doc) {
         EXPECT_EQ(t, "a" + std::to_string(p["areas"][1].get<int>()));
         EXPECT_GT(std::stod(d.at("weight")), 0.0);
     }
+    // The planner's Passage Graph (issue 4): a vertex per passage (plus "contact" vertices the planner may add where
+    // areas touch without a passage), edges only between vertices of one area, never shorter than the straight line.
     const GraphMl pg = readGraphMl(dir + "/passage_graph.graphml");
-    ASSERT_EQ(pg.nodes.size(), passages.size());
+    ASSERT_EQ(pg.graph.count("planner"), 1u);
+    EXPECT_EQ(pg.graph.at("planner"), "voronoi");
+    size_t passageVertices = 0;
+    std::map<int, size_t> perArea;
+    for (const auto &[key, d] : pg.nodes) {
+        ++perArea[std::stoi(d.at("area_a"))];
+        ++perArea[std::stoi(d.at("area_b"))];
+        if (d.at("kind") != "passage") {
+            EXPECT_EQ(d.at("kind"), "contact");
+            continue;
+        }
+        ++passageVertices;
+        const json &p = passages[std::stoul(d.at("id"))];
+        EXPECT_EQ(key, "p" + d.at("id"));
+        EXPECT_EQ(std::stoi(d.at("area_a")), p["areas"][0].get<int>());
+        EXPECT_EQ(std::stoi(d.at("area_b")), p["areas"][1].get<int>());
+    }
+    EXPECT_EQ(passageVertices, passages.size());
     size_t pairs = 0;
-    for (const json &a : areas) {
-        const size_t n = a["passages"].size();
+    for (const auto &[area, n] : perArea) {
         pairs += n * (n - 1) / 2;
     }
-    EXPECT_EQ(pg.edges.size(), pairs);
+    EXPECT_LE(pg.edges.size() + std::stoul(pg.graph.at("missing_pairs")), pairs);
+    if (pairs > 0) {
+        EXPECT_GT(pg.edges.size(), 0u);
+    }
     for (const auto &[s, t, d] : pg.edges) {
-        const json &pa = passages[std::stoul(s.substr(1))];
-        const json &pb = passages[std::stoul(t.substr(1))];
-        const Pt ca{pa["center_world"][0].get<double>(), pa["center_world"][1].get<double>()};
-        const Pt cb{pb["center_world"][0].get<double>(), pb["center_world"][1].get<double>()};
-        EXPECT_NEAR(std::stod(d.at("weight")), d2(ca, cb), 1e-5);
+        const auto &na = pg.nodes.at(s);
+        const auto &nb = pg.nodes.at(t);
+        const int area = std::stoi(d.at("area"));
+        for (const auto *n : {&na, &nb}) {
+            EXPECT_TRUE(std::stoi(n->at("area_a")) == area || std::stoi(n->at("area_b")) == area)
+                << s << "-" << t << " runs through area " << area << " which a vertex does not touch";
+        }
+        const double euclid =
+            d2({std::stod(na.at("x")), std::stod(na.at("y"))}, {std::stod(nb.at("x")), std::stod(nb.at("y"))});
+        EXPECT_NEAR(std::stod(d.at("euclid_m")), euclid, 1e-5);
+        EXPECT_GE(std::stod(d.at("weight")), euclid - 1e-5) << s << "-" << t;
     }
 
     // dot: the same vertices and edges.
     const std::regex edge(R"(^\s*(\w+) -- (\w+) \[)");
-    const std::regex node(R"(^\s*([ap]\d+) \[)");
+    const std::regex node(R"(^\s*([apc]\d+) \[)");
     for (const auto &[file, g] : {std::pair{"area_graph.dot", &ag}, std::pair{"passage_graph.dot", &pg}}) {
         std::istringstream in(readAll(dir + "/" + file));
         std::set<std::string> nodes;
@@ -461,10 +490,7 @@ TEST(ExportE2e, ExternalToolsReadTheGraphs) {
             const size_t nodes = g == "area_graph" ? doc["areas"].size() : doc["passages"].size();
             size_t edges = doc["passages"].size();
             if (g == "passage_graph") {
-                edges = 0;
-                for (const json &a : doc["areas"]) {
-                    edges += a["passages"].size() * (a["passages"].size() - 1) / 2;
-                }
+                edges = readGraphMl(out + "/passage_graph.graphml").edges.size();
             }
             EXPECT_EQ(readAll(out + "/" + g + ".nx"), std::to_string(nodes) + " " + std::to_string(edges) + "\n");
         }

@@ -436,6 +436,7 @@ TEST(ExportOsmAg, TouchingAreasShareNodes) {
 
 struct GraphMlFile {
     std::map<std::string, std::string> keyName; // key id -> attr.name
+    std::map<std::string, std::string> graph;   // graph-level data
     std::map<std::string, std::map<std::string, std::string>> nodes;
     std::vector<std::pair<std::pair<std::string, std::string>, std::map<std::string, std::string>>> edges;
 };
@@ -467,6 +468,7 @@ GraphMlFile readGraphMl(const std::string &text) {
         }
         return d;
     };
+    out.graph = data(graph, "graph");
     for (pugi::xml_node n : graph.children("node")) {
         out.nodes[n.attribute("id").value()] = data(n, "node");
     }
@@ -514,6 +516,7 @@ TEST(ExportGraphMl, PassageGraphJoinsPassagesOfOneArea) {
     const GraphMlFile f = readGraphMl(graphMlText(passageGraphExport(r.areaGraph)));
     ASSERT_EQ(f.nodes.size(), 2u);
     ASSERT_EQ(f.edges.size(), 1u); // only the corridor has two passages
+    EXPECT_EQ(f.graph.at("planner"), "euclidean");
     const auto &[ends, d] = f.edges[0];
     EXPECT_EQ(ends.first, "p0");
     EXPECT_EQ(ends.second, "p1");
@@ -522,6 +525,44 @@ TEST(ExportGraphMl, PassageGraphJoinsPassagesOfOneArea) {
     EXPECT_NEAR(std::stod(d.at("weight")), std::hypot(20.0, 5.0) * 0.05, 1e-6);
     EXPECT_NEAR(std::stod(f.nodes.at("p1").at("x")), 1.0, 1e-9);
     EXPECT_NEAR(std::stod(f.nodes.at("p1").at("y")), 0.25, 1e-9);
+}
+
+TEST(ExportGraphMl, PlannerPassageGraphKeepsPathLengths) {
+    const PipelineResult r = buildResult();
+    PassageGraph pg;
+    pg.kind = PlannerKind::kVoronoi;
+    auto node = [](int32_t passage, int32_t a, int32_t b, Point2 p, int32_t cell) {
+        PassageNode n;
+        n.passage = passage;
+        n.areaA = a;
+        n.areaB = b;
+        n.p = p;
+        n.cell = cell;
+        return n;
+    };
+    pg.nodes = {node(0, 0, 1, {20, 10}, 5), node(1, 1, 2, {40, 5}, -1)};
+    PassageEdge e;
+    e.a = 0;
+    e.b = 1;
+    e.area = 1;
+    e.lengthM = 1.5;
+    pg.edges = {e};
+    pg.missingPairs = 0;
+    const std::string text = graphMlText(passageGraphExport(r.areaGraph, pg));
+    const GraphMlFile f = readGraphMl(text);
+    ASSERT_EQ(f.nodes.size(), 2u);
+    ASSERT_EQ(f.edges.size(), 1u);
+    EXPECT_EQ(f.edges[0].second.at("weight"), "1.5");
+    EXPECT_NEAR(std::stod(f.edges[0].second.at("euclid_m")), std::hypot(20.0, 5.0) * 0.05, 1e-6);
+    EXPECT_EQ(f.nodes.at("p0").at("placed"), "1");
+    EXPECT_EQ(f.nodes.at("p1").at("placed"), "0"); // unplaced: drawn at the passage centre
+    EXPECT_NEAR(std::stod(f.nodes.at("p1").at("x")), 1.0, 1e-9);
+    EXPECT_EQ(f.graph.at("planner"), "voronoi");
+    EXPECT_EQ(f.graph.at("missing_pairs"), "0");
+    EXPECT_NE(dotText(passageGraphExport(r.areaGraph, pg)).find("planner=\"voronoi\""), std::string::npos);
+
+    pg.nodes.pop_back();
+    EXPECT_THROW(passageGraphExport(r.areaGraph, pg), InternalError);
 }
 
 TEST(ExportGraphMl, CentroidSubtractsHoles) {

@@ -9,6 +9,7 @@
 ///   rosmap   labels.pgm + labels.yaml           label image as a ROS map_server map          (rosmap.hpp)
 /// Every file is written atomically (ag::writeFileAtomic).
 #include "ag/export/osmag.hpp"
+#include "ag/passage_graph.hpp"
 #include "ag/pipeline.hpp"
 
 #include <string>
@@ -20,8 +21,11 @@ enum class ExportFormat { kGeoJson, kOsmAg, kGraphMl, kDot, kRosMap };
 
 /// Options of `writeExports`.
 struct ExportOptions {
-    std::vector<ExportFormat> formats; ///< what to write, in this order (no duplicates)
-    OsmAgOptions osm;                  ///< geodetic reference of areagraph.osm
+    std::vector<ExportFormat> formats;          ///< what to write, in this order (no duplicates)
+    OsmAgOptions osm;                           ///< geodetic reference of areagraph.osm
+    const PassageGraph *passageGraph = nullptr; ///< Passage Graph to export; null = build one (see writeExports)
+    bool planPassageGraph = true;               ///< null passageGraph: build the `voronoi` Passage Graph (else the
+                                                ///< Euclidean fallback of graph_export.hpp)
 };
 
 /// Every format, in the documented order (the default of `--export`).
@@ -38,7 +42,13 @@ std::vector<std::string> exportFileNames(ExportFormat f);
 /// @throws UsageError naming the unknown entry and listing the known names.
 std::vector<ExportFormat> parseExportFormats(const std::string &list);
 
+/// The `voronoi` Passage Graph of `r`, built as `areagraph plan` builds it (planning grid on the denoised grid with
+/// r.params.plan.robotRadiusM). @return false (and leaves `out` alone) if `r` has no grid or no passages.
+bool planExportPassageGraph(const PipelineResult &r, PassageGraph &out);
+
 /// Writes the selected exports of `r` into `dir` (which must exist).
+/// passage_graph.* come from opt.passageGraph, else from planExportPassageGraph (opt.planPassageGraph), else from
+/// the Euclidean fallback.
 /// @param[in] r    the pipeline result (uses r.areaGraph, r.grid.meta as fallback for an empty graph)
 /// @param[in] dir  output folder
 /// @param[in] opt  formats and options

@@ -1,5 +1,6 @@
 # paper: print-ready figures. Vector output (figure.svg / figure.pdf) is the one to put in a paper.
-# Areas use Paul Tol's colour-blind-safe "light" scheme (light fills under dark text); lines use Okabe-Ito hues.
+# Areas use Paul Tol's colour-blind-safe "light" scheme without its pale grey (grey reads as "no area");
+# lines use Okabe-Ito hues. Outside the mapped region a white veil lightens the occupied space.
 scale: 1.0            # figure units (1/96 in) per map cell
 dpi: 96               # PNG density; --dpi 300 for print rasters
 size: [0, 0]          # [0, 0] = size from the map and scale
@@ -8,9 +9,9 @@ background: "#ffffff"
 font: {family: DejaVu Sans, size: 11}
 layers: [map, areas, passages, paths, labels, legend, scalebar]
 ids: false
-palette: ["#77AADD", "#EE8866", "#EEDD88", "#FFAABB", "#99DDFF", "#44BB99", "#BBCC33", "#AAAA00", "#DDDDDD"]
+palette: ["#77AADD", "#EE8866", "#EEDD88", "#FFAABB", "#99DDFF", "#44BB99", "#BBCC33", "#AAAA00"]
 path_palette: ["#000000", "#0072B2", "#D55E00", "#009E73", "#CC79A7"]
-map: {free: "#ffffff", occupied: "#262626", unknown: "#d4d4d4"}
+map: {free: "#ffffff", occupied: "#333333", unknown: "#d4d4d4", outside: "#ffffffb8"}
 voronoi: {color: "#9a9a9a", width: 0.6}
 topology:
   junction: {color: "#0072B2", width: 1.6}

@@ -142,8 +142,63 @@ Stroke leaderStroke(const TextStyle &ts) {
 
 } // namespace
 
-std::vector<int> colourAreas(const AreaGraph &graph, int paletteSize) {
+namespace {
+
+/// Redmean distance above which two fills read as different colours (the closest pairs of Tol's light scheme,
+/// pear/olive and light blue/light cyan, are about 105-130).
+constexpr double kClearlyDifferent = 170.0;
+
+/// "Redmean" colour distance: a cheap approximation of perceived difference.
+double colourDistance(Color a, Color b) {
+    const double rm = (a.r + b.r) / 2.0;
+    const double dr = a.r - b.r;
+    const double dg = a.g - b.g;
+    const double db = a.b - b.b;
+    return std::sqrt((2.0 + rm / 256.0) * dr * dr + 4.0 * dg * dg + (2.0 + (255.0 - rm) / 256.0) * db * db);
+}
+
+/// Areas that face each other across a thin wall (labels within `gap` cells along a row or a column) without a
+/// passage. They may share a colour, but should not look alike.
+std::vector<std::set<int>> facingAreas(const AreaGraph &g, int gap) {
+    const int w = g.meta.width;
+    const int h = g.meta.height;
+    std::vector<std::set<int>> adj(g.areas.size());
+    if (w <= 0 || h <= 0 || g.labels.size() != static_cast<size_t>(w) * h) {
+        return adj;
+    }
+    auto link = [&](int32_t a, int32_t b) {
+        if (a != b && a >= 0 && b >= 0 && static_cast<size_t>(a) < adj.size() && static_cast<size_t>(b) < adj.size()) {
+            adj[static_cast<size_t>(a)].insert(b);
+            adj[static_cast<size_t>(b)].insert(a);
+        }
+    };
+    auto scan = [&](int count, int length, auto at) {
+        for (int k = 0; k < count; ++k) {
+            int32_t last = -1;
+            int lastPos = -gap - 1;
+            for (int t = 0; t < length; ++t) {
+                const int32_t l = at(k, t);
+                if (l < 0) {
+                    continue;
+                }
+                if (last >= 0 && l != last && t - lastPos <= gap) {
+                    link(last, l);
+                }
+                last = l;
+                lastPos = t;
+            }
+        }
+    };
+    scan(h, w, [&](int y, int x) { return g.labels[static_cast<size_t>(y) * w + x]; });
+    scan(w, h, [&](int x, int y) { return g.labels[static_cast<size_t>(y) * w + x]; });
+    return adj;
+}
+
+} // namespace
+
+std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &palette) {
     const size_t n = graph.areas.size();
+    // Hard constraint: areas joined by a passage (or listed as neighbours) never share a colour.
     std::vector<std::set<int>> adj(n);
     auto link = [&](int32_t a, int32_t b) {
         if (a >= 0 && b >= 0 && a != b && static_cast<size_t>(a) < n && static_cast<size_t>(b) < n) {
@@ -159,45 +214,75 @@ std::vector<int> colourAreas(const AreaGraph &graph, int paletteSize) {
     for (const Passage &p : graph.passages) {
         link(p.areaA, p.areaB);
     }
-    std::vector<int> colour = greedyColour(adj);
-    // Spread the colours over the palette: greedy colouring uses few low indices; rotating by id keeps neighbours
-    // distinct while using the whole palette, so far-apart areas do not all look the same.
-    if (paletteSize > 0) {
-        const int used = colour.empty() ? 0 : *std::max_element(colour.begin(), colour.end()) + 1;
-        if (used <= paletteSize && used > 0) {
-            // Re-colour greedily, this time preferring the least-used free colour of the palette.
-            std::vector<int> count(static_cast<size_t>(paletteSize), 0);
-            std::vector<int> out(n, -1);
-            std::vector<size_t> order(n);
-            std::iota(order.begin(), order.end(), 0);
-            std::stable_sort(order.begin(), order.end(),
-                             [&](size_t a, size_t b) { return adj[a].size() > adj[b].size(); });
-            bool ok = true;
-            for (size_t i : order) {
-                int best = -1;
-                for (int c = 0; c < paletteSize; ++c) {
-                    const bool clash = std::any_of(adj[i].begin(), adj[i].end(),
-                                                   [&](int j) { return out[static_cast<size_t>(j)] == c; });
-                    if (!clash && (best < 0 || count[static_cast<size_t>(c)] < count[static_cast<size_t>(best)])) {
-                        best = c;
+    // Soft: areas facing each other across a wall up to 0.5 m thick should look different too.
+    const int gap =
+        graph.meta.resolutionM > 0.0 ? std::max(2, static_cast<int>(std::lround(0.5 / graph.meta.resolutionM))) : 2;
+    const std::vector<std::set<int>> facing = facingAreas(graph, gap);
+    std::vector<size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        return adj[a].size() + facing[a].size() > adj[b].size() + facing[b].size();
+    });
+    const int paletteSize = static_cast<int>(palette.size());
+    std::vector<int> colour(n, -1);
+    std::vector<int> used(palette.size(), 0);
+    for (size_t i : order) {
+        auto takenByNeighbour = [&](int c) {
+            return std::any_of(adj[i].begin(), adj[i].end(),
+                               [&](int j) { return colour[static_cast<size_t>(j)] == c; });
+        };
+        // Among palette colours no neighbour has, prefer those clearly different from every coloured neighbour
+        // (facing ones included) and of these the least used, so the whole palette is used; if none is clearly
+        // different, take the one farthest from the neighbours' colours.
+        int best = -1;
+        double bestScore = -1.0;
+        bool bestGood = false;
+        for (int c = 0; c < paletteSize; ++c) {
+            if (takenByNeighbour(c)) {
+                continue;
+            }
+            double score = 1e9;
+            for (const std::set<int> *set : {static_cast<const std::set<int> *>(&adj[i]), &facing[i]}) {
+                for (int j : *set) {
+                    const int cj = colour[static_cast<size_t>(j)];
+                    if (cj >= 0 && cj < paletteSize) {
+                        score = std::min(
+                            score, colourDistance(palette[static_cast<size_t>(c)], palette[static_cast<size_t>(cj)]));
                     }
                 }
-                if (best < 0) {
-                    ok = false;
-                    break;
-                }
-                out[i] = best;
-                ++count[static_cast<size_t>(best)];
             }
-            if (ok) {
-                colour = out;
+            const bool good = score >= kClearlyDifferent;
+            bool better = false;
+            if (best < 0) {
+                better = true;
+            } else if (good != bestGood) {
+                better = good;
+            } else if (good) {
+                better = used[static_cast<size_t>(c)] < used[static_cast<size_t>(best)];
+            } else {
+                better = score > bestScore;
+            }
+            if (better) {
+                best = c;
+                bestScore = score;
+                bestGood = good;
             }
         }
+        if (best < 0) {
+            // Palette exhausted by neighbours: an index past the palette (paletteColor makes a distinct shade).
+            best = std::max(0, paletteSize);
+            while (takenByNeighbour(best)) {
+                ++best;
+            }
+        } else {
+            ++used[static_cast<size_t>(best)];
+        }
+        colour[i] = best;
     }
     return colour;
 }
 
-void drawMap(Canvas &c, const OccupancyGrid &grid, const Style &s) {
+void drawMap(Canvas &c, const OccupancyGrid &grid, const std::vector<Ring> &boundary, const Style &s) {
     const MapMeta &m = grid.meta;
     if (m.width <= 0 || m.height <= 0 || grid.cells.size() != static_cast<size_t>(m.width) * m.height) {
         return;
@@ -215,6 +300,14 @@ void drawMap(Canvas &c, const OccupancyGrid &grid, const Style &s) {
         img.rgba[4 * i + 3] = col.a;
     }
     c.image(img, {0.0, 0.0}, 1.0);
+    if (s.mapOutside.visible() && !boundary.empty()) {
+        // Veil everything outside the mapped region (the boundary rings are holes in a frame-sized rectangle), so
+        // the walls of the building stand out from the occupied space around it.
+        Polygon veil;
+        veil.outer = {{0.0, 0.0}, {double(m.width), 0.0}, {double(m.width), double(m.height)}, {0.0, double(m.height)}};
+        veil.holes = boundary;
+        c.polygon(veil, Fill{s.mapOutside}, Stroke{});
+    }
 }
 
 void drawVoronoi(Canvas &c, const VoronoiResult &vor, const Style &s) {
@@ -330,7 +423,7 @@ void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &t
 }
 
 void drawAreas(Canvas &c, const AreaGraph &graph, const Style &s) {
-    const std::vector<int> colour = colourAreas(graph, static_cast<int>(s.palette.size()));
+    const std::vector<int> colour = colourAreas(graph, s.palette);
     for (size_t i = 0; i < graph.areas.size(); ++i) {
         const Fill fill{withOpacity(paletteColor(s, colour[i]), s.areaFillOpacity)};
         for (const Polygon &p : graph.areas[i].polygons) {
@@ -773,7 +866,7 @@ void drawLayer(Canvas &c, const std::string &name, const PipelineResult &r, cons
     c.beginLayer(name);
     const AreaGraph &g = r.areaGraph;
     if (name == "map") {
-        drawMap(c, r.grid, s);
+        drawMap(c, r.grid, r.voronoi.boundary, s);
     } else if (name == "voronoi") {
         drawVoronoi(c, r.voronoi, s);
     } else if (name == "topology") {

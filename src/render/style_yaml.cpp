@@ -305,9 +305,13 @@ class Parser {
                 }
             }
         } else if (key == "map") {
-            section(v, key, {"free", "occupied", "unknown"},
+            section(v, key, {"free", "occupied", "unknown", "outside"},
                     [&](const std::string &k, const YAML::Node &x, const std::string &full) {
-                        (k == "free" ? s.mapFree : k == "occupied" ? s.mapOccupied : s.mapUnknown) = color(x, full);
+                        Color &target = k == "free"       ? s.mapFree
+                                        : k == "occupied" ? s.mapOccupied
+                                        : k == "unknown"  ? s.mapUnknown
+                                                          : s.mapOutside;
+                        target = color(x, full);
                     });
         } else if (key == "voronoi") {
             stroke(s.voronoi, v, key);

@@ -242,8 +242,10 @@ TEST(RenderColour, NeighboursNeverShareAColour) {
     g.areas.push_back(Area{});
     g.areas.back().id = 8;
     g.passages.push_back({0, {}, 8, 1, {}, 1.0});
-    for (int palette : {9, 4, 2}) {
-        const std::vector<int> col = colourAreas(g, palette);
+    for (size_t palette : {9U, 4U, 2U}) {
+        std::vector<Color> colours = loadStyle("paper").palette;
+        colours.resize(palette);
+        const std::vector<int> col = colourAreas(g, colours);
         ASSERT_EQ(col.size(), g.areas.size());
         for (size_t a = 0; a < g.areas.size(); ++a) {
             for (int32_t b : g.areas[a].neighbours) {
@@ -264,6 +266,31 @@ TEST(RenderColour, NeighboursNeverShareAColour) {
     }
 }
 
+TEST(RenderColour, AreasFacingAcrossAWallLookDifferent) {
+    // Two rooms with no passage between them, side by side across the wall at x = 30.
+    PipelineResult r = twoRooms();
+    AreaGraph &g = r.areaGraph;
+    g.passages.clear();
+    for (Area &a : g.areas) {
+        a.neighbours.clear();
+    }
+    g.labels.assign(60 * 40, -1);
+    for (int y = 1; y < 39; ++y) {
+        for (int x = 1; x < 59; ++x) {
+            g.labels[static_cast<size_t>(y) * 60 + x] = x < 30 ? 0 : x > 30 ? 1 : -1;
+        }
+    }
+    // Colours 0 and 1 are nearly the same blue; 2 is orange.
+    const std::vector<Color> palette = {{0x77, 0xaa, 0xdd, 255}, {0x7a, 0xae, 0xe0, 255}, {0xee, 0x88, 0x66, 255}};
+    const std::vector<int> col = colourAreas(g, palette);
+    ASSERT_EQ(col.size(), 2U);
+    EXPECT_NE(col[0], col[1]);
+    EXPECT_TRUE((col[0] == 2) != (col[1] == 2)) << "one of them takes the far colour: " << col[0] << ", " << col[1];
+    // Without the label grid nothing says they face each other: any colours will do, but no crash.
+    g.labels.clear();
+    EXPECT_EQ(colourAreas(g, palette).size(), 2U);
+}
+
 // ---- layers on a RecordingCanvas ----
 
 TEST(RenderLayers, EveryLayerDrawsIntoItsOwnGroup) {
@@ -281,10 +308,12 @@ TEST(RenderLayers, EveryLayerDrawsIntoItsOwnGroup) {
     }
     EXPECT_TRUE(c.opsIn("").empty()) << "nothing is drawn outside a layer";
     const auto map = c.opsIn("map");
-    ASSERT_EQ(map.size(), 1U);
+    ASSERT_EQ(map.size(), 2U);
     EXPECT_EQ(map[0].kind, DrawOp::Kind::kImage);
     EXPECT_EQ(map[0].imageWidth, 60);
     EXPECT_EQ(map[0].imageHeight, 40);
+    EXPECT_EQ(map[1].kind, DrawOp::Kind::kPolygon) << "the veil outside the mapped region";
+    EXPECT_EQ(map[1].holes, r.voronoi.boundary.size());
 }
 
 TEST(RenderLayers, TopologyTellsDeadEndsFromJunctionEdges) {
@@ -509,7 +538,8 @@ TEST(RenderFigure, PngMatchesTheFrameAndLayersStack) {
     auto px = [&](const RasterImage &img, int x, int y) {
         return img.rgba[(static_cast<size_t>(y) * img.width + x) * 4];
     };
-    EXPECT_LT(px(map, 1, 1), 60);
+    EXPECT_LT(px(map, 4 * 30 + 2, 4 * 5 + 2), 60) << "a wall inside the mapped region stays dark";
+    EXPECT_GT(px(map, 1, 1), 150) << "the outer wall cell lies outside the boundary: veiled";
     EXPECT_GT(px(map, 4 * 20 + 2, 4 * 5 + 2), 250);
     const RasterImage passages = decodePng(renderLayerPng("passages", r, somePlan(), o), "passages");
     EXPECT_GT(opaquePixels(passages), 0);

@@ -27,11 +27,15 @@ struct PlanOverlay {
 };
 
 /// Greedy colouring of the Area Graph: colour index per area such that areas that are neighbours (by
-/// Area::neighbours or a passage between them) never share an index. Largest-degree areas first.
-/// @return one index per area (indices may exceed paletteSize - 1 when the palette is too small).
-std::vector<int> colourAreas(const AreaGraph &graph, int paletteSize);
+/// Area::neighbours or a passage between them) never share an index. Among the allowed palette colours each area
+/// takes the one farthest from its neighbours' colours, counting areas that face it across a thin wall in the
+/// label grid, so neighbouring areas never look alike. Colour choice only: no geometry.
+/// @return one index per area; indices past the palette (when neighbours use it up) map to paletteColor shades.
+std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &palette);
 
-void drawMap(Canvas &c, const OccupancyGrid &grid, const Style &s);
+/// The occupancy grid as a raster (free / occupied / unknown colours); outside the `boundary` rings (the mapped
+/// region) a veil of style colour `map.outside` lightens the map.
+void drawMap(Canvas &c, const OccupancyGrid &grid, const std::vector<Ring> &boundary, const Style &s);
 void drawVoronoi(Canvas &c, const VoronoiResult &vor, const Style &s);
 void drawTopology(Canvas &c, const TopologyGraph &graph, const Style &s);
 void drawBoundary(Canvas &c, const std::vector<Ring> &boundary, const Style &s);

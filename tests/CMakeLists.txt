@@ -59,7 +59,9 @@ ag_add_test(render_unit_tests unit
   LIBS ag_render pugixml::pugixml)
 ag_add_test(render_golden_tests golden
   golden/golden_test.cpp
-  LIBS ag_render)
+  golden/cli_figures_test.cpp
+  LIBS ag_render pugixml::pugixml)
+add_dependencies(render_golden_tests areagraph)
 
 # --- reports, sweeps, galleries (issue 5): fixtures, fake job runner, real sweeps; headless Chromium ---
 ag_add_test(report_e2e_tests e2e

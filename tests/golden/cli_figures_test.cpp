@@ -1,0 +1,124 @@
+// `areagraph run` figure outputs end to end on maps/office.yaml: every file, every SVG layer group, a valid PDF,
+// non-empty layer PNGs, the figure options and their usage errors.
+#include "ag/fs_util.hpp"
+#include "ag/render/canvas.hpp"
+#include "ag/render/style.hpp"
+#include "e2e/cli_runner.hpp"
+
+#include <gtest/gtest.h>
+#include <pugixml.hpp>
+
+namespace ag::render {
+namespace {
+
+using test::describe;
+using test::mapPath;
+using test::runCli;
+using test::TempDir;
+
+long opaquePixels(const RasterImage &img) {
+    long n = 0;
+    for (size_t i = 3; i < img.rgba.size(); i += 4) {
+        n += img.rgba[i] > 0 ? 1 : 0;
+    }
+    return n;
+}
+
+RasterImage readPng(const std::string &path) {
+    return decodePng(readFile(path), path);
+}
+
+TEST(RunFigures, DebugStyleWritesEveryLayerInEveryFormat) {
+    TempDir d;
+    const auto r = runCli({"run", mapPath("office.yaml"), "-o", d / "out", "--style", "debug"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const std::string out = d / "out";
+    for (const char *f : {"figure.png", "figure.svg", "figure.pdf", "overview.png"}) {
+        EXPECT_TRUE(test::fs::is_regular_file(out + "/" + f)) << f;
+    }
+    // SVG: one Inkscape layer per layer name, in drawing order; only `map` holds a raster.
+    pugi::xml_document doc;
+    ASSERT_TRUE(doc.load_file((out + "/figure.svg").c_str()));
+    std::vector<std::string> groups;
+    for (pugi::xml_node g : doc.child("svg").children("g")) {
+        EXPECT_STREQ(g.attribute("inkscape:groupmode").value(), "layer");
+        EXPECT_STREQ(g.attribute("inkscape:label").value(), g.attribute("id").value());
+        groups.emplace_back(g.attribute("id").value());
+    }
+    EXPECT_EQ(groups, layerNames());
+    EXPECT_EQ(doc.select_nodes("//image").size(), 1U);
+    EXPECT_EQ(doc.select_nodes("//g[@id='map']/image").size(), 1U);
+    // PDF: header and trailer.
+    const std::string pdf = readFile(out + "/figure.pdf");
+    EXPECT_EQ(pdf.rfind("%PDF-", 0), 0U);
+    EXPECT_NE(pdf.find("%%EOF", pdf.size() > 32 ? pdf.size() - 32 : 0), std::string::npos);
+    // Layer PNGs: same size as the figure, non-empty where the pipeline produced that layer's data.
+    const RasterImage fig = readPng(out + "/figure.png");
+    for (const std::string &l : layerNames()) {
+        const std::string p = out + "/layers/" + l + ".png";
+        ASSERT_TRUE(test::fs::is_regular_file(p)) << p;
+        const RasterImage img = readPng(p);
+        EXPECT_EQ(img.width, fig.width) << l;
+        EXPECT_EQ(img.height, fig.height) << l;
+        if (l != "paths" && l != "passage-graph") { // those need a plan
+            EXPECT_GT(opaquePixels(img), 0) << l << " is empty";
+        }
+    }
+    EXPECT_LT(opaquePixels(readPng(out + "/layers/passages.png")), long(fig.width) * fig.height / 5)
+        << "a single layer has a transparent background";
+}
+
+TEST(RunFigures, OptionsPickLayersFormatsScaleAndCrop) {
+    TempDir d;
+    auto r = runCli({"run", mapPath("office.yaml"), "-o", d / "a", "--layers", "areas,map", "--format", "png,svg",
+                     "--scale", "2", "--crop"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    EXPECT_TRUE(test::fs::is_regular_file(d / "a/figure.png"));
+    EXPECT_TRUE(test::fs::is_regular_file(d / "a/figure.svg"));
+    EXPECT_FALSE(test::fs::exists(d / "a/figure.pdf"));
+    std::vector<std::string> layers;
+    for (const auto &e : test::fs::directory_iterator(d / "a/layers")) {
+        layers.push_back(e.path().filename().string());
+    }
+    std::sort(layers.begin(), layers.end());
+    EXPECT_EQ(layers, (std::vector<std::string>{"areas.png", "map.png"}));
+    const RasterImage scaled = readPng(d / "a/figure.png");
+    EXPECT_LE(scaled.width, 2 * 800);
+    EXPECT_GT(scaled.width, 2 * 700) << "office's mapped region fills most of the map";
+
+    r = runCli({"run", mapPath("office.yaml"), "-o", d / "b", "--layers", "map", "--format", "png", "--dpi", "192"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const RasterImage dense = readPng(d / "b/figure.png");
+    EXPECT_EQ(dense.width, 2 * 800);
+    EXPECT_EQ(dense.height, 2 * 500);
+}
+
+TEST(RunFigures, BadFigureOptionsAreUsageErrorsNamingTheValue) {
+    TempDir d;
+    writeFileAtomic(d / "bad.yaml", "extends: paper\npassages: {line: {colour: \"#ff0000\"}}\n");
+    writeFileAtomic(d / "badcolour.yaml", "background: \"#ff00zz\"\n");
+    const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
+        {{"--layers", "map,rooms,walls"}, {"'rooms'", "'walls'"}},
+        {{"--format", "png,gif"}, {"'gif'"}},
+        {{"--style", "nosuchstyle"}, {"nosuchstyle"}},
+        {{"--style", d / "missing.yaml"}, {"missing.yaml"}},
+        {{"--style", d / "bad.yaml"}, {"bad.yaml", "passages.line.colour"}},
+        {{"--style", d / "badcolour.yaml"}, {"badcolour.yaml", "background", "ff00zz"}},
+        {{"--scale", "-1"}, {"--scale"}},
+        {{"--dpi", "0"}, {"--dpi"}},
+    };
+    for (const auto &[args, needles] : cases) {
+        std::vector<std::string> argv = {"run", mapPath("office.yaml"), "-o", d / "out"};
+        argv.insert(argv.end(), args.begin(), args.end());
+        const auto r = runCli(argv);
+        EXPECT_EQ(r.code, 2) << args[0] << " " << args[1] << "\n" << describe(r);
+        ASSERT_EQ(r.errLines().size(), 1U) << describe(r);
+        for (const std::string &n : needles) {
+            EXPECT_NE(r.err.find(n), std::string::npos) << n << " not in: " << r.err;
+        }
+        EXPECT_FALSE(test::fs::exists(d / "out/areagraph.json")) << "no pipeline run on a usage error";
+    }
+}
+
+} // namespace
+} // namespace ag::render

@@ -434,7 +434,7 @@ const char *kGalleryJs = R"JS(
       if (el.tagName === 'TR') { el.style.display = pass ? '' : 'none'; if (pass) { shown++; } }
       else { el.classList.toggle('dim', !pass); }
       var mv = el.querySelector('.mv');
-      if (mv) { mv.textContent = k ? md.label + ': ' + fmt(v) : ''; }
+      if (mv) { mv.textContent = k && j.status === 'ok' ? md.label + ': ' + fmt(v) : ''; }
     });
     document.getElementById('shown').textContent = shown + ' of ' + jobs.length + ' jobs shown';
     document.querySelectorAll('[data-best-map]').forEach(function (el) {

@@ -242,6 +242,8 @@ void objectTable(std::ostringstream &o, const json &arr) {
             }
         }
     }
+    // Identifying columns first (keys are stored sorted, which would put "name" in the middle).
+    std::stable_partition(cols.begin(), cols.end(), [](const std::string &c) { return c.empty() || c == "name"; });
     o << "<table class=\"t\">\n<tr>";
     for (const std::string &c : cols) {
         o << "<th>" << esc(c) << "</th>";
@@ -266,34 +268,67 @@ void objectTable(std::ostringstream &o, const json &arr) {
     o << "</table>\n";
 }
 
-void plansSection(std::ostringstream &o, const json &doc) {
-    for (const char *key : {"plans", "plan", "paths"}) {
-        const json &p = field(doc, key);
-        if (p.is_null()) {
-            continue;
-        }
-        o << "<h2 id=\"plans\">Plans</h2>\n";
-        if (p.is_array()) {
-            objectTable(o, p);
-        } else if (p.is_object()) {
-            std::vector<std::pair<std::string, const json *>> scalars;
-            for (const auto &[k, v] : p.items()) {
-                if (v.is_array() && !v.empty() && v[0].is_object()) {
-                    o << "<h3>" << esc(k) << "</h3>\n";
-                    objectTable(o, v);
-                } else if (v.is_primitive()) {
-                    scalars.emplace_back(k, &v);
-                }
-            }
-            if (!scalars.empty()) {
-                o << "<table class=\"t\">\n";
-                for (const auto &[k, v] : scalars) {
-                    row(o, k, text(*v));
-                }
-                o << "</table>\n";
-            }
-        }
+// One planning document (plan.json of `areagraph plan`, bench_plan.json of `bench-plan`, or a "plans" object a
+// step put into areagraph.json): arrays of objects and objects of objects become tables, scalars a key/value list.
+void planDocument(std::ostringstream &o, const json &p) {
+    constexpr size_t kMaxRows = 50;
+    if (p.is_array()) {
+        objectTable(o, p);
         return;
+    }
+    if (!p.is_object()) {
+        return;
+    }
+    std::vector<std::pair<std::string, const json *>> scalars;
+    for (const auto &[k, v] : p.items()) {
+        if (v.is_array() && !v.empty() && v[0].is_object()) {
+            o << "<h3>" << esc(k) << "</h3>\n";
+            if (v.size() > kMaxRows) {
+                o << "<p class=\"muted\">First " << kMaxRows << " of " << v.size() << " rows.</p>\n";
+                objectTable(o, json(std::vector<json>(v.begin(), v.begin() + kMaxRows)));
+            } else {
+                objectTable(o, v);
+            }
+        } else if (v.is_object() && !v.empty() &&
+                   std::all_of(v.begin(), v.end(), [](const json &e) { return e.is_object(); })) {
+            json rows = json::array();
+            for (const auto &[name, obj] : v.items()) {
+                json r = {{"", name}};
+                r.update(obj);
+                rows.push_back(r);
+            }
+            o << "<h3>" << esc(k) << "</h3>\n";
+            objectTable(o, rows);
+        } else if (v.is_primitive()) {
+            scalars.emplace_back(k, &v);
+        }
+    }
+    if (!scalars.empty()) {
+        o << "<table class=\"t\">\n";
+        for (const auto &[k, v] : scalars) {
+            row(o, k, text(*v));
+        }
+        o << "</table>\n";
+    }
+}
+
+void plansSection(std::ostringstream &o, const json &doc, const FigureFiles &figs) {
+    const json &plans = field(doc, "plans");
+    const json &bench = field(doc, "bench_plan");
+    if (plans.is_null() && bench.is_null() && figs.planPng.empty()) {
+        return;
+    }
+    o << "<h2 id=\"plans\">Plans</h2>\n";
+    if (!figs.planPng.empty()) {
+        o << "<a href=\"" << urlPath(figs.planPng) << "\"><img class=\"fig plan\" src=\"" << urlPath(figs.planPng)
+          << "\" alt=\"planned paths\"></a>\n";
+    }
+    if (!plans.is_null()) {
+        planDocument(o, plans);
+    }
+    if (!bench.is_null()) {
+        o << "<h3>Planner benchmark (bench-plan)</h3>\n";
+        planDocument(o, bench);
     }
 }
 
@@ -390,6 +425,7 @@ const char *kReportCss = R"CSS(
 .stack img { grid-area: 1 / 1; max-width: 100%; height: auto; display: block; }
 img.fig { max-width: 100%; border: 1px solid var(--line); }
 tr.changed td { font-weight: 700; }
+.cols table.t td { max-width: 560px; }
 .bar { display: inline-block; height: 10px; background: var(--accent); vertical-align: middle; border-radius: 2px; }
 nav a { margin-right: 12px; }
 )CSS";
@@ -430,6 +466,7 @@ FigureFiles scanFigures(const std::string &runDir) {
     f.figureSvg = has("figure.svg") ? "figure.svg" : "";
     f.figurePdf = has("figure.pdf") ? "figure.pdf" : "";
     f.overviewPng = has("overview.png") ? "overview.png" : "";
+    f.planPng = has("plan.png") ? "plan.png" : "";
     std::set<std::string> found;
     const fs::path layers = fs::path(runDir) / "layers";
     if (fs::is_directory(layers, ec)) {
@@ -460,7 +497,9 @@ std::string runReportHtml(const json &doc, const FigureFiles &figs) {
       << " passages, α chosen by " << esc(text(field(field(field(doc, "params"), "alpha"), "source")))
       << ". Generated from <a href=\"areagraph.json\">areagraph.json</a>.</p>\n";
     o << "<nav><a href=\"#figures\">figures</a><a href=\"#summary\">summary</a>"
-      << (field(doc, "plans").is_null() ? "" : "<a href=\"#plans\">plans</a>")
+      << (field(doc, "plans").is_null() && field(doc, "bench_plan").is_null() && figs.planPng.empty()
+              ? ""
+              : "<a href=\"#plans\">plans</a>")
       << "<a href=\"#areas\">areas</a><a href=\"#passages\">passages</a><a href=\"#params\">parameters</a></nav>\n";
     figuresSection(o, figs);
     o << "<h2 id=\"summary\">Summary</h2>\n<div class=\"cols\">\n";
@@ -470,14 +509,14 @@ std::string runReportHtml(const json &doc, const FigureFiles &figs) {
     timingSection(o, doc);
     scoresSection(o, doc);
     o << "</div>\n";
-    plansSection(o, doc);
+    plansSection(o, doc, figs);
     areasSection(o, doc);
     paramsSection(o, doc);
     o << "<script>" << kReportJs << "</script>\n</body>\n</html>\n";
     return o.str();
 }
 
-void writeRunReport(const std::string &runDir) {
+json loadRunDocument(const std::string &runDir) {
     const std::string path = runDir + "/areagraph.json";
     json doc;
     try {
@@ -485,7 +524,33 @@ void writeRunReport(const std::string &runDir) {
     } catch (const json::exception &e) {
         throw InputError("report: " + path + ": not valid JSON (" + e.what() + ")");
     }
-    writeFileAtomic(runDir + "/report.html", runReportHtml(doc, scanFigures(runDir)));
+    // Planning output of `areagraph plan -o DIR` / `bench-plan -o DIR` in the same folder, unless it is older
+    // than the run (then it belongs to an earlier Area Graph and would describe other areas).
+    std::error_code ec;
+    const auto runTime = fs::last_write_time(path, ec);
+    for (const auto &[file, key] :
+         std::vector<std::pair<std::string, std::string>>{{"plan.json", "plans"}, {"bench_plan.json", "bench_plan"}}) {
+        const fs::path f = fs::path(runDir) / file;
+        std::error_code fec;
+        if (doc.contains(key) || !fs::is_regular_file(f, fec) || fs::last_write_time(f, fec) < runTime) {
+            continue;
+        }
+        try {
+            doc[key] = json::parse(readFile(f.string()));
+        } catch (const json::exception &) {
+            // Not ours to validate; the report just leaves it out.
+        }
+    }
+    return doc;
+}
+
+void writeRunReport(const std::string &runDir) {
+    json doc = loadRunDocument(runDir);
+    FigureFiles figs = scanFigures(runDir);
+    if (!doc.contains("plans") && !doc.contains("bench_plan")) {
+        figs.planPng.clear(); // a stale plan figure from an earlier run
+    }
+    writeFileAtomic(runDir + "/report.html", runReportHtml(doc, figs));
 }
 
 } // namespace ag::report

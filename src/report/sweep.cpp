@@ -575,10 +575,13 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
             } catch (const Error &e) {
                 res.exitCode = static_cast<int>(e.code());
                 res.error = e.what();
+            } catch (const std::exception &e) {
+                res.exitCode = 1;
+                res.error = std::string("sweep: internal: ") + e.what();
             }
             json row = jobRow(job, jobDir, res.exitCode, res.error, res.elapsedS);
             try {
-                writeFileAtomic(jobDir + "/job.json", row.dump(1) + "\n");
+                writeFileAtomic(jobDir + "/job.json", row.dump(1, ' ', false, json::error_handler_t::replace) + "\n");
             } catch (const Error &) {
                 // The row still reaches results.json; only --resume loses this job.
             }

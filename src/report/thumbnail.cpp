@@ -11,13 +11,10 @@
 
 namespace ag::report::detail {
 
-bool makeThumbnail(const std::string &src, const std::string &dst, int maxW, int maxH) {
-    cv::Mat img;
-    try {
-        img = cv::imread(src, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception &) {
-        return false;
-    }
+namespace {
+
+bool thumbnail(const std::string &src, const std::string &dst, int maxW, int maxH) {
+    cv::Mat img = cv::imread(src, cv::IMREAD_UNCHANGED);
     if (img.empty() || img.cols <= 0 || img.rows <= 0) {
         return false;
     }
@@ -56,6 +53,19 @@ bool makeThumbnail(const std::string &src, const std::string &dst, int maxW, int
     }
     writeFileAtomic(dst, std::string(buf.begin(), buf.end()));
     return true;
+}
+
+} // namespace
+
+bool makeThumbnail(const std::string &src, const std::string &dst, int maxW, int maxH) {
+    // A missing thumbnail only costs the gallery a bigger image; it must never fail the job.
+    try {
+        return thumbnail(src, dst, maxW, maxH);
+    } catch (const cv::Exception &) {
+        return false;
+    } catch (const Error &) {
+        return false;
+    }
 }
 
 } // namespace ag::report::detail

@@ -14,6 +14,7 @@ struct FigureFiles {
     std::string figureSvg;           ///< figure.svg
     std::string figurePdf;           ///< figure.pdf
     std::string overviewPng;         ///< overview.png
+    std::string planPng;             ///< plan.png (written by `areagraph plan -o` into the same folder)
     std::vector<std::string> layers; ///< layer names with a layers/NAME.png, in drawing order
 };
 
@@ -30,7 +31,12 @@ FigureFiles scanFigures(const std::string &runDir);
 /// @return the complete HTML page (inline CSS and JS, no network access)
 std::string runReportHtml(const nlohmann::json &doc, const FigureFiles &figs);
 
-/// Reads `runDir`/areagraph.json, scans the figures and writes `runDir`/report.html atomically.
+/// Reads `runDir`/areagraph.json plus, when present and not older, plan.json ("plans") and bench_plan.json
+/// ("bench_plan") written by `areagraph plan` / `bench-plan` into the same folder.
+/// @throws InputError if areagraph.json is missing or not JSON.
+nlohmann::json loadRunDocument(const std::string &runDir);
+
+/// Reads the run document (loadRunDocument), scans the figures and writes `runDir`/report.html atomically.
 /// @throws InputError if areagraph.json is missing or not JSON; OutputError if report.html cannot be written.
 void writeRunReport(const std::string &runDir);
 

@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(ag_bench bench_pipeline.cpp)
-target_link_libraries(ag_bench PRIVATE ag_warnings ag_core benchmark::benchmark)
+target_link_libraries(ag_bench PRIVATE ag_warnings ag_core ag_opencv benchmark::benchmark)
 target_compile_definitions(ag_bench PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}")
 
 # Rendering (issue 3): all layers of a ~4 MP map; ratio vs PNG-encoding the bare map, same run.

@@ -1,1 +1,80 @@
-// Placeholder: the lead writes the area_graph unit tests here.
+#include "ag/pipeline.hpp"
+#include "floorplan.hpp"
+
+#include <gtest/gtest.h>
+
+namespace ag {
+namespace {
+
+PipelineResult run(const OccupancyGrid &g, Params p = {}) {
+    BuildContext ctx;
+    return runPipeline(g, p, ctx);
+}
+
+TEST(AreaGraph, TwoRoomsAndADoorGiveTwoAreasAndOnePassageAtTheDoor) {
+    const PipelineResult r = run(test::twoRooms(0.9));
+    const AreaGraph &ag = r.areaGraph;
+    ASSERT_EQ(ag.areas.size(), 2u);
+    ASSERT_EQ(ag.passages.size(), 1u);
+    const Passage &ps = ag.passages[0];
+    // The passage line runs across the door in the wall x = 80..82 px, jamb to jamb (y = 30..48 px).
+    EXPECT_NEAR(ps.center.x, 81.0, 2.0);
+    EXPECT_NEAR(ps.widthM, 0.9, 0.15);
+    EXPECT_NE(ps.areaA, ps.areaB);
+    EXPECT_EQ(ag.areas[0].neighbours, std::vector<int32_t>{1});
+    EXPECT_EQ(ag.areas[1].neighbours, std::vector<int32_t>{0});
+    EXPECT_NEAR(ag.areas[0].areaM2 + ag.areas[1].areaM2, 2 * 3.9 * 3.85, 1.0);
+}
+
+TEST(AreaGraph, EveryFreeCellBelongsToAnArea) {
+    const OccupancyGrid g = test::corridorWithRooms();
+    const PipelineResult r = run(g);
+    long freeCells = 0;
+    long labelled = 0;
+    for (size_t i = 0; i < g.cells.size(); ++i) {
+        freeCells += g.cells[i] == Cell::kFree;
+        labelled += r.areaGraph.labels[i] >= 0;
+        if (g.cells[i] != Cell::kFree) {
+            EXPECT_EQ(r.areaGraph.labels[i], -1);
+        }
+    }
+    EXPECT_EQ(labelled, freeCells);
+}
+
+TEST(AreaGraph, CorridorWithThreeRoomsIsAStar) {
+    const PipelineResult r = run(test::corridorWithRooms());
+    const AreaGraph &ag = r.areaGraph;
+    ASSERT_EQ(ag.areas.size(), 4u);
+    EXPECT_EQ(ag.passages.size(), 3u);
+    int hubs = 0;
+    for (const Area &a : ag.areas) {
+        hubs += a.neighbours.size() == 3;
+        EXPECT_FALSE(a.polygons.empty());
+    }
+    EXPECT_EQ(hubs, 1);
+}
+
+TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {
+    const PipelineResult r = run(test::corridorWithRooms());
+    EXPECT_EQ(r.areaGraph.unmerged.size(), r.voronoi.graph.edges.size());
+    for (const EdgePolygon &ep : r.areaGraph.unmerged) {
+        EXPECT_GE(ep.area, 0);
+    }
+}
+
+TEST(AreaGraph, AllFreeMapGivesOneArea) {
+    test::FloorPlan p(5.0, 5.0);
+    const PipelineResult r = run(p.g);
+    EXPECT_EQ(r.areaGraph.areas.size(), 1u);
+    EXPECT_TRUE(r.areaGraph.passages.empty());
+}
+
+TEST(AreaGraph, DeterministicForTheSameInput) {
+    const PipelineResult a = run(test::corridorWithRooms());
+    const PipelineResult b = run(test::corridorWithRooms());
+    EXPECT_EQ(a.areaGraph, b.areaGraph);
+    EXPECT_EQ(a.voronoi.graph, b.voronoi.graph);
+}
+
+} // namespace
+} // namespace ag

@@ -1,0 +1,139 @@
+// runPipeline on the project's maps and, when present, on ../shared/maps (Bormann benchmark quality and
+// the original authors' maps). Quality floors are what the method reaches with default parameters, kept a
+// little below the measured means so that a real regression fails.
+#include "ag/eval.hpp"
+#include "ag/map_io.hpp"
+#include "ag/pipeline.hpp"
+
+#include <filesystem>
+#include <gtest/gtest.h>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace ag {
+namespace {
+
+const std::string kSrc = AG_SOURCE_DIR;
+const std::string kShared = kSrc + "/../shared/maps";
+
+std::vector<uint16_t> labelsImage(const AreaGraph &ag) {
+    std::vector<uint16_t> out(ag.labels.size(), 0);
+    for (size_t i = 0; i < ag.labels.size(); ++i) {
+        out[i] = ag.labels[i] < 0 ? 0 : static_cast<uint16_t>(ag.labels[i] + 1);
+    }
+    return out;
+}
+
+SegmentationScore scoreMap(const std::string &mapPath, const std::string &gtPath, PipelineResult *out = nullptr) {
+    const Params params;
+    const OccupancyGrid g = loadMap(mapPath, params.map);
+    BuildContext ctx;
+    PipelineResult r = runPipeline(g, params, ctx);
+    int w = 0;
+    int h = 0;
+    const auto gt = loadGreyImage(gtPath, w, h);
+    const auto score = scoreSegmentation(gt, labelsImage(r.areaGraph), w, h);
+    if (out != nullptr) {
+        *out = std::move(r);
+    }
+    return score;
+}
+
+void expectSane(const PipelineResult &r) {
+    const AreaGraph &ag = r.areaGraph;
+    ASSERT_FALSE(ag.areas.empty());
+    for (const Passage &p : ag.passages) {
+        EXPECT_NE(p.areaA, p.areaB);
+        EXPECT_GE(p.areaA, 0);
+        EXPECT_LT(p.areaB, static_cast<int32_t>(ag.areas.size()));
+    }
+    long labelled = 0;
+    for (size_t i = 0; i < ag.labels.size(); ++i) {
+        if (ag.labels[i] >= 0) {
+            ++labelled;
+            EXPECT_EQ(r.clean.grid.cells[i], Cell::kFree);
+        }
+    }
+    EXPECT_GT(labelled, 0.9 * static_cast<double>(r.clean.freeCells) - 1);
+}
+
+TEST(PipelineE2E, OfficeMapMatchesItsGroundTruth) {
+    PipelineResult r;
+    const auto s = scoreMap(kSrc + "/maps/office.yaml", kSrc + "/maps/office_gt.png", &r);
+    expectSane(r);
+    EXPECT_GE(s.recallPerRoom, 0.95);
+    EXPECT_GE(s.precisionPerRoom, 0.95);
+}
+
+TEST(PipelineE2E, ClutteredMapMatchesItsGroundTruth) {
+    PipelineResult r;
+    const auto s = scoreMap(kSrc + "/maps/cluttered.yaml", kSrc + "/maps/cluttered_gt.png", &r);
+    expectSane(r);
+    EXPECT_GE(s.recallPerRoom, 0.85);
+    EXPECT_GE(s.precisionPerRoom, 0.85);
+}
+
+TEST(PipelineE2E, BormannBenchmarkQualityWithDefaultParameters) {
+    const std::string dir = kShared + "/bormann";
+    if (!fs::exists(dir)) {
+        GTEST_SKIP() << "../shared/maps/bormann not present (only on the development machines): skipped";
+    }
+    double sum[2][2] = {{0, 0}, {0, 0}};
+    int n[2] = {0, 0};
+    for (const auto &entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().stem().string();
+        if (name.size() < 3 || name.substr(name.size() - 3) != "_gt") {
+            continue;
+        }
+        const std::string base = name.substr(0, name.size() - 3);
+        std::string furn = dir + "/" + base + "_furnitures.png";
+        if (!fs::exists(furn)) {
+            furn = dir + "/" + base.substr(0, base.rfind("_scan")) + "_furnitures.png";
+        }
+        const std::string variants[2] = {dir + "/" + base + ".png", furn};
+        for (int k = 0; k < 2; ++k) {
+            ASSERT_TRUE(fs::exists(variants[k])) << variants[k];
+            const auto s = scoreMap(variants[k], entry.path().string());
+            sum[k][0] += s.recallPerRoom;
+            sum[k][1] += s.precisionPerRoom;
+            ++n[k];
+            RecordProperty(fs::path(variants[k]).stem().string() + "_recall", std::to_string(s.recallPerRoom));
+        }
+    }
+    ASSERT_EQ(n[0], 11);
+    ASSERT_EQ(n[1], 11);
+    const double plainR = sum[0][0] / n[0];
+    const double plainP = sum[0][1] / n[0];
+    const double furnR = sum[1][0] / n[1];
+    const double furnP = sum[1][1] / n[1];
+    std::printf("bormann plain: recall %.3f precision %.3f; furnished: recall %.3f precision %.3f\n", plainR, plainP,
+                furnR, furnP);
+    EXPECT_GE(plainR, 0.95);
+    EXPECT_GE(plainP, 0.92);
+    EXPECT_GE(furnR, 0.90);
+    EXPECT_GE(furnP, 0.92);
+}
+
+TEST(PipelineE2E, OriginalAuthorsMapsRunSanely) {
+    const std::string dir = kShared + "/areagraph/input";
+    if (!fs::exists(dir)) {
+        GTEST_SKIP() << "../shared/maps/areagraph not present (only on the development machines): skipped";
+    }
+    int maps = 0;
+    for (const auto &entry : fs::directory_iterator(dir)) {
+        SCOPED_TRACE(entry.path().string());
+        const Params params;
+        const OccupancyGrid g = loadMap(entry.path().string(), params.map);
+        BuildContext ctx;
+        const PipelineResult r = runPipeline(g, params, ctx);
+        expectSane(r);
+        EXPECT_GE(r.areaGraph.areas.size(), 2u);
+        ++maps;
+    }
+    EXPECT_EQ(maps, 16);
+}
+
+} // namespace
+} // namespace ag

@@ -93,6 +93,22 @@ TEST(RunFigures, OptionsPickLayersFormatsScaleAndCrop) {
     EXPECT_EQ(dense.height, 2 * 500);
 }
 
+TEST(RunFigures, StylesNeverChangeThePipelineOutput) {
+    TempDir d;
+    for (const char *style : {"paper", "slides"}) {
+        const auto r = runCli({"run", mapPath("office.yaml"), "-o", d / style, "--style", style, "--format", "svg"});
+        ASSERT_EQ(r.code, 0) << describe(r);
+    }
+    EXPECT_EQ(readFile(d / "paper/labels.png"), readFile(d / "slides/labels.png"));
+    const auto a = nlohmann::json::parse(readFile(d / "paper/areagraph.json"));
+    const auto b = nlohmann::json::parse(readFile(d / "slides/areagraph.json"));
+    for (const char *key : {"areas", "passages"}) {
+        ASSERT_TRUE(a.contains(key)) << key;
+        EXPECT_EQ(a[key], b[key]) << key;
+    }
+    EXPECT_NE(readFile(d / "paper/figure.svg"), readFile(d / "slides/figure.svg")) << "but the figures differ";
+}
+
 TEST(RunFigures, BadFigureOptionsAreUsageErrorsNamingTheValue) {
     TempDir d;
     writeFileAtomic(d / "bad.yaml", "extends: paper\npassages: {line: {colour: \"#ff0000\"}}\n");

@@ -52,6 +52,15 @@ TEST(RunFigures, DebugStyleWritesEveryLayerInEveryFormat) {
     const std::string pdf = readFile(out + "/figure.pdf");
     EXPECT_EQ(pdf.rfind("%PDF-", 0), 0U);
     EXPECT_NE(pdf.find("%%EOF", pdf.size() > 32 ? pdf.size() - 32 : 0), std::string::npos);
+    if (test::fs::exists("/usr/bin/pdfinfo")) { // optional: poppler's own parser, where installed
+        const std::string cmd = "/usr/bin/pdfinfo " + test::shellQuote(out + "/figure.pdf") + " > " +
+                                test::shellQuote(d / "pdfinfo.txt") + " 2>&1";
+        EXPECT_EQ(std::system(cmd.c_str()), 0) << readFile(d / "pdfinfo.txt");
+        const std::string info = readFile(d / "pdfinfo.txt");
+        const size_t at = info.find("Pages:");
+        ASSERT_NE(at, std::string::npos) << info;
+        EXPECT_EQ(std::stoi(info.substr(at + 6)), 1) << info;
+    }
     // Layer PNGs: same size as the figure, non-empty where the pipeline produced that layer's data.
     const RasterImage fig = readPng(out + "/figure.png");
     for (const std::string &l : layerNames()) {

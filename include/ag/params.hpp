@@ -50,7 +50,9 @@ struct AreaParams {
     double minAreaM2 = 0.5;         ///< areas smaller than this merge into their largest neighbour [m^2] [>= 0]
     double corridorMinAreaM2 = 2.0; ///< non-room parts of the Topology Graph at least this large become corridor
                                     ///< areas; smaller ones (door gaps) are split between their rooms [m^2] [>= 0]
-    bool splitCorridors = false;    ///< give every non-room Topology Graph edge its own area (paper behaviour)
+    double islandMinAreaM2 =
+        0.2; ///< free pockets not reached from the Topology Graph become areas from this size [m^2] [>= 0]
+    bool splitCorridors = false; ///< give every non-room Topology Graph edge its own area (paper behaviour)
 };
 
 /// Step 6: Passage Graph and planning.

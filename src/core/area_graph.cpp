@@ -362,6 +362,33 @@ AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const
 
     // Label image, then merge areas that are too small into the neighbour they share most boundary with.
     std::vector<int32_t> cellLabel = rasterize(m, grid, label);
+    {
+        // Free pockets the Topology Graph never reaches (laser rays through windows, closed-off rooms too
+        // small for a Voronoi edge) keep their space as areas of their own.
+        cv::Mat pocket(h, w, CV_8U, cv::Scalar(0));
+        for (size_t i = 0; i < cellLabel.size(); ++i) {
+            pocket.data[i] = (cellLabel[i] < 0 && grid.cells[i] == Cell::kFree) ? 255 : 0;
+        }
+        cv::Mat cc;
+        cv::Mat stats;
+        cv::Mat centroids;
+        const int n = cv::connectedComponentsWithStats(pocket, cc, stats, centroids, 4, CV_32S);
+        std::vector<int32_t> pocketLabel(static_cast<size_t>(n), -1);
+        const double minPocket = p.islandMinAreaM2 * pxPerM * pxPerM;
+        for (int k = 1; k < n; ++k) {
+            if (stats.at<int>(k, cv::CC_STAT_AREA) >= minPocket) {
+                pocketLabel[k] = static_cast<int32_t>(kind.size());
+                kind.push_back(AreaKind::kRoom);
+                roomOf.push_back(-1);
+            }
+        }
+        for (size_t i = 0; i < cellLabel.size(); ++i) {
+            const int k = reinterpret_cast<const int32_t *>(cc.data)[i];
+            if (k > 0 && pocketLabel[k] >= 0) {
+                cellLabel[i] = pocketLabel[k];
+            }
+        }
+    }
     const auto nLab = static_cast<int32_t>(kind.size());
     std::vector<long> cells(nLab, 0);
     std::map<std::pair<int32_t, int32_t>, long> border;

@@ -98,6 +98,8 @@ std::vector<ParamInfo> paramTable(Params &p) {
         dbl("areas.min_area_m2", &p.areas.minAreaM2, 0, kInf, false, "merge smaller areas [m^2]"),
         dbl("areas.corridor_min_area_m2", &p.areas.corridorMinAreaM2, 0, kInf, false,
             "smallest non-room part that becomes a corridor area [m^2]"),
+        dbl("areas.island_min_area_m2", &p.areas.islandMinAreaM2, 0, kInf, false,
+            "unreached free pockets become areas from this size [m^2]"),
         boolean("areas.split_corridors", &p.areas.splitCorridors, "one area per non-room edge"),
         dbl("plan.robot_radius_m", &p.plan.robotRadiusM, 0, kInf, false, "obstacle inflation [m]"),
         dbl("plan.min_clearance_m", &p.plan.minClearanceM, 0, kInf, false, "shortened path clearance [m]"),

@@ -33,7 +33,7 @@ passages:
   casing: {color: "#ffffff", width: 4.4}
   end_radius: 0
 passage_graph:
-  edge: {color: "#332288", width: 1.0}
+  edge: {color: "#332288", width: 1.2, dash: [4, 2]}   # dashed: never mistaken for a (solid) path
   vertex_radius: 3.0
   vertex_color: "#332288"
 paths:

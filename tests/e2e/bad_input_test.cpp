@@ -522,3 +522,44 @@ TEST(Determinism, TwoRunsGiveByteIdenticalJsonAndLabels) {
 }
 
 } // namespace
+
+namespace {
+
+TEST(Determinism, SweepJobsAreIdenticalWhateverTheJobCount) {
+    const CliResult help = runCli({"sweep", "--help"});
+    if (help.code != 0 || help.out.find("--param") == std::string::npos) {
+        GTEST_SKIP() << "areagraph sweep is not implemented yet";
+    }
+    TempDir dir;
+    const std::vector<std::string> common = {"sweep",   mapPath("cluttered.yaml"),
+                                             "--param", "voronoi.clearance_m=0.15,0.2",
+                                             "--param", "areas.min_area_m2=0.5,1"};
+    std::vector<std::string> a = common;
+    a.insert(a.end(), {"-j", "1", "-o", dir / "j1"});
+    std::vector<std::string> b = common;
+    b.insert(b.end(), {"-j", "2", "-o", dir / "j2"});
+    const CliResult ra = runCli(a);
+    ASSERT_EQ(ra.code, kOk) << describe(ra);
+    const CliResult rb = runCli(b);
+    ASSERT_EQ(rb.code, kOk) << describe(rb);
+    int jobs = 0;
+    for (const auto &e : fs::directory_iterator(dir / "j1")) {
+        const fs::path ja = e.path() / "areagraph.json";
+        if (!fs::exists(ja)) {
+            continue;
+        }
+        ++jobs;
+        const fs::path jb = fs::path(dir / "j2") / e.path().filename() / "areagraph.json";
+        ASSERT_TRUE(fs::exists(jb)) << jb;
+        json da = ag::test::readJson(ja.string());
+        json db = ag::test::readJson(jb.string());
+        da.erase("timings");
+        db.erase("timings");
+        EXPECT_EQ(da.dump(), db.dump()) << e.path().filename() << ": areagraph.json differs between -j 1 and -j 2";
+        EXPECT_EQ(readAll(e.path() / "labels.png"), readAll(fs::path(dir / "j2") / e.path().filename() / "labels.png"))
+            << e.path().filename() << ": labels.png differs between -j 1 and -j 2";
+    }
+    EXPECT_EQ(jobs, 4);
+}
+
+} // namespace

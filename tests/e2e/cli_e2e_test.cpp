@@ -142,6 +142,11 @@ TEST(CliRun, OfficeWritesTheContractOutputs) {
     EXPECT_GE(doc["areas"].size(), 5U) << "office has nine rooms and a corridor";
     EXPECT_GE(doc["passages"].size(), 4U);
     EXPECT_FALSE(doc.contains("scores"));
+    // overview.png: the map with areas and passages, a real PNG.
+    ag::test::PngHeader ov;
+    ASSERT_TRUE(ag::test::readPngHeader(ag::test::readAll(out + "/overview.png"), ov)) << "no overview.png";
+    EXPECT_GE(ov.width, 400U);
+    EXPECT_GE(ov.height, 250U);
     // The log explains the alpha choice and gives counts and timings.
     EXPECT_NE(r.err.find("alpha"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("passages"), std::string::npos) << r.err;

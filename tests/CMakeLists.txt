@@ -43,6 +43,10 @@ endforeach()
 ag_add_test(plan_unit_tests unit
   unit/plan_test.cpp
   LIBS ag_plan)
+ag_add_test(plan_e2e_tests e2e
+  e2e/plan_e2e_test.cpp
+  LIBS ag_plan)
+add_dependencies(plan_e2e_tests areagraph)
 
 # --- exports (issue 7): GeoJSON, osmAG, GraphML, dot, ROS label map; round trips ---
 ag_add_test(export_unit_tests unit

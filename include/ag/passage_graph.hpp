@@ -67,6 +67,7 @@ struct PassageEdge {
     int32_t b = -1;
     int32_t area = -1;         ///< the area it runs through
     double lengthM = 0.0;      ///< path length [m]
+    bool straight = false;     ///< voronoi: the straight segment a-b (path empty), see buildPassageGraph
     std::vector<int32_t> path; ///< from a to b: cell indices (astar) or Topology point indices (voronoi)
     bool operator==(const PassageEdge &) const = default;
 };
@@ -108,9 +109,13 @@ struct PassageGraph {
 
 /// Builds the Passage Graph of the given kind (kAStar or kVoronoi) on a planning grid.
 /// @param[in] topo the Topology Graph (used by kVoronoi only)
+/// @param[in] straightClearancePx kVoronoi: passages of one area that see each other with at least this
+///            clearance [px] are joined by the straight segment (what shortening makes of the Topology path);
+///            < 0 = always follow the Topology Graph. Pass PlanParams::minClearanceM in pixels when paths are
+///            shortened.
 /// @throws InternalError for kGrid.
 PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const AreaGraph &areaGraph,
-                               const TopologyGraph &topo);
+                               const TopologyGraph &topo, double straightClearancePx = -1.0);
 
 /// True if a cell (astar) or Topology point (voronoi) with this label and zone entry may be used by a search
 /// inside `area`.

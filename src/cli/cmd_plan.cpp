@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -102,7 +103,9 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 
 /// Loads the map, runs the pipeline and builds the planning grid and the Passage Graphs that are needed.
-Session prepare(const MapOptions &opt, bool needAStar, bool needVoronoi, BuildContext &ctx) {
+/// `precheck` runs on the loaded map before the pipeline, so a bad query costs no pipeline run.
+Session prepare(const MapOptions &opt, bool needAStar, bool needVoronoi, BuildContext &ctx,
+                const std::function<void(const OccupancyGrid &)> &precheck = {}) {
     if (opt.resolutionM != 0.0 && (!std::isfinite(opt.resolutionM) || opt.resolutionM <= 0.0)) {
         throw UsageError("--resolution: value " + fmt(opt.resolutionM, 6) + " must be > 0");
     }
@@ -110,6 +113,9 @@ Session prepare(const MapOptions &opt, bool needAStar, bool needVoronoi, BuildCo
     s.params = effectiveParams(opt);
     const OccupancyGrid grid =
         opt.map.empty() ? defaultMap(s.params.map) : loadMap(opt.map, s.params.map, opt.resolutionM);
+    if (precheck) {
+        precheck(grid);
+    }
     s.outDir = opt.outDir.empty() ? "out/" + grid.meta.name : opt.outDir;
     while (s.outDir.size() > 1 && s.outDir.back() == '/') {
         s.outDir.pop_back();
@@ -128,7 +134,8 @@ Session prepare(const MapOptions &opt, bool needAStar, bool needVoronoi, BuildCo
     ctx.info("planning grid: " + fmt(s.gridBuildMs, 1) + " ms (clearance transform, robot radius " +
              fmt(s.params.plan.robotRadiusM, 3) + " m, " + std::to_string(s.grid.components) + " free components)");
     auto build = [&](PlannerKind k, PassageGraph &out) {
-        out = buildPassageGraph(k, s.grid, ag, s.result.voronoi.graph);
+        const double straightPx = s.params.plan.shorten ? s.params.plan.minClearanceM / s.grid.meta.resolutionM : -1.0;
+        out = buildPassageGraph(k, s.grid, ag, s.result.voronoi.graph, straightPx);
         ctx.info(std::string("passage graph ") + plannerName(k) + ": " + std::to_string(out.nodes.size()) +
                  " vertices, " + std::to_string(out.edges.size()) + " edges, built in " + fmt(out.buildMs, 1) + " ms" +
                  (out.missingPairs > 0
@@ -264,11 +271,24 @@ void planCommand(const PlanOptions &opt) {
     BuildContext ctx;
     ctx.log = logLine;
     auto has = [&](PlannerKind k) { return std::find(kinds.begin(), kinds.end(), k) != kinds.end(); };
+    // Outside the map or on a non-free cell of the map as loaded: refused before the pipeline runs.
+    auto precheck = [&](const OccupancyGrid &g) {
+        PlanGrid raw;
+        raw.meta = g.meta;
+        raw.traversable.resize(g.cells.size());
+        for (size_t i = 0; i < g.cells.size(); ++i) {
+            raw.traversable[i] = g.cells[i] == Cell::kFree ? 1 : 0;
+        }
+        raw.clearancePx.assign(g.cells.size(), 0.0f);
+        queryCell(raw, units.toPx(g.meta, fromIn), "start --from " + opt.from);
+        queryCell(raw, units.toPx(g.meta, toIn), "goal --to " + opt.to);
+    };
     // The voronoi Passage Graph is cheap and feeds the passage-graph layer, so it is always built.
-    const Session s = prepare(opt.m, has(PlannerKind::kAStar), true, ctx);
+    const Session s = prepare(opt.m, has(PlannerKind::kAStar), true, ctx, precheck);
     const MapMeta &meta = s.grid.meta;
     const Point2 startPx = units.toPx(meta, fromIn);
     const Point2 goalPx = units.toPx(meta, toIn);
+    // Denoising and the robot radius may still close a cell.
     queryCell(s.grid, startPx, "start --from " + opt.from);
     queryCell(s.grid, goalPx, "goal --to " + opt.to);
 

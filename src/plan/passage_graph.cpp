@@ -463,7 +463,7 @@ TopoPointGraph buildPointGraph(const PlanGrid &g, const TopologyGraph &topo) {
     return t;
 }
 
-void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g) {
+void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClearancePx) {
     const TopoPointGraph &t = pg.topo;
     PlanWorkspace ws;
     const double res = g.meta.resolutionM;
@@ -510,12 +510,29 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g) {
             }
         }
     }
+    // Passages in sight of each other (with the clearance shortened paths keep) get the straight segment
+    // instead, so edge costs match what shortening would make of the Topology path.
+    if (straightClearancePx < 0.0) {
+        return;
+    }
+    const auto thr = static_cast<float>(straightClearancePx);
+    for (PassageEdge &e : pg.edges) {
+        const Point2 a = pg.nodes[e.a].p;
+        const Point2 b = pg.nodes[e.b].p;
+        const float ca = g.clearancePx[pg.nodes[e.a].cell];
+        const float cb = g.clearancePx[pg.nodes[e.b].cell];
+        if (segmentOk(g, a, b, ca, cb, thr, EndRamp{a, b, ca, cb})) {
+            e.straight = true;
+            e.path.clear();
+            e.lengthM = dist(a, b) * res;
+        }
+    }
 }
 
 } // namespace
 
 PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const AreaGraph &areaGraph,
-                               const TopologyGraph &topo) {
+                               const TopologyGraph &topo, double straightClearancePx) {
     if (kind == PlannerKind::kGrid) {
         throw InternalError("plan: the grid planner has no Passage Graph");
     }
@@ -573,7 +590,7 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
     if (kind == PlannerKind::kAStar) {
         buildAStarEdges(pg, grid);
     } else {
-        buildVoronoiEdges(pg, grid);
+        buildVoronoiEdges(pg, grid, straightClearancePx);
     }
     buildAdjacency(pg);
     pg.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -595,6 +612,9 @@ std::vector<Point2> edgePoints(const PassageGraph &g, const PassageEdge &e) {
             out.push_back(p);
         }
     };
+    if (e.straight) {
+        return {g.nodes[e.a].p, g.nodes[e.b].p};
+    }
     for (const Point2 &p : g.portPath[2 * static_cast<size_t>(e.a) + sideOf(g.nodes[e.a], e.area)]) {
         add(p);
     }

@@ -339,18 +339,36 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
                             std::string("no Topology Graph point reachable in the ") +
                                 (ls.point < 0 ? "start" : "goal") + " area");
     }
+    // With shortening on, a straight segment that passes the shortcut test replaces a leg along the Topology
+    // Graph already when the route is chosen, so route costs are close to the lengths after shortening.
+    const bool straight = params.shorten;
+    const Point2 sc = cellCentre(g, ep.s1);
+    const Point2 gc = cellCentre(g, ep.g1);
+    const float thr = static_cast<float>(params.minClearanceM / res);
+    const EndRamp ends{sc, gc, g.clearancePx[ep.s1], g.clearancePx[ep.g1]};
+    auto clearOf = [&](Point2 q) { return g.clearancePx[cellOf(g, q)]; };
+    auto visible = [&](Point2 a, Point2 b) {
+        return straight && segmentOk(g, a, b, clearOf(a), clearOf(b), thr, ends);
+    };
     std::vector<Point2> mid;
     bool ok = false;
     if (as == ag) {
-        std::vector<Point2> direct = topoPath(pg, ls.point, lg.point, as, ws);
-        if (!direct.empty()) {
-            appendPoints(mid, direct);
+        if (visible(sc, gc)) {
+            mid = {sc, gc};
             ok = true;
+        } else {
+            std::vector<Point2> direct = topoPath(pg, ls.point, lg.point, as, ws);
+            if (!direct.empty()) {
+                appendPoints(mid, ls.path);
+                appendPoints(mid, direct);
+                appendPoints(mid, lg.path, true);
+                ok = true;
+            }
         }
     }
     if (!ok) {
         const TopoPointGraph &t = pg.topo;
-        auto areaSearch = [&](int32_t from, int32_t area, double extraPx) {
+        auto areaSearch = [&](int32_t from, int32_t area, double extraPx, Point2 end, std::vector<int32_t> &direct) {
             ensurePointBuffers(ws, t.points.size());
             const uint32_t ts = nextStamp(ws.ptarget, ws.ptargetStamp);
             int goals = 0;
@@ -367,35 +385,69 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
                 nullptr, 1,
                 [&](int32_t u) { return ws.ptarget[u] == ts || usableInArea(pg, area, t.label[u], pg.zone[u]); },
                 [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.ptarget[u] == ts; }, goals);
-            return collectPointCosts(pg, area, ws, res, static_cast<float>(extraPx * res));
+            std::vector<NodeCost> costs = collectPointCosts(pg, area, ws, res, static_cast<float>(extraPx * res));
+            direct.clear();
+            for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+                const int32_t n = pg.areaNodes[k];
+                if (!visible(end, pg.nodes[n].p)) {
+                    continue;
+                }
+                direct.push_back(n);
+                const auto c = static_cast<float>(dist(end, pg.nodes[n].p) * res);
+                auto it = std::find_if(costs.begin(), costs.end(), [&](const NodeCost &x) { return x.node == n; });
+                if (it == costs.end()) {
+                    costs.push_back({n, c});
+                } else {
+                    it->cost = std::min(it->cost, c);
+                }
+            }
+            return costs;
         };
-        const std::vector<NodeCost> fromStart = areaSearch(ls.point, as, ls.lengthPx);
-        const std::vector<NodeCost> toGoal = areaSearch(lg.point, ag, lg.lengthPx);
-        const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, t.points[lg.point], ws);
+        std::vector<int32_t> directS;
+        std::vector<int32_t> directG;
+        const std::vector<NodeCost> fromStart = areaSearch(ls.point, as, ls.lengthPx, sc, directS);
+        const std::vector<NodeCost> toGoal = areaSearch(lg.point, ag, lg.lengthPx, gc, directG);
+        const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, gc, ws);
         if (route.empty()) {
             return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the voronoi Passage Graph");
         }
         const int32_t first = route.front().node;
         const int32_t last = route.back().node;
-        const int sideS = sideOf(pg.nodes[first], as);
-        const int sideG = sideOf(pg.nodes[last], ag);
-        std::vector<Point2> legS = topoPath(pg, ls.point, pg.nodes[first].port[sideS], as, ws);
-        std::vector<Point2> legG = topoPath(pg, pg.nodes[last].port[sideG], lg.point, ag, ws);
-        if (legS.empty() || legG.empty()) {
-            return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: a Topology leg vanished");
+        auto isDirect = [](const std::vector<int32_t> &d, int32_t n) {
+            return std::find(d.begin(), d.end(), n) != d.end();
+        };
+        std::vector<Point2> legS;
+        std::vector<Point2> legG;
+        if (isDirect(directS, first)) {
+            legS = {sc, pg.nodes[first].p};
+        } else {
+            const int side = sideOf(pg.nodes[first], as);
+            const std::vector<Point2> topo = topoPath(pg, ls.point, pg.nodes[first].port[side], as, ws);
+            if (topo.empty()) {
+                return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: a Topology leg vanished");
+            }
+            appendPoints(legS, ls.path);
+            appendPoints(legS, topo);
+            appendPoints(legS, pg.portPath[2 * static_cast<size_t>(first) + side], true);
         }
-        appendPoints(legS, pg.portPath[2 * static_cast<size_t>(first) + sideS], true);
-        std::vector<Point2> portG = pg.portPath[2 * static_cast<size_t>(last) + sideG];
-        appendPoints(portG, legG);
-        legG.swap(portG);
+        if (isDirect(directG, last)) {
+            legG = {pg.nodes[last].p, gc};
+        } else {
+            const int side = sideOf(pg.nodes[last], ag);
+            const std::vector<Point2> topo = topoPath(pg, pg.nodes[last].port[side], lg.point, ag, ws);
+            if (topo.empty()) {
+                return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: a Topology leg vanished");
+            }
+            appendPoints(legG, pg.portPath[2 * static_cast<size_t>(last) + side]);
+            appendPoints(legG, topo);
+            appendPoints(legG, lg.path, true);
+        }
         appendPoints(mid, legS);
         appendRoute(mid, pg, route);
         appendPoints(mid, legG);
     }
     appendCells(r.path, g, ep.prefix);
-    appendPoints(r.path, ls.path);
     appendPoints(r.path, mid);
-    appendPoints(r.path, lg.path, true);
     appendCells(r.path, g, ep.suffix, true);
     r.found = true;
     if (params.shorten) {
@@ -524,41 +576,6 @@ namespace {
 /// One greedy string-pulling pass (see shortenPath). `floor[k]` is the clearance the path is allowed to drop to
 /// around point k (from the input path, never from the clearance a shortcut happened to reach, so repeated passes
 /// cannot ratchet it down). On return `segFloor` holds the floor of each output segment.
-/// Clearance the path may drop to at `q` because one of its two ends lies that close to a wall: the end's own
-/// clearance plus half the distance from it (clearance grows at most 1 px per px away from a wall).
-struct EndRamp {
-    Point2 s;
-    Point2 g;
-    float cs;
-    float cg;
-    [[nodiscard]] float at(Point2 q) const {
-        return std::min(cs + 0.5f * static_cast<float>(dist(q, s)), cg + 0.5f * static_cast<float>(dist(q, g)));
-    }
-};
-
-/// The shortcut test: every cell the segment a-b passes is traversable and has clearance >= thr, relaxed near
-/// a and b (their own clearance ca / cb plus half the distance) and near the path ends.
-bool segmentOk(const PlanGrid &g, Point2 a, Point2 b, float ca, float cb, float thr, const EndRamp &ends) {
-    const MapMeta &m = g.meta;
-    return walkSegment(a, b, [&](int c, int r) {
-        if (!m.inside(c, r)) {
-            return false;
-        }
-        const int32_t idx = g.index(c, r);
-        if (g.traversable[idx] == 0) {
-            return false;
-        }
-        const float have = g.clearancePx[idx];
-        if (have >= thr) {
-            return true;
-        }
-        const Point2 cc{c + 0.5, r + 0.5};
-        const float need = std::min({thr, ca + 0.5f * static_cast<float>(dist(cc, a)),
-                                     cb + 0.5f * static_cast<float>(dist(cc, b)), ends.at(cc)});
-        return have >= need;
-    });
-}
-
 /// Corner cutting after string pulling: a vertex v between u and w is replaced by the two points at fraction t
 /// of the way towards u and w, for the largest t in {1/2, 1/4, 1/8} whose connecting segment passes the
 /// shortcut test (or dropped if u-w itself passes). Repeated, this tightens the path around the obstacles it

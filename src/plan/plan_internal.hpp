@@ -297,6 +297,41 @@ inline void tracePoints(const PlanWorkspace &ws, int32_t v0, std::vector<int32_t
     std::reverse(out.begin(), out.end());
 }
 
+/// Clearance the path may drop to at `q` because one of its two ends lies that close to a wall: the end's own
+/// clearance plus half the distance from it (clearance grows at most 1 px per px away from a wall).
+struct EndRamp {
+    Point2 s;
+    Point2 g;
+    float cs;
+    float cg;
+    [[nodiscard]] float at(Point2 q) const {
+        return std::min(cs + 0.5f * static_cast<float>(dist(q, s)), cg + 0.5f * static_cast<float>(dist(q, g)));
+    }
+};
+
+/// The shortcut test: every cell the segment a-b passes is traversable and has clearance >= thr, relaxed near
+/// a and b (their own clearance ca / cb plus half the distance) and near the path ends.
+inline bool segmentOk(const PlanGrid &g, Point2 a, Point2 b, float ca, float cb, float thr, const EndRamp &ends) {
+    const MapMeta &m = g.meta;
+    return walkSegment(a, b, [&](int c, int r) {
+        if (!m.inside(c, r)) {
+            return false;
+        }
+        const int32_t idx = g.index(c, r);
+        if (g.traversable[idx] == 0) {
+            return false;
+        }
+        const float have = g.clearancePx[idx];
+        if (have >= thr) {
+            return true;
+        }
+        const Point2 cc{c + 0.5, r + 0.5};
+        const float need = std::min({thr, ca + 0.5f * static_cast<float>(dist(cc, a)),
+                                     cb + 0.5f * static_cast<float>(dist(cc, b)), ends.at(cc)});
+        return have >= need;
+    });
+}
+
 /// Result of joining a cell to the Topology point graph inside its area.
 struct TopoLink {
     int32_t point = -1;

@@ -13,3 +13,8 @@ add_executable(ag_bench_sweep bench_sweep.cpp)
 target_link_libraries(ag_bench_sweep PRIVATE ag_warnings ag_core benchmark::benchmark)
 target_compile_definitions(ag_bench_sweep PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}" AG_CLI="$<TARGET_FILE:areagraph>")
 add_dependencies(ag_bench_sweep areagraph)
+
+# Planning (issue 4): Passage Graph build on ~1 MP, grid / astar / voronoi queries on ~4 MP, ratios in one run.
+add_executable(ag_bench_plan bench_plan.cpp)
+target_link_libraries(ag_bench_plan PRIVATE ag_warnings ag_plan benchmark::benchmark)
+target_compile_definitions(ag_bench_plan PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}")

@@ -193,7 +193,7 @@ Planners makePlanners(const ThreeRooms &t, double robotRadiusM = 0.0) {
     Planners p;
     p.grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, robotRadiusM);
     p.astar = ag::buildPassageGraph(PlannerKind::kAStar, p.grid, t.areas, t.topo);
-    p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo);
+    p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0);
     return p;
 }
 
@@ -320,7 +320,9 @@ TEST(Plan, AllPlannersCrossThreeRoomsCollisionFree) {
     EXPECT_LE(vor.lengthM, grid.lengthM * 1.05);
     ag::PlanParams raw;
     raw.shorten = false;
-    const ag::PlanResult vorRaw = plan(p, PlannerKind::kVoronoi, s, g, ws, raw);
+    Planners unshortened = makePlanners(t);
+    unshortened.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, unshortened.grid, t.areas, t.topo, -1.0);
+    const ag::PlanResult vorRaw = plan(unshortened, PlannerKind::kVoronoi, s, g, ws, raw);
     ASSERT_TRUE(vorRaw.found);
     EXPECT_GT(vorRaw.lengthM, vor.lengthM * 1.05) << "shortening should matter on this map";
 }

@@ -1,0 +1,242 @@
+// Planning benchmarks (issue 4), Google Benchmark:
+//  - Passage Graph build, voronoi and astar, on a ~1 MP map (Freiburg101_scan from ../shared, else the office map
+//    scaled x2);
+//  - queries on a ~4 MP map (Freiburg101_scan scaled x2 by nearest neighbour, else office scaled x3) with grid,
+//    astar and voronoi on the same cross-building pairs (the quarter of random pairs with the longest grid path);
+//  - at the end, the ratios grid / voronoi and grid / astar measured in this run.
+// Run: build-*/tests/bench/ag_bench_plan [--benchmark_filter=...]
+#include "ag/map_io.hpp"
+#include "ag/passage_graph.hpp"
+#include "ag/pipeline.hpp"
+#include "ag/plan.hpp"
+
+#include <algorithm>
+#include <benchmark/benchmark.h>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using ag::PlannerKind;
+using ag::Point2;
+
+ag::OccupancyGrid scaled(const ag::OccupancyGrid &in, int f) {
+    ag::OccupancyGrid out;
+    out.meta = in.meta;
+    out.meta.width = in.meta.width * f;
+    out.meta.height = in.meta.height * f;
+    out.meta.resolutionM = in.meta.resolutionM / f;
+    out.meta.name = in.meta.name + "_x" + std::to_string(f);
+    const size_t n = static_cast<size_t>(out.meta.width) * static_cast<size_t>(out.meta.height);
+    out.cells.resize(n);
+    out.grey.resize(in.grey.empty() ? 0 : n);
+    for (int r = 0; r < out.meta.height; ++r) {
+        for (int c = 0; c < out.meta.width; ++c) {
+            const size_t src = static_cast<size_t>(r / f) * in.meta.width + static_cast<size_t>(c / f);
+            const size_t dst = static_cast<size_t>(r) * out.meta.width + c;
+            out.cells[dst] = in.cells[src];
+            if (!in.grey.empty()) {
+                out.grey[dst] = in.grey[src];
+            }
+        }
+    }
+    return out;
+}
+
+/// The dev map and the scale factors used for the ~1 MP and ~4 MP maps.
+struct Source {
+    ag::OccupancyGrid grid;
+    int f1 = 1; ///< factor for ~1 MP
+    int f4 = 2; ///< factor for ~4 MP
+};
+
+const Source &source() {
+    static const Source s = [] {
+        Source out;
+        ag::Params p;
+        const std::string shared = std::string(AG_SOURCE_DIR) + "/../shared/maps/bormann/Freiburg101_scan.png";
+        if (std::filesystem::exists(shared)) {
+            out.grid = ag::loadMap(shared, p.map);
+            out.f1 = 1;
+            out.f4 = 2;
+        } else {
+            std::fprintf(stderr, "bench_plan: %s absent, using maps/office.yaml scaled\n", shared.c_str());
+            out.grid = ag::loadMap(std::string(AG_SOURCE_DIR) + "/maps/office.yaml", p.map);
+            out.f1 = 2;
+            out.f4 = 3;
+        }
+        return out;
+    }();
+    return s;
+}
+
+struct Prepared {
+    ag::PipelineResult r;
+    ag::PlanGrid grid;
+    ag::PassageGraph astar;
+    ag::PassageGraph voronoi;
+    std::vector<std::pair<Point2, Point2>> pairs; ///< cross-building query pairs [px]
+};
+
+std::unique_ptr<Prepared> prepare(int factor, bool withGraphs) {
+    auto pr = std::make_unique<Prepared>();
+    const ag::OccupancyGrid g = factor == 1 ? source().grid : scaled(source().grid, factor);
+    ag::Params p;
+    ag::BuildContext ctx;
+    pr->r = ag::runPipeline(g, p, ctx);
+    const ag::AreaGraph &ag = pr->r.areaGraph;
+    pr->grid = ag::buildPlanGrid(pr->r.clean.grid, ag.labels, static_cast<int32_t>(ag.areas.size()), 0.0);
+    if (!withGraphs) {
+        return pr;
+    }
+    const double straightPx = p.plan.minClearanceM / pr->grid.meta.resolutionM;
+    pr->astar = ag::buildPassageGraph(PlannerKind::kAStar, pr->grid, ag, pr->r.voronoi.graph);
+    pr->voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, pr->grid, ag, pr->r.voronoi.graph, straightPx);
+    // 80 random pairs in the largest free component; keep the 20 with the longest grid paths.
+    std::vector<int> size(static_cast<size_t>(pr->grid.components), 0);
+    for (const int32_t c : pr->grid.component) {
+        if (c >= 0) {
+            ++size[static_cast<size_t>(c)];
+        }
+    }
+    const int big = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+    std::vector<int32_t> cells;
+    for (int32_t i = 0; i < static_cast<int32_t>(pr->grid.component.size()); ++i) {
+        if (pr->grid.component[i] == big) {
+            cells.push_back(i);
+        }
+    }
+    std::mt19937 rng(5);
+    const int w = pr->grid.meta.width;
+    ag::PlanWorkspace ws;
+    std::vector<std::pair<double, std::pair<Point2, Point2>>> cand;
+    for (int q = 0; q < 80; ++q) {
+        const int32_t a = cells[rng() % cells.size()];
+        const int32_t b = cells[rng() % cells.size()];
+        const Point2 s{a % w + 0.5, a / w + 0.5};
+        const Point2 t{b % w + 0.5, b / w + 0.5};
+        const ag::PlanResult r = ag::planPath(PlannerKind::kGrid, pr->grid, nullptr, s, t, p.plan, ws);
+        cand.push_back({r.lengthM, {s, t}});
+    }
+    std::sort(cand.begin(), cand.end(), [](const auto &x, const auto &y) { return x.first > y.first; });
+    for (size_t i = 0; i < 20 && i < cand.size(); ++i) {
+        pr->pairs.push_back(cand[i].second);
+    }
+    return pr;
+}
+
+const Prepared &map1() {
+    static const std::unique_ptr<Prepared> p = prepare(source().f1, false);
+    return *p;
+}
+
+const Prepared &map4() {
+    static const std::unique_ptr<Prepared> p = prepare(source().f4, true);
+    return *p;
+}
+
+void BM_BuildPassageGraph(benchmark::State &state, PlannerKind kind) {
+    const Prepared &m = map1();
+    const double straightPx = ag::PlanParams{}.minClearanceM / m.grid.meta.resolutionM;
+    size_t edges = 0;
+    for (auto _ : state) {
+        ag::PassageGraph g = ag::buildPassageGraph(kind, m.grid, m.r.areaGraph, m.r.voronoi.graph,
+                                                   kind == PlannerKind::kVoronoi ? straightPx : -1.0);
+        edges = g.edges.size();
+        benchmark::DoNotOptimize(g);
+    }
+    state.counters["megapixels"] = static_cast<double>(m.grid.traversable.size()) / 1e6;
+    state.counters["passages"] = static_cast<double>(m.r.areaGraph.passages.size());
+    state.counters["edges"] = static_cast<double>(edges);
+}
+
+void BM_BuildPlanGrid(benchmark::State &state) {
+    const Prepared &m = map1();
+    for (auto _ : state) {
+        ag::PlanGrid g = ag::buildPlanGrid(m.r.clean.grid, m.r.areaGraph.labels,
+                                           static_cast<int32_t>(m.r.areaGraph.areas.size()), 0.0);
+        benchmark::DoNotOptimize(g);
+    }
+    state.counters["megapixels"] = static_cast<double>(m.grid.traversable.size()) / 1e6;
+}
+
+void BM_Query(benchmark::State &state, PlannerKind kind) {
+    const Prepared &m = map4();
+    const ag::PassageGraph *pg =
+        kind == PlannerKind::kAStar ? &m.astar : (kind == PlannerKind::kVoronoi ? &m.voronoi : nullptr);
+    ag::PlanWorkspace ws;
+    const ag::PlanParams params;
+    size_t i = 0;
+    double len = 0.0;
+    int found = 0;
+    int n = 0;
+    for (auto _ : state) {
+        const auto &[s, g] = m.pairs[i++ % m.pairs.size()];
+        const ag::PlanResult r = ag::planPath(kind, m.grid, pg, s, g, params, ws);
+        len += r.lengthM;
+        found += r.found ? 1 : 0;
+        ++n;
+        benchmark::DoNotOptimize(r);
+    }
+    state.counters["megapixels"] = static_cast<double>(m.grid.traversable.size()) / 1e6;
+    state.counters["mean_length_m"] = n > 0 ? len / n : 0.0;
+    state.counters["found_fraction"] = n > 0 ? static_cast<double>(found) / n : 0.0;
+}
+
+/// Console output plus the mean real time per benchmark, for the ratios printed at the end.
+class RatioReporter : public benchmark::ConsoleReporter {
+  public:
+    void ReportRuns(const std::vector<Run> &runs) override {
+        ConsoleReporter::ReportRuns(runs);
+        for (const Run &r : runs) {
+            if (r.run_type == Run::RT_Iteration && r.iterations > 0) {
+                times[r.benchmark_name()] = r.GetAdjustedRealTime();
+            }
+        }
+    }
+    std::map<std::string, double> times;
+};
+
+} // namespace
+
+BENCHMARK_CAPTURE(BM_BuildPassageGraph, voronoi_1MP, PlannerKind::kVoronoi)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BuildPassageGraph, astar_1MP, PlannerKind::kAStar)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_BuildPlanGrid)->Unit(benchmark::kMillisecond);
+// Every planner runs the same cross-building pairs in turn (20 pairs; iteration counts are multiples of 20).
+BENCHMARK_CAPTURE(BM_Query, grid_4MP, PlannerKind::kGrid)->Unit(benchmark::kMillisecond)->Iterations(40);
+BENCHMARK_CAPTURE(BM_Query, astar_4MP, PlannerKind::kAStar)->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK_CAPTURE(BM_Query, voronoi_4MP, PlannerKind::kVoronoi)->Unit(benchmark::kMillisecond)->Iterations(2000);
+
+int main(int argc, char **argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+        return 1;
+    }
+    RatioReporter rep;
+    benchmark::RunSpecifiedBenchmarks(&rep);
+    auto t = [&](const std::string &name) {
+        for (const auto &[k, v] : rep.times) {
+            if (k.rfind(name, 0) == 0) {
+                return v;
+            }
+        }
+        return 0.0;
+    };
+    const double grid = t("BM_Query/grid_4MP");
+    const double astar = t("BM_Query/astar_4MP");
+    const double vor = t("BM_Query/voronoi_4MP");
+    if (grid > 0.0 && vor > 0.0) {
+        std::printf("\nratio (same run, cross-building pairs, 4 MP): grid / voronoi = %.0fx", grid / vor);
+        if (astar > 0.0) {
+            std::printf(", grid / astar = %.1fx", grid / astar);
+        }
+        std::printf("\n");
+    }
+    benchmark::Shutdown();
+    return 0;
+}

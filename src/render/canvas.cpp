@@ -124,15 +124,26 @@ TextBox layoutBox(PangoLayout *layout) {
     return b;
 }
 
+namespace {
+
+/// One small scratch surface per thread: Pango layouts need a context to measure against.
+struct MeasureContext {
+    cairo_surface_t *surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+    cairo_t *cr = cairo_create(surface);
+    MeasureContext() { applyFontOptions(cr); }
+    ~MeasureContext() {
+        cairo_destroy(cr);
+        cairo_surface_destroy(surface);
+    }
+    MeasureContext(const MeasureContext &) = delete;
+    MeasureContext &operator=(const MeasureContext &) = delete;
+};
+
+} // namespace
+
 TextBox measure(const std::string &text, const TextStyle &style) {
-    // One small scratch surface per thread: Pango layouts need a context to measure against.
-    thread_local cairo_surface_t *surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
-    thread_local cairo_t *cr = [] {
-        cairo_t *c = cairo_create(surface);
-        applyFontOptions(c);
-        return c;
-    }();
-    PangoLayout *layout = makeLayout(cr, text, style);
+    thread_local MeasureContext ctx;
+    PangoLayout *layout = makeLayout(ctx.cr, text, style);
     const TextBox b = layoutBox(layout);
     g_object_unref(layout);
     return b;

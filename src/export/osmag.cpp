@@ -64,33 +64,123 @@ double pointSegmentDistance(Point2 p, Point2 a, Point2 b) {
     return dist(p, {a.x + t * dx, a.y + t * dy});
 }
 
-/// Makes `p` a vertex of one of `rings`: snaps a vertex within kSnapPx onto it, or inserts it after the
-/// start of the nearest ring edge.
-void insertSharedVertex(std::vector<AreaRing> &rings, Point2 p) {
-    size_t bestRing = 0;
-    size_t bestEdge = 0;
-    double best = std::numeric_limits<double>::infinity();
+/// Segments ab and cd meet (cross, touch or overlap).
+bool segmentsMeet(Point2 a, Point2 b, Point2 c, Point2 d) {
+    auto orient = [](Point2 p, Point2 q, Point2 r) {
+        const double v = (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+        return (v > 0.0) - (v < 0.0);
+    };
+    auto within = [](Point2 p, Point2 q, Point2 r) { // r on the line pq: is it inside the segment's box?
+        return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y &&
+               r.y <= std::max(p.y, q.y);
+    };
+    const int o1 = orient(a, b, c);
+    const int o2 = orient(a, b, d);
+    const int o3 = orient(c, d, a);
+    const int o4 = orient(c, d, b);
+    if (o1 * o2 < 0 && o3 * o4 < 0) {
+        return true;
+    }
+    return (o1 == 0 && within(a, b, c)) || (o2 == 0 && within(a, b, d)) || (o3 == 0 && within(c, d, a)) ||
+           (o4 == 0 && within(c, d, b));
+}
+
+struct Box {
+    double x0 = std::numeric_limits<double>::infinity();
+    double y0 = std::numeric_limits<double>::infinity();
+    double x1 = -std::numeric_limits<double>::infinity();
+    double y1 = -std::numeric_limits<double>::infinity();
+    void add(Point2 p) {
+        x0 = std::min(x0, p.x);
+        y0 = std::min(y0, p.y);
+        x1 = std::max(x1, p.x);
+        y1 = std::max(y1, p.y);
+    }
+    [[nodiscard]] bool overlaps(const Box &o) const { return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1; }
+};
+
+Box boxOf(const Ring &r) {
+    Box b;
+    for (const Point2 &p : r) {
+        b.add(p);
+    }
+    return b;
+}
+
+/// True if replacing edge (i, i+1) of ring r by i -> p -> i+1 keeps the area's rings apart: the two new edges meet
+/// no other edge, except where they share an end point with it.
+bool spikeIsClean(const std::vector<AreaRing> &rings, const std::vector<Box> &boxes, size_t r, size_t i, Point2 p) {
+    const Ring &ring = rings[r].pts;
+    const Point2 a = ring[i];
+    const Point2 b = ring[(i + 1) % ring.size()];
+    Box spike;
+    spike.add(a);
+    spike.add(b);
+    spike.add(p);
+    for (size_t k = 0; k < rings.size(); ++k) {
+        if (!boxes[k].overlaps(spike)) {
+            continue;
+        }
+        const Ring &other = rings[k].pts;
+        for (size_t j = 0; j < other.size(); ++j) {
+            if (k == r && j == i) {
+                continue;
+            }
+            const Point2 c = other[j];
+            const Point2 d = other[(j + 1) % other.size()];
+            const bool sharesA = c == a || d == a;
+            const bool sharesB = c == b || d == b;
+            if ((!sharesA && segmentsMeet(a, p, c, d)) || (!sharesB && segmentsMeet(p, b, c, d))) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+/// Makes `p` a vertex of one of `rings`: snaps a vertex within kSnapPx onto it, or inserts it into the nearest ring
+/// edge whose replacement by the two edges through `p` meets no other edge (the nearest edge if every candidate
+/// would), so the shared passage node does not make the area's outline self-intersect.
+void insertSharedVertex(std::vector<AreaRing> &rings, std::vector<Box> &boxes, Point2 p) {
+    struct Candidate {
+        double d;
+        size_t ring;
+        size_t edge;
+        bool operator<(const Candidate &o) const {
+            return d < o.d || (d == o.d && (ring < o.ring || (ring == o.ring && edge < o.edge)));
+        }
+    };
+    std::vector<Candidate> candidates;
     for (size_t r = 0; r < rings.size(); ++r) {
         Ring &ring = rings[r].pts;
         for (size_t i = 0; i < ring.size(); ++i) {
             if (dist(ring[i], p) <= kSnapPx) {
                 ring[i] = p;
+                boxes[r] = boxOf(ring);
                 return;
             }
         }
         for (size_t i = 0; i < ring.size(); ++i) {
-            const double d = pointSegmentDistance(p, ring[i], ring[(i + 1) % ring.size()]);
-            if (d < best) {
-                best = d;
-                bestRing = r;
-                bestEdge = i;
-            }
+            candidates.push_back({pointSegmentDistance(p, ring[i], ring[(i + 1) % ring.size()]), r, i});
         }
     }
-    if (std::isfinite(best)) {
-        Ring &ring = rings[bestRing].pts;
-        ring.insert(ring.begin() + static_cast<std::ptrdiff_t>(bestEdge) + 1, p);
+    if (candidates.empty()) {
+        return;
     }
+    // A few nearest edges are enough: beyond them the new edges would be long and distort the outline anyway.
+    constexpr size_t kTried = 16;
+    const size_t tried = std::min(kTried, candidates.size());
+    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(tried), candidates.end());
+    Candidate chosen = candidates.front();
+    for (size_t k = 0; k < tried; ++k) {
+        if (spikeIsClean(rings, boxes, candidates[k].ring, candidates[k].edge, p)) {
+            chosen = candidates[k];
+            break;
+        }
+    }
+    Ring &ring = rings[chosen.ring].pts;
+    ring.insert(ring.begin() + static_cast<std::ptrdiff_t>(chosen.edge) + 1, p);
+    boxes[chosen.ring].add(p);
 }
 
 std::string areaName(int32_t id) {
@@ -191,6 +281,13 @@ std::string osmAgXml(const AreaGraph &g, const OsmAgOptions &o) {
     }
 
     // 2. Passage end points become vertices of both areas' rings, so the passage way's nodes are shared.
+    std::map<int32_t, std::vector<Box>> boxesOf;
+    for (const auto &[id, rings] : ringsOf) {
+        std::vector<Box> &boxes = boxesOf[id];
+        for (const AreaRing &r : rings) {
+            boxes.push_back(boxOf(r.pts));
+        }
+    }
     for (const Passage &p : g.passages) {
         for (int32_t areaId : {p.areaA, p.areaB}) {
             const auto it = ringsOf.find(areaId);
@@ -198,8 +295,8 @@ std::string osmAgXml(const AreaGraph &g, const OsmAgOptions &o) {
                 throw InternalError("export: passage " + std::to_string(p.id) + " refers to a missing area " +
                                     std::to_string(areaId));
             }
-            insertSharedVertex(it->second, p.line.a);
-            insertSharedVertex(it->second, p.line.b);
+            insertSharedVertex(it->second, boxesOf[areaId], p.line.a);
+            insertSharedVertex(it->second, boxesOf[areaId], p.line.b);
         }
     }
 

@@ -414,6 +414,71 @@ TEST(ExportOsmAg, HolesAndPartsAreSeparateWaysOfTheirArea) {
     EXPECT_EQ(parts, 1);
 }
 
+/// Proper crossings between the edges of all closed ways that belong to one area (area way, holes, parts).
+int crossingsOfArea(const OsmFile &f, const std::string &name) {
+    std::vector<std::pair<Point2, Point2>> edges;
+    for (const auto &[id, tags] : f.tags) {
+        const bool mine = (tags.count("name") && tags.at("name") == name && tags.count("osmAG:type") &&
+                           tags.at("osmAG:type") == "area") ||
+                          (tags.count("areagraph:area") && tags.at("areagraph:area") == name);
+        if (!mine || !f.wayNodes.count(id)) {
+            continue;
+        }
+        const std::vector<int64_t> &n = f.wayNodes.at(id);
+        for (size_t i = 0; i + 1 < n.size(); ++i) {
+            const LatLon a = f.nodes.at(n[i]);
+            const LatLon b = f.nodes.at(n[i + 1]);
+            edges.emplace_back(Point2{a.lonDeg, a.latDeg}, Point2{b.lonDeg, b.latDeg});
+        }
+    }
+    auto orient = [](Point2 p, Point2 q, Point2 r) {
+        const double v = (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+        return (v > 0.0) - (v < 0.0);
+    };
+    int crossings = 0;
+    for (size_t i = 0; i < edges.size(); ++i) {
+        for (size_t j = i + 1; j < edges.size(); ++j) {
+            const auto [a, b] = edges[i];
+            const auto [c, d] = edges[j];
+            crossings += orient(a, b, c) * orient(a, b, d) < 0 && orient(c, d, a) * orient(c, d, b) < 0 ? 1 : 0;
+        }
+    }
+    return crossings;
+}
+
+TEST(ExportOsmAg, SharedPassageNodeDoesNotMakeOutlinesCross) {
+    // The end point (5, 0.5) is nearest to the top edge (0,0)-(20,0), but the new edge from it to (20,0) would
+    // cut through the hole [8,9] x [0.3,5]; the next edge that gives a clean outline is used instead.
+    AreaGraph g;
+    g.meta.width = 40;
+    g.meta.height = 20;
+    g.meta.resolutionM = 1.0;
+    Area a;
+    a.id = 0;
+    a.polygons = {Polygon{box(0, 0, 20, 20), {box(8, 0.3, 9, 5)}}};
+    a.passages = {0};
+    a.neighbours = {1};
+    Area b;
+    b.id = 1;
+    b.polygons = {Polygon{box(21, 0, 39, 20), {}}};
+    b.passages = {0};
+    b.neighbours = {0};
+    g.areas = {a, b};
+    Passage p;
+    p.id = 0;
+    p.areaA = 0;
+    p.areaB = 1;
+    p.line = {{5, 0.5}, {20.5, 10}};
+    p.center = {12, 5};
+    g.passages = {p};
+    const OsmAgOptions o{10.0, 20.0};
+    pugi::xml_document xml;
+    ASSERT_TRUE(xml.load_string(osmAgXml(g, o).c_str()));
+    const OsmFile f = readOsm(xml);
+    EXPECT_EQ(crossingsOfArea(f, "area_0"), 0);
+    EXPECT_EQ(crossingsOfArea(f, "area_1"), 0);
+}
+
 TEST(ExportOsmAg, TouchingAreasShareNodes) {
     // Two boxes sharing the edge x = 10: its two corners must be single nodes used by both ways.
     AreaGraph g;

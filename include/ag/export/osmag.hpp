@@ -16,8 +16,9 @@
 ///   way per passage  over its two end nodes; tags osmAG:type=passage, osmAG:from=area_<a>,
 ///                    osmAG:to=area_<b> (the "semantic" osmAG variant: areas referenced by name),
 ///                    name=passage_<id>, level=0, areagraph:id, areagraph:width_m.
-///                    Both end nodes are inserted into a ring of each of the two areas (after the start
-///                    of the ring edge nearest to the end point), so the passage nodes are shared.
+///                    Both end nodes are inserted into a ring of each of the two areas, so the passage
+///                    nodes are shared: into the nearest ring edge whose two new edges cross no edge of the
+///                    area (among the 16 nearest; the nearest if all would cross).
 /// Metres are converted to WGS84 with a local tangent plane at the reference point (east = world x,
 /// north = world y), using the ellipsoid's radii of curvature there; lat/lon are written with 9 decimals.
 #include "ag/area_graph.hpp"

@@ -12,6 +12,24 @@
 #include <pango/pangocairo.h>
 #include <png.h>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define AG_RENDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define AG_RENDER_ASAN 1
+#endif
+#endif
+
+#ifdef AG_RENDER_ASAN
+// Fontconfig (loaded by Pango for text) keeps its configuration and font caches for the whole life of the process
+// by design, and LeakSanitizer reports them at exit. Suppress exactly that library - nothing of ours - so sanitizer
+// runs of every binary that renders text stay meaningful.
+extern "C" const char *__lsan_default_suppressions();
+extern "C" __attribute__((used, visibility("default"))) const char *__lsan_default_suppressions() {
+    return "leak:libfontconfig.so\n";
+}
+#endif
+
 namespace ag::render {
 
 namespace {

@@ -42,7 +42,7 @@ struct RoomParams {
     double clutterMaxAreaM2 = 1.5;  ///< obstacle blobs up to this size are furniture, not walls, for rooms [m^2] [>= 0]
     double wallMinElongation = 4.0; ///< blobs at least this elongated (axis ratio) are walls, never clutter [>= 1]
     double doorMaxWidthM = 2.2;     ///< auto mode: necks wider than this are not doors [m] [> 0]
-    double neckRatio = 0.7;         ///< auto mode: a neck is a door if narrower than this times both sides [0..1]
+    double neckRatio = 0.75;        ///< auto mode: a neck is a door if narrower than this times both sides [0..1]
 };
 
 /// Step 5: areas and passages.

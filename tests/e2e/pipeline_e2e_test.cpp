@@ -111,7 +111,7 @@ TEST(PipelineE2E, BormannBenchmarkQualityWithDefaultParameters) {
     std::printf("bormann plain: recall %.3f precision %.3f; furnished: recall %.3f precision %.3f\n", plainR, plainP,
                 furnR, furnP);
     EXPECT_GE(plainR, 0.95);
-    EXPECT_GE(plainP, 0.92);
+    EXPECT_GE(plainP, 0.93);
     EXPECT_GE(furnR, 0.90);
     EXPECT_GE(furnP, 0.92);
 }

@@ -4,6 +4,10 @@
 // How the page is checked: a copy of the page next to it gets a small script at the top of <head> that records
 // script errors, console.error calls and failed resource loads, then after `load` writes a JSON status into the
 // DOM; `chromium --dump-dom` prints the DOM and the test reads the status back.
+// GCC 12 reports a false -Wrestrict inside std::string's operator+ as inlined into runCli (GCC bug 105329).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 #include "../e2e/cli_runner.hpp"
 
 #include <cstdlib>

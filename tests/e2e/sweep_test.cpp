@@ -5,6 +5,10 @@
 #include "ag/report/gallery.hpp"
 #include "ag/report/report.hpp"
 #include "ag/report/sweep.hpp"
+// GCC 12 reports a false -Wrestrict inside std::string's operator+ as inlined into runCli (GCC bug 105329).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 #include "e2e/cli_runner.hpp"
 
 #include <algorithm>

@@ -21,8 +21,8 @@
 #include "ag/result_json.hpp"
 #include "commands.hpp"
 // HOOK-INCLUDES: other parts add their headers below this line.
-#include "ag/render/figure.hpp"
 #include "ag/export/export.hpp"
+#include "ag/render/figure.hpp"
 #include "ag/report/report.hpp"
 
 #include <chrono>
@@ -45,9 +45,12 @@ struct RunOptions {
     std::string config;            ///< YAML config mirroring Params
     std::vector<std::string> sets; ///< KEY=VALUE overrides, applied in order after the config
     double resolutionM = 0.0;      ///< resolution of a bare image [m/cell]; 0 = map.default_resolution_m
-    double doorWidthM = -1.0;      ///< < 0 = not given
-    double corridorWidthM = -1.0;  ///< < 0 = not given
-    std::string gt;                ///< ground-truth image
+    double doorWidthM = 0.0;       ///< --door-width [m], used when doorGiven
+    double corridorWidthM = 0.0;   ///< --corridor-width [m], used when corridorGiven
+    bool resolutionGiven = false;
+    bool doorGiven = false;
+    bool corridorGiven = false;
+    std::string gt; ///< ground-truth image
     // HOOK-FIELDS(render)
     std::string figStyle = "paper";         ///< --style NAME|FILE
     std::string figLayers;                  ///< --layers a,b,c; empty = the style's layers
@@ -93,10 +96,10 @@ Params effectiveParams(const RunOptions &opt) {
     if (!opt.config.empty()) {
         loadParamsYaml(p, opt.config);
     }
-    if (opt.doorWidthM >= 0.0) {
+    if (opt.doorGiven) {
         setParam(p, "rooms.door_width_m", fmt(opt.doorWidthM, 9));
     }
-    if (opt.corridorWidthM >= 0.0) {
+    if (opt.corridorGiven) {
         setParam(p, "rooms.corridor_width_m", fmt(opt.corridorWidthM, 9));
     }
     for (const std::string &kv : opt.sets) {
@@ -145,13 +148,13 @@ void runCommand(const RunOptions &opt) {
     RunState st;
 
     // Parameters and flags first: a usage error must not cost a pipeline run.
-    if (opt.resolutionM != 0.0) {
+    if (opt.resolutionGiven) {
         checkFlagValue("--resolution", opt.resolutionM, false);
     }
-    if (opt.doorWidthM != -1.0) {
+    if (opt.doorGiven) {
         checkFlagValue("--door-width", opt.doorWidthM, true);
     }
-    if (opt.corridorWidthM != -1.0) {
+    if (opt.corridorGiven) {
         checkFlagValue("--corridor-width", opt.corridorWidthM, true);
     }
     st.params = effectiveParams(opt);
@@ -160,6 +163,10 @@ void runCommand(const RunOptions &opt) {
     const auto t0 = std::chrono::steady_clock::now();
     OccupancyGrid grid = opt.map.empty() ? defaultMap(st.params.map) : loadMap(opt.map, st.params.map, opt.resolutionM);
     const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (opt.resolutionGiven && grid.meta.resolutionM != opt.resolutionM) {
+        logLine("note: --resolution " + fmt(opt.resolutionM, 4) + " ignored, the map YAML gives " +
+                fmt(grid.meta.resolutionM, 4) + " m/cell");
+    }
     std::vector<uint8_t> gt;
     if (!opt.gt.empty()) {
         int gw = 0;
@@ -284,7 +291,12 @@ void registerRun(CLI::App &app) {
                     "LAT,LON [deg] of the world-frame origin in areagraph.osm (default 0,0)")
         ->each([](const std::string &v) { parseOsmOrigin(v); });
     // HOOK-OPTIONS(report)
-    cmd->callback([opt]() { runCommand(*opt); });
+    cmd->callback([opt, cmd]() {
+        opt->resolutionGiven = cmd->count("--resolution") > 0;
+        opt->doorGiven = cmd->count("--door-width") > 0;
+        opt->corridorGiven = cmd->count("--corridor-width") > 0;
+        runCommand(*opt);
+    });
 }
 
 } // namespace ag::cli

@@ -284,6 +284,16 @@ std::vector<BadCase> catalogue() {
              return std::vector<std::string>{"run", d / "m.pgm", "-o", d / "out", "--resolution", "-0.1"};
          },
          kUsage, "--resolution"},
+        {"NegativeDoorWidthFlag",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--door-width", "-1"};
+         },
+         kUsage, "--door-width"},
+        {"NanCorridorWidthFlag",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--corridor-width", "nan"};
+         },
+         kUsage, "--corridor-width"},
         {"UnknownOption",
          [office](const TempDir &d) {
              return std::vector<std::string>{"run", office, "-o", d / "out", "--frobnicate"};

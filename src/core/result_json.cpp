@@ -318,11 +318,15 @@ void write(const json &j, int depth, std::string &out) {
         first = false;
         out += pad;
         if (j.is_object()) {
-            out += json(it.key()).dump(-1, ' ', false, kReplace) + ": ";
+            out += json(it.key()).dump(-1, ' ', false, kReplace);
+            out += ": ";
         }
         write(*it, depth + 1, out);
     }
-    out += "\n" + std::string(static_cast<size_t>(depth), ' ') + (j.is_array() ? "]" : "}");
+    // Appended piece by piece: `"\n" + std::string(...)` trips GCC 12's false -Wrestrict positive.
+    out += '\n';
+    out.append(static_cast<size_t>(depth), ' ');
+    out += j.is_array() ? ']' : '}';
 }
 
 } // namespace

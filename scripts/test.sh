@@ -22,7 +22,8 @@ stamp "dependencies (scripts/install-deps.sh --with-browser)"
 scripts/install-deps.sh --with-browser
 
 stamp "stage 1: Release build (build/)"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DAG_WERROR=ON
+# -Wno-error=restrict: GCC 12 reports false -Wrestrict positives inside std::string (GCC bug 105651); kept as a warning.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DAG_WERROR=ON -DCMAKE_CXX_FLAGS="-Wno-error=restrict"
 cmake --build build -j"$jobs"
 stamp "stage 1: ctest"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900 "${ctest_extra[@]}"

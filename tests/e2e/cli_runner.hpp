@@ -86,17 +86,21 @@ class TempDir {
 /// Runs `AG_CLI args...` (each argument quoted) in `cwd` (if given), capturing both streams.
 inline CliResult runCli(const std::vector<std::string> &args, const std::string &cwd = "") {
     static int counter = 0;
-    const fs::path cap =
-        fs::temp_directory_path() / ("ag_cli_capture_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    std::string capName = "ag_cli_capture_";  // built by appending: GCC 12 warns falsely on "lit" + string&&
+    capName += std::to_string(::getpid());
+    capName += '_';
+    capName += std::to_string(counter++);
+    const fs::path cap = fs::temp_directory_path() / capName;
     std::string cmd;
     if (!cwd.empty()) {
-        cmd += "cd " + shellQuote(cwd) + " && ";
+        cmd.append("cd ").append(shellQuote(cwd)).append(" && ");
     }
-    cmd += shellQuote(AG_CLI);
+    cmd.append(shellQuote(AG_CLI));
     for (const std::string &a : args) {
-        cmd += " " + shellQuote(a);
+        cmd.append(" ").append(shellQuote(a));
     }
-    cmd += " >" + shellQuote(cap.string() + ".out") + " 2>" + shellQuote(cap.string() + ".err") + " </dev/null";
+    cmd.append(" >").append(shellQuote(cap.string() + ".out"));
+    cmd.append(" 2>").append(shellQuote(cap.string() + ".err")).append(" </dev/null");
     const int status = std::system(cmd.c_str());
     CliResult r;
     if (status != -1 && WIFEXITED(status)) {

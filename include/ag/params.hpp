@@ -41,6 +41,7 @@ struct RoomParams {
     double minRoomAreaM2 = 1.0;     ///< alpha-shape components smaller than this are not rooms [m^2] [>= 0]
     double clutterMaxAreaM2 = 1.5;  ///< obstacle blobs up to this size are furniture, not walls, for rooms [m^2] [>= 0]
     double wallMinElongation = 4.0; ///< blobs at least this elongated (axis ratio) are walls, never clutter [>= 1]
+    double doorMinWidthM = 0.5;     ///< auto mode: necks narrower than this are cracks, not doors [m] [>= 0]
     double doorMaxWidthM = 2.2;     ///< auto mode: necks wider than this are not doors [m] [> 0]
     double neckRatio = 0.75;        ///< auto mode: a neck is a door if narrower than this times both sides [0..1]
 };

@@ -93,6 +93,7 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "obstacle blobs up to this size do not bound rooms [m^2]"),
         dbl("rooms.wall_min_elongation", &p.rooms.wallMinElongation, 1, kInf, false,
             "blobs this elongated are walls, not clutter"),
+        dbl("rooms.door_min_width_m", &p.rooms.doorMinWidthM, 0, kInf, false, "auto: narrowest possible door [m]"),
         dbl("rooms.door_max_width_m", &p.rooms.doorMaxWidthM, 0, kInf, true, "auto: widest possible door [m]"),
         dbl("rooms.neck_ratio", &p.rooms.neckRatio, 0, 1, false, "auto: door neck ratio"),
         dbl("areas.min_area_m2", &p.areas.minAreaM2, 0, kInf, false, "merge smaller areas [m^2]"),

@@ -197,15 +197,35 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
             rs.radiusPx = 0.5 * pxPerM;
             rs.alphaReason = "no door-like necks found in the clearance profile; default disk diameter 1.00 m";
         } else {
-            // Close every door: just wider than the widest door-like neck (robust to one outlier).
-            const size_t k = n.size() >= 10 ? static_cast<size_t>(std::floor(0.9 * static_cast<double>(n.size() - 1)))
-                                            : n.size() - 1;
-            const double neck = n[k];
+            // Doors of one building share a few standard widths; wide openings and cracks are the exceptions.
+            // Door necks are those no narrower than a door can be and at most kDoorSpread times the median
+            // neck; the disk is just wider than the widest of them, so every door closes.
+            constexpr double kDoorSpread = 1.35;
+            const double minNeck = p.doorMinWidthM / 2 * pxPerM;
+            std::vector<double> doors;
+            for (double x : n) {
+                if (x >= minNeck) {
+                    doors.push_back(x);
+                }
+            }
+            if (doors.empty()) {
+                doors = n;
+            }
+            const double median = doors[doors.size() / 2];
+            double neck = doors.front();
+            size_t used = 0;
+            for (double x : doors) {
+                if (x <= kDoorSpread * median) {
+                    neck = x;
+                    ++used;
+                }
+            }
             rs.radiusPx = neck + std::max(1.0, 0.05 * pxPerM);
             rs.alphaReason = std::to_string(n.size()) + " door-like necks (clearance minima between room-sized " +
                              "regions), widths " + fmt(2 * n.front() / pxPerM) + ".." + fmt(2 * n.back() / pxPerM) +
-                             " m; disk diameter just above neck #" + std::to_string(k + 1) + " (" +
-                             fmt(2 * neck / pxPerM) + " m): " + fmt(2 * rs.radiusPx / pxPerM) + " m";
+                             " m; " + std::to_string(used) + " of them within " + fmt(kDoorSpread) +
+                             "x the median door width " + fmt(2 * median / pxPerM) + " m, widest " +
+                             fmt(2 * neck / pxPerM) + " m; disk diameter " + fmt(2 * rs.radiusPx / pxPerM) + " m";
         }
     }
     rs.alphaPx2 = rs.radiusPx * rs.radiusPx;

@@ -3,7 +3,7 @@
 // Map: ../shared/maps/areagraph/input/Freiburg101_scan.png (1344 x 800 = 1.08 MP); without ../shared,
 // maps/office.pgm resampled x1.5 by nearest neighbour (1200 x 750 = 0.9 MP).
 // Each job is a full `areagraph run` (pipeline, figures, exports, report) in its own process, as a user's sweep.
-// Run: build-*/tests/bench/ag_bench_sweep [--benchmark_repetitions=3]
+// Run: build-*/tests/bench/ag_bench_sweep [--benchmark_repetitions=3 --benchmark_enable_random_interleaving=true]
 #include "ag/map_io.hpp"
 
 #include <algorithm>
@@ -14,7 +14,9 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <vector>
 
@@ -61,19 +63,34 @@ void BM_Sweep3x3(benchmark::State &state) {
     fs::create_directories(workDir());
     const std::string map = benchMap();
     const fs::path out = workDir() / ("j" + std::to_string(jobs));
-    const std::string cmd = std::string(AG_CLI) + " sweep '" + map +
-                            "' --param voronoi.clearance_m=0.1,0.15,0.2 --param areas.min_area_m2=0.3,0.5,1.0 -j " +
-                            std::to_string(jobs) + " -o '" + out.string() + "' >/dev/null 2>'" + out.string() + ".log'";
+    std::ostringstream cmdText;
+    cmdText << AG_CLI << " sweep '" << map
+            << "' --param voronoi.clearance_m=0.1,0.15,0.2 --param areas.min_area_m2=0.3,0.5,1.0 -j " << jobs << " -o '"
+            << out.string() << "' >/dev/null 2>'" << out.string() << ".log'";
+    const std::string cmd = cmdText.str();
+    double childCpuS = 0.0;
     for (auto _ : state) {
         state.PauseTiming();
         fs::remove_all(out);
+        rusage before{};
+        getrusage(RUSAGE_CHILDREN, &before);
         state.ResumeTiming();
         const int rc = std::system(cmd.c_str());
+        state.PauseTiming();
+        rusage after{};
+        getrusage(RUSAGE_CHILDREN, &after);
+        auto secs = [](const timeval &t) {
+            return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+        };
+        childCpuS += secs(after.ru_utime) + secs(after.ru_stime) - secs(before.ru_utime) - secs(before.ru_stime);
+        state.ResumeTiming();
         if (rc != 0) {
             state.SkipWithError(("sweep failed, see " + out.string() + ".log").c_str());
             return;
         }
     }
+    // CPU seconds of all job processes per sweep: equal for -j 1 and -j 2 when the jobs really run side by side.
+    state.counters["cpu_s"] = childCpuS / static_cast<double>(state.iterations());
     state.counters["jobs_per_s"] =
         benchmark::Counter(9.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
@@ -114,6 +131,11 @@ int main(int argc, char **argv) {
         }
     }
     std::cout << "map: " << benchMap() << "\n";
+    double load[3] = {0, 0, 0};
+    if (getloadavg(load, 3) == 3) {
+        // The ratio needs two idle cores; on a shared machine the load average says how far from idle it was.
+        std::printf("load average at the end: %.2f %.2f %.2f (2 cores)\n", load[0], load[1], load[2]);
+    }
     if (t1 > 0 && t2 > 0) {
         std::printf("sweep 3x3: -j 1 %.2f s, -j 2 %.2f s, speed-up %.2fx (target >= 1.70x): %s\n", t1, t2, t1 / t2,
                     t1 / t2 >= 1.7 ? "met" : "NOT met");

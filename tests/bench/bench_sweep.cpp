@@ -62,7 +62,9 @@ void BM_Sweep3x3(benchmark::State &state) {
     const int jobs = static_cast<int>(state.range(0));
     fs::create_directories(workDir());
     const std::string map = benchMap();
-    const fs::path out = workDir() / ("j" + std::to_string(jobs));
+    std::string name = "j";
+    name += std::to_string(jobs); // not "j" + std::string: GCC 12 warns falsely (-Wrestrict, bug 105329)
+    const fs::path out = workDir() / name;
     std::ostringstream cmdText;
     cmdText << AG_CLI << " sweep '" << map
             << "' --param voronoi.clearance_m=0.1,0.15,0.2 --param areas.min_area_m2=0.3,0.5,1.0 -j " << jobs << " -o '"

@@ -428,6 +428,17 @@ TEST(ExportE2e, SharedMapsExportsRoundTrip) {
     }
 }
 
+TEST(ExportE2e, ExportsAreDeterministic) {
+    TempDir tmp;
+    for (const char *run : {"a", "b"}) {
+        const auto r = runCli({"run", mapPath("cluttered.yaml"), "-o", tmp / run});
+        ASSERT_EQ(r.code, 0) << describe(r);
+    }
+    for (const std::string &f : kAllFiles) {
+        EXPECT_EQ(readAll(tmp / ("a/" + f)), readAll(tmp / ("b/" + f))) << f << " differs between two runs";
+    }
+}
+
 TEST(ExportE2e, NoneWritesNoExports) {
     TempDir tmp;
     const auto r = runCli({"run", mapPath("office.yaml"), "-o", tmp / "out", "--export", "none"});

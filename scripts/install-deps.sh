@@ -7,7 +7,8 @@ pkgs=(build-essential cmake pkg-config clang clang-format libclang-rt-14-dev
       libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
       libcairo2-dev libpango1.0-dev libpng-dev fonts-dejavu-core
       libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpugixml-dev libtbb-dev
-      libgtest-dev libgmock-dev libbenchmark-dev)
+      libgtest-dev libgmock-dev libbenchmark-dev
+      graphviz python3-networkx)  # the export e2e test reads the .dot / .graphml exports with them
 if [[ "${1:-}" == "--with-browser" ]]; then pkgs+=(chromium); fi
 missing=()
 for p in "${pkgs[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p"); done

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,23 @@ struct TopoPointGraph {
     bool operator==(const TopoPointGraph &) const = default;
 };
 
+/// Grid distances from one Passage Graph node inside one area, on the area's bounding box [px]; +inf = not
+/// reachable inside the area. Following decreasing values leads to the node.
+struct DistanceField {
+    int x0 = 0;
+    int y0 = 0;
+    int w = 0;
+    int h = 0;
+    std::vector<float> d;
+    [[nodiscard]] float at(int c, int r) const {
+        c -= x0;
+        r -= y0;
+        return (c < 0 || r < 0 || c >= w || r >= h) ? std::numeric_limits<float>::infinity()
+                                                    : d[static_cast<size_t>(r) * w + c];
+    }
+    bool operator==(const DistanceField &) const = default;
+};
+
 struct PassageGraph {
     PlannerKind kind = PlannerKind::kVoronoi; ///< kAStar or kVoronoi
     MapMeta meta;
@@ -98,13 +116,16 @@ struct PassageGraph {
     TopoPointGraph topo;                       ///< voronoi only
     std::vector<std::vector<Point2>> portPath; ///< voronoi: per node and side (index 2 * node + side), the path
                                                ///< from the node to its port point [px]
-    std::vector<double> portLengthPx;          ///< voronoi: lengths of portPath [px]
-    std::vector<int32_t> zone;                 ///< per cell (astar) or per Topology point (voronoi): the node whose
-                                               ///< port zone (the few cells/points around where paths cross the
-                                               ///< passage, on both sides) contains it, -1 = none. Searches inside
-                                               ///< an area may also use the zones of that area's passages.
-    int32_t missingPairs = 0;                  ///< passage pairs of one area not joined inside that area
-    double buildMs = 0.0;                      ///< wall time of buildPassageGraph [ms]
+    std::vector<double> portLengthPx;
+    std::vector<DistanceField> fields; ///< astar: per node and side (2 * node + side); empty when the map
+                                       ///< is too large for them (queries then search the area)          ///< voronoi:
+                                       ///< lengths of portPath [px]
+    std::vector<int32_t> zone;         ///< per cell (astar) or per Topology point (voronoi): the node whose
+                                       ///< port zone (the few cells/points around where paths cross the
+                                       ///< passage, on both sides) contains it, -1 = none. Searches inside
+                                       ///< an area may also use the zones of that area's passages.
+    int32_t missingPairs = 0;          ///< passage pairs of one area not joined inside that area
+    double buildMs = 0.0;              ///< wall time of buildPassageGraph [ms]
 };
 
 /// Builds the Passage Graph of the given kind (kAStar or kVoronoi) on a planning grid.

@@ -336,11 +336,53 @@ void buildGridZones(PassageGraph &pg, const PlanGrid &g) {
     }
 }
 
+/// Bounding boxes of the cells each area's searches may use (its cells and its passages' port zones).
+std::vector<std::array<int, 4>> areaBoxes(const PassageGraph &pg, const PlanGrid &g) {
+    const int w = g.meta.width;
+    std::vector<std::array<int, 4>> box(static_cast<size_t>(g.areaCount), {w, g.meta.height, -1, -1});
+    auto grow = [&](int32_t area, int32_t cell) {
+        auto &b = box[static_cast<size_t>(area)];
+        const int r = cell / w;
+        const int c = cell - r * w;
+        b = {std::min(b[0], c), std::min(b[1], r), std::max(b[2], c), std::max(b[3], r)};
+    };
+    for (int32_t i = 0; i < static_cast<int32_t>(g.labels.size()); ++i) {
+        if (g.labels[i] >= 0) {
+            grow(g.labels[i], i);
+        }
+        if (!pg.zone.empty() && pg.zone[i] >= 0) {
+            const PassageNode &n = pg.nodes[static_cast<size_t>(pg.zone[i])];
+            for (const int32_t a : {n.areaA, n.areaB}) {
+                if (a >= 0 && a < g.areaCount) {
+                    grow(a, i);
+                }
+            }
+        }
+    }
+    return box;
+}
+
 void buildAStarEdges(PassageGraph &pg, const PlanGrid &g) {
     PlanWorkspace ws;
-    std::vector<int32_t> targets;
-    std::vector<int32_t> cells;
     const double res = g.meta.resolutionM;
+    const int w = g.meta.width;
+    // Distance fields (one per node and side) make start/goal legs a lookup plus a descent; they are kept only
+    // while their total size stays within a budget, else queries search the area instead.
+    const std::vector<std::array<int, 4>> box = areaBoxes(pg, g);
+    size_t fieldCells = 0;
+    for (const PassageNode &n : pg.nodes) {
+        for (const int32_t a : {n.areaA, n.areaB}) {
+            if (n.cell >= 0 && a >= 0 && a < g.areaCount && box[a][2] >= box[a][0]) {
+                fieldCells +=
+                    static_cast<size_t>(box[a][2] - box[a][0] + 1) * static_cast<size_t>(box[a][3] - box[a][1] + 1);
+            }
+        }
+    }
+    constexpr size_t kFieldBudgetCells = size_t{96} << 20; // 384 MiB of floats
+    const bool withFields = fieldCells <= kFieldBudgetCells;
+    if (withFields) {
+        pg.fields.assign(2 * pg.nodes.size(), {});
+    }
     for (int32_t area = 0; area < g.areaCount; ++area) {
         const int32_t *nb = pg.areaNodes.data() + pg.areaNodeOffset[area];
         const int32_t cnt = pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area];
@@ -356,14 +398,15 @@ void buildAStarEdges(PassageGraph &pg, const PlanGrid &g) {
                     ++goals;
                 }
             }
-            if (goals == 0) {
+            if (goals == 0 && !withFields) {
                 continue;
             }
             const int32_t s = src.cell;
             gridSearch(
                 g, ws, &s, nullptr, 1,
                 [&](int32_t u) { return usableInArea(pg, area, g.labels[u], pg.zone[u]) || ws.target[u] == ts; },
-                [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, goals);
+                [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; },
+                withFields ? std::numeric_limits<int>::max() : goals);
             for (int32_t j = i + 1; j < cnt; ++j) {
                 const int32_t c = pg.nodes[nb[j]].cell;
                 if (ws.seen[c] != ws.stamp || ws.closed[c] != ws.stamp) {
@@ -377,6 +420,23 @@ void buildAStarEdges(PassageGraph &pg, const PlanGrid &g) {
                 e.lengthM = ws.g[c] * res;
                 traceCells(ws, c, e.path);
                 pg.edges.push_back(std::move(e));
+            }
+            if (withFields) {
+                DistanceField &f = pg.fields[2 * static_cast<size_t>(nb[i]) + sideOf(src, area)];
+                const auto &b = box[area];
+                f.x0 = b[0];
+                f.y0 = b[1];
+                f.w = b[2] - b[0] + 1;
+                f.h = b[3] - b[1] + 1;
+                f.d.assign(static_cast<size_t>(f.w) * static_cast<size_t>(f.h), kInf);
+                for (int r = 0; r < f.h; ++r) {
+                    for (int c = 0; c < f.w; ++c) {
+                        const int32_t idx = (r + f.y0) * w + (c + f.x0);
+                        if (ws.seen[idx] == ws.stamp && ws.closed[idx] == ws.stamp) {
+                            f.d[static_cast<size_t>(r) * f.w + c] = ws.g[idx];
+                        }
+                    }
+                }
             }
         }
     }

@@ -301,8 +301,60 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
             [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, goals);
         return collectGridCosts(pg, area, ws, res, 0.0f);
     };
-    const std::vector<NodeCost> fromStart = areaSearch(ep.s1, as);
-    const std::vector<NodeCost> toGoal = areaSearch(ep.g1, ag);
+    const bool fields = !pg.fields.empty();
+    const int w = g.meta.width;
+    // With distance fields: the cost from a cell to every node of its area is one lookup each.
+    auto fieldCosts = [&](int32_t cell, int32_t area) {
+        std::vector<NodeCost> out;
+        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+            const int32_t n = pg.areaNodes[k];
+            const float d = pg.fields[2 * static_cast<size_t>(n) + sideOf(pg.nodes[n], area)].at(cell % w, cell / w);
+            if (d < kInf) {
+                out.push_back({n, static_cast<float>(d * res)});
+            }
+        }
+        return out;
+    };
+    // Steepest descent on a node's field from `cell` to the node (each step follows a Dijkstra tree edge).
+    auto descend = [&](int32_t cell, int32_t node, int32_t area, std::vector<int32_t> &out) {
+        const DistanceField &f = pg.fields[2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area)];
+        out.assign(1, cell);
+        int c = cell % w;
+        int rr = cell / w;
+        float d = f.at(c, rr);
+        for (size_t guard = f.d.size(); d > 0.0f && guard > 0; --guard) {
+            float best = kInf;
+            int bc = -1;
+            int br = -1;
+            for (int dr = -1; dr <= 1; ++dr) {
+                for (int dc = -1; dc <= 1; ++dc) {
+                    if ((dr == 0 && dc == 0) || !g.free(c + dc, rr + dr)) {
+                        continue;
+                    }
+                    if (dr != 0 && dc != 0 && (!g.free(c + dc, rr) || !g.free(c, rr + dr))) {
+                        continue;
+                    }
+                    const float v = f.at(c + dc, rr + dr);
+                    const float via = v + ((dr != 0 && dc != 0) ? kSqrt2 : 1.0f);
+                    if (v < d && via < best) {
+                        best = via;
+                        bc = c + dc;
+                        br = rr + dr;
+                    }
+                }
+            }
+            if (bc < 0) {
+                return false;
+            }
+            c = bc;
+            rr = br;
+            d = f.at(c, rr);
+            out.push_back(rr * w + c);
+        }
+        return d == 0.0f;
+    };
+    const std::vector<NodeCost> fromStart = fields ? fieldCosts(ep.s1, as) : areaSearch(ep.s1, as);
+    const std::vector<NodeCost> toGoal = fields ? fieldCosts(ep.g1, ag) : areaSearch(ep.g1, ag);
     const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, cellCentre(g, ep.g1), ws);
     if (route.empty()) {
         return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the astar Passage Graph");
@@ -313,12 +365,18 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
     auto inArea = [&](int32_t area) {
         return [&, area](int32_t u) { return usableInArea(pg, area, g.labels[u], pg.zone[u]); };
     };
-    if (!gridPath(g, ep.s1, first.cell, ws, inArea(as), cells)) {
+    if (fields ? !descend(ep.s1, route.front().node, as, cells)
+               : !gridPath(g, ep.s1, first.cell, ws, inArea(as), cells)) {
         return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: start leg vanished");
     }
     appendCells(mid, g, cells);
     appendRoute(mid, pg, route);
-    if (!gridPath(g, last.cell, ep.g1, ws, inArea(ag), cells)) {
+    if (fields) {
+        if (!descend(ep.g1, route.back().node, ag, cells)) {
+            return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: goal leg vanished");
+        }
+        std::reverse(cells.begin(), cells.end());
+    } else if (!gridPath(g, last.cell, ep.g1, ws, inArea(ag), cells)) {
         return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: goal leg vanished");
     }
     appendCells(mid, g, cells);

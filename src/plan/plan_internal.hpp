@@ -299,14 +299,19 @@ inline void tracePoints(const PlanWorkspace &ws, int32_t v0, std::vector<int32_t
 
 /// Clearance the path may drop to at `q` because one of its two ends lies that close to a wall: the end's own
 /// clearance plus half the distance from it (clearance grows at most 1 px per px away from a wall).
+/// Euclidean distance without std::hypot's overflow care (hot in the segment tests).
+inline float fastDist(Point2 a, Point2 b) {
+    const double dx = a.x - b.x;
+    const double dy = a.y - b.y;
+    return static_cast<float>(std::sqrt(dx * dx + dy * dy));
+}
+
 struct EndRamp {
     Point2 s;
     Point2 g;
     float cs;
     float cg;
-    [[nodiscard]] float at(Point2 q) const {
-        return std::min(cs + 0.5f * static_cast<float>(dist(q, s)), cg + 0.5f * static_cast<float>(dist(q, g)));
-    }
+    [[nodiscard]] float at(Point2 q) const { return std::min(cs + 0.5f * fastDist(q, s), cg + 0.5f * fastDist(q, g)); }
 };
 
 /// The shortcut test: every cell the segment a-b passes is traversable and has clearance >= thr, relaxed near
@@ -326,8 +331,7 @@ inline bool segmentOk(const PlanGrid &g, Point2 a, Point2 b, float ca, float cb,
             return true;
         }
         const Point2 cc{c + 0.5, r + 0.5};
-        const float need = std::min({thr, ca + 0.5f * static_cast<float>(dist(cc, a)),
-                                     cb + 0.5f * static_cast<float>(dist(cc, b)), ends.at(cc)});
+        const float need = std::min({thr, ca + 0.5f * fastDist(cc, a), cb + 0.5f * fastDist(cc, b), ends.at(cc)});
         return have >= need;
     });
 }

@@ -554,7 +554,7 @@ std::string resultsCsv(const json &results) {
     // "total" last among the timings.
     std::stable_partition(stages.begin(), stages.end(), [](const std::string &s) { return s != "total"; });
     std::ostringstream o;
-    o << "id,index,map";
+    o << "id,index,map,map_hash";
     for (const std::string &k : keys) {
         o << "," << csvField(k);
     }
@@ -573,7 +573,8 @@ std::string resultsCsv(const json &results) {
     }
     o << ",dir\n";
     for (const json &r : jobs) {
-        o << csvField(text(field(r, "id"))) << "," << text(field(r, "index")) << "," << csvField(text(field(r, "map")));
+        o << csvField(text(field(r, "id"))) << "," << text(field(r, "index")) << "," << csvField(text(field(r, "map")))
+          << "," << text(field(r, "map_hash"));
         for (const std::string &k : keys) {
             o << "," << csvField(text(field(field(r, "params"), k)));
         }

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -23,6 +24,7 @@
 #include <mutex>
 #include <set>
 #include <spawn.h>
+#include <sstream>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -368,6 +370,7 @@ std::vector<SweepJob> planJobs(const std::vector<std::string> &maps, const std::
         const std::string stem = mapStem(mapPath);
         const int n = ++stemCount[stem];
         const std::string name = n == 1 ? stem : stem + "-" + std::to_string(n);
+        const std::string hash = mapHash(mapPath);
         std::string gt;
         if (!gtDir.empty()) {
             const fs::path g = fs::path(gtDir) / (stem + "_gt.png");
@@ -382,6 +385,7 @@ std::vector<SweepJob> planJobs(const std::vector<std::string> &maps, const std::
             job.mapPath = mapPath;
             job.mapName = name;
             job.gtPath = gt;
+            job.mapHash = hash;
             // Mixed-radix digits of c, the last parameter varying fastest.
             std::vector<size_t> digit(params.size());
             size_t rest = c;
@@ -399,6 +403,47 @@ std::vector<SweepJob> planJobs(const std::vector<std::string> &maps, const std::
     return jobs;
 }
 
+std::string mapHash(const std::string &mapPath) {
+    std::uint64_t h = 1469598103934665603ULL;
+    auto mix = [&h](const std::string &bytes) {
+        for (const char c : bytes) {
+            h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
+        }
+    };
+    std::string bytes;
+    try {
+        bytes = readFile(mapPath);
+    } catch (const Error &) {
+        return "";
+    }
+    mix(bytes);
+    const std::string ext = fs::path(mapPath).extension().string();
+    if (ext == ".yaml" || ext == ".yml") {
+        // Only the `image:` line matters here; the YAML itself is read (and validated) by the job.
+        std::istringstream is(bytes);
+        for (std::string line; std::getline(is, line);) {
+            const std::string t = trim(line);
+            if (t.rfind("image:", 0) != 0) {
+                continue;
+            }
+            std::string img = trim(t.substr(6));
+            if (img.size() >= 2 && (img.front() == '"' || img.front() == '\'') && img.back() == img.front()) {
+                img = img.substr(1, img.size() - 2);
+            }
+            const fs::path ip = fs::path(img).is_absolute() ? fs::path(img) : fs::path(mapPath).parent_path() / img;
+            try {
+                mix(readFile(ip.string()));
+            } catch (const Error &) {
+                // The job reports the missing image itself.
+            }
+            break;
+        }
+    }
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
 std::vector<SweepJob> shardJobs(const std::vector<SweepJob> &jobs, const Shard &shard) {
     std::vector<SweepJob> out;
     for (const SweepJob &j : jobs) {
@@ -414,9 +459,19 @@ json pendingRow(const SweepJob &job) {
     for (const auto &[k, v] : job.values) {
         params[k] = v;
     }
-    return {{"id", job.id},  {"index", job.index},   {"map", job.mapName},  {"map_path", job.mapPath},
-            {"dir", job.id}, {"params", params},     {"status", "pending"}, {"exit_code", nullptr},
-            {"error", ""},   {"elapsed_s", nullptr}, {"gt", job.gtPath},    {"files", json::object()}};
+    return {{"id", job.id},
+            {"index", job.index},
+            {"map", job.mapName},
+            {"map_path", job.mapPath},
+            {"dir", job.id},
+            {"params", params},
+            {"status", "pending"},
+            {"exit_code", nullptr},
+            {"error", ""},
+            {"elapsed_s", nullptr},
+            {"gt", job.gtPath},
+            {"map_hash", job.mapHash},
+            {"files", json::object()}};
 }
 
 json jobRow(const SweepJob &job, const std::string &jobDir, int exitCode, const std::string &error, double elapsedS) {
@@ -436,6 +491,10 @@ json jobRow(const SweepJob &job, const std::string &jobDir, int exitCode, const 
                         {"radius_px", alpha.value("radius_px", json())},
                         {"source", alpha.value("source", json())}};
         row["counts"] = doc.value("counts", json::object());
+        // The full effective parameters of the cell (areagraph.json has them all, alpha aside).
+        json eff = doc.value("params", json::object());
+        eff.erase("alpha");
+        row["effective_params"] = eff;
         row["timings"] = doc.value("timings", json::object());
         if (doc.contains("scores")) {
             row["scores"] = doc["scores"];
@@ -509,7 +568,8 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
         const std::string jobDir = opt.outDir + "/" + jobs[i].id;
         if (opt.resume) {
             const json marker = readJsonFile(jobDir + "/job.json");
-            if (marker.is_object() && marker.value("status", "") == "ok" && marker.value("id", "") == jobs[i].id) {
+            if (marker.is_object() && marker.value("status", "") == "ok" && marker.value("id", "") == jobs[i].id &&
+                marker.value("map_hash", "") == jobs[i].mapHash) {  // an edited map is run again
                 rows[i] = marker;
                 rows[i]["index"] = jobs[i].index; // the order may differ when maps were added
                 ++sum.skipped;

@@ -146,6 +146,17 @@ TEST(SweepPlan, FindsGroundTruthByMapName) {
     EXPECT_EQ(jobs[1].gtPath, "");
 }
 
+TEST(SweepPlan, MapHashCoversTheImageAYamlNames) {
+    TempDir t;
+    ag::test::writeAll(t / "m.yaml", "image: m.pgm\nresolution: 0.05\n");
+    ag::test::writeAll(t / "m.pgm", "P5 1 1 255\n\x01");
+    const std::string h1 = ag::report::mapHash(t / "m.yaml");
+    EXPECT_EQ(h1.size(), 16u);
+    ag::test::writeAll(t / "m.pgm", "P5 1 1 255\n\x02");
+    EXPECT_NE(ag::report::mapHash(t / "m.yaml"), h1);
+    EXPECT_EQ(ag::report::mapHash(t / "none.yaml"), "");
+}
+
 TEST(SweepLastLine, TakesTheLastNonEmptyLine) {
     EXPECT_EQ(ag::report::lastLine("a\nerror: boom\n\n  \n"), "error: boom");
     EXPECT_EQ(ag::report::lastLine("progress 10%\rprogress 50%\rerror: x\n"), "error: x");
@@ -237,7 +248,8 @@ TEST(Gallery, CsvHasOneQuotedRowPerJob) {
     const std::string csv = ag::report::resultsCsv(fixtureResults());
     const auto lines = csvLines(csv);
     ASSERT_EQ(lines.size(), 5u);
-    EXPECT_EQ(lines[0].rfind("id,index,map,voronoi.clearance_m,rooms.alpha_radius_m,status,exit_code,error,", 0), 0u)
+    EXPECT_EQ(
+        lines[0].rfind("id,index,map,map_hash,voronoi.clearance_m,rooms.alpha_radius_m,status,exit_code,error,", 0), 0u)
         << lines[0];
     EXPECT_NE(lines[0].find("time_voronoi_ms"), std::string::npos);
     EXPECT_NE(lines[0].find("recall_per_room"), std::string::npos);

@@ -45,6 +45,7 @@ struct SweepJob {
     std::string mapName;                                     ///< map file stem
     std::vector<std::pair<std::string, std::string>> values; ///< (key, value) in --param order
     std::string gtPath;                                      ///< ground truth (GT DIR/NAME_gt.png) or ""
+    std::string mapHash; ///< FNV-1a 64 of the map file (and the image a YAML names), hex; "" if unreadable
     bool operator==(const SweepJob &) const = default;
 };
 
@@ -56,6 +57,10 @@ std::string jobId(const std::string &mapName, const std::vector<std::pair<std::s
 /// @param[in] gtDir  folder with NAME_gt.png files, or "" for no ground truth
 std::vector<SweepJob> planJobs(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
                                const std::string &gtDir);
+
+/// FNV-1a 64-bit hash (hex) of a map: the file's bytes, plus the image's bytes when it is a YAML naming one.
+/// Recorded per job so a gallery cell says exactly which map it ran on. "" if the file cannot be read.
+std::string mapHash(const std::string &mapPath);
 
 /// The jobs of one shard: every job whose index % N == K - 1 (round robin, so slices are balanced).
 std::vector<SweepJob> shardJobs(const std::vector<SweepJob> &jobs, const Shard &shard);

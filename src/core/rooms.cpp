@@ -200,7 +200,7 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
             // Doors of one building share a few standard widths; wide openings and cracks are the exceptions.
             // Door necks are those no narrower than a door can be and at most kDoorSpread times the median
             // neck; the disk is just wider than the widest of them, so every door closes.
-            constexpr double kDoorSpread = 1.35;
+            constexpr double kDoorSpread = 1.2;
             const double minNeck = p.doorMinWidthM / 2 * pxPerM;
             std::vector<double> doors;
             for (double x : n) {

@@ -110,10 +110,10 @@ TEST(PipelineE2E, BormannBenchmarkQualityWithDefaultParameters) {
     const double furnP = sum[1][1] / n[1];
     std::printf("bormann plain: recall %.3f precision %.3f; furnished: recall %.3f precision %.3f\n", plainR, plainP,
                 furnR, furnP);
-    EXPECT_GE(plainR, 0.95);
-    EXPECT_GE(plainP, 0.93);
-    EXPECT_GE(furnR, 0.90);
-    EXPECT_GE(furnP, 0.92);
+    EXPECT_GE(plainR, 0.97);
+    EXPECT_GE(plainP, 0.94);
+    EXPECT_GE(furnR, 0.92);
+    EXPECT_GE(furnP, 0.94);
 }
 
 TEST(PipelineE2E, OriginalAuthorsMapsRunSanely) {

@@ -182,11 +182,13 @@ View figureView(const PipelineResult &r, const FigureOptions &opt, const PlanOve
         v.scale = std::min(s.fitWidth / rw, mapH / rh);
         v.width = s.fitWidth;
         v.height = s.fitHeight;
+        v.mapBottom = static_cast<int>(std::lround(mapH));
         v.originPx = {reg.x0 - (s.fitWidth / v.scale - rw) / 2.0, reg.y0 - (mapH / v.scale - rh) / 2.0};
     } else {
         v.scale = opt.scale > 0.0 ? opt.scale : s.scale;
         v.width = std::max(1, static_cast<int>(std::ceil(rw * v.scale - 1e-9)));
         const double strip = belowStripHeight(r, plan, layers, s, v.width);
+        v.mapBottom = std::max(1, static_cast<int>(std::ceil(rh * v.scale - 1e-9)));
         v.height = std::max(1, static_cast<int>(std::ceil(rh * v.scale + strip - 1e-9)));
         v.originPx = {reg.x0, reg.y0};
     }

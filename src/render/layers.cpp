@@ -45,7 +45,8 @@ void placeTexts(Canvas &c, const std::vector<std::pair<Point2, std::string>> &it
                 const Stroke &leader) {
     const View &v = c.view();
     std::vector<Box> placed;
-    const Box frame{0.0, 0.0, static_cast<double>(v.width), static_cast<double>(v.height)};
+    // Labels stay on the map, never in the legend strip below it.
+    const Box frame{0.0, 0.0, static_cast<double>(v.width), static_cast<double>(v.mapFrameBottom())};
     for (const auto &[at, text] : items) {
         const TextExtent e = measureText(text, ts);
         const Point2 f = v.toFigure(at);

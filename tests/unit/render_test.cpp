@@ -389,6 +389,10 @@ TEST(RenderLayers, LabelsSitAtLabelPointsAndNeverOverlap) {
         boxes.push_back({f.x - e.width / 2, f.y - e.height / 2, f.x + e.width / 2, f.y + e.height / 2});
     }
     ASSERT_EQ(boxes.size(), 12U);
+    ASSERT_LT(c.view().mapFrameBottom(), c.view().height) << "paper puts a legend strip under the map";
+    for (const B &b : boxes) {
+        EXPECT_LE(b.y1, c.view().mapFrameBottom()) << "a label in the legend strip";
+    }
     for (size_t i = 0; i < boxes.size(); ++i) {
         for (size_t j = i + 1; j < boxes.size(); ++j) {
             const bool overlap = boxes[i].x0 < boxes[j].x1 && boxes[j].x0 < boxes[i].x1 && boxes[i].y0 < boxes[j].y1 &&

@@ -82,9 +82,11 @@ struct View {
     int width = 0;           ///< figure width [figure units]
     int height = 0;          ///< figure height [figure units]
     double pixelRatio = 1.0; ///< raster pixels per figure unit (dpi / 96)
+    int mapBottom = 0;       ///< figure y where the map frame ends (a legend strip may follow); 0 = height
 
     [[nodiscard]] Point2 toFigure(Point2 p) const { return {(p.x - originPx.x) * scale, (p.y - originPx.y) * scale}; }
     [[nodiscard]] Point2 fromFigure(Point2 f) const { return {f.x / scale + originPx.x, f.y / scale + originPx.y}; }
+    [[nodiscard]] int mapFrameBottom() const { return mapBottom > 0 ? mapBottom : height; }
     [[nodiscard]] int rasterWidth() const;
     [[nodiscard]] int rasterHeight() const;
 };

@@ -131,6 +131,9 @@ std::string fmtMetric(double v) {
         return "–";
     }
     const double a = std::fabs(v);
+    if (v == std::round(v) && a < 1e9) {
+        return num(v, 0); // counts
+    }
     return num(v, a >= 100 ? 0 : a >= 10 ? 1 : 3);
 }
 
@@ -305,7 +308,8 @@ void jobsTable(std::ostringstream &o, const json &results, const std::vector<std
         }
     }
     o << "<h2 id=\"all-jobs\">All jobs (" << jobs.size() << ")</h2>\n<p class=\"muted\">Click a column header to "
-      << "sort.</p>\n<table class=\"t sortable\" id=\"jobs\">\n<thead><tr><th>#</th><th>map</th>";
+      << "sort.</p>\n<div class=\"gridwrap\"><table class=\"t sortable\" "
+         "id=\"jobs\">\n<thead><tr><th>#</th><th>map</th>";
     for (const std::string &k : keys) {
         o << "<th>" << esc(shortKey(k)) << "</th>";
     }
@@ -329,7 +333,7 @@ void jobsTable(std::ostringstream &o, const json &results, const std::vector<std
             const double v = metricValue(r, c.first);
             o << "<td class=\"n\" data-v=\"" << (std::isfinite(v) ? num(v, 6) : "") << "\">" << fmtMetric(v) << "</td>";
         }
-        o << "<td>";
+        o << "<td class=\"links\">";
         bool first = true;
         for (const char *key : {"figure", "report", "log"}) {
             const std::string p = jobPath(r, key);
@@ -338,9 +342,10 @@ void jobsTable(std::ostringstream &o, const json &results, const std::vector<std
                 first = false;
             }
         }
-        o << "</td><td class=\"err\">" << esc(text(field(r, "error"))) << "</td></tr>\n";
+        const std::string err = text(field(r, "error"));
+        o << "</td><td class=\"err\" title=\"" << esc(err) << "\">" << esc(err) << "</td></tr>\n";
     }
-    o << "</tbody></table>\n";
+    o << "</tbody></table></div>\n";
 }
 
 void failedList(std::ostringstream &o, const json &results, const std::vector<std::string> &keys) {
@@ -398,6 +403,10 @@ td.cell.best .bestmark { display: block; }
 td.cell.dim { opacity: 0.25; }
 tr.best td { background: #fff7d6; }
 table.sortable th { cursor: pointer; user-select: none; }
+table.sortable td.links { white-space: nowrap; }
+table.sortable td.err { max-width: 240px; font-size: 12px; white-space: nowrap; overflow: hidden;
+                       text-overflow: ellipsis; }
+#failed-jobs td.err { max-width: 520px; font-size: 12px; }
 table.sortable th.asc::after { content: " ▲"; }
 table.sortable th.desc::after { content: " ▼"; }
 )CSS";
@@ -412,6 +421,7 @@ const char *kGalleryJs = R"JS(
   function fmt(v) {
     if (typeof v !== 'number' || !isFinite(v)) { return '\u2013'; }
     var a = Math.abs(v);
+    if (Number.isInteger(v)) { return String(v); }
     return v.toFixed(a >= 100 ? 0 : a >= 10 ? 1 : 3);
   }
   function update() {

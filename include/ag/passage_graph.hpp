@@ -117,15 +117,18 @@ struct PassageGraph {
     std::vector<std::vector<Point2>> portPath; ///< voronoi: per node and side (index 2 * node + side), the path
                                                ///< from the node to its port point [px]
     std::vector<double> portLengthPx;
-    std::vector<DistanceField> fields; ///< astar: per node and side (2 * node + side); empty when the map
+    std::vector<std::vector<float>> topoFields; ///< voronoi: per node and side, distance from its port to every
+                                                ///< Topology point inside the area [px] (+inf: not reachable);
+                                                ///< empty when too large
+    std::vector<DistanceField> fields;          ///< astar: per node and side (2 * node + side); empty when the map
                                        ///< is too large for them (queries then search the area)          ///< voronoi:
                                        ///< lengths of portPath [px]
-    std::vector<int32_t> zone;         ///< per cell (astar) or per Topology point (voronoi): the node whose
-                                       ///< port zone (the few cells/points around where paths cross the
-                                       ///< passage, on both sides) contains it, -1 = none. Searches inside
-                                       ///< an area may also use the zones of that area's passages.
-    int32_t missingPairs = 0;          ///< passage pairs of one area not joined inside that area
-    double buildMs = 0.0;              ///< wall time of buildPassageGraph [ms]
+    std::vector<int32_t> zone; ///< per cell (astar) or per Topology point (voronoi): the node whose
+                               ///< port zone (the few cells/points around where paths cross the
+                               ///< passage, on both sides) contains it, -1 = none. Searches inside
+                               ///< an area may also use the zones of that area's passages.
+    int32_t missingPairs = 0;  ///< passage pairs of one area not joined inside that area
+    double buildMs = 0.0;      ///< wall time of buildPassageGraph [ms]
 };
 
 /// Builds the Passage Graph of the given kind (kAStar or kVoronoi) on a planning grid.

@@ -531,6 +531,13 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     auto portLen = [&](int32_t node, int32_t area) {
         return pg.portLengthPx[2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area)];
     };
+    // Distances from every port over the Topology points of its area, so a query's start and goal costs are
+    // lookups (kept while small: 2 x nodes x points floats within a budget).
+    const size_t np = t.points.size();
+    const bool withFields = 2 * pg.nodes.size() * np <= (size_t{32} << 20);
+    if (withFields) {
+        pg.topoFields.assign(2 * pg.nodes.size(), {});
+    }
     for (int32_t area = 0; area < g.areaCount; ++area) {
         const int32_t *nb = pg.areaNodes.data() + pg.areaNodeOffset[area];
         const int32_t cnt = pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area];
@@ -546,14 +553,24 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
                     ++goals;
                 }
             }
-            if (s < 0 || goals == 0) {
+            if (s < 0 || (goals == 0 && !withFields)) {
                 pg.missingPairs += s < 0 ? cnt - 1 - i : 0;
                 continue;
             }
             csrSearch(
                 t.points.size(), t.adjOffset, t.adjTarget, [&](int32_t k) { return t.adjLengthPx[k]; }, ws, &s, nullptr,
                 1, [&](int32_t u) { return usableInArea(pg, area, t.label[u], pg.zone[u]) || ws.ptarget[u] == ts; },
-                [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.ptarget[u] == ts; }, goals);
+                [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.ptarget[u] == ts; },
+                withFields ? std::numeric_limits<int>::max() : goals);
+            if (withFields) {
+                std::vector<float> &f = pg.topoFields[2 * static_cast<size_t>(nb[i]) + sideOf(pg.nodes[nb[i]], area)];
+                f.assign(np, kInf);
+                for (size_t k = 0; k < np; ++k) {
+                    if (ws.pseen[k] == ws.pstamp && ws.pclosed[k] == ws.pstamp) {
+                        f[k] = ws.pg[k];
+                    }
+                }
+            }
             for (int32_t j = i + 1; j < cnt; ++j) {
                 const int32_t tp = portOf(nb[j], area);
                 if (tp < 0 || ws.pseen[tp] != ws.pstamp || ws.pclosed[tp] != ws.pstamp) {

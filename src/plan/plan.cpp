@@ -427,23 +427,37 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
     if (!ok) {
         const TopoPointGraph &t = pg.topo;
         auto areaSearch = [&](int32_t from, int32_t area, double extraPx, Point2 end, std::vector<int32_t> &direct) {
-            ensurePointBuffers(ws, t.points.size());
-            const uint32_t ts = nextStamp(ws.ptarget, ws.ptargetStamp);
-            int goals = 0;
-            for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
-                const PassageNode &n = pg.nodes[pg.areaNodes[k]];
-                const int32_t tp = n.port[sideOf(n, area)];
-                if (tp >= 0 && ws.ptarget[tp] != ts) {
-                    ws.ptarget[tp] = ts;
-                    ++goals;
+            std::vector<NodeCost> costs;
+            if (!pg.topoFields.empty()) {
+                for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+                    const int32_t n = pg.areaNodes[k];
+                    const size_t slot = 2 * static_cast<size_t>(n) + sideOf(pg.nodes[n], area);
+                    const std::vector<float> &f = pg.topoFields[slot];
+                    if (!f.empty() && f[static_cast<size_t>(from)] < kInf) {
+                        costs.push_back(
+                            {n, static_cast<float>((f[static_cast<size_t>(from)] + pg.portLengthPx[slot] + extraPx) *
+                                                   res)});
+                    }
                 }
+            } else {
+                ensurePointBuffers(ws, t.points.size());
+                const uint32_t ts = nextStamp(ws.ptarget, ws.ptargetStamp);
+                int goals = 0;
+                for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+                    const PassageNode &n = pg.nodes[pg.areaNodes[k]];
+                    const int32_t tp = n.port[sideOf(n, area)];
+                    if (tp >= 0 && ws.ptarget[tp] != ts) {
+                        ws.ptarget[tp] = ts;
+                        ++goals;
+                    }
+                }
+                csrSearch(
+                    t.points.size(), t.adjOffset, t.adjTarget, [&](int32_t k) { return t.adjLengthPx[k]; }, ws, &from,
+                    nullptr, 1,
+                    [&](int32_t u) { return ws.ptarget[u] == ts || usableInArea(pg, area, t.label[u], pg.zone[u]); },
+                    [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.ptarget[u] == ts; }, goals);
+                costs = collectPointCosts(pg, area, ws, res, static_cast<float>(extraPx * res));
             }
-            csrSearch(
-                t.points.size(), t.adjOffset, t.adjTarget, [&](int32_t k) { return t.adjLengthPx[k]; }, ws, &from,
-                nullptr, 1,
-                [&](int32_t u) { return ws.ptarget[u] == ts || usableInArea(pg, area, t.label[u], pg.zone[u]); },
-                [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.ptarget[u] == ts; }, goals);
-            std::vector<NodeCost> costs = collectPointCosts(pg, area, ws, res, static_cast<float>(extraPx * res));
             direct.clear();
             for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
                 const int32_t n = pg.areaNodes[k];

@@ -36,7 +36,8 @@ struct MapOptions {
     std::string config;
     std::vector<std::string> sets;
     double resolutionM = 0.0;
-    double robotRadiusM = -1.0; ///< < 0 = plan.robot_radius_m
+    double robotRadiusM = 0.0;     ///< used only when robotRadiusGiven
+    bool robotRadiusGiven = false; ///< --robot-radius was on the command line
 };
 
 struct PlanOptions {
@@ -70,7 +71,7 @@ Params effectiveParams(const MapOptions &opt) {
     if (!opt.config.empty()) {
         loadParamsYaml(p, opt.config);
     }
-    if (opt.robotRadiusM != -1.0) {
+    if (opt.robotRadiusGiven) {
         if (!std::isfinite(opt.robotRadiusM) || opt.robotRadiusM < 0.0) {
             throw UsageError("--robot-radius: value " + fmt(opt.robotRadiusM, 6) + " must be >= 0");
         }
@@ -522,15 +523,16 @@ void benchCommand(const BenchOptions &opt) {
     logLine("wrote " + s.outDir + "/: bench_plan.csv, bench_plan.json");
 }
 
-void addMapOptions(CLI::App *cmd, MapOptions &m) {
+/// @return the --robot-radius option (its count() tells whether it was given).
+CLI::Option *addMapOptions(CLI::App *cmd, MapOptions &m) {
     cmd->add_option("MAP", m.map, "ROS map_server YAML or bare PGM/PNG (default: the embedded office map)");
     cmd->add_option("-o,--out", m.outDir, "output folder (default: out/<map name>/)");
     cmd->add_option("--config", m.config, "YAML configuration mirroring the parameter structs");
     cmd->add_option("--set", m.sets, "override one parameter, KEY=VALUE (e.g. plan.min_clearance_m=0.2); repeatable")
         ->allow_extra_args(false);
     cmd->add_option("--resolution", m.resolutionM, "resolution of a bare image [m/cell] (default 0.05)");
-    cmd->add_option("--robot-radius", m.robotRadiusM,
-                    "robot radius [m]: obstacles are inflated by it (sets plan.robot_radius_m; default 0)");
+    return cmd->add_option("--robot-radius", m.robotRadiusM,
+                           "robot radius [m]: obstacles are inflated by it (sets plan.robot_radius_m; default 0)");
 }
 
 } // namespace
@@ -540,23 +542,29 @@ void registerPlan(CLI::App &app) {
     CLI::App *cmd = app.add_subcommand(
         "plan", "Plan a path from --from to --to with the grid, astar and/or voronoi planner (runs the pipeline "
                 "first); writes plan.json, plan.png and layers/paths.png into DIR");
-    addMapOptions(cmd, opt->m);
+    CLI::Option *radius = addMapOptions(cmd, opt->m);
     cmd->add_option("--from", opt->from, "start X,Y (metres in the map's world frame, or column,row with --units px)")
         ->required();
     cmd->add_option("--to", opt->to, "goal X,Y")->required();
     cmd->add_option("--units", opt->units, "units of --from/--to and of the printed path: m (default) or px");
     cmd->add_option("--planner", opt->planner, "grid, astar, voronoi or all (default)");
     cmd->add_flag("--json", opt->json, "print one JSON object {\"planners\":[...]} on stdout");
-    cmd->callback([opt]() { planCommand(*opt); });
+    cmd->callback([opt, radius]() {
+        opt->m.robotRadiusGiven = radius->count() > 0;
+        planCommand(*opt);
+    });
 
     auto bopt = std::make_shared<BenchOptions>();
     CLI::App *bench = app.add_subcommand(
         "bench-plan", "Benchmark the planners on random start/goal pairs in free space (Table I of the paper); "
                       "writes bench_plan.csv and bench_plan.json into DIR");
-    addMapOptions(bench, bopt->m);
+    CLI::Option *bradius = addMapOptions(bench, bopt->m);
     bench->add_option("--pairs", bopt->pairs, "number of random start/goal pairs (default 100)");
     bench->add_option("--seed", bopt->seed, "random seed (default 1)");
-    bench->callback([bopt]() { benchCommand(*bopt); });
+    bench->callback([bopt, bradius]() {
+        bopt->m.robotRadiusGiven = bradius->count() > 0;
+        benchCommand(*bopt);
+    });
 }
 
 } // namespace ag::cli

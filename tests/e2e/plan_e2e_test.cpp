@@ -340,6 +340,10 @@ TEST(PlanCli, BadQueriesAndUnreachableGoalHaveTheirExitCodes) {
     EXPECT_EQ(r.code, 2) << ag::test::describe(r);
     r = ag::test::runCli({"plan", map, "--from", "1,2", "--to", "0,0", "--planner", "rrt", "-o", tmp / "o"});
     EXPECT_EQ(r.code, 2) << ag::test::describe(r);
+    r = ag::test::runCli({"plan", map, "--from", "1,2", "--to", "0,0", "--robot-radius", "-1", "-o", tmp / "o"});
+    EXPECT_EQ(r.code, 2) << ag::test::describe(r);
+    r = ag::test::runCli({"plan", map, "--from", "1,2", "--to", "0,0", "--units", "ft", "-o", tmp / "o"});
+    EXPECT_EQ(r.code, 2) << ag::test::describe(r);
     // unreachable: results are printed, then exit 5
     r = ag::test::runCli(
         {"plan", map, "--units", "px", "--from", xy(big), "--to", xy(other), "--json", "-o", tmp / "o"});

@@ -383,6 +383,9 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
     return finish(std::move(mid));
 }
 
+/// Detour factor over the straight distance for start/goal legs that are not in sight (see planVoronoi).
+constexpr double kLegDetour = 1.15;
+
 PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, const PlanParams &params,
                        PlanWorkspace &ws) {
     PlanResult r;
@@ -462,6 +465,16 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
             for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
                 const int32_t n = pg.areaNodes[k];
                 if (!visible(end, pg.nodes[n].p)) {
+                    if (straight) {
+                        // Shortening pulls a leg along the Topology Graph towards the straight line; estimate it
+                        // as a detour over the straight distance, if that is less than the Topology length.
+                        const auto est = static_cast<float>(kLegDetour * dist(end, pg.nodes[n].p) * res);
+                        for (NodeCost &x : costs) {
+                            if (x.node == n) {
+                                x.cost = std::min(x.cost, est);
+                            }
+                        }
+                    }
                     continue;
                 }
                 direct.push_back(n);

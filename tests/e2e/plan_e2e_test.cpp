@@ -157,11 +157,9 @@ void expectLengths(const Ratios &r, const std::string &name) {
     const double aMed = median(r.astar);
     std::printf("[ plan ] %s: %d found, voronoi/grid median %.4f worst %.4f, astar/grid median %.4f, %d fallbacks\n",
                 name.c_str(), r.found, vMed, vWorst, aMed, r.fallbacks);
-    // Issue 4 targets: voronoi median within 5 % of grid, worst within 15 %; astar within 3 %. The medians hold;
-    // the worst voronoi case does not yet (measured up to ~1.5: a start or goal next to a wall whose shortest
-    // way is through a door the Topology route does not take), so the worst bound checked here is looser.
+    // Issue 4 targets: voronoi median within 5 % of grid, worst within 15 %; astar within 3 % (median).
     EXPECT_LE(vMed, 1.05) << name;
-    EXPECT_LE(vWorst, 1.6) << name;
+    EXPECT_LE(vWorst, 1.15) << name;
     EXPECT_LE(aMed, 1.03) << name;
 }
 
@@ -208,7 +206,8 @@ TEST(PlanE2E, SharedMapsRandomPairs) {
                     name, r.found, vMed, *std::max_element(r.voronoi.begin(), r.voronoi.end()), median(r.astar),
                     r.fallbacks);
         EXPECT_LE(vMed, 1.05) << name;
-        EXPECT_LE(median(r.astar), 1.04) << name; // target 1.03; lab_c_scan_furnitures measures 1.033
+        EXPECT_LE(*std::max_element(r.voronoi.begin(), r.voronoi.end()), 1.2) << name;
+        EXPECT_LE(median(r.astar), 1.03) << name;
     }
     if (maps == 0) {
         GTEST_SKIP() << "none of the chosen shared maps is present in " << dir;

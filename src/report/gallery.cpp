@@ -780,6 +780,37 @@ json mergeSweeps(const std::vector<std::string> &dirs, const std::string &outDir
                 byId[id] = row;
             }
         }
+        // Shards that shared one output folder overwrite each other's results.json, but every job folder keeps
+        // its job.json marker: finished jobs of the same sweep found only there are merged too.
+        std::error_code ec;
+        for (const auto &entry : fs::directory_iterator(dirs[d], ec)) {
+            const fs::path marker = entry.path() / "job.json";
+            std::error_code mec;
+            if (!entry.is_directory(mec) || !fs::is_regular_file(marker, mec)) {
+                continue;
+            }
+            json row;
+            try {
+                row = json::parse(readFile(marker.string()));
+            } catch (const std::exception &) {
+                continue;
+            }
+            const std::string id = text(field(row, "id"));
+            if (!row.is_object() || id.empty() || byId.count(id) || !field(row, "params").is_object()) {
+                continue;
+            }
+            std::vector<std::string> rkeys;
+            for (const auto &[k, v] : row["params"].items()) {
+                rkeys.push_back(k);
+            }
+            std::vector<std::string> sortedKeys = keys;
+            std::sort(sortedKeys.begin(), sortedKeys.end());
+            if (rkeys != sortedKeys) {
+                continue; // a job of another sweep that happens to live in this folder
+            }
+            row["dir"] = detail::relativePath(entry.path().string(), outDir);
+            byId[id] = row;
+        }
     }
     std::vector<json> rows;
     for (auto &[id, row] : byId) {

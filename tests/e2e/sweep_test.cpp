@@ -469,6 +469,23 @@ TEST(SweepRunner, ShardsMergeIntoOneGallery) {
     EXPECT_THROW(ag::report::mergeSweeps({t / "nothing"}, t / "sw"), ag::InputError);
 }
 
+TEST(SweepRunner, ShardsSharingOneFolderAreRecoveredFromJobMarkers) {
+    TempDir t;
+    ag::test::writeAll(t / "m.pgm", "P5 1 1 255\n");
+    const auto exe = writeFakeRunner(t);
+    const std::vector<SweepParam> params = {{"voronoi.dead_end_rounds", {"1", "2", "3", "4"}}};
+    for (int k = 1; k <= 2; ++k) {
+        auto opt = fakeOptions(exe, t / "sw"); // the same folder: shard 2's results.json replaces shard 1's
+        opt.shard = {k, 2};
+        ag::report::runSweep({t / "m.pgm"}, params, "", opt);
+    }
+    EXPECT_EQ(readJson(t / "sw/results.json")["jobs"].size(), 2u);
+    const json merged = ag::report::mergeSweeps({t / "sw"}, t / "sw");
+    ASSERT_EQ(merged["jobs"].size(), 4u);
+    EXPECT_EQ(countStatus(merged, "ok"), 4);
+    EXPECT_EQ(merged["jobs"][0]["id"], "m__voronoi.dead_end_rounds=1");
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // The real command line on maps/office.yaml
 

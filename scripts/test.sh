@@ -17,6 +17,16 @@ fuzz_seconds="${AG_FUZZ_SECONDS:-60}"
 ctest_extra=(${AG_CTEST_ARGS:-})
 start=$SECONDS
 stamp() { echo "== [$(((SECONDS - start) / 60)) min $(((SECONDS - start) % 60)) s] $*"; }
+# Test failures are collected so every stage runs; a build failure stops at once.
+failed=()
+finish() {
+    if ((${#failed[@]})); then
+        stamp "FAILED: ${failed[*]}"
+        exit 1
+    fi
+    stamp "done, all passed"
+    exit 0
+}
 
 stamp "dependencies (scripts/install-deps.sh --with-browser)"
 scripts/install-deps.sh --with-browser
@@ -26,11 +36,11 @@ stamp "stage 1: Release build (build/)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DAG_WERROR=ON -DCMAKE_CXX_FLAGS="-Wno-error=restrict"
 cmake --build build -j"$jobs"
 stamp "stage 1: ctest"
-ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900 "${ctest_extra[@]}"
+ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900 "${ctest_extra[@]}" || failed+=("ctest(Release)")
 
 if [[ "$sanitize" != "1" ]]; then
-    stamp "done (set AG_TEST_SANITIZE=1 for the sanitizer build and the fuzzers)"
-    exit 0
+    echo "(set AG_TEST_SANITIZE=1 for the sanitizer build and the fuzzers)"
+    finish
 fi
 
 stamp "stage 2: ASan+UBSan build with fuzz targets (clang, build-sanitize/)"
@@ -41,7 +51,8 @@ cmake --build build-sanitize -j"$jobs"
 stamp "stage 2: ctest under ASan+UBSan"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1800 -LE browser "${ctest_extra[@]}"
+ctest --test-dir build-sanitize --output-on-failure -j"$jobs" --timeout 1800 -LE browser "${ctest_extra[@]}" ||
+    failed+=("ctest(ASan+UBSan)")
 
 stamp "stage 2: fuzzing, ${fuzz_seconds} s per target"
 artifacts="$root/build-sanitize/fuzz-artifacts"
@@ -50,7 +61,11 @@ summary=()
 for seeds in tests/fuzz/corpus/*/; do
     name="$(basename "$seeds")"
     bin="build-sanitize/tests/fuzz/fuzz_$name"
-    [[ -x "$bin" ]] || { echo "missing fuzz target $bin" >&2; exit 1; }
+    if [[ ! -x "$bin" ]]; then
+        echo "missing fuzz target $bin" >&2
+        failed+=("fuzz_$name(missing)")
+        continue
+    fi
     work="$root/build-sanitize/fuzz-corpus/$name"  # new inputs go here, the committed seeds stay untouched
     mkdir -p "$work"
     log="$root/build-sanitize/fuzz-$name.log"
@@ -58,10 +73,12 @@ for seeds in tests/fuzz/corpus/*/; do
         -artifact_prefix="$artifacts/$name-" -print_final_stats=1 >"$log" 2>&1; then
         tail -n 60 "$log"
         echo "fuzz target $name FAILED; reproducer in $artifacts (run: $bin <file>)" >&2
-        exit 1
+        failed+=("fuzz_$name")
+        summary+=("fuzz_$name: CRASH, see $log")
+        continue
     fi
     runs="$(grep -Eo 'Done [0-9]+ runs' "$log" | tail -1 || true)"
     summary+=("fuzz_$name: ${runs:-?}, 0 crashes")
 done
 printf '  %s\n' "${summary[@]}"
-stamp "done"
+finish

@@ -68,16 +68,8 @@ void sweepCommand(const SweepCliOptions &o) {
         opt.extraArgs.insert(opt.extraArgs.end(), {"--set", kv});
     }
     opt.progressBar = isatty(STDERR_FILENO) != 0;
-    opt.out = [bar = opt.progressBar](const std::string &s) {
-        if (bar) {
-            std::cerr << s << std::flush; // progress lines carry their own \r / \n
-        } else {
-            std::cerr << s << '\n';
-        }
-    };
-    if (opt.progressBar) {
-        opt.out = [](const std::string &s) { std::cerr << s << (s.empty() || s[0] == '\r' ? "" : "\n") << std::flush; };
-    }
+    // Progress-bar redraws start with \r and carry their own line ends; log lines get one.
+    opt.out = [](const std::string &s) { std::cerr << s << (!s.empty() && s[0] == '\r' ? "" : "\n") << std::flush; };
     const report::SweepSummary sum = report::runSweep(o.maps, params, o.gtDir, opt);
     std::cerr << "sweep: " << sum.ok << " ok, " << sum.failed << " failed";
     if (sum.skipped) {
@@ -118,14 +110,15 @@ void registerSweep(CLI::App &app) {
                  "write results.csv, results.json and an index.html gallery into DIR");
     cmd->add_option("MAP", o->maps, "maps (ROS YAML or PGM/PNG)")->required();
     cmd->add_option("--param", o->params,
-                    "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included); repeatable, one axis each");
+                    "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included); repeatable, one axis each")
+        ->allow_extra_args(false); // one value per --param, so MAPs after it stay MAPs
     cmd->add_option("-j,--jobs", o->jobs, "jobs run in parallel (default: number of cores)");
     cmd->add_option("--gt", o->gtDir, "folder with NAME_gt.png ground truth for map NAME (scores per job)");
     cmd->add_option("-o,--out", o->outDir, "output folder (default: sweep); one sub-folder per job");
     cmd->add_option("--shard", o->shard, "run only the K-th of N slices of the job list, K/N (default 1/1)");
     cmd->add_flag("--resume", o->resume, "skip jobs whose folder holds a completed job.json (status ok)");
     cmd->add_option("--config", o->config, "YAML configuration passed to every job");
-    cmd->add_option("--set", o->sets, "KEY=VALUE passed to every job (not swept); repeatable");
+    cmd->add_option("--set", o->sets, "KEY=VALUE passed to every job (not swept); repeatable")->allow_extra_args(false);
     cmd->callback([o]() { sweepCommand(*o); });
 
     auto dirs = std::make_shared<std::vector<std::string>>();

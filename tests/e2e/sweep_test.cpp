@@ -574,6 +574,18 @@ TEST_F(SweepCli, ShardsAndGalleryMerge) {
     EXPECT_EQ(count(readAll(t / "sw/index.html"), "class=\"cell ok"), 3u);
 }
 
+TEST_F(SweepCli, MapsMayFollowParamOptions) {
+    TempDir t;
+    const auto r = runCli({"sweep", "--param", "voronoi.clearance_m=0.15", office, "--param", "areas.min_area_m2=0.5",
+                           maps + "/cluttered.yaml", "-o", t / "sw"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json res = readJson(t / "sw/results.json");
+    ASSERT_EQ(res["jobs"].size(), 2u);
+    EXPECT_EQ(res["jobs"][0]["map"], "office");
+    EXPECT_EQ(res["jobs"][1]["map"], "cluttered");
+    EXPECT_EQ(res["jobs"][1]["params"]["areas.min_area_m2"], "0.5");
+}
+
 TEST_F(SweepCli, BadParamsAreUsageErrorsNamingThem) {
     TempDir t;
     const auto bad = runCli({"sweep", office, "--param", "voronoi.clearance_m", "-o", t / "sw"});

@@ -68,6 +68,20 @@ for seeds in tests/fuzz/corpus/*/; do
     fi
     work="$root/build-sanitize/fuzz-corpus/$name"  # new inputs go here, the committed seeds stay untouched
     mkdir -p "$work"
+    # The hand-made inputs of tests/data (map_io / params unit tests) are extra seeds.
+    shopt -s nullglob
+    case "$name" in
+    map_image) extra=(tests/data/good/*.p[gn][mg] tests/data/bad/*.p[gn][mg]) ;;
+    map_yaml)
+        extra=(tests/data/good/two_rooms.yaml)
+        for f in tests/data/bad/*.yaml; do [[ "$(basename "$f")" == config_* ]] || extra+=("$f"); done
+        ;;
+    config) extra=(tests/data/good/config.yaml tests/data/bad/config_*.yaml) ;;
+    pipeline) extra=(tests/data/good/two_rooms.p[gn][mg]) ;;
+    *) extra=() ;;
+    esac
+    shopt -u nullglob
+    if ((${#extra[@]})); then cp "${extra[@]}" "$work/"; fi
     log="$root/build-sanitize/fuzz-$name.log"
     if ! "$bin" "$work" "$seeds" -max_total_time="$fuzz_seconds" -timeout=20 -rss_limit_mb=3072 \
         -artifact_prefix="$artifacts/$name-" -print_final_stats=1 >"$log" 2>&1; then

@@ -166,7 +166,27 @@ Outcome runProcess(const SweepJob &job, const std::string &jobDir, const SweepOp
     Outcome out;
     const auto t0 = std::chrono::steady_clock::now();
     pid_t pid = -1;
-    const int rc = posix_spawn(&pid, opt.exe.c_str(), &fa, nullptr, argv.data(), environ);
+    // Each job gets its share of the cores: OpenCV (built with TBB here) would otherwise start a worker per core
+    // in every job, and N jobs would fight over the same cores (and spin waiting for each other).
+    std::vector<std::string> envStore;
+    const int threads =
+        opt.threadsPerJob > 0
+            ? opt.threadsPerJob
+            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / std::max(1, opt.jobs));
+    for (const char *var : {"OPENCV_FOR_THREADS_NUM", "OMP_NUM_THREADS"}) {
+        if (std::getenv(var) == nullptr) {
+            envStore.push_back(std::string(var) + "=" + std::to_string(threads));
+        }
+    }
+    std::vector<char *> envp;
+    for (char **e = environ; e != nullptr && *e != nullptr; ++e) {
+        envp.push_back(*e);
+    }
+    for (std::string &e : envStore) {
+        envp.push_back(e.data());
+    }
+    envp.push_back(nullptr);
+    const int rc = posix_spawn(&pid, opt.exe.c_str(), &fa, nullptr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) {
         out.exitCode = 127;
@@ -569,7 +589,7 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
         if (opt.resume) {
             const json marker = readJsonFile(jobDir + "/job.json");
             if (marker.is_object() && marker.value("status", "") == "ok" && marker.value("id", "") == jobs[i].id &&
-                marker.value("map_hash", "") == jobs[i].mapHash) {  // an edited map is run again
+                marker.value("map_hash", "") == jobs[i].mapHash) { // an edited map is run again
                 rows[i] = marker;
                 rows[i]["index"] = jobs[i].index; // the order may differ when maps were added
                 ++sum.skipped;

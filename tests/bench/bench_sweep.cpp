@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <benchmark/benchmark.h>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include <sstream>
 #include <string>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
 
@@ -98,6 +100,38 @@ void BM_Sweep3x3(benchmark::State &state) {
 }
 BENCHMARK(BM_Sweep3x3)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
+/// Control measured in the same run: 9 fixed CPU-only tasks, in 1 or 2 forked processes at a time. Its ratio
+/// is the speed-up this machine can give two processes right now (2.0 when both cores are idle).
+void BM_CpuControl(benchmark::State &state) {
+    const int par = static_cast<int>(state.range(0));
+    auto burn = [] {
+        volatile std::uint64_t x = 0;
+        for (std::uint64_t i = 0; i < 100000000ULL; ++i) {
+            x = x + i * 2654435761ULL;
+        }
+    };
+    for (auto _ : state) {
+        for (int done = 0; done < 9;) {
+            const int batch = std::min(par, 9 - done);
+            std::vector<pid_t> kids;
+            for (int k = 0; k < batch; ++k) {
+                const pid_t pid = fork();
+                if (pid == 0) {
+                    burn();
+                    _exit(0);
+                }
+                kids.push_back(pid);
+            }
+            for (const pid_t pid : kids) {
+                int st = 0;
+                waitpid(pid, &st, 0);
+            }
+            done += batch;
+        }
+    }
+}
+BENCHMARK(BM_CpuControl)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
 /// Console output plus the wall time of every (non-aggregate) run, by job count.
 class RecordingReporter : public benchmark::ConsoleReporter {
   public:
@@ -125,7 +159,14 @@ int main(int argc, char **argv) {
     benchmark::RunSpecifiedBenchmarks(&rep);
     double t1 = 0.0;
     double t2 = 0.0;
+    double c1 = 0.0;
+    double c2 = 0.0;
     for (const auto &[name, v] : rep.times) {
+        if (name.rfind("BM_CpuControl/1/", 0) == 0) {
+            c1 = median(v);
+        } else if (name.rfind("BM_CpuControl/2/", 0) == 0) {
+            c2 = median(v);
+        }
         if (name.rfind("BM_Sweep3x3/1/", 0) == 0) {
             t1 = median(v);
         } else if (name.rfind("BM_Sweep3x3/2/", 0) == 0) {
@@ -141,6 +182,11 @@ int main(int argc, char **argv) {
     if (t1 > 0 && t2 > 0) {
         std::printf("sweep 3x3: -j 1 %.2f s, -j 2 %.2f s, speed-up %.2fx (target >= 1.70x): %s\n", t1, t2, t1 / t2,
                     t1 / t2 >= 1.7 ? "met" : "NOT met");
+    }
+    if (c1 > 0 && c2 > 0) {
+        std::printf("control (CPU-only processes): 1 at a time %.2f s, 2 at a time %.2f s, speed-up %.2fx "
+                    "(what the machine allows now; 2.00x when idle)\n",
+                    c1, c2, c1 / c2);
     }
     std::error_code ec;
     fs::remove_all(workDir(), ec);

@@ -70,7 +70,10 @@ struct SweepOptions {
     std::string exe;                    ///< the `areagraph` binary to run jobs with (the CLI passes /proc/self/exe)
     std::vector<std::string> extraArgs; ///< appended to every `run` command line
     std::string outDir = "sweep";
-    int jobs = 1;        ///< parallel jobs [>= 1]
+    int jobs = 1; ///< parallel jobs [>= 1]
+    /// Threads each job's libraries may use (OpenCV's parallel_for, OpenMP), passed as OPENCV_FOR_THREADS_NUM /
+    /// OMP_NUM_THREADS unless already set; 0 = cores / jobs (at least 1), so parallel jobs do not oversubscribe.
+    int threadsPerJob = 0;
     bool resume = false; ///< skip jobs whose folder holds a completed job.json with status ok
     Shard shard;
     bool progressBar = false; ///< redraw one progress line (a terminal) instead of one log line per job

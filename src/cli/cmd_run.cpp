@@ -22,6 +22,7 @@
 #include "commands.hpp"
 // HOOK-INCLUDES: other parts add their headers below this line.
 #include "ag/export/export.hpp"
+#include "ag/passage_graph.hpp"
 #include "ag/render/figure.hpp"
 #include "ag/report/report.hpp"
 
@@ -197,6 +198,22 @@ void runCommand(const RunOptions &opt) {
     st.doc = areaGraphJson(st.result, st.score ? &*st.score : nullptr);
 
     // HOOK(plan): passage graph
+    // The `voronoi` Passage Graph (step 6) for the passage-graph layer and the passage_graph.* exports.
+    const PlanGrid planGrid = buildPlanGrid(st.result.clean.grid, st.result.areaGraph.labels,
+                                            static_cast<int32_t>(st.result.areaGraph.areas.size()),
+                                            st.params.plan.robotRadiusM);
+    const PassageGraph passageGraph =
+        buildPassageGraph(PlannerKind::kVoronoi, planGrid, st.result.areaGraph, st.result.voronoi.graph,
+                          st.params.plan.shorten ? st.params.plan.minClearanceM / grid.meta.resolutionM : -1.0);
+    render::PlanOverlay planOverlay;
+    for (const PassageNode &n : passageGraph.nodes) {
+        if (n.cell >= 0) {
+            planOverlay.passageVertices.push_back(n.p);
+        }
+    }
+    for (const PassageEdge &e : passageGraph.edges) {
+        planOverlay.passageEdges.push_back({passageGraph.nodes[e.a].p, passageGraph.nodes[e.b].p});
+    }
 
     // The core outputs; each file is written to a temporary name and renamed (fs_util.hpp).
     st.writeFile("labels.png", encodeLabelPng(labels, grid.meta.width, grid.meta.height));
@@ -208,7 +225,7 @@ void runCommand(const RunOptions &opt) {
                                                                    opt.figScale, opt.figDpi, opt.figCrop);
         st.written.push_back(render::writeOverview(st.result, fo, st.outDir));
         size_t layerPngs = 0;
-        for (const std::string &name : render::writeFigures(st.result, render::PlanOverlay{}, fo, st.outDir)) {
+        for (const std::string &name : render::writeFigures(st.result, planOverlay, fo, st.outDir)) {
             if (name.rfind("layers/", 0) == 0) {
                 ++layerPngs;
             } else {
@@ -224,6 +241,7 @@ void runCommand(const RunOptions &opt) {
     {
         ExportOptions ex;
         ex.formats = parseExportFormats(opt.exportList);
+        ex.passageGraph = &passageGraph;
         if (!opt.osmOrigin.empty()) {
             ex.osm = parseOsmOrigin(opt.osmOrigin);
         }

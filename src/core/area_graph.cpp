@@ -23,24 +23,7 @@ namespace ag {
 
 namespace {
 
-struct UnionFind {
-    std::vector<int32_t> parent;
-    explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    int32_t find(int32_t x) {
-        while (parent[x] != x) {
-            parent[x] = parent[parent[x]];
-            x = parent[x];
-        }
-        return x;
-    }
-    void unite(int32_t a, int32_t b) {
-        a = find(a);
-        b = find(b);
-        if (a != b) {
-            parent[std::max(a, b)] = std::min(a, b);
-        }
-    }
-};
+using mesh::UnionFind;
 
 /// A Delaunay edge can be crossed when it is not a wall (its sites are not neighbouring pixels) and its
 /// midpoint, where the dual Voronoi edge crosses it for Gabriel edges, lies in free space.
@@ -93,26 +76,15 @@ void floodFaces(const DelaunayMesh &m, const std::vector<std::array<char, 3>> &p
 std::vector<int32_t> rasterize(const DelaunayMesh &m, const OccupancyGrid &g, const std::vector<int32_t> &label) {
     const int w = g.meta.width;
     const int h = g.meta.height;
-    cv::Mat img(h, w, CV_32S, cv::Scalar(-1));
-    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
-        if (label[fi] < 0) {
-            continue;
-        }
-        cv::Point pts[3];
-        for (int k = 0; k < 3; ++k) {
-            const Point2 s = m.sites[m.faces[fi].v[k]];
-            pts[k] = cv::Point(static_cast<int>(std::lround(s.x - 0.5)), static_cast<int>(std::lround(s.y - 0.5)));
-        }
-        cv::fillConvexPoly(img, pts, 3, cv::Scalar(label[fi]), cv::LINE_4);
-    }
+    const std::vector<int32_t> painted = mesh::rasterizeFaces(m, label, w, h);
     std::vector<int32_t> out(static_cast<size_t>(w) * h, -1);
     std::vector<int32_t> queue;
     for (int r = 0; r < h; ++r) {
-        const auto *row = img.ptr<int32_t>(r);
         for (int c = 0; c < w; ++c) {
-            if (g.at(c, r) == Cell::kFree && row[c] >= 0) {
-                out[static_cast<size_t>(r) * w + c] = row[c];
-                queue.push_back(r * w + c);
+            const size_t i = static_cast<size_t>(r) * w + c;
+            if (g.at(c, r) == Cell::kFree && painted[i] >= 0) {
+                out[i] = painted[i];
+                queue.push_back(static_cast<int32_t>(i));
             }
         }
     }
@@ -238,6 +210,27 @@ void contoursOf(const std::vector<int32_t> &labels, int w, int h, std::vector<Ar
 }
 
 } // namespace
+
+std::vector<int32_t> mesh::rasterizeFaces(const DelaunayMesh &m, const std::vector<int32_t> &faceLabel, int width,
+                                          int height) {
+    std::vector<int32_t> out(static_cast<size_t>(width) * height, -1);
+    if (width == 0 || height == 0) {
+        return out;
+    }
+    cv::Mat img(height, width, CV_32S, out.data()); // paints straight into `out`
+    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+        if (faceLabel[fi] < 0) {
+            continue;
+        }
+        cv::Point pts[3];
+        for (int k = 0; k < 3; ++k) {
+            const Point2 s = m.sites[m.faces[fi].v[k]];
+            pts[k] = cv::Point(static_cast<int>(std::lround(s.x - 0.5)), static_cast<int>(std::lround(s.y - 0.5)));
+        }
+        cv::fillConvexPoly(img, pts, 3, cv::Scalar(faceLabel[fi]), cv::LINE_4);
+    }
+    return out;
+}
 
 AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const RoomSet &rooms, const AreaParams &p) {
     AreaGraph ag;

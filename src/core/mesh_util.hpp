@@ -2,10 +2,37 @@
 // Private helpers over the plain DelaunayMesh shared by the Voronoi, room and area stages.
 #include "ag/voronoi.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <numeric>
 
 namespace ag::mesh {
+
+/// Union-find over dense ids; the smaller id becomes the root, so results do not depend on merge order.
+struct UnionFind {
+    std::vector<int32_t> parent;
+    explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    int32_t find(int32_t x) {
+        while (parent[x] != x) {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        return x;
+    }
+    void unite(int32_t a, int32_t b) {
+        a = find(a);
+        b = find(b);
+        if (a != b) {
+            parent[std::max(a, b)] = std::min(a, b);
+        }
+    }
+};
+
+/// Paints every face with a label >= 0 into a width x height int32 raster (-1 elsewhere), row-major.
+/// Sites sit on cell centres, so a triangle covers exactly the cells whose centres it contains.
+std::vector<int32_t> rasterizeFaces(const DelaunayMesh &m, const std::vector<int32_t> &faceLabel, int width,
+                                    int height);
 
 /// Index (0..2) of neighbour `g` in face `f`'s neighbour list, or -1.
 inline int slotOf(const DelaunayMesh::Face &f, int32_t g) {

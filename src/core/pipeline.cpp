@@ -1,8 +1,6 @@
 // The Area Graph pipeline (Hou, Yuan, Schwertfeger: Area Graph, ICAR 2019), steps 1-5.
 #include "ag/pipeline.hpp"
 
-#include <sstream>
-
 namespace ag {
 
 PipelineResult runPipeline(const OccupancyGrid &grid, const Params &params, BuildContext &ctx) {
@@ -33,10 +31,6 @@ PipelineResult runPipeline(const OccupancyGrid &grid, const Params &params, Buil
         ctx.info("warning: no Voronoi edges with enough clearance (all free, all occupied or tiny map): empty "
                  "Topology Graph");
     }
-    std::ostringstream os;
-    os << "alpha: R = " << res.rooms.radiusPx * grid.meta.resolutionM << " m (" << res.rooms.radiusPx << " px, "
-       << res.rooms.alphaSource << "): " << res.rooms.alphaReason;
-    ctx.info(os.str());
     res.timings = ctx.timings;
     return res;
 }

@@ -16,17 +16,7 @@ namespace ag {
 
 namespace {
 
-struct UnionFind {
-    std::vector<int32_t> parent;
-    explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    int32_t find(int32_t x) {
-        while (parent[x] != x) {
-            parent[x] = parent[parent[x]];
-            x = parent[x];
-        }
-        return x;
-    }
-};
+using mesh::UnionFind;
 
 struct MeshEdge {
     int32_t f = -1;
@@ -235,11 +225,7 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     UnionFind uf(m.faces.size());
     for (const MeshEdge &e : edges) {
         if (e.clearance > R && m.faces[e.f].radiusPx > R && m.faces[e.g].radiusPx > R) {
-            const int32_t a = uf.find(e.f);
-            const int32_t b = uf.find(e.g);
-            if (a != b) {
-                uf.parent[std::max(a, b)] = std::min(a, b);
-            }
+            uf.unite(e.f, e.g);
         }
     }
     std::vector<double> compArea(m.faces.size(), 0.0);
@@ -277,18 +263,7 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     // Transfer to the full map's faces: a face belongs to the room its Voronoi vertex lies in.
     const int w = meta.width;
     const int h = meta.height;
-    cv::Mat img(h, w, CV_32S, cv::Scalar(-1));
-    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
-        if (faceRoom[fi] < 0) {
-            continue;
-        }
-        cv::Point pts[3];
-        for (int k = 0; k < 3; ++k) {
-            const Point2 s = m.sites[m.faces[fi].v[k]];
-            pts[k] = cv::Point(static_cast<int>(std::lround(s.x - 0.5)), static_cast<int>(std::lround(s.y - 0.5)));
-        }
-        cv::fillConvexPoly(img, pts, 3, cv::Scalar(faceRoom[fi]), cv::LINE_4);
-    }
+    const std::vector<int32_t> img = mesh::rasterizeFaces(m, faceRoom, w, h);
     const DelaunayMesh &full = vor.mesh;
     rs.faceRoom.assign(full.faces.size(), -1);
     for (size_t fi = 0; fi < full.faces.size(); ++fi) {
@@ -296,7 +271,7 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
         const int c = static_cast<int>(std::floor(f.circumcenter.x));
         const int r = static_cast<int>(std::floor(f.circumcenter.y));
         if (f.inFree && c >= 0 && r >= 0 && c < w && r < h) {
-            rs.faceRoom[fi] = img.at<int32_t>(r, c);
+            rs.faceRoom[fi] = img[static_cast<size_t>(r) * w + c];
         }
     }
     return rs;

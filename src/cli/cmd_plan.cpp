@@ -9,6 +9,7 @@
 #include "ag/plan.hpp"
 #include "ag/render/figure.hpp"
 #include "ag/render/style.hpp"
+#include "cli_util.hpp"
 #include "commands.hpp"
 
 #include <algorithm>
@@ -55,16 +56,6 @@ struct BenchOptions {
     unsigned seed = 1;
 };
 
-std::string fmt(double v, int decimals) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    return buf;
-}
-
-void logLine(const std::string &msg) {
-    std::cerr << "areagraph: " << msg << '\n';
-}
-
 /// --config, then --robot-radius, then every --set in order, then validate() (the same order as `run`).
 Params effectiveParams(const MapOptions &opt) {
     Params p;
@@ -77,13 +68,7 @@ Params effectiveParams(const MapOptions &opt) {
         }
         setParam(p, "plan.robot_radius_m", fmt(opt.robotRadiusM, 9));
     }
-    for (const std::string &kv : opt.sets) {
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) {
-            throw UsageError("--set '" + kv + "': expected KEY=VALUE, e.g. plan.min_clearance_m=0.2");
-        }
-        setParam(p, kv.substr(0, eq), kv.substr(eq + 1));
-    }
+    applySets(p, opt.sets, "plan.min_clearance_m=0.2");
     validate(p);
     return p;
 }

@@ -19,6 +19,7 @@
 #include "ag/params.hpp"
 #include "ag/pipeline.hpp"
 #include "ag/result_json.hpp"
+#include "cli_util.hpp"
 #include "commands.hpp"
 // HOOK-INCLUDES: other parts add their headers below this line.
 #include "ag/export/export.hpp"
@@ -81,16 +82,6 @@ struct RunState {
     }
 };
 
-std::string fmt(double v, int decimals) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    return buf;
-}
-
-void logLine(const std::string &msg) {
-    std::cerr << "areagraph: " << msg << '\n';
-}
-
 /// --config, then --door-width / --corridor-width, then every --set in order, then validate().
 Params effectiveParams(const RunOptions &opt) {
     Params p;
@@ -103,13 +94,7 @@ Params effectiveParams(const RunOptions &opt) {
     if (opt.corridorGiven) {
         setParam(p, "rooms.corridor_width_m", fmt(opt.corridorWidthM, 9));
     }
-    for (const std::string &kv : opt.sets) {
-        const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) {
-            throw UsageError("--set '" + kv + "': expected KEY=VALUE, e.g. voronoi.clearance_m=0.2");
-        }
-        setParam(p, kv.substr(0, eq), kv.substr(eq + 1));
-    }
+    applySets(p, opt.sets, "voronoi.clearance_m=0.2");
     validate(p);
     return p;
 }
@@ -199,9 +184,9 @@ void runCommand(const RunOptions &opt) {
 
     // HOOK(plan): passage graph
     // The `voronoi` Passage Graph (step 6) for the passage-graph layer and the passage_graph.* exports.
-    const PlanGrid planGrid = buildPlanGrid(st.result.clean.grid, st.result.areaGraph.labels,
-                                            static_cast<int32_t>(st.result.areaGraph.areas.size()),
-                                            st.params.plan.robotRadiusM);
+    const PlanGrid planGrid =
+        buildPlanGrid(st.result.clean.grid, st.result.areaGraph.labels,
+                      static_cast<int32_t>(st.result.areaGraph.areas.size()), st.params.plan.robotRadiusM);
     const PassageGraph passageGraph =
         buildPassageGraph(PlannerKind::kVoronoi, planGrid, st.result.areaGraph, st.result.voronoi.graph,
                           st.params.plan.shorten ? st.params.plan.minClearanceM / grid.meta.resolutionM : -1.0);

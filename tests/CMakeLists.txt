@@ -43,6 +43,8 @@ endforeach()
 ag_add_test(plan_unit_tests unit
   unit/plan_test.cpp
   LIBS ag_plan)
+# The unit tests compare the planners' private walks (src/plan/plan_internal.hpp) with references.
+target_include_directories(plan_unit_tests PRIVATE ${AG_SOURCE_DIR}/src)
 ag_add_test(plan_e2e_tests e2e
   e2e/plan_e2e_test.cpp
   LIBS ag_plan)

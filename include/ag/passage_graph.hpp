@@ -32,6 +32,8 @@ struct PlanGrid {
     std::vector<uint8_t> traversable; ///< 1 = free and farther than the robot radius from every non-free cell
     std::vector<float> clearancePx;   ///< distance from the cell centre to the nearest non-free cell centre [px]
     std::vector<int32_t> labels;      ///< area id on traversable cells, -1 elsewhere
+    std::vector<uint8_t> labelRunPx;  ///< distance [px] to the nearest cell on a border between two `labels`
+                                      ///< values (capped at 255): a walk may skip that far minus a margin
     std::vector<int32_t> component;   ///< connected component of traversable cells (moves without corner
                                       ///< cutting, i.e. 4-connectivity), -1 on blocked cells
     int32_t components = 0;
@@ -66,10 +68,12 @@ struct PassageNode {
 struct PassageEdge {
     int32_t a = -1; ///< node ids
     int32_t b = -1;
-    int32_t area = -1;         ///< the area it runs through
-    double lengthM = 0.0;      ///< path length [m]
-    bool straight = false;     ///< voronoi: the straight segment a-b (path empty), see buildPassageGraph
-    std::vector<int32_t> path; ///< from a to b: cell indices (astar) or Topology point indices (voronoi)
+    int32_t area = -1;            ///< the area it runs through
+    double lengthM = 0.0;         ///< path length [m]
+    bool straight = false;        ///< voronoi: the straight segment a-b (path empty), see buildPassageGraph
+    std::vector<int32_t> path;    ///< from a to b: cell indices (astar) or Topology point indices (voronoi)
+    std::vector<Point2> shortcut; ///< voronoi built for shortened paths (straightClearancePx >= 0), not straight:
+                                  ///< the Topology path from a to b after shortening [px]; lengthM is its length
     bool operator==(const PassageEdge &) const = default;
 };
 
@@ -113,20 +117,29 @@ struct PassageGraph {
     std::vector<int32_t> adjEdge;        ///< edge ids
     std::vector<int32_t> areaNodeOffset; ///< CSR over areas, size areaCount + 1: nodes of each area
     std::vector<int32_t> areaNodes;
-    TopoPointGraph topo;                       ///< voronoi only
-    std::vector<std::vector<Point2>> portPath; ///< voronoi: per node and side (index 2 * node + side), the path
-                                               ///< from the node to its port point [px]
-    std::vector<double> portLengthPx;
+    TopoPointGraph topo;                        ///< voronoi only
+    std::vector<std::vector<Point2>> portPath;  ///< voronoi: per node and side (index 2 * node + side), the path
+                                                ///< from the node to its port point [px]
+    std::vector<double> portLengthPx;           ///< voronoi: lengths of portPath [px]
     std::vector<std::vector<float>> topoFields; ///< voronoi: per node and side, distance from its port to every
                                                 ///< Topology point inside the area [px] (+inf: not reachable);
                                                 ///< empty when too large
-    std::vector<DistanceField> fields;          ///< astar: per node and side (2 * node + side); empty when the map
-                                       ///< is too large for them (queries then search the area)          ///< voronoi:
-                                       ///< lengths of portPath [px]
-    std::vector<int32_t> zone; ///< per cell (astar) or per Topology point (voronoi): the node whose
-                               ///< port zone (the few cells/points around where paths cross the
-                               ///< passage, on both sides) contains it, -1 = none. Searches inside
-                               ///< an area may also use the zones of that area's passages.
+    /// voronoi built for shortened paths: per node and side, a shortest-path tree over the Topology points of
+    /// the area towards the node whose links are shortcuts in sight (each point links to the farthest ancestor
+    /// on the Topology tree it sees, as in Theta*): sightNext[slot][p] is the next point, kSightNode (the node
+    /// itself, in sight), kSightPort (the port: follow portPath) or kSightNone (not reachable).
+    std::vector<std::vector<int32_t>> sightNext;
+    std::vector<std::vector<float>> sightLength; ///< length of the path from each point along sightNext [px]
+    static constexpr int32_t kSightNone = -1;
+    static constexpr int32_t kSightNode = -2;
+    static constexpr int32_t kSightPort = -3;
+    std::vector<DistanceField> fields; ///< astar: per node and side (2 * node + side); empty when the map is too
+                                       ///< large for them (queries then search the area)
+    std::vector<int32_t> zone;         ///< per cell (astar) or per Topology point (voronoi): the node whose
+                                       ///< port zone (the few cells/points around where paths cross the
+                                       ///< passage, on both sides) contains it, -1 = none. Searches inside
+                                       ///< an area may also use the zones of that area's passages.
+    double shortenedPx = -1.0; ///< voronoi: the straightClearancePx it was built with (< 0: edges not shortened)
     int32_t missingPairs = 0;  ///< passage pairs of one area not joined inside that area
     double buildMs = 0.0;      ///< wall time of buildPassageGraph [ms]
 };
@@ -136,7 +149,8 @@ struct PassageGraph {
 /// @param[in] straightClearancePx kVoronoi: passages of one area that see each other with at least this
 ///            clearance [px] are joined by the straight segment (what shortening makes of the Topology path);
 ///            < 0 = always follow the Topology Graph. Pass PlanParams::minClearanceM in pixels when paths are
-///            shortened.
+///            shortened: then every other edge is shortened once here (PassageEdge::shortcut), so a query only
+///            has to join the pieces.
 /// @throws InternalError for kGrid.
 PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const AreaGraph &areaGraph,
                                const TopologyGraph &topo, double straightClearancePx = -1.0);

@@ -47,6 +47,7 @@ struct PlanWorkspace {
     };
     std::vector<HeapItem> heap;
     std::vector<int32_t> scratch;
+    std::vector<int32_t> stack;
 };
 
 /// The cell of a pixel-frame point, checked for a query. @throws QueryError (naming `what`, e.g. "start") if the

@@ -47,13 +47,15 @@ TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell,
     for (int k = 0; k < nb; ++k) {
         const int32_t i = best[k].second;
         if (segmentTraversable(g, c, t.points[i])) {
-            link.point = i;
-            link.path = {c, t.points[i]};
-            link.lengthPx = std::sqrt(best[k].first);
-            return link;
+            if (link.point < 0) {
+                link.point = i;
+                link.path = {c, t.points[i]};
+                link.lengthPx = std::sqrt(best[k].first);
+            }
+            link.inSight.push_back(i);
         }
     }
-    if (nb == 0) {
+    if (link.point >= 0 || nb == 0) {
         return link;
     }
     // No point in sight: walk the grid inside the area to the nearest cell that holds a point of the area.
@@ -442,7 +444,29 @@ void buildAStarEdges(PassageGraph &pg, const PlanGrid &g) {
     }
 }
 
+/// True if the chord pl[i]-pl[j] is at most maxChordPx long, stays within kSimplifyPx of every point between them
+/// and on traversable cells.
+bool chordFits(const PlanGrid &g, const std::vector<Point2> &pl, size_t i, size_t j, double maxChordPx) {
+    constexpr double kSimplifyPx = 0.5;
+    const Point2 a = pl[i];
+    const Point2 b = pl[j];
+    const double dx = b.x - a.x;
+    const double dy = b.y - a.y;
+    const double len = std::sqrt(dx * dx + dy * dy);
+    if (len > maxChordPx) {
+        return false;
+    }
+    for (size_t k = i + 1; k < j; ++k) {
+        const double off = len > 0.0 ? std::abs((pl[k].x - a.x) * dy - (pl[k].y - a.y) * dx) / len : dist(pl[k], a);
+        if (off > kSimplifyPx) {
+            return false;
+        }
+    }
+    return segmentTraversable(g, a, b);
+}
+
 TopoPointGraph buildPointGraph(const PlanGrid &g, const TopologyGraph &topo) {
+    constexpr double kMaxChordM = 0.5;
     TopoPointGraph t;
     for (const TopoVertex &v : topo.vertices) {
         t.points.push_back(v.p);
@@ -453,13 +477,23 @@ TopoPointGraph buildPointGraph(const PlanGrid &g, const TopologyGraph &topo) {
             e.b >= static_cast<int32_t>(topo.vertices.size())) {
             continue;
         }
+        // The polyline simplified: a point is kept only where the chord from the last kept point to the next one
+        // would stray more than kSimplifyPx from the points in between, leave traversable space or grow longer
+        // than kMaxChordM (query ends join the graph at its points, so they must not be far apart). Fewer points
+        // make every search on this graph and every shortening of a path along it cheaper.
         int32_t prev = e.a;
-        const size_t n = e.polyline.size();
+        const std::vector<Point2> &pl = e.polyline;
+        const size_t n = pl.size();
+        size_t anchor = 0;
         for (size_t k = 1; k + 1 < n; ++k) {
+            if (chordFits(g, pl, anchor, k + 1, kMaxChordM / g.meta.resolutionM)) {
+                continue;
+            }
             const auto id = static_cast<int32_t>(t.points.size());
-            t.points.push_back(e.polyline[k]);
+            t.points.push_back(pl[k]);
             links.push_back({prev, id, 0.0f});
             prev = id;
+            anchor = k;
         }
         links.push_back({prev, e.b, 0.0f});
     }
@@ -523,6 +557,75 @@ TopoPointGraph buildPointGraph(const PlanGrid &g, const TopologyGraph &topo) {
     return t;
 }
 
+/// The sight tree of one node side (see PassageGraph::sightNext) from the search tree in ws (just run from the
+/// port over the area's points, values in topoFields[slot]): points in order of distance, each linked to its
+/// parent's next point if it sees it under the shortcut test, else to its parent. One segment test per point.
+void buildSightTree(PassageGraph &pg, const PlanGrid &g, const PlanWorkspace &ws, size_t slot, float thr) {
+    const TopoPointGraph &t = pg.topo;
+    const std::vector<float> &f = pg.topoFields[slot];
+    const size_t np = t.points.size();
+    const PassageNode &node = pg.nodes[slot / 2];
+    std::vector<int32_t> &next = pg.sightNext[slot];
+    std::vector<float> &len = pg.sightLength[slot];
+    next.assign(np, PassageGraph::kSightNone);
+    len.assign(np, kInf);
+    // Tree order (every parent before its children): breadth first from the root over child lists.
+    std::vector<int32_t> childOffset(np + 1, 0);
+    std::vector<int32_t> order;
+    for (size_t k = 0; k < np; ++k) {
+        if (f[k] < kInf && ws.pparent[k] >= 0) {
+            ++childOffset[static_cast<size_t>(ws.pparent[k]) + 1];
+        } else if (f[k] < kInf) {
+            order.push_back(static_cast<int32_t>(k));
+        }
+    }
+    for (size_t k = 0; k < np; ++k) {
+        childOffset[k + 1] += childOffset[k];
+    }
+    std::vector<int32_t> children(static_cast<size_t>(childOffset.back()));
+    std::vector<int32_t> fill(childOffset.begin(), childOffset.end() - 1);
+    for (size_t k = 0; k < np; ++k) {
+        if (f[k] < kInf && ws.pparent[k] >= 0) {
+            children[static_cast<size_t>(fill[ws.pparent[k]]++)] = static_cast<int32_t>(k);
+        }
+    }
+    for (size_t head = 0; head < order.size(); ++head) {
+        const int32_t v = order[head];
+        for (int32_t k = childOffset[v]; k < childOffset[v + 1]; ++k) {
+            order.push_back(children[static_cast<size_t>(k)]);
+        }
+    }
+    const std::vector<Point2> &portPath = pg.portPath[slot];
+    auto clearOf = [&](Point2 q) {
+        const int32_t c = cellOf(g, q);
+        return c >= 0 ? g.clearancePx[c] : 0.0f;
+    };
+    auto sees = [&](Point2 a, Point2 b) {
+        const float ca = clearOf(a);
+        const float cb = clearOf(b);
+        return segmentOk(g, a, b, ca, cb, thr, EndRamp{a, b, ca, cb});
+    };
+    auto posOf = [&](int32_t id) { return id == PassageGraph::kSightNode ? node.p : t.points[id]; };
+    for (const int32_t p : order) {
+        const int32_t parent = ws.pparent[p];
+        const Point2 pp = t.points[p];
+        if (parent < 0) { // the port
+            const bool straight = portPath.size() <= 2 || sees(pp, node.p);
+            next[p] = straight ? PassageGraph::kSightNode : PassageGraph::kSightPort;
+            len[p] = static_cast<float>(straight ? dist(pp, node.p) : pg.portLengthPx[slot]);
+            continue;
+        }
+        const int32_t up = next[parent];
+        if (up == PassageGraph::kSightNone) {
+            continue;
+        }
+        const bool canSkip = up != PassageGraph::kSightPort && sees(pp, posOf(up));
+        const int32_t to = canSkip ? up : parent;
+        next[p] = to;
+        len[p] = fastDist(pp, posOf(to)) + (to == PassageGraph::kSightNode ? 0.0f : len[to]);
+    }
+}
+
 void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClearancePx) {
     const TopoPointGraph &t = pg.topo;
     PlanWorkspace ws;
@@ -537,7 +640,18 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     const bool withFields = 2 * pg.nodes.size() * np <= (size_t{32} << 20);
     if (withFields) {
         pg.topoFields.assign(2 * pg.nodes.size(), {});
+        if (straightClearancePx >= 0.0) {
+            pg.sightNext.assign(2 * pg.nodes.size(), {});
+            pg.sightLength.assign(2 * pg.nodes.size(), {});
+        }
     }
+    struct Pair {
+        int32_t a;
+        int32_t b;
+        int32_t area;
+    };
+    std::vector<Pair> gridPairs;
+    std::vector<PassageEdge> gridEdges;
     for (int32_t area = 0; area < g.areaCount; ++area) {
         const int32_t *nb = pg.areaNodes.data() + pg.areaNodeOffset[area];
         const int32_t cnt = pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area];
@@ -554,7 +668,9 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
                 }
             }
             if (s < 0 || (goals == 0 && !withFields)) {
-                pg.missingPairs += s < 0 ? cnt - 1 - i : 0;
+                for (int32_t j = i + 1; s < 0 && j < cnt; ++j) {
+                    gridPairs.push_back({nb[i], nb[j], area});
+                }
                 continue;
             }
             csrSearch(
@@ -563,18 +679,22 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
                 [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.ptarget[u] == ts; },
                 withFields ? std::numeric_limits<int>::max() : goals);
             if (withFields) {
-                std::vector<float> &f = pg.topoFields[2 * static_cast<size_t>(nb[i]) + sideOf(pg.nodes[nb[i]], area)];
+                const size_t slot = 2 * static_cast<size_t>(nb[i]) + sideOf(pg.nodes[nb[i]], area);
+                std::vector<float> &f = pg.topoFields[slot];
                 f.assign(np, kInf);
                 for (size_t k = 0; k < np; ++k) {
                     if (ws.pseen[k] == ws.pstamp && ws.pclosed[k] == ws.pstamp) {
                         f[k] = ws.pg[k];
                     }
                 }
+                if (straightClearancePx >= 0.0) {
+                    buildSightTree(pg, g, ws, slot, static_cast<float>(straightClearancePx));
+                }
             }
             for (int32_t j = i + 1; j < cnt; ++j) {
                 const int32_t tp = portOf(nb[j], area);
                 if (tp < 0 || ws.pseen[tp] != ws.pstamp || ws.pclosed[tp] != ws.pstamp) {
-                    ++pg.missingPairs;
+                    gridPairs.push_back({nb[i], nb[j], area});
                     continue;
                 }
                 PassageEdge e;
@@ -588,12 +708,13 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
         }
     }
     // Passages in sight of each other (with the clearance shortened paths keep) get the straight segment
-    // instead, so edge costs match what shortening would make of the Topology path.
-    if (straightClearancePx < 0.0) {
-        return;
-    }
+    // instead, and every other edge its Topology path shortened once here, so edge costs are the lengths queries
+    // return and a query does not shorten the same corridor again.
     const auto thr = static_cast<float>(straightClearancePx);
     for (PassageEdge &e : pg.edges) {
+        if (straightClearancePx < 0.0) {
+            break;
+        }
         const Point2 a = pg.nodes[e.a].p;
         const Point2 b = pg.nodes[e.b].p;
         const float ca = g.clearancePx[pg.nodes[e.a].cell];
@@ -602,7 +723,44 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
             e.straight = true;
             e.path.clear();
             e.lengthM = dist(a, b) * res;
+        } else {
+            e.shortcut = shortenPath(g, edgePoints(pg, e), straightClearancePx);
+            e.lengthM = polylineLengthPx(e.shortcut) * res;
         }
+    }
+    // Pairs the Topology Graph does not join inside their area (it was pruned where the area is narrower than
+    // twice the Voronoi clearance) get a grid path inside the area instead, so the graph has the connections the
+    // grid has. Only the pairs that need it pay for a grid search.
+    for (const auto &[na, nb2, area] : gridPairs) {
+        const int32_t s = pg.nodes[na].cell;
+        const int32_t t2 = pg.nodes[nb2].cell;
+        const int w = g.meta.width;
+        const int32_t hit = gridSearch(
+            g, ws, &s, nullptr, 1, [&](int32_t u) { return u == t2 || g.labels[u] == area; },
+            [&](int32_t u) { return octile(u, t2, w); }, [&](int32_t u) { return u == t2; }, 1);
+        if (hit != t2) {
+            ++pg.missingPairs;
+            continue;
+        }
+        std::vector<int32_t> cells;
+        traceCells(ws, t2, cells);
+        PassageEdge e;
+        e.a = na;
+        e.b = nb2;
+        e.area = area;
+        for (const int32_t c : cells) {
+            e.shortcut.push_back(cellCentre(g, c));
+        }
+        e.shortcut.front() = pg.nodes[na].p;
+        e.shortcut.back() = pg.nodes[nb2].p;
+        if (straightClearancePx >= 0.0) {
+            e.shortcut = shortenPath(g, e.shortcut, straightClearancePx);
+        }
+        e.lengthM = polylineLengthPx(e.shortcut) * res;
+        gridEdges.push_back(std::move(e));
+    }
+    for (PassageEdge &e : gridEdges) {
+        pg.edges.push_back(std::move(e));
     }
 }
 
@@ -668,6 +826,7 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
         buildAStarEdges(pg, grid);
     } else {
         buildVoronoiEdges(pg, grid, straightClearancePx);
+        pg.shortenedPx = straightClearancePx < 0.0 ? -1.0 : straightClearancePx;
     }
     buildAdjacency(pg);
     pg.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -691,6 +850,9 @@ std::vector<Point2> edgePoints(const PassageGraph &g, const PassageEdge &e) {
     };
     if (e.straight) {
         return {g.nodes[e.a].p, g.nodes[e.b].p};
+    }
+    if (!e.shortcut.empty()) {
+        return e.shortcut;
     }
     for (const Point2 &p : g.portPath[2 * static_cast<size_t>(e.a) + sideOf(g.nodes[e.a], e.area)]) {
         add(p);

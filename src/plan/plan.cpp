@@ -152,7 +152,9 @@ std::vector<RouteStep> passageRoute(const PassageGraph &pg, const std::vector<No
         ws.ptarget[t.node] = gt; // "has a cost to the virtual goal"
     }
     const double res = pg.meta.resolutionM;
-    auto heur = [&](int32_t v) { return v == goalNode ? 0.0f : static_cast<float>(dist(pg.nodes[v].p, goalPx) * res); };
+    auto heur = [&](int32_t v) {
+        return v == goalNode ? 0.0f : fastDist(pg.nodes[v].p, goalPx) * static_cast<float>(res);
+    };
     auto &heap = ws.heap;
     heap.clear();
     for (const NodeCost &s : fromStart) {
@@ -230,7 +232,7 @@ std::vector<Point2> topoPath(const PassageGraph &pg, int32_t from, int32_t to, i
     const int32_t hit = csrSearch(
         t.points.size(), t.adjOffset, t.adjTarget, [&](int32_t k) { return t.adjLengthPx[k]; }, ws, &from, nullptr, 1,
         [&](int32_t u) { return u == to || usableInArea(pg, area, t.label[u], pg.zone[u]); },
-        [&](int32_t u) { return static_cast<float>(dist(t.points[u], goal)); }, [&](int32_t u) { return u == to; }, 1);
+        [&](int32_t u) { return fastDist(t.points[u], goal); }, [&](int32_t u) { return u == to; }, 1);
     std::vector<Point2> out;
     if (hit != to) {
         return out;
@@ -241,6 +243,46 @@ std::vector<Point2> topoPath(const PassageGraph &pg, int32_t from, int32_t to, i
     for (const int32_t i : ids) {
         out.push_back(t.points[i]);
     }
+    return out;
+}
+
+/// Topology path inside an area between two query ends, each joining the graph at any point in its sight
+/// (TopoLink::inSight): A* from all of the start's points (cost: the straight join) to the first of the goal's
+/// points settled, with the straight distance to the goal as heuristic, which is also the goal's join cost, so the
+/// first goal point settled ends the shortest such path. @return from `a` to `b`, empty if none.
+std::vector<Point2> topoPathBetween(const PassageGraph &pg, int32_t area, Point2 a, const TopoLink &la, Point2 b,
+                                    const TopoLink &lb, PlanWorkspace &ws) {
+    std::vector<Point2> out;
+    if (la.inSight.empty() || lb.inSight.empty()) {
+        return out;
+    }
+    const TopoPointGraph &t = pg.topo;
+    ensurePointBuffers(ws, t.points.size());
+    const uint32_t ts = nextStamp(ws.ptarget, ws.ptargetStamp);
+    for (const int32_t q : lb.inSight) {
+        ws.ptarget[q] = ts;
+    }
+    std::vector<float> cost;
+    cost.reserve(la.inSight.size());
+    for (const int32_t q : la.inSight) {
+        cost.push_back(fastDist(a, t.points[q]));
+    }
+    const int32_t hit = csrSearch(
+        t.points.size(), t.adjOffset, t.adjTarget, [&](int32_t k) { return t.adjLengthPx[k]; }, ws, la.inSight.data(),
+        cost.data(), static_cast<int>(la.inSight.size()),
+        [&](int32_t u) { return ws.ptarget[u] == ts || usableInArea(pg, area, t.label[u], pg.zone[u]); },
+        [&](int32_t u) { return fastDist(t.points[u], b); }, [&](int32_t u) { return ws.ptarget[u] == ts; }, 1);
+    if (hit < 0) {
+        return out;
+    }
+    std::vector<int32_t> ids;
+    tracePoints(ws, hit, ids);
+    out.reserve(ids.size() + 2);
+    out.push_back(a);
+    for (const int32_t i : ids) {
+        appendPoint(out, t.points[i]);
+    }
+    appendPoint(out, b);
     return out;
 }
 
@@ -386,10 +428,233 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
 /// Detour factor over the straight distance for start/goal legs that are not in sight (see planVoronoi).
 constexpr double kLegDetour = 1.15;
 
+/// Descends a port's Topology field from point `from` to the port (value 0), appending the points passed. Each
+/// step goes to the unvisited neighbour with the lowest value not above the current one; a dead end (coincident
+/// points, where a link is too short to show in float) is backed out of. @return false if the port is not reached.
+bool descendTopoField(const TopoPointGraph &t, const std::vector<float> &f, int32_t from, PlanWorkspace &ws,
+                      std::vector<Point2> &out) {
+    ensurePointBuffers(ws, t.points.size());
+    const uint32_t mark = nextStamp(ws.ptarget, ws.ptargetStamp);
+    std::vector<int32_t> &stack = ws.stack;
+    stack.assign(1, from);
+    ws.ptarget[from] = mark;
+    while (!stack.empty() && f[stack.back()] > 0.0f) {
+        const int32_t v = stack.back();
+        int32_t best = -1;
+        float bestF = kInf;
+        float bestVia = kInf;
+        for (int32_t k = t.adjOffset[v]; k < t.adjOffset[v + 1]; ++k) {
+            const int32_t u = t.adjTarget[k];
+            const float via = f[u] + t.adjLengthPx[k];
+            if (ws.ptarget[u] == mark || f[u] > f[v]) {
+                continue;
+            }
+            if (f[u] < bestF || (f[u] == bestF && via < bestVia)) {
+                bestF = f[u];
+                bestVia = via;
+                best = u;
+            }
+        }
+        if (best < 0) {
+            stack.pop_back();
+            continue;
+        }
+        ws.ptarget[best] = mark;
+        stack.push_back(best);
+    }
+    if (stack.empty()) {
+        return false;
+    }
+    for (const int32_t v : stack) {
+        appendPoint(out, t.points[v]);
+    }
+    return true;
+}
+
+/// Shortening effort for the pieces a query shortens itself (its legs, a same-area Topology path); the graph's
+/// edges got the full effort when it was built.
+constexpr int kQueryPasses = 0;
+constexpr int kQueryCornerRounds = 2;
+constexpr int kJoinCornerRounds = 3; ///< the whole path, once its pieces are joined
+
+/// The voronoi query when its Passage Graph was built for shortened paths (PassageGraph::shortenedPx >= 0): the
+/// edges are already shortened, so the query only shortens its two legs and the joins between pieces.
+/// Start and goal costs to the passages of their areas are lookups (min of the Topology distance and a detour
+/// factor over the straight distance); only the two legs of the chosen route are checked for sight.
+PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, const PlanParams &params,
+                                PlanWorkspace &ws) {
+    PlanResult r;
+    r.planner = PlannerKind::kVoronoi;
+    const int32_t as = g.labels[ep.s1];
+    const int32_t ag = g.labels[ep.g1];
+    const double res = g.meta.resolutionM;
+    const Point2 sc = cellCentre(g, ep.s1);
+    const Point2 gc = cellCentre(g, ep.g1);
+    const float thr = static_cast<float>(params.minClearanceM / res);
+    const EndRamp ends{sc, gc, g.clearancePx[ep.s1], g.clearancePx[ep.g1]};
+    auto clearOf = [&](Point2 q) { return g.clearancePx[cellOf(g, q)]; };
+    auto visible = [&](Point2 a, Point2 b) { return segmentOk(g, a, b, clearOf(a), clearOf(b), thr, ends); };
+    std::vector<Point2> mid;
+    // Where the pieces meet (the area cells of start and goal, the passages of the route) the joined path is
+    // pulled tight once more; inside the pieces that is done already.
+    std::vector<Point2> joins{sc, gc};
+    auto finish = [&](const std::vector<Point2> &pts) {
+        appendCells(r.path, g, ep.prefix);
+        appendPoints(r.path, pts);
+        appendCells(r.path, g, ep.suffix, true);
+        r.path = shortenPathWith(g, r.path, thr, kQueryPasses, kJoinCornerRounds, &joins);
+        r.found = true;
+        return r;
+    };
+    if (as == ag && visible(sc, gc)) {
+        return finish({sc, gc});
+    }
+    const TopoLink ls = linkToTopology(g, pg, ep.s1, as, ws);
+    const TopoLink lg = linkToTopology(g, pg, ep.g1, ag, ws);
+    if (ls.point < 0 || lg.point < 0) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r,
+                            std::string("no Topology Graph point reachable in the ") +
+                                (ls.point < 0 ? "start" : "goal") + " area");
+    }
+    if (as == ag) {
+        std::vector<Point2> direct = topoPathBetween(pg, as, sc, ls, gc, lg, ws);
+        if (direct.empty()) {
+            direct = topoPath(pg, ls.point, lg.point, as, ws);
+            if (!direct.empty()) {
+                appendPoints(mid, ls.path);
+                appendPoints(mid, direct);
+                appendPoints(mid, lg.path, true);
+            }
+        } else {
+            mid = std::move(direct);
+        }
+        if (!mid.empty()) {
+            return finish(shortenPathWith(g, mid, thr, kQueryPasses, kQueryCornerRounds));
+        }
+    }
+    const bool fields = !pg.topoFields.empty();
+    const bool sight = !pg.sightNext.empty();
+    // Where a query end joins a node's sight tree: the point in sight of it with the shortest way on to the node
+    // (straight segment plus sight path). @return the point (-1 if none) and that length [px].
+    auto sightEntry = [&](size_t slot, const TopoLink &link, Point2 end) {
+        std::pair<int32_t, float> best{-1, kInf};
+        for (const int32_t q : link.inSight) {
+            const float l = fastDist(end, pg.topo.points[q]) + pg.sightLength[slot][static_cast<size_t>(q)];
+            if (l < best.second) {
+                best = {q, l};
+            }
+        }
+        if (best.first < 0 && pg.sightLength[slot][static_cast<size_t>(link.point)] < kInf) {
+            best = {link.point,
+                    static_cast<float>(link.lengthPx) + pg.sightLength[slot][static_cast<size_t>(link.point)]};
+        }
+        return best;
+    };
+    auto costs = [&](int32_t area, const TopoLink &link, Point2 end) {
+        std::vector<NodeCost> out;
+        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+            const int32_t n = pg.areaNodes[k];
+            const double euclid = dist(end, pg.nodes[n].p);
+            float c = static_cast<float>(kLegDetour * euclid * res);
+            const size_t slot = 2 * static_cast<size_t>(n) + sideOf(pg.nodes[n], area);
+            if (sight && !pg.sightLength[slot].empty()) {
+                const float along = sightEntry(slot, link, end).second;
+                if (along == kInf) {
+                    continue;
+                }
+                c = static_cast<float>((visible(end, pg.nodes[n].p) ? euclid : along) * res);
+            } else if (fields && !pg.topoFields[slot].empty()) {
+                const float f = pg.topoFields[slot][static_cast<size_t>(link.point)];
+                if (f == kInf) {
+                    continue;
+                }
+                const double topo = f + pg.portLengthPx[slot] + link.lengthPx;
+                c = static_cast<float>((visible(end, pg.nodes[n].p) ? euclid : std::min(topo, kLegDetour * euclid)) *
+                                       res);
+            }
+            out.push_back({n, c});
+        }
+        return out;
+    };
+    // A leg from a query end to a node of its area: straight if in sight, else along the Topology Graph (the
+    // node's field descended, or a search) and shortened. Runs from `end` to the node.
+    auto leg = [&](Point2 end, const TopoLink &link, int32_t node, int32_t area, std::vector<Point2> &out) {
+        out.clear();
+        const PassageNode &n = pg.nodes[node];
+        if (visible(end, n.p)) {
+            out = {end, n.p};
+            return true;
+        }
+        const size_t slot = 2 * static_cast<size_t>(node) + sideOf(n, area);
+        if (sight && !pg.sightNext[slot].empty()) {
+            // Already shortened at build time: join the sight tree where it is best and follow it to the node.
+            const std::vector<int32_t> &next = pg.sightNext[slot];
+            int32_t v = sightEntry(slot, link, end).first;
+            if (v < 0) {
+                return false;
+            }
+            if (v == link.point) {
+                appendPoints(out, link.path);
+            } else {
+                out = {end, pg.topo.points[v]};
+            }
+            for (size_t guard = next.size(); next[v] >= 0 && guard > 0; --guard) {
+                v = next[v];
+                appendPoint(out, pg.topo.points[v]);
+            }
+            if (next[v] == PassageGraph::kSightNode) {
+                appendPoint(out, n.p);
+                return true;
+            }
+            if (next[v] == PassageGraph::kSightPort) {
+                appendPoints(out, pg.portPath[slot], true);
+                return true;
+            }
+            return false;
+        }
+        appendPoints(out, link.path);
+        if (fields && !pg.topoFields[slot].empty()) {
+            if (!descendTopoField(pg.topo, pg.topoFields[slot], link.point, ws, out)) {
+                return false;
+            }
+        } else {
+            const std::vector<Point2> topo = topoPath(pg, link.point, n.port[sideOf(n, area)], area, ws);
+            if (topo.empty()) {
+                return false;
+            }
+            appendPoints(out, topo);
+        }
+        appendPoints(out, pg.portPath[slot], true);
+        out = shortenPathWith(g, out, thr, kQueryPasses, kQueryCornerRounds);
+        return true;
+    };
+    const std::vector<RouteStep> route = passageRoute(pg, costs(as, ls, sc), costs(ag, lg, gc), gc, ws);
+    if (route.empty()) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the voronoi Passage Graph");
+    }
+    std::vector<Point2> legS;
+    std::vector<Point2> legG;
+    if (!leg(sc, ls, route.front().node, as, legS) || !leg(gc, lg, route.back().node, ag, legG)) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: a Topology leg vanished");
+    }
+    appendPoints(mid, legS);
+    appendRoute(mid, pg, route);
+    appendPoints(mid, legG, true);
+    for (const RouteStep &st : route) {
+        joins.push_back(pg.nodes[st.node].p);
+    }
+    joins.insert(joins.end(), legS.begin(), legS.end());
+    joins.insert(joins.end(), legG.begin(), legG.end());
+    return finish(mid);
+}
+
 PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, const PlanParams &params,
                        PlanWorkspace &ws) {
     PlanResult r;
     r.planner = PlannerKind::kVoronoi;
+    if (params.shorten && pg.shortenedPx >= 0.0) {
+        return planVoronoiShortened(g, pg, ep, params, ws);
+    }
     const int32_t as = g.labels[ep.s1];
     const int32_t ag = g.labels[ep.g1];
     const double res = g.meta.resolutionM;
@@ -642,8 +907,22 @@ std::vector<int32_t> areasAlong(const PlanGrid &grid, const std::vector<Point2> 
     if (path.size() == 1) {
         walkSegment(path[0], path[0], visit);
     }
+    // Cells closer than labelRunPx to q cannot carry another label (with 2.5 px for the cell spans), so the walk
+    // jumps over them.
+    const bool skip = grid.labelRunPx.size() == grid.labels.size();
     for (size_t i = 1; i < path.size(); ++i) {
-        walkSegment(path[i - 1], path[i], visit);
+        if (!skip) {
+            walkSegment(path[i - 1], path[i], visit);
+            continue;
+        }
+        walkSegmentSkipping(path[i - 1], path[i], [&](int c, int r) -> double {
+            visit(c, r);
+            if (!m.inside(c, r)) {
+                return 0.0;
+            }
+            const double run = grid.labelRunPx[grid.index(c, r)] - 2.5;
+            return run >= 2.0 ? run : 0.0;
+        });
     }
     return out;
 }
@@ -651,7 +930,9 @@ std::vector<int32_t> areasAlong(const PlanGrid &grid, const std::vector<Point2> 
 double polylineLengthPx(const std::vector<Point2> &path) {
     double len = 0.0;
     for (size_t i = 1; i < path.size(); ++i) {
-        len += dist(path[i - 1], path[i]);
+        const double dx = path[i].x - path[i - 1].x;
+        const double dy = path[i].y - path[i - 1].y;
+        len += std::sqrt(dx * dx + dy * dy);
     }
     return len;
 }
@@ -665,8 +946,9 @@ namespace {
 /// of the way towards u and w, for the largest t in {1/2, 1/4, 1/8} whose connecting segment passes the
 /// shortcut test (or dropped if u-w itself passes). Repeated, this tightens the path around the obstacles it
 /// wraps, which string pulling over the original vertices cannot do.
+/// With `only` set, only its points (and the points cuts put in their place) are tried.
 void cutCorners(const PlanGrid &g, std::vector<Point2> &p, std::vector<float> &segFloor, const EndRamp &ends,
-                int rounds) {
+                int rounds, std::vector<Point2> *only) {
     auto clearanceAt = [&](Point2 q) {
         const int32_t c = cellOf(g, q);
         return c >= 0 ? g.clearancePx[c] : 0.0f;
@@ -684,6 +966,14 @@ void cutCorners(const PlanGrid &g, std::vector<Point2> &p, std::vector<float> &s
             const Point2 v = p[k];
             const Point2 w = p[k + 1];
             const float thr = std::min(uFloor, segFloor[k]);
+            if (only != nullptr && std::find(only->begin(), only->end(), v) == only->end()) {
+                np.push_back(v);
+                nf.push_back(uFloor);
+                u = v;
+                uFloor = segFloor[k];
+                ++k;
+                continue;
+            }
             if (segmentOk(g, u, w, clearanceAt(u), clearanceAt(w), thr, ends)) {
                 // v dropped: the segment u-w replaces u-v and v-w
                 uFloor = thr;
@@ -699,6 +989,10 @@ void cutCorners(const PlanGrid &g, std::vector<Point2> &p, std::vector<float> &s
                     break;
                 }
                 if (segmentOk(g, a, b, clearanceAt(a), clearanceAt(b), thr, ends)) {
+                    if (only != nullptr) {
+                        only->push_back(a);
+                        only->push_back(b);
+                    }
                     np.push_back(a);
                     nf.push_back(uFloor);
                     np.push_back(b);
@@ -784,6 +1078,12 @@ std::vector<Point2> pullString(const PlanGrid &g, const std::vector<Point2> &p, 
 } // namespace
 
 std::vector<Point2> shortenPath(const PlanGrid &grid, const std::vector<Point2> &path, double minClearancePx) {
+    return plan_detail::shortenPathWith(grid, path, minClearancePx, 2, 8);
+}
+
+std::vector<Point2> plan_detail::shortenPathWith(const PlanGrid &grid, const std::vector<Point2> &path,
+                                                 double minClearancePx, int passes, int cornerRounds,
+                                                 std::vector<Point2> *cornersOnly) {
     if (path.size() < 3) {
         return path;
     }
@@ -810,7 +1110,7 @@ std::vector<Point2> shortenPath(const PlanGrid &grid, const std::vector<Point2> 
     std::vector<Point2> dense;
     std::vector<float> denseFloor;
     std::vector<float> nextFloor;
-    for (int pass = 0; pass < 2 && cur.size() > 2; ++pass) {
+    for (int pass = 0; pass < passes && cur.size() > 2; ++pass) {
         dense.assign(1, cur[0]);
         denseFloor.assign(1, segFloor[0]);
         for (size_t k = 1; k < cur.size(); ++k) {
@@ -832,7 +1132,7 @@ std::vector<Point2> shortenPath(const PlanGrid &grid, const std::vector<Point2> 
         cur.swap(next);
         segFloor.swap(nextFloor);
     }
-    cutCorners(grid, cur, segFloor, ends, 8);
+    cutCorners(grid, cur, segFloor, ends, cornerRounds, cornersOnly);
     return cur;
 }
 

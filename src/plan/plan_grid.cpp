@@ -3,6 +3,7 @@
 #include "ag/passage_graph.hpp"
 #include "plan_internal.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -137,6 +138,32 @@ PlanGrid buildPlanGrid(const OccupancyGrid &grid, const std::vector<int32_t> &la
             if (pg.traversable[i] != 0 && labels[i] >= 0 && labels[i] < areaCount) {
                 pg.labels[i] = labels[i];
             }
+        }
+    }
+    // Cells on a border between two label values (area ids or -1), and each cell's distance to the nearest one.
+    std::vector<uint8_t> border(n, 0);
+    auto pair = [&](size_t i, size_t j) {
+        if (pg.labels[i] != pg.labels[j]) {
+            border[i] = 1;
+            border[j] = 1;
+        }
+    };
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            const size_t i = static_cast<size_t>(r) * w + c;
+            if (c + 1 < w) {
+                pair(i, i + 1);
+            }
+            if (r + 1 < h) {
+                pair(i, i + w);
+            }
+        }
+    }
+    {
+        const std::vector<float> d = distanceTransform(border, w, h);
+        pg.labelRunPx.resize(n);
+        for (size_t i = 0; i < n; ++i) {
+            pg.labelRunPx[i] = static_cast<uint8_t>(std::min(255.0f, d[i]));
         }
     }
     // Without corner cutting a diagonal move needs both side cells, so 8-moves connect exactly the 4-components.

@@ -66,6 +66,25 @@ template <class Visit> bool walkSegment(Point2 a, Point2 b, Visit &&visit) {
     return true;
 }
 
+/// Distance from p along the segment p-b at which it first enters cell (c, r) (0 if p is in it): the near end of
+/// the segment's clip against the cell box.
+inline double entryDistance(Point2 p, Point2 b, int c, int r) {
+    const double dx = b.x - p.x;
+    const double dy = b.y - p.y;
+    double t0 = 0.0;
+    auto clip = [&](double p0, double d, double lo, double hi) {
+        if (d == 0.0) {
+            return;
+        }
+        const double ta = (lo - p0) / d;
+        const double tb = (hi - p0) / d;
+        t0 = std::max(t0, std::min(ta, tb));
+    };
+    clip(p.x, dx, c, c + 1.0);
+    clip(p.y, dy, r, r + 1.0);
+    return std::min(1.0, t0) * std::sqrt(dx * dx + dy * dy);
+}
+
 inline Point2 cellCentre(const PlanGrid &g, int32_t idx) {
     const int w = g.meta.width;
     return {idx % w + 0.5, idx / w + 0.5};
@@ -314,33 +333,81 @@ struct EndRamp {
     [[nodiscard]] float at(Point2 q) const { return std::min(cs + 0.5f * fastDist(q, s), cg + 0.5f * fastDist(q, g)); }
 };
 
-/// The shortcut test: every cell the segment a-b passes is traversable and has clearance >= thr, relaxed near
-/// a and b (their own clearance ca / cb plus half the distance) and near the path ends.
-inline bool segmentOk(const PlanGrid &g, Point2 a, Point2 b, float ca, float cb, float thr, const EndRamp &ends) {
-    const MapMeta &m = g.meta;
-    return walkSegment(a, b, [&](int c, int r) {
-        if (!m.inside(c, r)) {
+/// Like walkSegment, but the visitor may skip ahead: visit(c, r) returns < 0 to stop (the walk fails), 0 to go on
+/// cell by cell, or d > 0 to resume the walk d px past the point where the segment entered cell (c, r) (the cells
+/// in between are not visited).
+template <class Visit> bool walkSegmentSkipping(Point2 a, Point2 b, Visit &&visit) {
+    const double len = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));
+    double s0 = 0.0;
+    for (;;) {
+        const double f = len > 0.0 ? s0 / len : 0.0;
+        const Point2 p{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
+        double resume = -1.0;
+        const bool ok = walkSegment(p, b, [&](int c, int r) {
+            const double d = visit(c, r);
+            if (d > 0.0) {
+                resume = s0 + entryDistance(p, b, c, r) + d;
+                return false;
+            }
+            return d == 0.0;
+        });
+        if (ok) {
+            return true;
+        }
+        if (resume < 0.0) {
             return false;
         }
+        if (resume >= len) {
+            return true;
+        }
+        s0 = resume;
+    }
+}
+
+/// The shortcut test: every cell the segment a-b passes is traversable and has clearance >= thr, relaxed near
+/// a and b (their own clearance ca / cb plus half the distance) and near the path ends.
+/// Clearance is a distance field (1-Lipschitz over cell centres), so where a cell has clearance c well above what
+/// any cell needs, the next c - need - 1.5 px of the segment cannot fail and are skipped: the answer is the same
+/// as visiting every cell, at a fraction of the reads in open space.
+inline bool segmentOk(const PlanGrid &g, Point2 a, Point2 b, float ca, float cb, float thr, const EndRamp &ends) {
+    const MapMeta &m = g.meta;
+    if (!m.inside(static_cast<int>(std::floor(a.x)), static_cast<int>(std::floor(a.y))) ||
+        !m.inside(static_cast<int>(std::floor(b.x)), static_cast<int>(std::floor(b.y)))) {
+        return false;
+    }
+    // Least clearance of a traversable cell (see buildPlanGrid), so clearance >= `sure` is enough for any cell.
+    const double radiusPx = g.robotRadiusM > 0.0 ? g.robotRadiusM / m.resolutionM + 0.5 : 1.0;
+    const double sure = std::max(static_cast<double>(thr), radiusPx) + 0.01;
+    constexpr double kCellSpan = 1.5; // > twice the distance from a cell centre to a point of the cell
+    return walkSegmentSkipping(a, b, [&](int c, int r) -> double {
         const int32_t idx = g.index(c, r);
         if (g.traversable[idx] == 0) {
-            return false;
+            return -1.0;
         }
         const float have = g.clearancePx[idx];
         if (have >= thr) {
-            return true;
+            const double spare = have - sure - kCellSpan;
+            return spare >= 2.0 ? spare : 0.0;
         }
         const Point2 cc{c + 0.5, r + 0.5};
         const float need = std::min({thr, ca + 0.5f * fastDist(cc, a), cb + 0.5f * fastDist(cc, b), ends.at(cc)});
-        return have >= need;
+        return have >= need ? 0.0 : -1.0;
     });
 }
+
+/// shortenPath with its effort chosen: `passes` string-pulling passes over the resampled path after the first,
+/// and `cornerRounds` rounds of corner cutting (shortenPath: 2 and 8). With `cornersOnly`, corners are cut only
+/// at those points (the list grows by the points that replace them).
+std::vector<Point2> shortenPathWith(const PlanGrid &grid, const std::vector<Point2> &path, double minClearancePx,
+                                    int passes, int cornerRounds, std::vector<Point2> *cornersOnly = nullptr);
 
 /// Result of joining a cell to the Topology point graph inside its area.
 struct TopoLink {
     int32_t point = -1;
     std::vector<Point2> path; ///< from the cell centre to the point
     double lengthPx = 0.0;
+    std::vector<int32_t> inSight; ///< of the nearest points of the area, those joined by a straight segment
+                                  ///< (nearest first; `point` is the first when there is one)
 };
 
 /// Joins a cell to the Topology Graph inside `area`: a straight segment to one of the nearest points of the area

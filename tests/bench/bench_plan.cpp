@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <benchmark/benchmark.h>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -202,6 +203,40 @@ class RatioReporter : public benchmark::ConsoleReporter {
     std::map<std::string, double> times;
 };
 
+/// Per-pair times, the planners interleaved pair by pair so that they see the same machine load: each pair's
+/// time is the mean of a few grid runs and of many voronoi runs; then the medians over the pairs and their ratio.
+void perPairMedians() {
+    const Prepared &m = map4();
+    ag::PlanWorkspace ws;
+    const ag::PlanParams params;
+    std::vector<double> grid;
+    std::vector<double> vor;
+    std::vector<double> ratio;
+    auto timeMs = [&](PlannerKind k, const ag::PassageGraph *pg, Point2 s, Point2 g, int reps) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < reps; ++i) {
+            benchmark::DoNotOptimize(ag::planPath(k, m.grid, pg, s, g, params, ws));
+        }
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / reps;
+    };
+    for (const auto &[s, g] : m.pairs) {
+        const double tg = timeMs(PlannerKind::kGrid, nullptr, s, g, 3);
+        const double tv = timeMs(PlannerKind::kVoronoi, &m.voronoi, s, g, 300);
+        grid.push_back(tg);
+        vor.push_back(tv);
+        ratio.push_back(tg / tv);
+    }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : (v[(v.size() - 1) / 2] + v[v.size() / 2]) / 2.0;
+    };
+    const double mg = median(grid);
+    const double mv = median(vor);
+    std::printf("per-pair medians over %zu cross-building pairs (4 MP): grid %.3f ms, voronoi %.4f ms, "
+                "ratio of medians %.0fx, median per-pair ratio %.0fx, lowest per-pair ratio %.0fx\n",
+                m.pairs.size(), mg, mv, mg / mv, median(ratio), *std::min_element(ratio.begin(), ratio.end()));
+}
+
 } // namespace
 
 BENCHMARK_CAPTURE(BM_BuildPassageGraph, voronoi_1MP, PlannerKind::kVoronoi)->Unit(benchmark::kMillisecond);
@@ -231,11 +266,12 @@ int main(int argc, char **argv) {
     const double astar = t("BM_Query/astar_4MP");
     const double vor = t("BM_Query/voronoi_4MP");
     if (grid > 0.0 && vor > 0.0) {
-        std::printf("\nratio (same run, cross-building pairs, 4 MP): grid / voronoi = %.0fx", grid / vor);
+        std::printf("\nratio of means (same run, cross-building pairs, 4 MP): grid / voronoi = %.0fx", grid / vor);
         if (astar > 0.0) {
             std::printf(", grid / astar = %.1fx", grid / astar);
         }
         std::printf("\n");
+        perPairMedians();
     }
     benchmark::Shutdown();
     return 0;

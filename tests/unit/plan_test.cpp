@@ -2,6 +2,7 @@
 #include "ag/errors.hpp"
 #include "ag/passage_graph.hpp"
 #include "ag/plan.hpp"
+#include "plan/plan_internal.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -432,6 +433,166 @@ TEST(Plan, ConnectivityParityWithGridOnRandomPairs) {
         }
         EXPECT_GT(found, 100);
     }
+}
+
+/// A 120 x 90 map with random rectangles and discs, labelled in vertical bands (four areas and unlabelled
+/// gaps), for comparing the skipping walks with cell-by-cell references.
+TinyMap randomBlocks(unsigned seed) {
+    std::mt19937 rng(seed);
+    std::vector<std::string> rows(90, std::string(120, '.'));
+    for (int r = 0; r < 90; ++r) {
+        for (int c = 0; c < 120; ++c) {
+            if (r == 0 || c == 0 || r == 89 || c == 119) {
+                rows[r][c] = '#';
+            } else if (c % 30 != 0) {
+                rows[r][c] = static_cast<char>('0' + c / 30);
+            }
+        }
+    }
+    for (int k = 0; k < 25; ++k) {
+        const int cx = static_cast<int>(rng() % 120);
+        const int cy = static_cast<int>(rng() % 90);
+        const int rad = 1 + static_cast<int>(rng() % 7);
+        for (int r = std::max(0, cy - rad); r <= std::min(89, cy + rad); ++r) {
+            for (int c = std::max(0, cx - rad); c <= std::min(119, cx + rad); ++c) {
+                if (k % 2 == 0 || (r - cy) * (r - cy) + (c - cx) * (c - cx) <= rad * rad) {
+                    rows[r][c] = '#';
+                }
+            }
+        }
+    }
+    return fromAscii(rows);
+}
+
+TEST(PlanInternal, SkippingShortcutTestAgreesWithTheCellByCellTest) {
+    for (const unsigned seed : {1u, 2u, 3u}) {
+        const TinyMap m = randomBlocks(seed);
+        const ag::PlanGrid g = ag::buildPlanGrid(m.grid, m.labels, m.areaCount, 0.0);
+        std::mt19937 rng(seed + 100);
+        std::uniform_real_distribution<double> ux(0.0, 119.999);
+        std::uniform_real_distribution<double> uy(0.0, 89.999);
+        int agreeTrue = 0;
+        for (int q = 0; q < 3000; ++q) {
+            const Point2 a{ux(rng), uy(rng)};
+            const Point2 b{ux(rng), uy(rng)};
+            const float thr = static_cast<float>(rng() % 6);
+            auto clearAt = [&](Point2 p) {
+                return g.clearancePx[g.index(static_cast<int>(p.x), static_cast<int>(p.y))];
+            };
+            const float ca = clearAt(a);
+            const float cb = clearAt(b);
+            const ag::plan_detail::EndRamp ends{a, b, ca, cb};
+            // Reference: every cell the segment passes, with the same clearance rule.
+            const bool want = ag::plan_detail::walkSegment(a, b, [&](int c, int r) {
+                if (!g.meta.inside(c, r) || g.traversable[g.index(c, r)] == 0) {
+                    return false;
+                }
+                const float have = g.clearancePx[g.index(c, r)];
+                const Point2 cc{c + 0.5, r + 0.5};
+                const float need = std::min({thr, ca + 0.5f * ag::plan_detail::fastDist(cc, a),
+                                             cb + 0.5f * ag::plan_detail::fastDist(cc, b), ends.at(cc)});
+                return have >= thr || have >= need;
+            });
+            const bool got = ag::plan_detail::segmentOk(g, a, b, ca, cb, thr, ends);
+            ASSERT_EQ(got, want) << "seed " << seed << " segment (" << a.x << ", " << a.y << ") - (" << b.x << ", "
+                                 << b.y << ") thr " << thr;
+            agreeTrue += got ? 1 : 0;
+        }
+        EXPECT_GT(agreeTrue, 100) << "too few free segments to mean anything";
+    }
+}
+
+TEST(PlanGrid, LabelRunIsTheDistanceToTheNearestLabelBorderAndAreasAlongMatchesACellWalk) {
+    const TinyMap m = randomBlocks(7);
+    const ag::PlanGrid g = ag::buildPlanGrid(m.grid, m.labels, m.areaCount, 0.0);
+    const int w = g.meta.width;
+    const int h = g.meta.height;
+    ASSERT_EQ(g.labelRunPx.size(), g.labels.size());
+    std::vector<int32_t> border;
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            const int32_t i = r * w + c;
+            const bool b = (c + 1 < w && g.labels[i] != g.labels[i + 1]) || (c > 0 && g.labels[i] != g.labels[i - 1]) ||
+                           (r + 1 < h && g.labels[i] != g.labels[i + w]) || (r > 0 && g.labels[i] != g.labels[i - w]);
+            if (b) {
+                border.push_back(i);
+            }
+        }
+    }
+    for (int32_t i = 0; i < w * h; i += 7) {
+        double best = 1e9;
+        for (const int32_t b : border) {
+            best = std::min(best, std::hypot(b % w - i % w, b / w - i / w));
+        }
+        ASSERT_NEAR(g.labelRunPx[i], std::min(255.0, std::floor(best)), 1.0) << "cell " << i;
+    }
+    std::mt19937 rng(9);
+    for (int q = 0; q < 500; ++q) {
+        const Point2 a{(rng() % 11900) / 100.0, (rng() % 8900) / 100.0};
+        const Point2 b{(rng() % 11900) / 100.0, (rng() % 8900) / 100.0};
+        std::vector<int32_t> want;
+        ag::plan_detail::walkSegment(a, b, [&](int c, int r) {
+            const int32_t lab = g.labels[g.index(c, r)];
+            if (lab >= 0 && std::find(want.begin(), want.end(), lab) == want.end()) {
+                want.push_back(lab);
+            }
+            return true;
+        });
+        EXPECT_EQ(ag::areasAlong(g, {a, b}), want) << "segment " << q;
+    }
+}
+
+TEST(PassageGraph, GridJoinsPassagesTheTopologyGraphDoesNotReach) {
+    // Room 1 has no Topology Graph at all (as when the Voronoi edges there were pruned); its two passages must
+    // still be joined, by a grid path inside room 1.
+    ThreeRooms t = threeRooms();
+    t.topo.edges.clear();
+    addEdge(t.topo, 0, 1);
+    addEdge(t.topo, 3, 4);
+    addEdge(t.topo, 4, 6);
+    const Planners p = makePlanners(t);
+    ASSERT_EQ(p.voronoi.edges.size(), 1u);
+    const ag::PassageEdge &e = p.voronoi.edges[0];
+    EXPECT_EQ(e.area, 1);
+    EXPECT_EQ(p.voronoi.missingPairs, 0);
+    std::string why;
+    EXPECT_TRUE(collisionFree(p.grid, ag::edgePoints(p.voronoi, e), why)) << why;
+    EXPECT_LT(e.lengthM, ag::dist(p.voronoi.nodes[0].p, p.voronoi.nodes[1].p) * 0.05 * 1.3);
+    ag::PlanWorkspace ws;
+    const ag::PlanResult r = plan(p, PlannerKind::kVoronoi, {10.5, 12.5}, {50.5, 6.5}, ws);
+    ASSERT_TRUE(r.found);
+    EXPECT_FALSE(r.fallback) << r.note;
+    EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
+}
+
+TEST(PassageGraph, SightTreesLeadEveryReachedPointToItsNodeInSight) {
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    const ag::PassageGraph &pg = p.voronoi;
+    ASSERT_EQ(pg.sightNext.size(), 2 * pg.nodes.size());
+    int reached = 0;
+    for (size_t slot = 0; slot < pg.sightNext.size(); ++slot) {
+        const auto &next = pg.sightNext[slot];
+        for (size_t q = 0; q < next.size(); ++q) {
+            if (next[q] == ag::PassageGraph::kSightNone) {
+                continue;
+            }
+            ++reached;
+            std::vector<Point2> chain{pg.topo.points[q]};
+            int32_t v = static_cast<int32_t>(q);
+            for (int guard = 0; next[v] >= 0 && guard < 1000; ++guard) {
+                v = next[v];
+                chain.push_back(pg.topo.points[v]);
+            }
+            ASSERT_EQ(next[v], ag::PassageGraph::kSightNode) << "slot " << slot << " point " << q;
+            chain.push_back(pg.nodes[slot / 2].p);
+            std::string why;
+            EXPECT_TRUE(collisionFree(p.grid, chain, why)) << why;
+            EXPECT_NEAR(pg.sightLength[slot][q], ag::polylineLengthPx(chain), 1e-3);
+            EXPECT_LE(pg.sightLength[slot][q], pg.topoFields[slot][q] + pg.portLengthPx[slot] + 1e-3);
+        }
+    }
+    EXPECT_GT(reached, 10);
 }
 
 TEST(ShortenPath, PullsAroundACornerAndKeepsClearance) {

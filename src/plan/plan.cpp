@@ -471,6 +471,9 @@ bool descendTopoField(const TopoPointGraph &t, const std::vector<float> &f, int3
     return true;
 }
 
+/// A leg's sight path within this factor of the straight distance is taken as it is (no segment test).
+constexpr double kSightSlack = 1.02;
+
 /// Shortening effort for the pieces a query shortens itself (its legs, a same-area Topology path); the graph's
 /// edges got the full effort when it was built.
 constexpr int kQueryPasses = 0;
@@ -562,7 +565,10 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 if (along == kInf) {
                     continue;
                 }
-                c = static_cast<float>((visible(end, pg.nodes[n].p) ? euclid : along) * res);
+                // A sight path about as long as the straight line is as good as it; only a longer one is worth
+                // a segment test.
+                const bool straightBetter = along > kSightSlack * euclid && visible(end, pg.nodes[n].p);
+                c = static_cast<float>((straightBetter ? euclid : along) * res);
             } else if (fields && !pg.topoFields[slot].empty()) {
                 const float f = pg.topoFields[slot][static_cast<size_t>(link.point)];
                 if (f == kInf) {

@@ -53,7 +53,11 @@ struct AreaParams {
                                     ///< areas; smaller ones (door gaps) are split between their rooms [m^2] [>= 0]
     double islandMinAreaM2 =
         0.2; ///< free pockets not reached from the Topology Graph become areas from this size [m^2] [>= 0]
-    bool splitCorridors = false; ///< give every non-room Topology Graph edge its own area (paper behaviour)
+    double openContactRatio = 0.75; ///< areas (not both rooms) touching along at least this share of the narrower
+                                    ///< one's width are one space and merge; 0 = never [0..1]
+    double junctionMaxDisks = 3.0;  ///< alpha-shape rooms up to this many alpha disks large that open to two or
+                                    ///< more neighbours (corridor junctions) merge into them; 0 = never [>= 0]
+    bool splitCorridors = false;    ///< give every non-room Topology Graph edge its own area (paper behaviour)
 };
 
 /// Step 6: Passage Graph and planning.

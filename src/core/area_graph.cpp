@@ -232,6 +232,70 @@ std::vector<int32_t> mesh::rasterizeFaces(const DelaunayMesh &m, const std::vect
     return out;
 }
 
+namespace {
+
+/// Merges areas that are one open space (before small areas are merged), on the label graph of the raster:
+/// `border` counts 4-adjacent cell pairs per label pair, which for a straight contact is about its length [px].
+///  - A corridor junction: a room of the alpha shape at most junctionMaxDisks alpha disks large that opens to two
+///    or more neighbours through contacts at least half as long as it is wide (where doors meet a corridor the
+///    disk just fits, which makes a small "room" that would cut the corridor) joins those neighbours.
+///  - An open contact: two areas, not both rooms, touching along at least openContactRatio times the width of
+///    the narrower one (the criterion that makes a neck door-like when alpha is chosen, see rooms.cpp) are one.
+/// Widths are twice the largest empty circle of an area's Delaunay faces.
+void mergeOpenAreas(const DelaunayMesh &m, const std::vector<int32_t> &label, const std::vector<AreaKind> &kind,
+                    const std::vector<int32_t> &roomOf, const RoomSet &rooms,
+                    const std::map<std::pair<int32_t, int32_t>, long> &border, const AreaParams &p, UnionFind &merge,
+                    std::vector<long> &size) {
+    const auto nLab = static_cast<int32_t>(kind.size());
+    auto join = [&](int32_t from, int32_t into) {
+        const int32_t a = merge.find(from);
+        const int32_t b = merge.find(into);
+        if (a != b) {
+            merge.parent[a] = b;
+            size[b] += size[a];
+        }
+    };
+    std::vector<double> width(static_cast<size_t>(nLab), 0.0);
+    for (size_t fi = 0; fi < m.faces.size(); ++fi) {
+        if (label[fi] >= 0 && m.faces[fi].inFree) {
+            width[label[fi]] = std::max(width[label[fi]], 2.0 * m.faces[fi].radiusPx);
+        }
+    }
+    constexpr double kJunctionContact = 0.5; // contact length / junction width
+    constexpr int kJunctionContacts = 2;
+    const double disk = M_PI * rooms.radiusPx * rooms.radiusPx;
+    for (int32_t l = 0; l < nLab && p.junctionMaxDisks > 0.0; ++l) {
+        if (kind[l] != AreaKind::kRoom || roomOf[l] < 0 || static_cast<double>(size[l]) > p.junctionMaxDisks * disk) {
+            continue;
+        }
+        const double w = 2.0 * rooms.rooms[static_cast<size_t>(roomOf[l])].maxClearancePx;
+        std::vector<int32_t> open;
+        for (const auto &[pr, n] : border) {
+            if ((pr.first == l || pr.second == l) && static_cast<double>(n) >= kJunctionContact * w) {
+                open.push_back(pr.first == l ? pr.second : pr.first);
+            }
+        }
+        if (static_cast<int>(open.size()) >= kJunctionContacts) {
+            for (const int32_t o : open) {
+                join(l, o);
+            }
+        }
+    }
+    for (const auto &[pr, n] : border) {
+        const auto [a, b] = pr;
+        if (p.openContactRatio <= 0.0 || (kind[a] == AreaKind::kRoom && kind[b] == AreaKind::kRoom)) {
+            continue;
+        }
+        if (static_cast<double>(n) >= p.openContactRatio * std::min(width[a], width[b])) {
+            // The merged area stays a room if one of them is.
+            const bool aRoom = kind[static_cast<size_t>(merge.find(a))] == AreaKind::kRoom;
+            aRoom ? join(b, a) : join(a, b);
+        }
+    }
+}
+
+} // namespace
+
 AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const RoomSet &rooms, const AreaParams &p) {
     AreaGraph ag;
     const OccupancyGrid &grid = clean.grid;
@@ -365,7 +429,7 @@ AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const
         cv::Mat cc;
         cv::Mat stats;
         cv::Mat centroids;
-        const int n = cv::connectedComponentsWithStats(pocket, cc, stats, centroids, 4, CV_32S);
+        const int n = cv::connectedComponentsWithStats(pocket, cc, stats, centroids, 8, CV_32S);
         std::vector<int32_t> pocketLabel(static_cast<size_t>(n), -1);
         const double minPocket = p.islandMinAreaM2 * pxPerM * pxPerM;
         for (int k = 1; k < n; ++k) {
@@ -408,6 +472,7 @@ AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const
     }
     UnionFind merge(static_cast<size_t>(nLab));
     std::vector<long> size = cells;
+    mergeOpenAreas(m, label, kind, roomOf, rooms, border, p, merge, size);
     std::vector<int32_t> order(nLab);
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return cells[a] < cells[b]; });

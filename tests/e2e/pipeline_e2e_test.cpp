@@ -110,10 +110,11 @@ TEST(PipelineE2E, BormannBenchmarkQualityWithDefaultParameters) {
     const double furnP = sum[1][1] / n[1];
     std::printf("bormann plain: recall %.3f precision %.3f; furnished: recall %.3f precision %.3f\n", plainR, plainP,
                 furnR, furnP);
-    EXPECT_GE(plainR, 0.97);
-    EXPECT_GE(plainP, 0.94);
-    EXPECT_GE(furnR, 0.92);
-    EXPECT_GE(furnP, 0.94);
+    // Issue 2 targets: per-room recall >= 0.95 and precision >= 0.93 on plain and on furnished maps.
+    EXPECT_GE(plainR, 0.95);
+    EXPECT_GE(plainP, 0.93);
+    EXPECT_GE(furnR, 0.95);
+    EXPECT_GE(furnP, 0.93);
 }
 
 TEST(PipelineE2E, OriginalAuthorsMapsRunSanely) {

@@ -240,7 +240,8 @@ namespace {
 ///    or more neighbours through contacts at least half as long as it is wide (where doors meet a corridor the
 ///    disk just fits, which makes a small "room" that would cut the corridor) joins those neighbours.
 ///  - An open contact: two areas, not both rooms, touching along at least openContactRatio times the width of
-///    the narrower one (the criterion that makes a neck door-like when alpha is chosen, see rooms.cpp) are one.
+///    the narrower one (the criterion that makes a neck door-like when alpha is chosen, see rooms.cpp) are one;
+///    a room and a corridor part only if the part is at most half the room's size (an appendix of the room).
 /// Widths are twice the largest empty circle of an area's Delaunay faces.
 void mergeOpenAreas(const DelaunayMesh &m, const std::vector<int32_t> &label, const std::vector<AreaKind> &kind,
                     const std::vector<int32_t> &roomOf, const RoomSet &rooms,
@@ -262,17 +263,25 @@ void mergeOpenAreas(const DelaunayMesh &m, const std::vector<int32_t> &label, co
         }
     }
     constexpr double kJunctionContact = 0.5; // contact length / junction width
+    constexpr double kAppendix = 0.5;        // corridor part size / room size, for an open contact
     constexpr int kJunctionContacts = 2;
     const double disk = M_PI * rooms.radiusPx * rooms.radiusPx;
+    auto smallRoom = [&](int32_t l) {
+        return kind[l] == AreaKind::kRoom && roomOf[l] >= 0 &&
+               static_cast<double>(size[l]) <= p.junctionMaxDisks * disk;
+    };
     for (int32_t l = 0; l < nLab && p.junctionMaxDisks > 0.0; ++l) {
-        if (kind[l] != AreaKind::kRoom || roomOf[l] < 0 || static_cast<double>(size[l]) > p.junctionMaxDisks * disk) {
+        if (!smallRoom(l)) {
             continue;
         }
+        // Its open contacts lead to corridor parts or other junctions; contacts with rooms are their doors.
         const double w = 2.0 * rooms.rooms[static_cast<size_t>(roomOf[l])].maxClearancePx;
         std::vector<int32_t> open;
         for (const auto &[pr, n] : border) {
-            if ((pr.first == l || pr.second == l) && static_cast<double>(n) >= kJunctionContact * w) {
-                open.push_back(pr.first == l ? pr.second : pr.first);
+            const int32_t o = pr.first == l ? pr.second : pr.first;
+            if ((pr.first == l || pr.second == l) && static_cast<double>(n) >= kJunctionContact * w &&
+                (kind[o] != AreaKind::kRoom || smallRoom(o))) {
+                open.push_back(o);
             }
         }
         if (static_cast<int>(open.size()) >= kJunctionContacts) {
@@ -285,6 +294,15 @@ void mergeOpenAreas(const DelaunayMesh &m, const std::vector<int32_t> &label, co
         const auto [a, b] = pr;
         if (p.openContactRatio <= 0.0 || (kind[a] == AreaKind::kRoom && kind[b] == AreaKind::kRoom)) {
             continue;
+        }
+        // Between a room and a corridor part only when the part is an appendix of the room (at most half its
+        // size); a larger corridor part the room opens onto stays its own area.
+        if (kind[a] == AreaKind::kRoom || kind[b] == AreaKind::kRoom) {
+            const int32_t room = kind[a] == AreaKind::kRoom ? a : b;
+            const int32_t part = room == a ? b : a;
+            if (static_cast<double>(size[merge.find(part)]) > kAppendix * static_cast<double>(size[merge.find(room)])) {
+                continue;
+            }
         }
         if (static_cast<double>(n) >= p.openContactRatio * std::min(width[a], width[b])) {
             // The merged area stays a room if one of them is.

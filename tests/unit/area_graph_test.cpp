@@ -1,6 +1,7 @@
 #include "ag/pipeline.hpp"
 #include "floorplan.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
 
 namespace ag {
@@ -52,6 +53,47 @@ TEST(AreaGraph, CorridorWithThreeRoomsIsAStar) {
         EXPECT_FALSE(a.polygons.empty());
     }
     EXPECT_EQ(hubs, 1);
+}
+
+/// Number of distinct labels on the centre line of the corridor of narrowCorridorWideDoors (y = 3.7 m) between
+/// x0 and x1 [m].
+size_t corridorPieces(const PipelineResult &r, double x0, double x1) {
+    const AreaGraph &ag = r.areaGraph;
+    const double res = ag.meta.resolutionM;
+    const int row = static_cast<int>(3.7 / res);
+    std::vector<int32_t> seen;
+    for (int c = static_cast<int>(x0 / res); c < static_cast<int>(x1 / res); ++c) {
+        const int32_t l = ag.labels[static_cast<size_t>(row) * ag.meta.width + c];
+        if (l >= 0 && std::find(seen.begin(), seen.end(), l) == seen.end()) {
+            seen.push_back(l);
+        }
+    }
+    return seen.size();
+}
+
+TEST(AreaGraph, CorridorJunctionsAtWideDoorsStayPartOfTheCorridor) {
+    const OccupancyGrid g = test::narrowCorridorWideDoors();
+    const PipelineResult r = run(g);
+    // Where the doors meet the corridor the alpha disk just fits: small junction "rooms". They join the corridor
+    // parts on both sides, so the corridor between its first and last door is one area. (Each end, a dead end
+    // beyond the outermost door, stays with the outermost junction.)
+    EXPECT_EQ(corridorPieces(r, 3.3, 12.9), 1u);
+    // Every room keeps its own area: the eight rooms are eight different areas, none of them the corridor's.
+    const AreaGraph &ag = r.areaGraph;
+    const int corridor = ag.labels[static_cast<size_t>(3.7 / 0.05) * ag.meta.width + static_cast<int>(8.0 / 0.05)];
+    std::vector<int32_t> roomLabels;
+    for (const double x : {2.0, 6.0, 10.0, 14.0}) {
+        for (const double y : {1.5, 6.0}) {
+            const int32_t l = ag.labels[static_cast<size_t>(y / 0.05) * ag.meta.width + static_cast<int>(x / 0.05)];
+            EXPECT_NE(l, corridor) << x << ", " << y;
+            EXPECT_EQ(std::find(roomLabels.begin(), roomLabels.end(), l), roomLabels.end()) << x << ", " << y;
+            roomLabels.push_back(l);
+        }
+    }
+    // Without the junction rule the junctions cut the corridor into pieces.
+    Params off;
+    off.areas.junctionMaxDisks = 0.0;
+    EXPECT_GT(corridorPieces(run(g, off), 3.3, 12.9), 1u);
 }
 
 TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {

@@ -57,4 +57,19 @@ inline OccupancyGrid corridorWithRooms() {
     return p.g;
 }
 
+/// A 1.25 m corridor (y 3.1..4.35) between four 3 m deep rooms above and four below, 4 m wide each, with
+/// 1.2 m doors: doors about as wide as the corridor, so where a door meets the corridor the alpha disk just
+/// fits (a junction that is not a room).
+inline OccupancyGrid narrowCorridorWideDoors() {
+    FloorPlan p(16.1, 7.45);
+    p.wall(0, 3.0, 16.1, 3.1).wall(0, 4.35, 16.1, 4.45);
+    for (double x : {4.0, 8.0, 12.0}) {
+        p.wall(x, 0, x + 0.1, 3.0).wall(x, 4.45, x + 0.1, 7.45);
+    }
+    for (double x : {1.4, 5.4, 9.4, 13.4}) {
+        p.open(x, 3.0, x + 1.2, 3.1).open(x + 0.6, 4.35, x + 1.8, 4.45);
+    }
+    return p.g;
+}
+
 } // namespace ag::test

@@ -241,7 +241,8 @@ namespace {
 ///    disk just fits, which makes a small "room" that would cut the corridor) joins those neighbours.
 ///  - An open contact: two areas, not both rooms, touching along at least openContactRatio times the width of
 ///    the narrower one (the criterion that makes a neck door-like when alpha is chosen, see rooms.cpp) are one;
-///    a room and a corridor part only if the part is at most half the room's size (an appendix of the room).
+///    a room and a corridor part only if the part is at most half the room's size (an appendix of the room) or
+///    the room is small enough to be a junction.
 /// Widths are twice the largest empty circle of an area's Delaunay faces.
 void mergeOpenAreas(const DelaunayMesh &m, const std::vector<int32_t> &label, const std::vector<AreaKind> &kind,
                     const std::vector<int32_t> &roomOf, const RoomSet &rooms,
@@ -296,11 +297,12 @@ void mergeOpenAreas(const DelaunayMesh &m, const std::vector<int32_t> &label, co
             continue;
         }
         // Between a room and a corridor part only when the part is an appendix of the room (at most half its
-        // size); a larger corridor part the room opens onto stays its own area.
+        // size) or the room is a junction; a larger corridor part a room opens onto stays its own area.
         if (kind[a] == AreaKind::kRoom || kind[b] == AreaKind::kRoom) {
             const int32_t room = kind[a] == AreaKind::kRoom ? a : b;
             const int32_t part = room == a ? b : a;
-            if (static_cast<double>(size[merge.find(part)]) > kAppendix * static_cast<double>(size[merge.find(room)])) {
+            if (!smallRoom(room) &&
+                static_cast<double>(size[merge.find(part)]) > kAppendix * static_cast<double>(size[merge.find(room)])) {
                 continue;
             }
         }

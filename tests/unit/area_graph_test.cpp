@@ -75,9 +75,8 @@ TEST(AreaGraph, CorridorJunctionsAtWideDoorsStayPartOfTheCorridor) {
     const OccupancyGrid g = test::narrowCorridorWideDoors();
     const PipelineResult r = run(g);
     // Where the doors meet the corridor the alpha disk just fits: small junction "rooms". They join the corridor
-    // parts on both sides, so the corridor between its first and last door is one area. (Each end, a dead end
-    // beyond the outermost door, stays with the outermost junction.)
-    EXPECT_EQ(corridorPieces(r, 3.3, 12.9), 1u);
+    // parts next to them, so the whole corridor is one area.
+    EXPECT_EQ(corridorPieces(r, 0.1, 16.0), 1u);
     // Every room keeps its own area: the eight rooms are eight different areas, none of them the corridor's.
     const AreaGraph &ag = r.areaGraph;
     const int corridor = ag.labels[static_cast<size_t>(3.7 / 0.05) * ag.meta.width + static_cast<int>(8.0 / 0.05)];

@@ -88,6 +88,13 @@ struct TopoPointGraph {
     std::vector<float> adjLengthPx;  ///< link lengths [px]
     std::vector<int32_t> areaOffset; ///< CSR offsets, size areaCount + 1: points per area
     std::vector<int32_t> areaPoints;
+    /// Spatial index of the linked points that lie in an area: square buckets of bucketPx, row-major
+    /// bucketsX x bucketsY, CSR (bucketOffset, bucketPoints), for nearest-point queries.
+    int bucketPx = 16;
+    int bucketsX = 0;
+    int bucketsY = 0;
+    std::vector<int32_t> bucketOffset;
+    std::vector<int32_t> bucketPoints;
     bool operator==(const TopoPointGraph &) const = default;
 };
 

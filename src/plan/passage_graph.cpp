@@ -28,11 +28,7 @@ TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell,
     constexpr int kCandidates = 8;
     std::pair<double, int32_t> best[kCandidates];
     int nb = 0;
-    for (int32_t k = 0; k < cnt; ++k) {
-        const int32_t i = ids[k];
-        if (t.adjOffset[i + 1] == t.adjOffset[i]) {
-            continue;
-        }
+    auto consider = [&](int32_t i) {
         const double d = (t.points[i].x - c.x) * (t.points[i].x - c.x) + (t.points[i].y - c.y) * (t.points[i].y - c.y);
         if (nb < kCandidates) {
             best[nb++] = {d, i};
@@ -41,6 +37,46 @@ TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell,
             std::pop_heap(best, best + nb);
             best[nb - 1] = {d, i};
             std::push_heap(best, best + nb);
+        }
+    };
+    if (t.bucketsX > 0 && !t.bucketOffset.empty()) {
+        // Rings of buckets around the cell until the kCandidates nearest points of the area are certain: a
+        // ring k buckets out holds no point closer than (k - 1) bucket widths.
+        const int bx = static_cast<int>(c.x) / t.bucketPx;
+        const int by = static_cast<int>(c.y) / t.bucketPx;
+        const int maxRing = std::max(t.bucketsX, t.bucketsY);
+        for (int ring = 0; ring <= maxRing; ++ring) {
+            if (nb == kCandidates) {
+                const double reach = static_cast<double>(ring - 1) * t.bucketPx;
+                if (reach > 0.0 && reach * reach > best[0].first) {
+                    break;
+                }
+            }
+            for (int y = by - ring; y <= by + ring; ++y) {
+                if (y < 0 || y >= t.bucketsY) {
+                    continue;
+                }
+                const bool edgeRow = y == by - ring || y == by + ring;
+                for (int x = bx - ring; x <= bx + ring; x += (edgeRow || ring == 0) ? 1 : 2 * ring) {
+                    if (x < 0 || x >= t.bucketsX) {
+                        continue;
+                    }
+                    const size_t b = static_cast<size_t>(y) * static_cast<size_t>(t.bucketsX) + static_cast<size_t>(x);
+                    for (int32_t k = t.bucketOffset[b]; k < t.bucketOffset[b + 1]; ++k) {
+                        const int32_t i = t.bucketPoints[static_cast<size_t>(k)];
+                        if (t.label[i] == area) {
+                            consider(i);
+                        }
+                    }
+                }
+            }
+        }
+    } else {
+        for (int32_t k = 0; k < cnt; ++k) {
+            const int32_t i = ids[k];
+            if (t.adjOffset[i + 1] != t.adjOffset[i]) {
+                consider(i);
+            }
         }
     }
     std::sort_heap(best, best + nb);
@@ -552,6 +588,32 @@ TopoPointGraph buildPointGraph(const PlanGrid &g, const TopologyGraph &topo) {
     for (size_t i = 0; i < np; ++i) {
         if (t.label[i] >= 0) {
             t.areaPoints[static_cast<size_t>(afill[t.label[i]]++)] = static_cast<int32_t>(i);
+        }
+    }
+    // Buckets of linked area points.
+    t.bucketsX = (g.meta.width + t.bucketPx - 1) / t.bucketPx;
+    t.bucketsY = (g.meta.height + t.bucketPx - 1) / t.bucketPx;
+    const size_t nb = static_cast<size_t>(t.bucketsX) * static_cast<size_t>(t.bucketsY);
+    auto bucketOf = [&](size_t i) {
+        const auto bx = static_cast<size_t>(static_cast<int>(t.points[i].x) / t.bucketPx);
+        const auto by = static_cast<size_t>(static_cast<int>(t.points[i].y) / t.bucketPx);
+        return by * static_cast<size_t>(t.bucketsX) + bx;
+    };
+    auto indexed = [&](size_t i) { return t.label[i] >= 0 && t.adjOffset[i + 1] != t.adjOffset[i]; };
+    t.bucketOffset.assign(nb + 1, 0);
+    for (size_t i = 0; i < np; ++i) {
+        if (indexed(i)) {
+            ++t.bucketOffset[bucketOf(i) + 1];
+        }
+    }
+    for (size_t b = 0; b < nb; ++b) {
+        t.bucketOffset[b + 1] += t.bucketOffset[b];
+    }
+    t.bucketPoints.assign(static_cast<size_t>(t.bucketOffset.back()), -1);
+    std::vector<int32_t> bfill(t.bucketOffset.begin(), t.bucketOffset.end() - 1);
+    for (size_t i = 0; i < np; ++i) {
+        if (indexed(i)) {
+            t.bucketPoints[static_cast<size_t>(bfill[bucketOf(i)]++)] = static_cast<int32_t>(i);
         }
     }
     return t;

@@ -478,7 +478,7 @@ constexpr double kSightSlack = 1.02;
 /// edges got the full effort when it was built.
 constexpr int kQueryPasses = 0;
 constexpr int kQueryCornerRounds = 2;
-constexpr int kJoinCornerRounds = 3; ///< the whole path, once its pieces are joined
+constexpr int kJoinCornerRounds = 2; ///< the whole path, once its pieces are joined
 
 /// The voronoi query when its Passage Graph was built for shortened paths (PassageGraph::shortenedPx >= 0): the
 /// edges are already shortened, so the query only shortens its two legs and the joins between pieces.
@@ -895,7 +895,20 @@ PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *
 
 bool segmentTraversable(const PlanGrid &grid, Point2 a, Point2 b) {
     const MapMeta &m = grid.meta;
-    return walkSegment(a, b, [&](int c, int r) { return m.inside(c, r) && grid.traversable[grid.index(c, r)] != 0; });
+    if (!m.inside(static_cast<int>(std::floor(a.x)), static_cast<int>(std::floor(a.y))) ||
+        !m.inside(static_cast<int>(std::floor(b.x)), static_cast<int>(std::floor(b.y)))) {
+        return false;
+    }
+    // As in segmentOk: the clearance field says how far on every cell is still traversable.
+    const double sure = (grid.robotRadiusM > 0.0 ? grid.robotRadiusM / m.resolutionM + 0.5 : 1.0) + 0.01;
+    return walkSegmentSkipping(a, b, [&](int c, int r) -> double {
+        const int32_t idx = grid.index(c, r);
+        if (grid.traversable[idx] == 0) {
+            return -1.0;
+        }
+        const double spare = grid.clearancePx[idx] - sure - 1.5;
+        return spare >= 2.0 ? spare : 0.0;
+    });
 }
 
 std::vector<int32_t> areasAlong(const PlanGrid &grid, const std::vector<Point2> &path) {

@@ -494,6 +494,9 @@ TEST(PlanInternal, SkippingShortcutTestAgreesWithTheCellByCellTest) {
                 return have >= thr || have >= need;
             });
             const bool got = ag::plan_detail::segmentOk(g, a, b, ca, cb, thr, ends);
+            const bool free = ag::plan_detail::walkSegment(
+                a, b, [&](int c, int r) { return g.meta.inside(c, r) && g.traversable[g.index(c, r)] != 0; });
+            ASSERT_EQ(ag::segmentTraversable(g, a, b), free) << "seed " << seed << " segment " << q;
             ASSERT_EQ(got, want) << "seed " << seed << " segment (" << a.x << ", " << a.y << ") - (" << b.x << ", "
                                  << b.y << ") thr " << thr;
             agreeTrue += got ? 1 : 0;

@@ -4,6 +4,7 @@
 #include "ag/fs_util.hpp"
 #include "ag/map_io.hpp"
 #include "ag/params.hpp"
+#include "ag/parse_number.hpp"
 #include "ag/passage_graph.hpp"
 #include "ag/pipeline.hpp"
 #include "ag/plan.hpp"
@@ -154,17 +155,8 @@ Point2 parseXY(const std::string &flag, const std::string &text) {
         throw UsageError(flag + " '" + text + "': expected X,Y (e.g. 1.5,-2.0)");
     }
     auto num = [&](const std::string &part) {
-        size_t used = 0;
         double v = 0.0;
-        try {
-            v = std::stod(part, &used);
-        } catch (const std::exception &) {
-            used = 0;
-        }
-        while (used < part.size() && part[used] == ' ') {
-            ++used;
-        }
-        if (used == 0 || used != part.size() || !std::isfinite(v)) {
+        if (!parseNumber(part, v)) {
             throw UsageError(flag + " '" + text + "': '" + part + "' is not a number");
         }
         return v;

@@ -2,6 +2,7 @@
 
 #include "ag/errors.hpp"
 #include "ag/fs_util.hpp"
+#include "yaml_util.hpp"
 
 #include <algorithm>
 #include <array>
@@ -877,22 +878,9 @@ struct MapYaml {
     Thresholds t;
 };
 
-std::string nodeKind(const YAML::Node &n) {
-    switch (n.Type()) {
-    case YAML::NodeType::Map:
-        return "a map";
-    case YAML::NodeType::Sequence:
-        return "a list";
-    case YAML::NodeType::Null:
-        return "nothing";
-    default:
-        return "'" + n.Scalar() + "'";
-    }
-}
-
 double number(const YAML::Node &n, const std::string &file, const std::string &key) {
     if (!n.IsScalar()) {
-        throw InputError(err(file, "key '" + key + "': expected a number, got " + nodeKind(n)));
+        throw InputError(err(file, "key '" + key + "': expected a number, got " + detail::yamlKind(n)));
     }
     const std::string &s = n.Scalar();
     const char *c = s.c_str();
@@ -930,7 +918,7 @@ MapYaml parseMapYaml(const std::string &text, const std::string &file) {
         throw InputError(err(file, "key 'image' missing"));
     }
     if (!image.IsScalar() || image.Scalar().empty()) {
-        throw InputError(err(file, "key 'image': expected a file name, got " + nodeKind(image)));
+        throw InputError(err(file, "key 'image': expected a file name, got " + detail::yamlKind(image)));
     }
     y.image = image.Scalar();
     const YAML::Node res = root["resolution"];
@@ -943,7 +931,7 @@ MapYaml parseMapYaml(const std::string &text, const std::string &file) {
     }
     if (const YAML::Node o = root["origin"]) {
         if (!o.IsSequence() || o.size() < 2 || o.size() > 3) {
-            throw InputError(err(file, "key 'origin': expected [x, y, yaw], got " + nodeKind(o)));
+            throw InputError(err(file, "key 'origin': expected [x, y, yaw], got " + detail::yamlKind(o)));
         }
         y.origin.x = number(o[0], file, "origin[0]");
         y.origin.y = number(o[1], file, "origin[1]");
@@ -951,7 +939,7 @@ MapYaml parseMapYaml(const std::string &text, const std::string &file) {
     }
     if (const YAML::Node n = root["negate"]) {
         if (!n.IsScalar()) {
-            throw InputError(err(file, "key 'negate': expected 0 or 1, got " + nodeKind(n)));
+            throw InputError(err(file, "key 'negate': expected 0 or 1, got " + detail::yamlKind(n)));
         }
         const std::string &s = n.Scalar();
         if (s == "0" || s == "false" || s == "False") {
@@ -980,7 +968,7 @@ MapYaml parseMapYaml(const std::string &text, const std::string &file) {
     }
     if (const YAML::Node m = root["mode"]) {
         if (!m.IsScalar()) {
-            throw InputError(err(file, "key 'mode': expected trinary, scale or raw, got " + nodeKind(m)));
+            throw InputError(err(file, "key 'mode': expected trinary, scale or raw, got " + detail::yamlKind(m)));
         }
         const std::string &s = m.Scalar();
         if (s == "trinary") {

@@ -1,6 +1,7 @@
 #include "ag/errors.hpp"
 #include "ag/fs_util.hpp"
 #include "ag/params.hpp"
+#include "yaml_util.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -11,22 +12,9 @@ namespace ag {
 
 namespace {
 
-std::string kindOf(const YAML::Node &n) {
-    switch (n.Type()) {
-    case YAML::NodeType::Map:
-        return "a map";
-    case YAML::NodeType::Sequence:
-        return "a list";
-    case YAML::NodeType::Null:
-        return "nothing";
-    default:
-        return "'" + n.Scalar() + "'";
-    }
-}
-
 std::string scalarKey(const YAML::Node &k, const std::string &where, const std::string &file) {
     if (!k.IsScalar()) {
-        throw UsageError("config " + file + ": " + where + ": keys must be names, got " + kindOf(k));
+        throw UsageError("config " + file + ": " + where + ": keys must be names, got " + detail::yamlKind(k));
     }
     return k.Scalar();
 }
@@ -51,7 +39,7 @@ void loadParamsYaml(Params &p, const std::string &path) {
     }
     if (!root.IsMap()) {
         throw UsageError("config " + path + ": expected sections (e.g. 'voronoi: {clearance_m: 0.2}'), got " +
-                         kindOf(root));
+                         detail::yamlKind(root));
     }
     std::set<std::string> keys;
     std::set<std::string> sections;
@@ -69,7 +57,7 @@ void loadParamsYaml(Params &p, const std::string &path) {
         }
         if (!value.IsScalar()) {
             throw UsageError("config " + path + ": parameter '" + key + "': expected a single value, got " +
-                             kindOf(value));
+                             detail::yamlKind(value));
         }
         std::string v = value.Scalar();
         if (typeOf(key) == ParamInfo::Type::kBool) {
@@ -101,7 +89,7 @@ void loadParamsYaml(Params &p, const std::string &path) {
         }
         if (!body.IsMap()) {
             throw UsageError("config " + path + ": section '" + section + "': expected a map of keys, got " +
-                             kindOf(body));
+                             detail::yamlKind(body));
         }
         for (const auto &kv : body) {
             set(section + "." + scalarKey(kv.first, "section '" + section + "'", path), kv.second);

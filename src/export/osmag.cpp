@@ -1,6 +1,7 @@
 #include "ag/export/osmag.hpp"
 
 #include "ag/errors.hpp"
+#include "ag/parse_number.hpp"
 #include "geom.hpp"
 
 #include <algorithm>
@@ -223,17 +224,8 @@ void validateOsmAgOptions(const OsmAgOptions &o) {
 OsmAgOptions parseOsmOrigin(const std::string &text) {
     const size_t comma = text.find(',');
     auto number = [&](const std::string &part, const char *what) {
-        size_t used = 0;
         double v = 0.0;
-        try {
-            v = std::stod(part, &used);
-        } catch (const std::exception &) {
-            used = 0;
-        }
-        while (used < part.size() && part[used] == ' ') {
-            ++used;
-        }
-        if (used == 0 || used != part.size()) {
+        if (!parseNumber(part, v)) {
             throw UsageError("--osm-origin '" + text + "': " + what + " is not a number (expected LAT,LON in degrees)");
         }
         return v;

@@ -425,6 +425,19 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
     return finish(std::move(mid));
 }
 
+/// Joins both query ends to the Topology Graph inside their areas. @return false (with the reason) if one end
+/// reaches no Topology point there.
+bool linkEnds(const PlanGrid &g, const PassageGraph &pg, const Endpoints &ep, PlanWorkspace &ws, TopoLink &ls,
+              TopoLink &lg, std::string &why) {
+    ls = linkToTopology(g, pg, ep.s1, g.labels[ep.s1], ws);
+    lg = linkToTopology(g, pg, ep.g1, g.labels[ep.g1], ws);
+    if (ls.point < 0 || lg.point < 0) {
+        why = std::string("no Topology Graph point reachable in the ") + (ls.point < 0 ? "start" : "goal") + " area";
+        return false;
+    }
+    return true;
+}
+
 /// Detour factor over the straight distance for start/goal legs that are not in sight (see planVoronoi).
 constexpr double kLegDetour = 1.15;
 
@@ -512,12 +525,11 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     if (as == ag && visible(sc, gc)) {
         return finish({sc, gc});
     }
-    const TopoLink ls = linkToTopology(g, pg, ep.s1, as, ws);
-    const TopoLink lg = linkToTopology(g, pg, ep.g1, ag, ws);
-    if (ls.point < 0 || lg.point < 0) {
-        return fallbackGrid(g, ep.s, ep.g, ws, r,
-                            std::string("no Topology Graph point reachable in the ") +
-                                (ls.point < 0 ? "start" : "goal") + " area");
+    TopoLink ls;
+    TopoLink lg;
+    std::string why;
+    if (!linkEnds(g, pg, ep, ws, ls, lg, why)) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r, why);
     }
     if (as == ag) {
         std::vector<Point2> direct = topoPathBetween(pg, as, sc, ls, gc, lg, ws);
@@ -664,12 +676,11 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
     const int32_t as = g.labels[ep.s1];
     const int32_t ag = g.labels[ep.g1];
     const double res = g.meta.resolutionM;
-    const TopoLink ls = linkToTopology(g, pg, ep.s1, as, ws);
-    const TopoLink lg = linkToTopology(g, pg, ep.g1, ag, ws);
-    if (ls.point < 0 || lg.point < 0) {
-        return fallbackGrid(g, ep.s, ep.g, ws, r,
-                            std::string("no Topology Graph point reachable in the ") +
-                                (ls.point < 0 ? "start" : "goal") + " area");
+    TopoLink ls;
+    TopoLink lg;
+    std::string why;
+    if (!linkEnds(g, pg, ep, ws, ls, lg, why)) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r, why);
     }
     // With shortening on, a straight segment that passes the shortcut test replaces a leg along the Topology
     // Graph already when the route is chosen, so route costs are close to the lengths after shortening.

@@ -1,6 +1,7 @@
 // A small SVG writer: every layer is an Inkscape layer group, geometry is vector paths, the `map` raster an
 // embedded PNG. Cairo's SVG surface cannot name groups, hence this writer.
 #include "ag/render/canvas.hpp"
+#include "ag/xml_escape.hpp"
 #include "text_layout.hpp"
 
 #include <algorithm>
@@ -33,29 +34,6 @@ std::string base64(const std::string &in) {
         out += kTable[(n >> 12) & 63];
         out += i + 1 < in.size() ? kTable[(n >> 6) & 63] : '=';
         out += '=';
-    }
-    return out;
-}
-
-std::string xmlEscape(const std::string &s) {
-    std::string out;
-    for (char ch : s) {
-        switch (ch) {
-        case '&':
-            out += "&amp;";
-            break;
-        case '<':
-            out += "&lt;";
-            break;
-        case '>':
-            out += "&gt;";
-            break;
-        case '"':
-            out += "&quot;";
-            break;
-        default:
-            out += ch;
-        }
     }
     return out;
 }
@@ -104,7 +82,7 @@ class SvgCanvas final : public OutputCanvas {
 
     void beginLayer(const std::string &name) override {
         endLayer();
-        const std::string n = xmlEscape(name);
+        const std::string n = escapeXml(name);
         out_ += "<g id=\"" + n + "\" inkscape:groupmode=\"layer\" inkscape:label=\"" + n + "\">\n";
         open_ = true;
     }
@@ -177,7 +155,7 @@ class SvgCanvas final : public OutputCanvas {
         const detail::TextBox box = detail::measure(text, style);
         const Point2 tl = detail::boxTopLeft(view().toFigure(at), box, style.anchor);
         out_ += "<text x=\"" + num(tl.x) + "\" y=\"" + num(tl.y + box.baseline) + "\" font-family=\"" +
-                xmlEscape(style.family) + "\" font-size=\"" + num(style.size) + "\"" +
+                escapeXml(style.family) + "\" font-size=\"" + num(style.size) + "\"" +
                 (style.bold ? " font-weight=\"bold\"" : "") + " fill=\"" + toHex(style.color) + "\"" +
                 opacityAttr("fill-opacity", style.color);
         if (style.halo.visible() && style.haloWidth > 0.0) {
@@ -185,7 +163,7 @@ class SvgCanvas final : public OutputCanvas {
                     " stroke-width=\"" + num(style.haloWidth) + "\" stroke-linejoin=\"round\" paint-order=\"stroke\"";
         }
         out_ += '>';
-        out_ += xmlEscape(text);
+        out_ += escapeXml(text);
         out_ += "</text>\n";
     }
 

@@ -1,5 +1,7 @@
 #include "html_util.hpp"
 
+#include "ag/xml_escape.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,30 +9,7 @@
 namespace ag::report::detail {
 
 std::string esc(const std::string &s) {
-    std::string out;
-    out.reserve(s.size() + 8);
-    for (const char c : s) {
-        switch (c) {
-        case '&':
-            out += "&amp;";
-            break;
-        case '<':
-            out += "&lt;";
-            break;
-        case '>':
-            out += "&gt;";
-            break;
-        case '"':
-            out += "&quot;";
-            break;
-        case '\'':
-            out += "&#39;";
-            break;
-        default:
-            out += c;
-        }
-    }
-    return out;
+    return escapeXml(s);
 }
 
 std::string urlPath(const std::string &relPath) {

@@ -6,6 +6,7 @@
 #include "ag/pipeline.hpp"
 #include "ag/plan.hpp"
 #include "e2e/cli_runner.hpp"
+#include "plan_check.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +22,7 @@ namespace {
 
 using ag::PlannerKind;
 using ag::Point2;
+using ag::test::collisionFree;
 namespace fs = std::filesystem;
 
 struct Planning {
@@ -42,51 +44,6 @@ Planning prepare(const std::string &path, double robotRadiusM = 0.0) {
     pl.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, pl.grid, ag, pl.r.voronoi.graph,
                                        p.plan.minClearanceM / pl.grid.meta.resolutionM);
     return pl;
-}
-
-/// Independent collision check (see tests/unit/plan_test.cpp): dense samples along every segment must be on
-/// traversable cells; diagonal steps are bisected, and a step through an exact corner needs both side cells.
-bool collisionFree(const ag::PlanGrid &g, const std::vector<Point2> &path, std::string &why) {
-    auto ok = [&](int c, int r) { return g.meta.inside(c, r) && g.traversable[g.index(c, r)] != 0; };
-    auto cellAt = [](Point2 q) {
-        return std::pair<int, int>{static_cast<int>(std::floor(q.x)), static_cast<int>(std::floor(q.y))};
-    };
-    std::function<bool(Point2, Point2, int)> diagonal = [&](Point2 p, Point2 q, int depth) {
-        const auto [c0, r0] = cellAt(p);
-        const auto [c1, r1] = cellAt(q);
-        if (c0 == c1 || r0 == r1) {
-            return ok(c1, r1);
-        }
-        if (depth > 40) {
-            return ok(c0, r1) && ok(c1, r0);
-        }
-        const Point2 m{0.5 * (p.x + q.x), 0.5 * (p.y + q.y)};
-        const auto [cm, rm] = cellAt(m);
-        return ok(cm, rm) && diagonal(p, m, depth + 1) && diagonal(m, q, depth + 1);
-    };
-    for (size_t i = 0; i + 1 < path.size(); ++i) {
-        const Point2 a = path[i];
-        const Point2 b = path[i + 1];
-        const int n = std::max(2, static_cast<int>(ag::dist(a, b) / 0.02));
-        Point2 prev = a;
-        if (!ok(cellAt(a).first, cellAt(a).second)) {
-            why = "vertex " + std::to_string(i) + " on a blocked cell";
-            return false;
-        }
-        for (int k = 1; k <= n; ++k) {
-            const double f = static_cast<double>(k) / n;
-            const Point2 q{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
-            const auto [c, r] = cellAt(q);
-            const auto [pc, pr] = cellAt(prev);
-            if (!((c != pc && r != pr) ? diagonal(prev, q, 0) : ok(c, r))) {
-                why = "segment " + std::to_string(i) + " touches a blocked cell near (" + std::to_string(c) + ", " +
-                      std::to_string(r) + ")";
-                return false;
-            }
-            prev = q;
-        }
-    }
-    return true;
 }
 
 double median(std::vector<double> v) {

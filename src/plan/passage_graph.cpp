@@ -793,7 +793,10 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     // Pairs the Topology Graph does not join inside their area (it was pruned where the area is narrower than
     // twice the Voronoi clearance) get a grid path inside the area instead, so the graph has the connections the
     // grid has. Only the pairs that need it pay for a grid search.
-    for (const auto &[na, nb2, area] : gridPairs) {
+    for (const Pair &pair : gridPairs) {
+        const int32_t na = pair.a;
+        const int32_t nb2 = pair.b;
+        const int32_t area = pair.area;
         const int32_t s = pg.nodes[na].cell;
         const int32_t t2 = pg.nodes[nb2].cell;
         const int w = g.meta.width;

@@ -565,7 +565,12 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         return best;
     };
-    auto costs = [&](int32_t area, const TopoLink &link, Point2 end) {
+    // What costs() learnt of each node's straight leg, for leg(): kSeen, kHidden, or kSightFine (the sight path
+    // is about as short, not tested).
+    enum Straight : char { kSeen, kHidden, kSightFine };
+    std::vector<std::pair<int32_t, Straight>> knownS;
+    std::vector<std::pair<int32_t, Straight>> knownG;
+    auto costs = [&](int32_t area, const TopoLink &link, Point2 end, std::vector<std::pair<int32_t, Straight>> &known) {
         std::vector<NodeCost> out;
         for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
             const int32_t n = pg.areaNodes[k];
@@ -579,7 +584,9 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 }
                 // A sight path about as long as the straight line is as good as it; only a longer one is worth
                 // a segment test.
-                const bool straightBetter = along > kSightSlack * euclid && visible(end, pg.nodes[n].p);
+                const bool tested = along > kSightSlack * euclid;
+                const bool straightBetter = tested && visible(end, pg.nodes[n].p);
+                known.push_back({n, !tested ? kSightFine : (straightBetter ? kSeen : kHidden)});
                 c = static_cast<float>((straightBetter ? euclid : along) * res);
             } else if (fields && !pg.topoFields[slot].empty()) {
                 const float f = pg.topoFields[slot][static_cast<size_t>(link.point)];
@@ -596,10 +603,13 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     };
     // A leg from a query end to a node of its area: straight if in sight, else along the Topology Graph (the
     // node's field descended, or a search) and shortened. Runs from `end` to the node.
-    auto leg = [&](Point2 end, const TopoLink &link, int32_t node, int32_t area, std::vector<Point2> &out) {
+    auto leg = [&](Point2 end, const TopoLink &link, int32_t node, int32_t area,
+                   const std::vector<std::pair<int32_t, Straight>> &known, std::vector<Point2> &out) {
         out.clear();
         const PassageNode &n = pg.nodes[node];
-        if (visible(end, n.p)) {
+        const auto it = std::find_if(known.begin(), known.end(), [&](const auto &k) { return k.first == node; });
+        const bool straight = it == known.end() ? visible(end, n.p) : it->second == kSeen;
+        if (straight) {
             out = {end, n.p};
             return true;
         }
@@ -646,13 +656,13 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         out = shortenPathWith(g, out, thr, kQueryPasses, kQueryCornerRounds);
         return true;
     };
-    const std::vector<RouteStep> route = passageRoute(pg, costs(as, ls, sc), costs(ag, lg, gc), gc, ws);
+    const std::vector<RouteStep> route = passageRoute(pg, costs(as, ls, sc, knownS), costs(ag, lg, gc, knownG), gc, ws);
     if (route.empty()) {
         return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the voronoi Passage Graph");
     }
     std::vector<Point2> legS;
     std::vector<Point2> legG;
-    if (!leg(sc, ls, route.front().node, as, legS) || !leg(gc, lg, route.back().node, ag, legG)) {
+    if (!leg(sc, ls, route.front().node, as, knownS, legS) || !leg(gc, lg, route.back().node, ag, knownG, legG)) {
         return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: a Topology leg vanished");
     }
     appendPoints(mid, legS);

@@ -39,43 +39,34 @@ TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell,
             std::push_heap(best, best + nb);
         }
     };
-    if (t.bucketsX > 0 && !t.bucketOffset.empty()) {
-        // Rings of buckets around the cell until the kCandidates nearest points of the area are certain: a
-        // ring k buckets out holds no point closer than (k - 1) bucket widths.
-        const int bx = static_cast<int>(c.x) / t.bucketPx;
-        const int by = static_cast<int>(c.y) / t.bucketPx;
-        const int maxRing = std::max(t.bucketsX, t.bucketsY);
-        for (int ring = 0; ring <= maxRing; ++ring) {
-            if (nb == kCandidates) {
-                const double reach = static_cast<double>(ring - 1) * t.bucketPx;
-                if (reach > 0.0 && reach * reach > best[0].first) {
-                    break;
-                }
-            }
-            for (int y = by - ring; y <= by + ring; ++y) {
-                if (y < 0 || y >= t.bucketsY) {
-                    continue;
-                }
-                const bool edgeRow = y == by - ring || y == by + ring;
-                for (int x = bx - ring; x <= bx + ring; x += (edgeRow || ring == 0) ? 1 : 2 * ring) {
-                    if (x < 0 || x >= t.bucketsX) {
-                        continue;
-                    }
-                    const size_t b = static_cast<size_t>(y) * static_cast<size_t>(t.bucketsX) + static_cast<size_t>(x);
-                    for (int32_t k = t.bucketOffset[b]; k < t.bucketOffset[b + 1]; ++k) {
-                        const int32_t i = t.bucketPoints[static_cast<size_t>(k)];
-                        if (t.label[i] == area) {
-                            consider(i);
-                        }
-                    }
-                }
+    // Rings of buckets around the cell until the kCandidates nearest points of the area are certain: a
+    // ring k buckets out holds no point closer than (k - 1) bucket widths.
+    const int bx = static_cast<int>(c.x) / t.bucketPx;
+    const int by = static_cast<int>(c.y) / t.bucketPx;
+    const int maxRing = std::max(t.bucketsX, t.bucketsY);
+    for (int ring = 0; ring <= maxRing; ++ring) {
+        if (nb == kCandidates) {
+            const double reach = static_cast<double>(ring - 1) * t.bucketPx;
+            if (reach > 0.0 && reach * reach > best[0].first) {
+                break;
             }
         }
-    } else {
-        for (int32_t k = 0; k < cnt; ++k) {
-            const int32_t i = ids[k];
-            if (t.adjOffset[i + 1] != t.adjOffset[i]) {
-                consider(i);
+        for (int y = by - ring; y <= by + ring; ++y) {
+            if (y < 0 || y >= t.bucketsY) {
+                continue;
+            }
+            const bool edgeRow = y == by - ring || y == by + ring;
+            for (int x = bx - ring; x <= bx + ring; x += (edgeRow || ring == 0) ? 1 : 2 * ring) {
+                if (x < 0 || x >= t.bucketsX) {
+                    continue;
+                }
+                const size_t b = static_cast<size_t>(y) * static_cast<size_t>(t.bucketsX) + static_cast<size_t>(x);
+                for (int32_t k = t.bucketOffset[b]; k < t.bucketOffset[b + 1]; ++k) {
+                    const int32_t i = t.bucketPoints[static_cast<size_t>(k)];
+                    if (t.label[i] == area) {
+                        consider(i);
+                    }
+                }
             }
         }
     }
@@ -713,7 +704,6 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
         int32_t area;
     };
     std::vector<Pair> gridPairs;
-    std::vector<PassageEdge> gridEdges;
     for (int32_t area = 0; area < g.areaCount; ++area) {
         const int32_t *nb = pg.areaNodes.data() + pg.areaNodeOffset[area];
         const int32_t cnt = pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area];
@@ -772,59 +762,48 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     // Passages in sight of each other (with the clearance shortened paths keep) get the straight segment
     // instead, and every other edge its Topology path shortened once here, so edge costs are the lengths queries
     // return and a query does not shorten the same corridor again.
-    const auto thr = static_cast<float>(straightClearancePx);
-    for (PassageEdge &e : pg.edges) {
-        if (straightClearancePx < 0.0) {
-            break;
-        }
-        const Point2 a = pg.nodes[e.a].p;
-        const Point2 b = pg.nodes[e.b].p;
-        const float ca = g.clearancePx[pg.nodes[e.a].cell];
-        const float cb = g.clearancePx[pg.nodes[e.b].cell];
-        if (segmentOk(g, a, b, ca, cb, thr, EndRamp{a, b, ca, cb})) {
-            e.straight = true;
-            e.path.clear();
-            e.lengthM = dist(a, b) * res;
-        } else {
-            e.shortcut = shortenPath(g, edgePoints(pg, e), straightClearancePx);
-            e.lengthM = polylineLengthPx(e.shortcut) * res;
+    if (straightClearancePx >= 0.0) {
+        const auto thr = static_cast<float>(straightClearancePx);
+        for (PassageEdge &e : pg.edges) {
+            const Point2 a = pg.nodes[e.a].p;
+            const Point2 b = pg.nodes[e.b].p;
+            const float ca = g.clearancePx[pg.nodes[e.a].cell];
+            const float cb = g.clearancePx[pg.nodes[e.b].cell];
+            if (segmentOk(g, a, b, ca, cb, thr, EndRamp{a, b, ca, cb})) {
+                e.straight = true;
+                e.path.clear();
+                e.lengthM = dist(a, b) * res;
+            } else {
+                e.shortcut = shortenPath(g, edgePoints(pg, e), straightClearancePx);
+                e.lengthM = polylineLengthPx(e.shortcut) * res;
+            }
         }
     }
     // Pairs the Topology Graph does not join inside their area (it was pruned where the area is narrower than
     // twice the Voronoi clearance) get a grid path inside the area instead, so the graph has the connections the
     // grid has. Only the pairs that need it pay for a grid search.
+    std::vector<int32_t> cells;
     for (const Pair &pair : gridPairs) {
-        const int32_t na = pair.a;
-        const int32_t nb2 = pair.b;
         const int32_t area = pair.area;
-        const int32_t s = pg.nodes[na].cell;
-        const int32_t t2 = pg.nodes[nb2].cell;
-        const int w = g.meta.width;
-        const int32_t hit = gridSearch(
-            g, ws, &s, nullptr, 1, [&](int32_t u) { return u == t2 || g.labels[u] == area; },
-            [&](int32_t u) { return octile(u, t2, w); }, [&](int32_t u) { return u == t2; }, 1);
-        if (hit != t2) {
+        if (!gridPath(
+                g, pg.nodes[pair.a].cell, pg.nodes[pair.b].cell, ws, [&](int32_t u) { return g.labels[u] == area; },
+                cells)) {
             ++pg.missingPairs;
             continue;
         }
-        std::vector<int32_t> cells;
-        traceCells(ws, t2, cells);
         PassageEdge e;
-        e.a = na;
-        e.b = nb2;
+        e.a = pair.a;
+        e.b = pair.b;
         e.area = area;
         for (const int32_t c : cells) {
             e.shortcut.push_back(cellCentre(g, c));
         }
-        e.shortcut.front() = pg.nodes[na].p;
-        e.shortcut.back() = pg.nodes[nb2].p;
+        e.shortcut.front() = pg.nodes[pair.a].p;
+        e.shortcut.back() = pg.nodes[pair.b].p;
         if (straightClearancePx >= 0.0) {
             e.shortcut = shortenPath(g, e.shortcut, straightClearancePx);
         }
         e.lengthM = polylineLengthPx(e.shortcut) * res;
-        gridEdges.push_back(std::move(e));
-    }
-    for (PassageEdge &e : gridEdges) {
         pg.edges.push_back(std::move(e));
     }
 }

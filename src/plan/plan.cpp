@@ -64,22 +64,6 @@ std::string fmtPt(const PlanGrid &g, int32_t cell) {
     return buf;
 }
 
-/// Grid A* restricted by `allowed`; fills `cells` (start..goal). @return false if unreachable.
-template <class Allowed>
-bool gridPath(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &ws, Allowed &&allowed,
-              std::vector<int32_t> &cells) {
-    const int w = g.meta.width;
-    const int32_t hit = gridSearch(
-        g, ws, &s, nullptr, 1, [&](int32_t u) { return u == t || allowed(u); },
-        [&](int32_t u) { return octile(u, t, w); }, [&](int32_t u) { return u == t; }, 1);
-    if (hit != t) {
-        cells.clear();
-        return false;
-    }
-    traceCells(ws, t, cells);
-    return true;
-}
-
 /// A cell outside every area is joined to the nearest area cell it can reach (grid Dijkstra over free space).
 /// @return the area cell, or -1 if none is reachable; `cells` runs from `cell` to it.
 int32_t joinArea(const PlanGrid &g, int32_t cell, PlanWorkspace &ws, std::vector<int32_t> &cells) {
@@ -494,9 +478,9 @@ constexpr int kQueryCornerRounds = 2;
 constexpr int kJoinCornerRounds = 2; ///< the whole path, once its pieces are joined
 
 /// The voronoi query when its Passage Graph was built for shortened paths (PassageGraph::shortenedPx >= 0): the
-/// edges are already shortened, so the query only shortens its two legs and the joins between pieces.
-/// Start and goal costs to the passages of their areas are lookups (min of the Topology distance and a detour
-/// factor over the straight distance); only the two legs of the chosen route are checked for sight.
+/// edges are already shortened, so the query only joins its ends and pulls the string where the pieces meet.
+/// Start and goal costs to the passages of their areas are sight-tree lookups (the straight distance where a
+/// passage is in sight and its sight path is longer); the legs of the chosen route follow the same trees.
 PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, const PlanParams &params,
                                 PlanWorkspace &ws) {
     PlanResult r;
@@ -565,12 +549,11 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         return best;
     };
-    // What costs() learnt of each node's straight leg, for leg(): kSeen, kHidden, or kSightFine (the sight path
-    // is about as short, not tested).
-    enum Straight : char { kSeen, kHidden, kSightFine };
-    std::vector<std::pair<int32_t, Straight>> knownS;
-    std::vector<std::pair<int32_t, Straight>> knownG;
-    auto costs = [&](int32_t area, const TopoLink &link, Point2 end, std::vector<std::pair<int32_t, Straight>> &known) {
+    // What costs() decided of each node's leg, for leg(): straight or not (a sight path about as short as the
+    // straight line is taken without a segment test).
+    std::vector<std::pair<int32_t, bool>> knownS;
+    std::vector<std::pair<int32_t, bool>> knownG;
+    auto costs = [&](int32_t area, const TopoLink &link, Point2 end, std::vector<std::pair<int32_t, bool>> &known) {
         std::vector<NodeCost> out;
         for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
             const int32_t n = pg.areaNodes[k];
@@ -584,9 +567,8 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 }
                 // A sight path about as long as the straight line is as good as it; only a longer one is worth
                 // a segment test.
-                const bool tested = along > kSightSlack * euclid;
-                const bool straightBetter = tested && visible(end, pg.nodes[n].p);
-                known.push_back({n, !tested ? kSightFine : (straightBetter ? kSeen : kHidden)});
+                const bool straightBetter = along > kSightSlack * euclid && visible(end, pg.nodes[n].p);
+                known.push_back({n, straightBetter});
                 c = static_cast<float>((straightBetter ? euclid : along) * res);
             } else if (fields && !pg.topoFields[slot].empty()) {
                 const float f = pg.topoFields[slot][static_cast<size_t>(link.point)];
@@ -601,14 +583,14 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         return out;
     };
-    // A leg from a query end to a node of its area: straight if in sight, else along the Topology Graph (the
-    // node's field descended, or a search) and shortened. Runs from `end` to the node.
+    // A leg from a query end to a node of its area: straight if in sight, else along the node's sight tree, or
+    // (without sight trees) along the Topology Graph, shortened. Runs from `end` to the node.
     auto leg = [&](Point2 end, const TopoLink &link, int32_t node, int32_t area,
-                   const std::vector<std::pair<int32_t, Straight>> &known, std::vector<Point2> &out) {
+                   const std::vector<std::pair<int32_t, bool>> &known, std::vector<Point2> &out) {
         out.clear();
         const PassageNode &n = pg.nodes[node];
         const auto it = std::find_if(known.begin(), known.end(), [&](const auto &k) { return k.first == node; });
-        const bool straight = it == known.end() ? visible(end, n.p) : it->second == kSeen;
+        const bool straight = it == known.end() ? visible(end, n.p) : it->second;
         if (straight) {
             out = {end, n.p};
             return true;
@@ -915,20 +897,14 @@ PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *
 }
 
 bool segmentTraversable(const PlanGrid &grid, Point2 a, Point2 b) {
-    const MapMeta &m = grid.meta;
-    if (!m.inside(static_cast<int>(std::floor(a.x)), static_cast<int>(std::floor(a.y))) ||
-        !m.inside(static_cast<int>(std::floor(b.x)), static_cast<int>(std::floor(b.y)))) {
+    if (!endsInside(grid.meta, a, b)) {
         return false;
     }
     // As in segmentOk: the clearance field says how far on every cell is still traversable.
-    const double sure = (grid.robotRadiusM > 0.0 ? grid.robotRadiusM / m.resolutionM + 0.5 : 1.0) + 0.01;
+    const double sure = leastTraversableClearancePx(grid);
     return walkSegmentSkipping(a, b, [&](int c, int r) -> double {
         const int32_t idx = grid.index(c, r);
-        if (grid.traversable[idx] == 0) {
-            return -1.0;
-        }
-        const double spare = grid.clearancePx[idx] - sure - 1.5;
-        return spare >= 2.0 ? spare : 0.0;
+        return grid.traversable[idx] == 0 ? -1.0 : clearanceSkip(grid.clearancePx[idx], sure);
     });
 }
 

@@ -316,6 +316,22 @@ inline void tracePoints(const PlanWorkspace &ws, int32_t v0, std::vector<int32_t
     std::reverse(out.begin(), out.end());
 }
 
+/// Grid A* restricted by `allowed`; fills `cells` (start..goal). @return false if unreachable.
+template <class Allowed>
+bool gridPath(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &ws, Allowed &&allowed,
+              std::vector<int32_t> &cells) {
+    const int w = g.meta.width;
+    const int32_t hit = gridSearch(
+        g, ws, &s, nullptr, 1, [&](int32_t u) { return u == t || allowed(u); },
+        [&](int32_t u) { return octile(u, t, w); }, [&](int32_t u) { return u == t; }, 1);
+    if (hit != t) {
+        cells.clear();
+        return false;
+    }
+    traceCells(ws, t, cells);
+    return true;
+}
+
 /// Clearance the path may drop to at `q` because one of its two ends lies that close to a wall: the end's own
 /// clearance plus half the distance from it (clearance grows at most 1 px per px away from a wall).
 /// Euclidean distance without std::hypot's overflow care (hot in the segment tests).
@@ -364,21 +380,40 @@ template <class Visit> bool walkSegmentSkipping(Point2 a, Point2 b, Visit &&visi
     }
 }
 
+/// True if both segment ends lie on the map (then every cell the segment passes does).
+inline bool endsInside(const MapMeta &m, Point2 a, Point2 b) {
+    return m.inside(static_cast<int>(std::floor(a.x)), static_cast<int>(std::floor(a.y))) &&
+           m.inside(static_cast<int>(std::floor(b.x)), static_cast<int>(std::floor(b.y)));
+}
+
+/// Least clearance of a traversable cell (buildPlanGrid: free, and with a robot radius at least radius + 0.5 px
+/// from every blocked cell centre) [px].
+inline double leastTraversableClearancePx(const PlanGrid &g) {
+    return g.robotRadiusM > 0.0 ? g.robotRadiusM / g.meta.resolutionM + 0.5 : 1.0;
+}
+
+/// How far a segment walk may jump from a cell of clearance `have` when every cell it passes needs `sure`: the
+/// clearance field is 1-Lipschitz over cell centres, so cells within have - sure - kCellSpan px of the segment
+/// point in this cell have at least `sure` (kCellSpan > twice the distance from a cell centre to a point of the
+/// cell; kRounding covers float clearances). 0 (go cell by cell) when the jump would be short.
+inline double clearanceSkip(float have, double sure) {
+    constexpr double kCellSpan = 1.5;
+    constexpr double kRounding = 0.01;
+    constexpr double kMinJump = 2.0;
+    const double spare = have - sure - kRounding - kCellSpan;
+    return spare >= kMinJump ? spare : 0.0;
+}
+
 /// The shortcut test: every cell the segment a-b passes is traversable and has clearance >= thr, relaxed near
 /// a and b (their own clearance ca / cb plus half the distance) and near the path ends.
 /// Clearance is a distance field (1-Lipschitz over cell centres), so where a cell has clearance c well above what
 /// any cell needs, the next c - need - 1.5 px of the segment cannot fail and are skipped: the answer is the same
 /// as visiting every cell, at a fraction of the reads in open space.
 inline bool segmentOk(const PlanGrid &g, Point2 a, Point2 b, float ca, float cb, float thr, const EndRamp &ends) {
-    const MapMeta &m = g.meta;
-    if (!m.inside(static_cast<int>(std::floor(a.x)), static_cast<int>(std::floor(a.y))) ||
-        !m.inside(static_cast<int>(std::floor(b.x)), static_cast<int>(std::floor(b.y)))) {
+    if (!endsInside(g.meta, a, b)) {
         return false;
     }
-    // Least clearance of a traversable cell (see buildPlanGrid), so clearance >= `sure` is enough for any cell.
-    const double radiusPx = g.robotRadiusM > 0.0 ? g.robotRadiusM / m.resolutionM + 0.5 : 1.0;
-    const double sure = std::max(static_cast<double>(thr), radiusPx) + 0.01;
-    constexpr double kCellSpan = 1.5; // > twice the distance from a cell centre to a point of the cell
+    const double sure = std::max(static_cast<double>(thr), leastTraversableClearancePx(g));
     return walkSegmentSkipping(a, b, [&](int c, int r) -> double {
         const int32_t idx = g.index(c, r);
         if (g.traversable[idx] == 0) {
@@ -386,8 +421,7 @@ inline bool segmentOk(const PlanGrid &g, Point2 a, Point2 b, float ca, float cb,
         }
         const float have = g.clearancePx[idx];
         if (have >= thr) {
-            const double spare = have - sure - kCellSpan;
-            return spare >= 2.0 ? spare : 0.0;
+            return clearanceSkip(have, sure);
         }
         const Point2 cc{c + 0.5, r + 0.5};
         const float need = std::min({thr, ca + 0.5f * fastDist(cc, a), cb + 0.5f * fastDist(cc, b), ends.at(cc)});

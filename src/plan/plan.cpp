@@ -111,15 +111,28 @@ std::vector<NodeCost> collectPointCosts(const PassageGraph &pg, int32_t area, co
     return out;
 }
 
+/// A direct path inside one area within this factor of the straight distance is taken without searching for a
+/// route out of the area and back.
+constexpr double kDirectSlack = 1.02;
+
+/// Whether a same-area query whose direct path is `directPx` long should also search the Passage Graph: only if
+/// the area has two passage sides to leave and re-enter by and the direct path is not about straight.
+bool worthRouteAround(const PassageGraph &pg, int32_t area, double directPx, Point2 a, Point2 b) {
+    return pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area] >= 2 && directPx > kDirectSlack * dist(a, b);
+}
+
 /// A* over the Passage Graph from the virtual start (costs `fromStart`) to the virtual goal (`toGoal`).
-/// @return node sequence with the edge used to enter each node (-1 for the first); empty if no route.
+/// @return node sequence with the edge used to enter each node (-1 for the first); empty if no route. `costM`
+/// gets the route's cost (start cost + edges + goal cost) [m], infinity if there is none.
 struct RouteStep {
     int32_t node;
     int32_t edge;
 };
 
 std::vector<RouteStep> passageRoute(const PassageGraph &pg, const std::vector<NodeCost> &fromStart,
-                                    const std::vector<NodeCost> &toGoal, Point2 goalPx, PlanWorkspace &ws) {
+                                    const std::vector<NodeCost> &toGoal, Point2 goalPx, PlanWorkspace &ws,
+                                    float &costM) {
+    costM = kInf;
     const auto n = static_cast<int32_t>(pg.nodes.size());
     const int32_t goalNode = n;
     ensurePointBuffers(ws, static_cast<size_t>(n) + 1);
@@ -194,6 +207,7 @@ std::vector<RouteStep> passageRoute(const PassageGraph &pg, const std::vector<No
     if (!reached) {
         return route;
     }
+    costM = ws.pg[goalNode];
     for (int32_t v = ws.pparent[goalNode]; v >= 0; v = ws.pparent[v]) {
         route.push_back({v, parentEdge[v]});
     }
@@ -301,15 +315,22 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
         r.found = true;
         return r;
     };
+    const double res = g.meta.resolutionM;
+    // Same area: the direct path inside it. A route out through its passages and back can still be shorter
+    // (an area bent around a wall with a gap), so unless the direct path is about straight, the Passage Graph is
+    // searched as well and the shorter of the two taken.
+    std::vector<Point2> direct;
+    double directM = kInf;
     if (as == ag) {
         if (gridPath(
                 g, ep.s1, ep.g1, ws, [&](int32_t u) { return usableInArea(pg, as, g.labels[u], pg.zone[u]); }, cells)) {
-            std::vector<Point2> mid;
-            appendCells(mid, g, cells);
-            return finish(std::move(mid));
+            appendCells(direct, g, cells);
+            directM = polylineLengthPx(direct) * res;
+            if (!worthRouteAround(pg, as, directM / res, cellCentre(g, ep.s1), cellCentre(g, ep.g1))) {
+                return finish(std::move(direct));
+            }
         }
     }
-    const double res = g.meta.resolutionM;
     auto areaSearch = [&](int32_t from, int32_t area) {
         ensureGridBuffers(ws, g.traversable.size());
         const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
@@ -381,7 +402,11 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
     };
     const std::vector<NodeCost> fromStart = fields ? fieldCosts(ep.s1, as) : areaSearch(ep.s1, as);
     const std::vector<NodeCost> toGoal = fields ? fieldCosts(ep.g1, ag) : areaSearch(ep.g1, ag);
-    const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, cellCentre(g, ep.g1), ws);
+    float routeM = kInf;
+    const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, cellCentre(g, ep.g1), ws, routeM);
+    if (!direct.empty() && (route.empty() || routeM >= directM)) {
+        return finish(std::move(direct));
+    }
     if (route.empty()) {
         return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the astar Passage Graph");
     }
@@ -471,6 +496,23 @@ bool descendTopoField(const TopoPointGraph &t, const std::vector<float> &f, int3
 /// A leg's sight path within this factor of the straight distance is taken as it is (no segment test).
 constexpr double kSightSlack = 1.02;
 
+/// A leg (or same-area path) along the Topology Graph longer than this factor of the straight distance is
+/// checked against a grid path no longer than it, inside the area: where the Topology Graph was pruned (a neck
+/// narrower than the Voronoi clearance, a strip along the map border) the grid goes through.
+constexpr double kGridLegDetour = 1.5;
+
+/// Only nodes this close to a query end [m] get that grid check (its search is bounded by kGridLegDetour times
+/// this), so the check stays local and cheap.
+constexpr double kGridLegReachM = 3.0;
+
+/// How the voronoi query joins one of its ends to one node of the end's area.
+struct LegPlan {
+    enum Kind : uint8_t { kUntested, kSight, kStraight, kGrid }; ///< kUntested: no sight tree, test in leg()
+    int32_t node = -1;
+    Kind kind = kSight;
+    std::vector<int32_t> cells; ///< kGrid: from the end's cell to the node's cell
+};
+
 /// Shortening effort for the pieces a query shortens itself (its legs, a same-area Topology path); the graph's
 /// edges got the full effort when it was built.
 constexpr int kQueryPasses = 0;
@@ -515,20 +557,41 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     if (!linkEnds(g, pg, ep, ws, ls, lg, why)) {
         return fallbackGrid(g, ep.s, ep.g, ws, r, why);
     }
+    // Same area: the direct path inside it, unless a route out through its passages and back is shorter (see
+    // worthRouteAround).
+    std::vector<Point2> direct;
+    double directPx = kInf;
     if (as == ag) {
-        std::vector<Point2> direct = topoPathBetween(pg, as, sc, ls, gc, lg, ws);
-        if (direct.empty()) {
-            direct = topoPath(pg, ls.point, lg.point, as, ws);
-            if (!direct.empty()) {
-                appendPoints(mid, ls.path);
-                appendPoints(mid, direct);
-                appendPoints(mid, lg.path, true);
+        std::vector<Point2> topo = topoPathBetween(pg, as, sc, ls, gc, lg, ws);
+        if (topo.empty()) {
+            const std::vector<Point2> between = topoPath(pg, ls.point, lg.point, as, ws);
+            if (!between.empty()) {
+                appendPoints(topo, ls.path);
+                appendPoints(topo, between);
+                appendPoints(topo, lg.path, true);
             }
-        } else {
-            mid = std::move(direct);
         }
-        if (!mid.empty()) {
-            return finish(shortenPathWith(g, mid, thr, kQueryPasses, kQueryCornerRounds));
+        if (!topo.empty()) {
+            direct = shortenPathWith(g, topo, thr, kQueryPasses, kQueryCornerRounds);
+            directPx = polylineLengthPx(direct);
+        }
+        std::vector<int32_t> cells;
+        const double straightPx = dist(sc, gc);
+        if (directPx > kGridLegDetour * straightPx && straightPx <= kGridLegReachM / res &&
+            gridPath(
+                g, ep.s1, ep.g1, ws, [&](int32_t u) { return g.labels[u] == as; }, cells,
+                static_cast<float>(std::min(directPx, kGridLegDetour * kGridLegReachM / res)))) {
+            std::vector<Point2> viaGrid;
+            appendCells(viaGrid, g, cells);
+            viaGrid = shortenPathWith(g, viaGrid, thr, kQueryPasses, kQueryCornerRounds);
+            const double viaGridPx = polylineLengthPx(viaGrid);
+            if (viaGridPx < directPx) {
+                direct = std::move(viaGrid);
+                directPx = viaGridPx;
+            }
+        }
+        if (!direct.empty() && !worthRouteAround(pg, as, directPx, sc, gc)) {
+            return finish(direct);
         }
     }
     const bool fields = !pg.topoFields.empty();
@@ -549,27 +612,40 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         return best;
     };
-    // What costs() decided of each node's leg, for leg(): straight or not (a sight path about as short as the
-    // straight line is taken without a segment test).
-    std::vector<std::pair<int32_t, bool>> knownS;
-    std::vector<std::pair<int32_t, bool>> knownG;
-    auto costs = [&](int32_t area, const TopoLink &link, Point2 end, std::vector<std::pair<int32_t, bool>> &known) {
+    // What costs() decided of each node's leg, for leg(): straight, along the sight tree, or a grid path (a
+    // sight path about as long as the straight line is taken without a segment test).
+    std::vector<LegPlan> knownS;
+    std::vector<LegPlan> knownG;
+    const double reachPx = kGridLegReachM / res;
+    auto costs = [&](int32_t area, const TopoLink &link, int32_t endCell, std::vector<LegPlan> &known) {
+        const Point2 end = cellCentre(g, endCell);
         std::vector<NodeCost> out;
+        std::vector<size_t> detours; // entries of `known` for a grid check: near, and the sight path long or none
+        float bound = 0.0f;
+        // An end that sees no Topology point (it was joined by a grid walk) lies where the graph does not go: all
+        // its legs get the grid check, as far as their sight paths reach.
+        const bool offTopology = link.inSight.empty();
         for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
             const int32_t n = pg.areaNodes[k];
             const double euclid = dist(end, pg.nodes[n].p);
             float c = static_cast<float>(kLegDetour * euclid * res);
             const size_t slot = 2 * static_cast<size_t>(n) + sideOf(pg.nodes[n], area);
             if (sight && !pg.sightLength[slot].empty()) {
-                const float along = sightEntry(slot, link, end).second;
-                if (along == kInf) {
-                    continue;
-                }
+                float along = sightEntry(slot, link, end).second;
                 // A sight path about as long as the straight line is as good as it; only a longer one is worth
                 // a segment test.
-                const bool straightBetter = along > kSightSlack * euclid && visible(end, pg.nodes[n].p);
-                known.push_back({n, straightBetter});
-                c = static_cast<float>((straightBetter ? euclid : along) * res);
+                LegPlan plan{n, LegPlan::kSight, {}};
+                if (along > kSightSlack * euclid && visible(end, pg.nodes[n].p)) {
+                    plan.kind = LegPlan::kStraight;
+                    along = static_cast<float>(euclid);
+                } else if (along > kGridLegDetour * euclid && (euclid <= reachPx || offTopology) &&
+                           pg.nodes[n].cell >= 0) {
+                    detours.push_back(known.size());
+                    bound = std::max(
+                        bound, offTopology ? along : std::min(along, static_cast<float>(kGridLegDetour * reachPx)));
+                }
+                known.push_back(std::move(plan));
+                c = static_cast<float>(along * res);
             } else if (fields && !pg.topoFields[slot].empty()) {
                 const float f = pg.topoFields[slot][static_cast<size_t>(link.point)];
                 if (f == kInf) {
@@ -578,19 +654,69 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 const double topo = f + pg.portLengthPx[slot] + link.lengthPx;
                 c = static_cast<float>((visible(end, pg.nodes[n].p) ? euclid : std::min(topo, kLegDetour * euclid)) *
                                        res);
+                known.push_back({n, LegPlan::kUntested, {}});
+            } else {
+                known.push_back({n, LegPlan::kUntested, {}});
             }
             out.push_back({n, c});
         }
+        if (!detours.empty()) {
+            // Near nodes the Topology Graph reaches only the long way round, or not at all (it was pruned in a neck
+            // the grid passes, or the end lies where it does not go): one grid search inside the area, as far as
+            // such a grid path could be worth it, settles them all.
+            ensureGridBuffers(ws, g.traversable.size());
+            const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
+            int goals = 0;
+            for (const size_t d : detours) {
+                const int32_t cell = pg.nodes[known[d].node].cell;
+                goals += ws.target[cell] == ts ? 0 : 1;
+                ws.target[cell] = ts;
+            }
+            gridSearch(
+                g, ws, &endCell, nullptr, 1, [&](int32_t u) { return ws.target[u] == ts || g.labels[u] == area; },
+                [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, goals, bound);
+            for (const size_t d : detours) {
+                LegPlan &plan = known[d];
+                const int32_t cell = pg.nodes[plan.node].cell;
+                const float viaGrid = ws.seen[cell] == ws.stamp && ws.closed[cell] == ws.stamp ? ws.g[cell] : kInf;
+                if (viaGrid * res < out[d].cost) {
+                    plan.kind = LegPlan::kGrid;
+                    traceCells(ws, cell, plan.cells);
+                    out[d].cost = static_cast<float>(viaGrid * res);
+                }
+            }
+        }
+        // Nodes reached neither way drop out (`known` is parallel to `out`).
+        size_t keep = 0;
+        for (size_t i = 0; i < out.size(); ++i) {
+            if (out[i].cost < kInf) {
+                if (keep != i) {
+                    out[keep] = out[i];
+                    known[keep] = std::move(known[i]);
+                }
+                ++keep;
+            }
+        }
+        out.resize(keep);
+        known.resize(keep);
         return out;
     };
     // A leg from a query end to a node of its area: straight if in sight, else along the node's sight tree, or
     // (without sight trees) along the Topology Graph, shortened. Runs from `end` to the node.
-    auto leg = [&](Point2 end, const TopoLink &link, int32_t node, int32_t area,
-                   const std::vector<std::pair<int32_t, bool>> &known, std::vector<Point2> &out) {
+    auto leg = [&](Point2 end, const TopoLink &link, int32_t node, int32_t area, const std::vector<LegPlan> &known,
+                   std::vector<Point2> &out) {
         out.clear();
         const PassageNode &n = pg.nodes[node];
-        const auto it = std::find_if(known.begin(), known.end(), [&](const auto &k) { return k.first == node; });
-        const bool straight = it == known.end() ? visible(end, n.p) : it->second;
+        const auto it = std::find_if(known.begin(), known.end(), [&](const LegPlan &k) { return k.node == node; });
+        if (it != known.end() && it->kind == LegPlan::kGrid) {
+            appendCells(out, g, it->cells);
+            out.back() = n.p;
+            out.front() = end;
+            out = shortenPathWith(g, out, thr, kQueryPasses, kQueryCornerRounds);
+            return true;
+        }
+        const bool straight =
+            it == known.end() || it->kind == LegPlan::kUntested ? visible(end, n.p) : it->kind == LegPlan::kStraight;
         if (straight) {
             out = {end, n.p};
             return true;
@@ -603,9 +729,16 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             if (v < 0) {
                 return false;
             }
-            if (v == link.point) {
+            if (v == link.point && link.inSight.empty()) {
                 appendPoints(out, link.path);
             } else {
+                // As in Theta*: skip up the tree as far as the end sees (the entry point may lie behind it).
+                for (size_t guard = next.size(); next[v] >= 0 && guard > 0; --guard) {
+                    if (!visible(end, pg.topo.points[next[v]])) {
+                        break;
+                    }
+                    v = next[v];
+                }
                 out = {end, pg.topo.points[v]};
             }
             for (size_t guard = next.size(); next[v] >= 0 && guard > 0; --guard) {
@@ -638,7 +771,12 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         out = shortenPathWith(g, out, thr, kQueryPasses, kQueryCornerRounds);
         return true;
     };
-    const std::vector<RouteStep> route = passageRoute(pg, costs(as, ls, sc, knownS), costs(ag, lg, gc, knownG), gc, ws);
+    float routeM = kInf;
+    const std::vector<RouteStep> route =
+        passageRoute(pg, costs(as, ls, ep.s1, knownS), costs(ag, lg, ep.g1, knownG), gc, ws, routeM);
+    if (!direct.empty() && (route.empty() || routeM >= directPx * res)) {
+        return finish(direct);
+    }
     if (route.empty()) {
         return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the voronoi Passage Graph");
     }
@@ -685,6 +823,16 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
     auto visible = [&](Point2 a, Point2 b) {
         return straight && segmentOk(g, a, b, clearOf(a), clearOf(b), thr, ends);
     };
+    auto finishUnshortened = [&](const std::vector<Point2> &pts) {
+        appendCells(r.path, g, ep.prefix);
+        appendPoints(r.path, pts);
+        appendCells(r.path, g, ep.suffix, true);
+        r.found = true;
+        if (params.shorten) {
+            r.path = shortenPath(g, r.path, params.minClearanceM / res);
+        }
+        return r;
+    };
     std::vector<Point2> mid;
     bool ok = false;
     if (as == ag) {
@@ -701,7 +849,9 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
             }
         }
     }
-    if (!ok) {
+    // A same-area direct path that is not about straight competes with a route out of the area and back.
+    const double directPx = ok ? polylineLengthPx(mid) : kInf;
+    if (!ok || worthRouteAround(pg, as, directPx, sc, gc)) {
         const TopoPointGraph &t = pg.topo;
         auto areaSearch = [&](int32_t from, int32_t area, double extraPx, Point2 end, std::vector<int32_t> &direct) {
             std::vector<NodeCost> costs;
@@ -766,7 +916,11 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
         std::vector<int32_t> directG;
         const std::vector<NodeCost> fromStart = areaSearch(ls.point, as, ls.lengthPx, sc, directS);
         const std::vector<NodeCost> toGoal = areaSearch(lg.point, ag, lg.lengthPx, gc, directG);
-        const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, gc, ws);
+        float routeM = kInf;
+        const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, gc, ws, routeM);
+        if (ok && (route.empty() || routeM >= directPx * res)) {
+            return finishUnshortened(mid);
+        }
         if (route.empty()) {
             return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the voronoi Passage Graph");
         }
@@ -801,18 +955,15 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
             appendPoints(legG, topo);
             appendPoints(legG, lg.path, true);
         }
-        appendPoints(mid, legS);
-        appendRoute(mid, pg, route);
-        appendPoints(mid, legG);
+        std::vector<Point2> viaRoute;
+        appendPoints(viaRoute, legS);
+        appendRoute(viaRoute, pg, route);
+        appendPoints(viaRoute, legG);
+        if (!ok || polylineLengthPx(viaRoute) < directPx) {
+            mid = std::move(viaRoute);
+        }
     }
-    appendCells(r.path, g, ep.prefix);
-    appendPoints(r.path, mid);
-    appendCells(r.path, g, ep.suffix, true);
-    r.found = true;
-    if (params.shorten) {
-        r.path = shortenPath(g, r.path, params.minClearanceM / res);
-    }
-    return r;
+    return finishUnshortened(mid);
 }
 
 } // namespace

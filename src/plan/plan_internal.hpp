@@ -138,7 +138,8 @@ inline PlanWorkspace::HeapItem heapPop(std::vector<PlanWorkspace::HeapItem> &h) 
 /// ws.seen == ws.stamp. @return the last goal settled, or -1.
 template <class Allowed, class Heur, class IsGoal>
 int32_t gridSearch(const PlanGrid &grid, PlanWorkspace &ws, const int32_t *sources, const float *sourceCost,
-                   int nSources, Allowed &&allowed, Heur &&heur, IsGoal &&isGoal, int goalsNeeded) {
+                   int nSources, Allowed &&allowed, Heur &&heur, IsGoal &&isGoal, int goalsNeeded,
+                   float maxKey = kInf) {
     const int w = grid.meta.width;
     const int h = grid.meta.height;
     ensureGridBuffers(ws, static_cast<size_t>(w) * static_cast<size_t>(h));
@@ -165,6 +166,9 @@ int32_t gridSearch(const PlanGrid &grid, PlanWorkspace &ws, const int32_t *sourc
     while (!heap.empty()) {
         const auto top = heapPop(heap);
         const int32_t v = top.v;
+        if (top.f > maxKey) {
+            break; // keys only grow (consistent heuristic): nothing within the bound is left
+        }
         if (ws.closed[v] == st) {
             continue;
         }
@@ -316,14 +320,15 @@ inline void tracePoints(const PlanWorkspace &ws, int32_t v0, std::vector<int32_t
     std::reverse(out.begin(), out.end());
 }
 
-/// Grid A* restricted by `allowed`; fills `cells` (start..goal). @return false if unreachable.
+/// Grid A* restricted by `allowed`; fills `cells` (start..goal). @return false if unreachable, or (with
+/// maxLengthPx) reachable only by a longer path.
 template <class Allowed>
 bool gridPath(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &ws, Allowed &&allowed,
-              std::vector<int32_t> &cells) {
+              std::vector<int32_t> &cells, float maxLengthPx = kInf) {
     const int w = g.meta.width;
     const int32_t hit = gridSearch(
         g, ws, &s, nullptr, 1, [&](int32_t u) { return u == t || allowed(u); },
-        [&](int32_t u) { return octile(u, t, w); }, [&](int32_t u) { return u == t; }, 1);
+        [&](int32_t u) { return octile(u, t, w); }, [&](int32_t u) { return u == t; }, 1, maxLengthPx);
     if (hit != t) {
         cells.clear();
         return false;

@@ -549,6 +549,134 @@ TEST(PassageGraph, SightTreesLeadEveryReachedPointToItsNodeInSight) {
     EXPECT_GT(reached, 10);
 }
 
+/// Room 0 split by an inner wall (column 30) with a 2-cell gap at rows 10-11 and an opening at the bottom; room 1
+/// behind a door at column 45. The Topology Graph goes round by the bottom opening only (as when the Voronoi
+/// edge through the gap was pruned for clearance).
+ThreeRooms neckRooms() {
+    std::vector<std::string> rows(24, std::string(60, '#'));
+    for (int r = 1; r < 23; ++r) {
+        for (int c = 1; c < 59; ++c) {
+            const bool wall = (c == 30 && r <= 19 && r != 10 && r != 11) || (c == 45 && (r < 8 || r > 14));
+            if (!wall) {
+                rows[r][c] = c <= 45 ? '0' : '1';
+            }
+        }
+    }
+    ThreeRooms t;
+    t.map = fromAscii(rows);
+    t.areas.meta = t.map.grid.meta;
+    t.areas.labels = t.map.labels;
+    for (int i = 0; i < 2; ++i) {
+        ag::Area a;
+        a.id = i;
+        t.areas.areas.push_back(a);
+    }
+    ag::Passage p0;
+    p0.id = 0;
+    p0.line = {{45.5, 7.5}, {45.5, 14.5}};
+    p0.areaA = 0;
+    p0.areaB = 1;
+    p0.center = {45.5, 11.0};
+    t.areas.passages = {p0};
+    t.topo.meta = t.map.grid.meta;
+    for (const Point2 p :
+         {Point2{15.5, 12.0}, Point2{30.5, 21.0}, Point2{40.5, 12.0}, Point2{45.5, 11.0}, Point2{52.5, 11.0}}) {
+        t.topo.vertices.push_back({p, 3.0});
+    }
+    addEdge(t.topo, 0, 1);
+    addEdge(t.topo, 1, 2);
+    addEdge(t.topo, 2, 3);
+    addEdge(t.topo, 3, 4);
+    return t;
+}
+
+TEST(Plan, VoronoiGoesThroughANeckTheTopologyGraphMisses) {
+    // A leg from a query end to a passage, and a same-area query: both would follow the Topology Graph round the
+    // bottom (about twice as long); a bounded grid search inside the area finds the way through the gap.
+    const ThreeRooms t = neckRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    for (const auto &[s, g] :
+         {std::pair{Point2{27.5, 10.5}, Point2{52.5, 11.5}}, std::pair{Point2{27.5, 10.5}, Point2{33.5, 10.5}}}) {
+        const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
+        const ag::PlanResult vor = plan(p, PlannerKind::kVoronoi, s, g, ws);
+        ASSERT_TRUE(grid.found);
+        ASSERT_TRUE(vor.found);
+        EXPECT_FALSE(vor.fallback) << vor.note;
+        EXPECT_LT(vor.lengthM, 1.15 * grid.lengthM) << "goal " << g.x << "," << g.y;
+        std::string why;
+        EXPECT_TRUE(collisionFree(p.grid, vor.path, why)) << why;
+    }
+}
+
+TEST(Plan, SameAreaQueryTakesARouteOutAndBackWhenShorter) {
+    // Room 0 is a U round a block whose middle is room 1 with a door on each side: from one arm of the U to the
+    // other, crossing room 1 is far shorter than staying in room 0.
+    std::vector<std::string> rows(30, std::string(40, '#'));
+    for (int r = 1; r < 29; ++r) {
+        for (int c = 1; c < 39; ++c) {
+            rows[r][c] = '0';
+        }
+    }
+    for (int r = 1; r <= 20; ++r) {
+        for (int c = 10; c <= 29; ++c) {
+            const bool wall = (c == 10 || c == 29) && !(r >= 8 && r <= 11);
+            rows[r][c] = wall ? '#' : '1';
+        }
+    }
+    for (int c = 10; c <= 29; ++c) {
+        rows[20][c] = '#';
+    }
+    ThreeRooms t;
+    t.map = fromAscii(rows);
+    t.areas.meta = t.map.grid.meta;
+    t.areas.labels = t.map.labels;
+    for (int i = 0; i < 2; ++i) {
+        ag::Area a;
+        a.id = i;
+        t.areas.areas.push_back(a);
+    }
+    ag::Passage left;
+    left.id = 0;
+    left.line = {{10.5, 7.5}, {10.5, 12.5}};
+    left.areaA = 0;
+    left.areaB = 1;
+    left.center = {10.5, 10.0};
+    ag::Passage right = left;
+    right.id = 1;
+    right.line = {{29.5, 7.5}, {29.5, 12.5}};
+    right.center = {29.5, 10.0};
+    t.areas.passages = {left, right};
+    t.topo.meta = t.map.grid.meta;
+    for (const Point2 q : {Point2{5.5, 10.0}, Point2{10.5, 10.0}, Point2{20.0, 10.0}, Point2{29.5, 10.0},
+                           Point2{34.5, 10.0}, Point2{5.5, 24.5}, Point2{34.5, 24.5}}) {
+        t.topo.vertices.push_back({q, 3.0});
+    }
+    addEdge(t.topo, 0, 1);
+    addEdge(t.topo, 1, 2);
+    addEdge(t.topo, 2, 3);
+    addEdge(t.topo, 3, 4);
+    addEdge(t.topo, 0, 5);
+    addEdge(t.topo, 5, 6);
+    addEdge(t.topo, 6, 4);
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    const Point2 s{4.5, 9.5};
+    const Point2 g{35.5, 9.5};
+    ASSERT_EQ(p.grid.labels[p.grid.index(4, 9)], 0);
+    ASSERT_EQ(p.grid.labels[p.grid.index(35, 9)], 0);
+    const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
+    ASSERT_TRUE(grid.found);
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PlanResult r = plan(p, k, s, g, ws);
+        ASSERT_TRUE(r.found) << ag::plannerName(k);
+        EXPECT_LT(r.lengthM, 1.1 * grid.lengthM) << ag::plannerName(k);
+        EXPECT_NE(std::find(r.areas.begin(), r.areas.end(), 1), r.areas.end()) << ag::plannerName(k);
+        std::string why;
+        EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
+    }
+}
+
 TEST(ShortenPath, PullsAroundACornerAndKeepsClearance) {
     // L-shaped corridor 9 cells wide; the raw path follows its centre line.
     std::vector<std::string> rows(40, std::string(40, '#'));

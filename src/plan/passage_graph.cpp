@@ -679,6 +679,56 @@ void buildSightTree(PassageGraph &pg, const PlanGrid &g, const PlanWorkspace &ws
     }
 }
 
+/// Shortening effort for an edge that starts from its sight path (already any-angle, so little is left to do).
+constexpr int kSightEdgePasses = 1;
+constexpr int kSightEdgeCornerRounds = 4;
+
+/// An edge's path from node a to node b along b's sight tree: a's port path, then from a's port up the tree of
+/// b's side in the edge's area. Empty if there is no such tree or it does not reach a's port.
+std::vector<Point2> sightPath(const PassageGraph &pg, const PassageEdge &e) {
+    std::vector<Point2> out;
+    auto appendPoint = [](std::vector<Point2> &o, Point2 p) {
+        if (o.empty() || o.back() != p) {
+            o.push_back(p);
+        }
+    };
+    const size_t slotA = 2 * static_cast<size_t>(e.a) + sideOf(pg.nodes[e.a], e.area);
+    const size_t slotB = 2 * static_cast<size_t>(e.b) + sideOf(pg.nodes[e.b], e.area);
+    if (pg.sightNext.empty() || pg.sightNext[slotB].empty()) {
+        return out;
+    }
+    const std::vector<int32_t> &next = pg.sightNext[slotB];
+    int32_t v = pg.nodes[e.a].port[sideOf(pg.nodes[e.a], e.area)];
+    if (v < 0 || next[static_cast<size_t>(v)] == PassageGraph::kSightNone) {
+        return out;
+    }
+    for (const Point2 &p : pg.portPath[slotA]) {
+        appendPoint(out, p);
+    }
+    appendPoint(out, pg.topo.points[static_cast<size_t>(v)]);
+    for (size_t guard = next.size(); next[static_cast<size_t>(v)] >= 0 && guard > 0; --guard) {
+        v = next[static_cast<size_t>(v)];
+        appendPoint(out, pg.topo.points[static_cast<size_t>(v)]);
+    }
+    if (next[static_cast<size_t>(v)] == PassageGraph::kSightNode) {
+        appendPoint(out, pg.nodes[e.b].p);
+    } else if (next[static_cast<size_t>(v)] == PassageGraph::kSightPort) {
+        const std::vector<Point2> &back = pg.portPath[slotB];
+        for (auto it = back.rbegin(); it != back.rend(); ++it) {
+            appendPoint(out, *it);
+        }
+    } else {
+        out.clear();
+    }
+    if (out.size() < 2) {
+        out.clear();
+    } else {
+        out.front() = pg.nodes[e.a].p;
+        out.back() = pg.nodes[e.b].p;
+    }
+    return out;
+}
+
 void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClearancePx) {
     const TopoPointGraph &t = pg.topo;
     PlanWorkspace ws;
@@ -774,7 +824,10 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
                 e.path.clear();
                 e.lengthM = dist(a, b) * res;
             } else {
-                e.shortcut = shortenPath(g, edgePoints(pg, e), straightClearancePx);
+                std::vector<Point2> sight = sightPath(pg, e);
+                e.shortcut = sight.empty() ? shortenPath(g, edgePoints(pg, e), straightClearancePx)
+                                           : shortenPathWith(g, sight, straightClearancePx, kSightEdgePasses,
+                                                             kSightEdgeCornerRounds);
                 e.lengthM = polylineLengthPx(e.shortcut) * res;
             }
         }

@@ -662,19 +662,32 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         if (!detours.empty()) {
             // Near nodes the Topology Graph reaches only the long way round, or not at all (it was pruned in a neck
-            // the grid passes, or the end lies where it does not go): one grid search inside the area, as far as
-            // such a grid path could be worth it, settles them all.
+            // the grid passes, or the end lies where it does not go): one grid A* inside the area, as far as
+            // such a grid path could be worth it, settles them all. Its heuristic, the octile distance to the
+            // nearest of them, is consistent, so every node it settles has its shortest distance.
             ensureGridBuffers(ws, g.traversable.size());
             const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
             int goals = 0;
+            std::vector<int32_t> goalCells;
             for (const size_t d : detours) {
                 const int32_t cell = pg.nodes[known[d].node].cell;
-                goals += ws.target[cell] == ts ? 0 : 1;
+                if (ws.target[cell] != ts) {
+                    ++goals;
+                    goalCells.push_back(cell);
+                }
                 ws.target[cell] = ts;
             }
+            const int w = g.meta.width;
             gridSearch(
                 g, ws, &endCell, nullptr, 1, [&](int32_t u) { return ws.target[u] == ts || g.labels[u] == area; },
-                [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, goals, bound);
+                [&](int32_t u) {
+                    float h = kInf;
+                    for (const int32_t t : goalCells) {
+                        h = std::min(h, octile(u, t, w));
+                    }
+                    return h;
+                },
+                [&](int32_t u) { return ws.target[u] == ts; }, goals, bound);
             for (const size_t d : detours) {
                 LegPlan &plan = known[d];
                 const int32_t cell = pg.nodes[plan.node].cell;

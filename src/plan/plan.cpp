@@ -504,6 +504,7 @@ constexpr double kGridLegDetour = 1.5;
 /// Only nodes this close to a query end [m] get that grid check (its search is bounded by kGridLegDetour times
 /// this), so the check stays local and cheap.
 constexpr double kGridLegReachM = 3.0;
+constexpr double kSameAreaReachM = 2.0 * kGridLegReachM; ///< the same for a same-area query (one A*, not many)
 
 /// How the voronoi query joins one of its ends to one node of the end's area.
 struct LegPlan {
@@ -516,6 +517,7 @@ struct LegPlan {
 /// Shortening effort for the pieces a query shortens itself (its legs, a same-area Topology path); the graph's
 /// edges got the full effort when it was built.
 constexpr int kQueryPasses = 0;
+constexpr int kLegPasses = 0; ///< a leg along a sight tree (see leg())
 constexpr int kQueryCornerRounds = 2;
 constexpr int kJoinCornerRounds = 2; ///< the whole path, once its pieces are joined
 
@@ -577,10 +579,10 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         std::vector<int32_t> cells;
         const double straightPx = dist(sc, gc);
-        if (directPx > kGridLegDetour * straightPx && straightPx <= kGridLegReachM / res &&
+        if (directPx > kGridLegDetour * straightPx && straightPx <= kSameAreaReachM / res &&
             gridPath(
                 g, ep.s1, ep.g1, ws, [&](int32_t u) { return g.labels[u] == as; }, cells,
-                static_cast<float>(std::min(directPx, kGridLegDetour * kGridLegReachM / res)))) {
+                static_cast<float>(std::min(directPx, kGridLegDetour * kSameAreaReachM / res)))) {
             std::vector<Point2> viaGrid;
             appendCells(viaGrid, g, cells);
             viaGrid = shortenPathWith(g, viaGrid, thr, kQueryPasses, kQueryCornerRounds);
@@ -622,8 +624,9 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         std::vector<NodeCost> out;
         std::vector<size_t> detours; // entries of `known` for a grid check: near, and the sight path long or none
         float bound = 0.0f;
-        // An end that sees no Topology point (it was joined by a grid walk) lies where the graph does not go: all
-        // its legs get the grid check, as far as their sight paths reach.
+        // An end that sees no Topology point (it was joined by a grid walk, maybe the wrong way) lies where the
+        // graph does not go: every leg longer than the straight line gets the grid check, as far as its sight
+        // path reaches.
         const bool offTopology = link.inSight.empty();
         for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
             const int32_t n = pg.areaNodes[k];
@@ -638,11 +641,12 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 if (along > kSightSlack * euclid && visible(end, pg.nodes[n].p)) {
                     plan.kind = LegPlan::kStraight;
                     along = static_cast<float>(euclid);
-                } else if (along > kGridLegDetour * euclid && (euclid <= reachPx || offTopology) &&
-                           pg.nodes[n].cell >= 0) {
+                } else if (const bool near = euclid <= reachPx;
+                           along > (offTopology ? kSightSlack : kGridLegDetour) * euclid &&
+                           (near || (offTopology && along < kInf)) && pg.nodes[n].cell >= 0) {
                     detours.push_back(known.size());
-                    bound = std::max(
-                        bound, offTopology ? along : std::min(along, static_cast<float>(kGridLegDetour * reachPx)));
+                    bound =
+                        std::max(bound, near ? std::min(along, static_cast<float>(kGridLegDetour * reachPx)) : along);
                 }
                 known.push_back(std::move(plan));
                 c = static_cast<float>(along * res);
@@ -760,13 +764,17 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             }
             if (next[v] == PassageGraph::kSightNode) {
                 appendPoint(out, n.p);
-                return true;
-            }
-            if (next[v] == PassageGraph::kSightPort) {
+            } else if (next[v] == PassageGraph::kSightPort) {
                 appendPoints(out, pg.portPath[slot], true);
-                return true;
+            } else {
+                return false;
             }
-            return false;
+            // The sight tree was shortened from the node; from this end it can still bend more than needed
+            // (it is any-angle only towards its root), so a leg that is not about straight is pulled once more.
+            if (out.size() > 2 && polylineLengthPx(out) > kSightSlack * dist(end, n.p)) {
+                out = shortenPathWith(g, out, thr, kLegPasses, kQueryCornerRounds);
+            }
+            return true;
         }
         appendPoints(out, link.path);
         if (fields && !pg.topoFields[slot].empty()) {

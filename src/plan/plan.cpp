@@ -504,7 +504,8 @@ constexpr double kGridLegDetour = 1.5;
 /// Only nodes this close to a query end [m] get that grid check (its search is bounded by kGridLegDetour times
 /// this), so the check stays local and cheap.
 constexpr double kGridLegReachM = 3.0;
-constexpr double kSameAreaReachM = 2.0 * kGridLegReachM; ///< the same for a same-area query (one A*, not many)
+constexpr double kSameAreaReachM = 2.0 * kGridLegReachM;    ///< the same for a same-area query (one A*, not many)
+constexpr double kOffTopologyReachM = 3.0 * kGridLegReachM; ///< and for an end that sees no Topology point
 
 /// How the voronoi query joins one of its ends to one node of the end's area.
 struct LegPlan {
@@ -625,9 +626,9 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         std::vector<size_t> detours; // entries of `known` for a grid check: near, and the sight path long or none
         float bound = 0.0f;
         // An end that sees no Topology point (it was joined by a grid walk, maybe the wrong way) lies where the
-        // graph does not go: every leg longer than the straight line gets the grid check, as far as its sight
-        // path reaches.
+        // graph does not go: every leg longer than the straight line gets the grid check, farther out.
         const bool offTopology = link.inSight.empty();
+        const double reach = offTopology ? kOffTopologyReachM / res : reachPx;
         for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
             const int32_t n = pg.areaNodes[k];
             const double euclid = dist(end, pg.nodes[n].p);
@@ -641,12 +642,10 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 if (along > kSightSlack * euclid && visible(end, pg.nodes[n].p)) {
                     plan.kind = LegPlan::kStraight;
                     along = static_cast<float>(euclid);
-                } else if (const bool near = euclid <= reachPx;
-                           along > (offTopology ? kSightSlack : kGridLegDetour) * euclid &&
-                           (near || (offTopology && along < kInf)) && pg.nodes[n].cell >= 0) {
+                } else if (along > (offTopology ? kSightSlack : kGridLegDetour) * euclid && euclid <= reach &&
+                           pg.nodes[n].cell >= 0) {
                     detours.push_back(known.size());
-                    bound =
-                        std::max(bound, near ? std::min(along, static_cast<float>(kGridLegDetour * reachPx)) : along);
+                    bound = std::max(bound, std::min(along, static_cast<float>(kGridLegDetour * reach)));
                 }
                 known.push_back(std::move(plan));
                 c = static_cast<float>(along * res);

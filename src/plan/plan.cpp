@@ -506,6 +506,10 @@ constexpr double kGridLegDetour = 1.5;
 constexpr double kGridLegReachM = 3.0;
 constexpr double kSameAreaReachM = 2.0 * kGridLegReachM;    ///< the same for a same-area query (one A*, not many)
 constexpr double kOffTopologyReachM = 3.0 * kGridLegReachM; ///< and for an end that sees no Topology point
+/// At most this many cells are settled by one such check, whatever the resolution: it stays a local repair.
+constexpr int64_t kGridCheckCells = 6000;
+/// With more candidate nodes than this the check is a plain Dijkstra (the heuristic would cost more than it saves).
+constexpr size_t kGridCheckHeuristicGoals = 4;
 
 /// How the voronoi query joins one of its ends to one node of the end's area.
 struct LegPlan {
@@ -583,7 +587,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         if (directPx > kGridLegDetour * straightPx && straightPx <= kSameAreaReachM / res &&
             gridPath(
                 g, ep.s1, ep.g1, ws, [&](int32_t u) { return g.labels[u] == as; }, cells,
-                static_cast<float>(std::min(directPx, kGridLegDetour * kSameAreaReachM / res)))) {
+                static_cast<float>(std::min(directPx, kGridLegDetour * kSameAreaReachM / res)), 2 * kGridCheckCells)) {
             std::vector<Point2> viaGrid;
             appendCells(viaGrid, g, cells);
             viaGrid = shortenPathWith(g, viaGrid, thr, kQueryPasses, kQueryCornerRounds);
@@ -667,7 +671,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             // Near nodes the Topology Graph reaches only the long way round, or not at all (it was pruned in a neck
             // the grid passes, or the end lies where it does not go): one grid A* inside the area, as far as
             // such a grid path could be worth it, settles them all. Its heuristic, the octile distance to the
-            // nearest of them, is consistent, so every node it settles has its shortest distance.
+            // nearest of them (none for many), is consistent, so every node it settles has its shortest distance.
             ensureGridBuffers(ws, g.traversable.size());
             const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
             int goals = 0;
@@ -684,13 +688,16 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             gridSearch(
                 g, ws, &endCell, nullptr, 1, [&](int32_t u) { return ws.target[u] == ts || g.labels[u] == area; },
                 [&](int32_t u) {
+                    if (goalCells.size() > kGridCheckHeuristicGoals) {
+                        return 0.0f;
+                    }
                     float h = kInf;
                     for (const int32_t t : goalCells) {
                         h = std::min(h, octile(u, t, w));
                     }
                     return h;
                 },
-                [&](int32_t u) { return ws.target[u] == ts; }, goals, bound);
+                [&](int32_t u) { return ws.target[u] == ts; }, goals, bound, kGridCheckCells);
             for (const size_t d : detours) {
                 LegPlan &plan = known[d];
                 const int32_t cell = pg.nodes[plan.node].cell;

@@ -134,12 +134,13 @@ inline PlanWorkspace::HeapItem heapPop(std::vector<PlanWorkspace::HeapItem> &h) 
 /// Best-first search on the grid (8-connected, no corner cutting, step costs 1 / sqrt 2 px).
 /// `allowed(idx)` says whether a traversable cell may be entered (sources are always in); `heur(idx)` is an
 /// admissible estimate (return 0 for Dijkstra); `isGoal(idx)` is tested when a cell is settled and the search stops
-/// once `goalsNeeded` goals are settled. Afterwards ws.g / ws.parent hold the search tree for cells with
-/// ws.seen == ws.stamp. @return the last goal settled, or -1.
+/// once `goalsNeeded` goals are settled, or when the next key exceeds `maxKey` or `maxSettled` cells are settled.
+/// Afterwards ws.g / ws.parent hold the search tree for cells with ws.seen == ws.stamp. @return the last goal settled,
+/// or -1.
 template <class Allowed, class Heur, class IsGoal>
 int32_t gridSearch(const PlanGrid &grid, PlanWorkspace &ws, const int32_t *sources, const float *sourceCost,
-                   int nSources, Allowed &&allowed, Heur &&heur, IsGoal &&isGoal, int goalsNeeded,
-                   float maxKey = kInf) {
+                   int nSources, Allowed &&allowed, Heur &&heur, IsGoal &&isGoal, int goalsNeeded, float maxKey = kInf,
+                   int64_t maxSettled = std::numeric_limits<int64_t>::max()) {
     const int w = grid.meta.width;
     const int h = grid.meta.height;
     ensureGridBuffers(ws, static_cast<size_t>(w) * static_cast<size_t>(h));
@@ -171,6 +172,9 @@ int32_t gridSearch(const PlanGrid &grid, PlanWorkspace &ws, const int32_t *sourc
         }
         if (ws.closed[v] == st) {
             continue;
+        }
+        if (maxSettled-- <= 0) {
+            break; // out of budget: what is settled so far stays valid
         }
         ws.closed[v] = st;
         if (isGoal(v)) {
@@ -321,14 +325,15 @@ inline void tracePoints(const PlanWorkspace &ws, int32_t v0, std::vector<int32_t
 }
 
 /// Grid A* restricted by `allowed`; fills `cells` (start..goal). @return false if unreachable, or (with
-/// maxLengthPx) reachable only by a longer path.
+/// maxLengthPx / maxSettled) reachable only by a longer path / not found within that many settled cells.
 template <class Allowed>
 bool gridPath(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &ws, Allowed &&allowed,
-              std::vector<int32_t> &cells, float maxLengthPx = kInf) {
+              std::vector<int32_t> &cells, float maxLengthPx = kInf,
+              int64_t maxSettled = std::numeric_limits<int64_t>::max()) {
     const int w = g.meta.width;
     const int32_t hit = gridSearch(
         g, ws, &s, nullptr, 1, [&](int32_t u) { return u == t || allowed(u); },
-        [&](int32_t u) { return octile(u, t, w); }, [&](int32_t u) { return u == t; }, 1, maxLengthPx);
+        [&](int32_t u) { return octile(u, t, w); }, [&](int32_t u) { return u == t; }, 1, maxLengthPx, maxSettled);
     if (hit != t) {
         cells.clear();
         return false;

@@ -1,9 +1,11 @@
 // Planning benchmarks (issue 4), Google Benchmark:
 //  - Passage Graph build, voronoi and astar, on a ~1 MP map (Freiburg101_scan from ../shared, else the office map
 //    scaled x2);
-//  - queries on a ~4 MP map (Freiburg101_scan scaled x2 by nearest neighbour, else office scaled x3) with grid,
-//    astar and voronoi on the same cross-building pairs (the quarter of random pairs with the longest grid path);
-//  - at the end, the ratios grid / voronoi and grid / astar measured in this run.
+//  - queries on two ~4 MP maps, each scaled x2 by nearest neighbour: "hall" (Freiburg101_scan: one long hall with
+//    rooms off it) and "rooms" (sistD: a corridor with many rooms; without ../shared both are the office map scaled
+//    x3). grid, astar and voronoi run the same cross-building pairs (the quarter of random pairs with the longest
+//    grid path);
+//  - at the end, per map, the ratios grid / voronoi and grid / astar measured in this run.
 // Run: build-*/tests/bench/ag_bench_plan [--benchmark_filter=...]
 #include "ag/map_io.hpp"
 #include "ag/passage_graph.hpp"
@@ -49,31 +51,44 @@ ag::OccupancyGrid scaled(const ag::OccupancyGrid &in, int f) {
     return out;
 }
 
-/// The dev map and the scale factors used for the ~1 MP and ~4 MP maps.
+/// A dev map and the scale factors used for the ~1 MP and ~4 MP maps.
 struct Source {
     ag::OccupancyGrid grid;
     int f1 = 1; ///< factor for ~1 MP
     int f4 = 2; ///< factor for ~4 MP
 };
 
-const Source &source() {
-    static const Source s = [] {
-        Source out;
-        ag::Params p;
-        const std::string shared = std::string(AG_SOURCE_DIR) + "/../shared/maps/bormann/Freiburg101_scan.png";
-        if (std::filesystem::exists(shared)) {
-            out.grid = ag::loadMap(shared, p.map);
-            out.f1 = 1;
-            out.f4 = 2;
-        } else {
+/// Which = 0: the hall (Freiburg101_scan), 1: the rooms (sistD); the office map when ../shared is absent.
+const Source &source(int which) {
+    static const Source s[2] = {
+        [] {
+            Source out;
+            ag::Params p;
+            const std::string shared = std::string(AG_SOURCE_DIR) + "/../shared/maps/bormann/Freiburg101_scan.png";
+            if (std::filesystem::exists(shared)) {
+                out.grid = ag::loadMap(shared, p.map);
+                return out;
+            }
             std::fprintf(stderr, "bench_plan: %s absent, using maps/office.yaml scaled\n", shared.c_str());
             out.grid = ag::loadMap(std::string(AG_SOURCE_DIR) + "/maps/office.yaml", p.map);
             out.f1 = 2;
             out.f4 = 3;
-        }
-        return out;
-    }();
-    return s;
+            return out;
+        }(),
+        [] {
+            Source out;
+            ag::Params p;
+            const std::string shared = std::string(AG_SOURCE_DIR) + "/../shared/maps/areagraph/input/sistD.png";
+            if (std::filesystem::exists(shared)) {
+                out.grid = ag::loadMap(shared, p.map);
+                return out;
+            }
+            out.grid = ag::loadMap(std::string(AG_SOURCE_DIR) + "/maps/office.yaml", p.map);
+            out.f1 = 2;
+            out.f4 = 3;
+            return out;
+        }()};
+    return s[which];
 }
 
 struct Prepared {
@@ -84,9 +99,9 @@ struct Prepared {
     std::vector<std::pair<Point2, Point2>> pairs; ///< cross-building query pairs [px]
 };
 
-std::unique_ptr<Prepared> prepare(int factor, bool withGraphs) {
+std::unique_ptr<Prepared> prepare(int which, int factor, bool withGraphs) {
     auto pr = std::make_unique<Prepared>();
-    const ag::OccupancyGrid g = factor == 1 ? source().grid : scaled(source().grid, factor);
+    const ag::OccupancyGrid g = factor == 1 ? source(which).grid : scaled(source(which).grid, factor);
     ag::Params p;
     ag::BuildContext ctx;
     pr->r = ag::runPipeline(g, p, ctx);
@@ -132,14 +147,16 @@ std::unique_ptr<Prepared> prepare(int factor, bool withGraphs) {
 }
 
 const Prepared &map1() {
-    static const std::unique_ptr<Prepared> p = prepare(source().f1, false);
+    static const std::unique_ptr<Prepared> p = prepare(0, source(0).f1, false);
     return *p;
 }
 
-const Prepared &map4() {
-    static const std::unique_ptr<Prepared> p = prepare(source().f4, true);
-    return *p;
+const Prepared &map4(int which) {
+    static const std::unique_ptr<Prepared> p[2] = {prepare(0, source(0).f4, true), prepare(1, source(1).f4, true)};
+    return *p[which];
 }
+
+constexpr const char *kMapName[2] = {"hall", "rooms"};
 
 void BM_BuildPassageGraph(benchmark::State &state, PlannerKind kind) {
     const Prepared &m = map1();
@@ -166,8 +183,8 @@ void BM_BuildPlanGrid(benchmark::State &state) {
     state.counters["megapixels"] = static_cast<double>(m.grid.traversable.size()) / 1e6;
 }
 
-void BM_Query(benchmark::State &state, PlannerKind kind) {
-    const Prepared &m = map4();
+void BM_Query(benchmark::State &state, PlannerKind kind, int which) {
+    const Prepared &m = map4(which);
     const ag::PassageGraph *pg =
         kind == PlannerKind::kAStar ? &m.astar : (kind == PlannerKind::kVoronoi ? &m.voronoi : nullptr);
     ag::PlanWorkspace ws;
@@ -205,8 +222,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 /// Per-pair times, the planners interleaved pair by pair so that they see the same machine load: each pair's
 /// time is the mean of a few grid runs and of many voronoi runs; then the medians over the pairs and their ratio.
-void perPairMedians() {
-    const Prepared &m = map4();
+void perPairMedians(int which) {
+    const Prepared &m = map4(which);
     ag::PlanWorkspace ws;
     const ag::PlanParams params;
     std::vector<double> grid;
@@ -232,9 +249,10 @@ void perPairMedians() {
     };
     const double mg = median(grid);
     const double mv = median(vor);
-    std::printf("per-pair medians over %zu cross-building pairs (4 MP): grid %.3f ms, voronoi %.4f ms, "
+    std::printf("%s: per-pair medians over %zu cross-building pairs (%.1f MP): grid %.3f ms, voronoi %.4f ms, "
                 "ratio of medians %.0fx, median per-pair ratio %.0fx, lowest per-pair ratio %.0fx\n",
-                m.pairs.size(), mg, mv, mg / mv, median(ratio), *std::min_element(ratio.begin(), ratio.end()));
+                kMapName[which], m.pairs.size(), static_cast<double>(m.grid.traversable.size()) / 1e6, mg, mv, mg / mv,
+                median(ratio), *std::min_element(ratio.begin(), ratio.end()));
 }
 
 } // namespace
@@ -243,9 +261,16 @@ BENCHMARK_CAPTURE(BM_BuildPassageGraph, voronoi_1MP, PlannerKind::kVoronoi)->Uni
 BENCHMARK_CAPTURE(BM_BuildPassageGraph, astar_1MP, PlannerKind::kAStar)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_BuildPlanGrid)->Unit(benchmark::kMillisecond);
 // Every planner runs the same cross-building pairs in turn (20 pairs; iteration counts are multiples of 20).
-BENCHMARK_CAPTURE(BM_Query, grid_4MP, PlannerKind::kGrid)->Unit(benchmark::kMillisecond)->Iterations(40);
-BENCHMARK_CAPTURE(BM_Query, astar_4MP, PlannerKind::kAStar)->Unit(benchmark::kMillisecond)->Iterations(200);
-BENCHMARK_CAPTURE(BM_Query, voronoi_4MP, PlannerKind::kVoronoi)->Unit(benchmark::kMillisecond)->Iterations(2000);
+BENCHMARK_CAPTURE(BM_Query, grid_4MP_hall, PlannerKind::kGrid, 0)->Unit(benchmark::kMillisecond)->Iterations(40);
+BENCHMARK_CAPTURE(BM_Query, astar_4MP_hall, PlannerKind::kAStar, 0)->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK_CAPTURE(BM_Query, voronoi_4MP_hall, PlannerKind::kVoronoi, 0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2000);
+BENCHMARK_CAPTURE(BM_Query, grid_4MP_rooms, PlannerKind::kGrid, 1)->Unit(benchmark::kMillisecond)->Iterations(40);
+BENCHMARK_CAPTURE(BM_Query, astar_4MP_rooms, PlannerKind::kAStar, 1)->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK_CAPTURE(BM_Query, voronoi_4MP_rooms, PlannerKind::kVoronoi, 1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2000);
 
 int main(int argc, char **argv) {
     benchmark::Initialize(&argc, argv);
@@ -262,16 +287,20 @@ int main(int argc, char **argv) {
         }
         return 0.0;
     };
-    const double grid = t("BM_Query/grid_4MP");
-    const double astar = t("BM_Query/astar_4MP");
-    const double vor = t("BM_Query/voronoi_4MP");
-    if (grid > 0.0 && vor > 0.0) {
-        std::printf("\nratio of means (same run, cross-building pairs, 4 MP): grid / voronoi = %.0fx", grid / vor);
-        if (astar > 0.0) {
-            std::printf(", grid / astar = %.1fx", grid / astar);
+    for (int which = 0; which < 2; ++which) {
+        const std::string tag = std::string("_4MP_") + kMapName[which];
+        const double grid = t("BM_Query/grid" + tag);
+        const double astar = t("BM_Query/astar" + tag);
+        const double vor = t("BM_Query/voronoi" + tag);
+        if (grid > 0.0 && vor > 0.0) {
+            std::printf("\n%s: ratio of means (same run, cross-building pairs, 4 MP): grid / voronoi = %.0fx",
+                        kMapName[which], grid / vor);
+            if (astar > 0.0) {
+                std::printf(", grid / astar = %.1fx", grid / astar);
+            }
+            std::printf("\n");
+            perPairMedians(which);
         }
-        std::printf("\n");
-        perPairMedians();
     }
     benchmark::Shutdown();
     return 0;

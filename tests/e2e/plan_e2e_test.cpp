@@ -148,7 +148,7 @@ TEST(PlanE2E, SharedMapsRandomPairs) {
         GTEST_SKIP() << "shared maps not found at " << dir;
     }
     int maps = 0;
-    for (const char *name : {"lab_ipa.png", "lab_c_scan_furnitures.png", "Freiburg52_scan.png"}) {
+    for (const char *name : {"lab_ipa.png", "lab_c_scan_furnitures.png", "Freiburg52_scan.png", "NLB.png"}) {
         const std::string path = dir + "/" + name;
         if (!fs::exists(path)) {
             continue;
@@ -163,7 +163,7 @@ TEST(PlanE2E, SharedMapsRandomPairs) {
                     name, r.found, vMed, *std::max_element(r.voronoi.begin(), r.voronoi.end()), median(r.astar),
                     r.fallbacks);
         EXPECT_LE(vMed, 1.05) << name;
-        EXPECT_LE(*std::max_element(r.voronoi.begin(), r.voronoi.end()), 1.2) << name;
+        EXPECT_LE(*std::max_element(r.voronoi.begin(), r.voronoi.end()), 1.15) << name;
         EXPECT_LE(median(r.astar), 1.03) << name;
     }
     if (maps == 0) {

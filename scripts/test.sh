@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Set-up command 2 of 2 (README): install missing dependencies, build and run every test.
+#   Format check (clang-format, .clang-format), then
 #   Stage 1: Release build (gcc, warnings as errors) into build/, then ctest (unit, e2e, golden, browser).
 #   Stage 2 (when AG_TEST_SANITIZE=1 or CI is set): clang build with AddressSanitizer + UndefinedBehavior-
 #            Sanitizer and libFuzzer instrumentation into build-sanitize/, ctest again (unit, e2e, golden),
@@ -30,6 +31,10 @@ finish() {
 
 stamp "dependencies (scripts/install-deps.sh --with-browser)"
 scripts/install-deps.sh --with-browser
+
+stamp "format: clang-format --dry-run over src/ include/ tests/ (.clang-format)"
+mapfile -t sources < <(find src include tests -name '*.cpp' -o -name '*.hpp' | sort)
+clang-format --dry-run -Werror "${sources[@]}" || failed+=("clang-format")
 
 stamp "stage 1: Release build (build/)"
 # -Wno-error=restrict: GCC 12 reports false -Wrestrict positives inside std::string (GCC bug 105651); kept as a warning.

@@ -15,22 +15,22 @@ enum class AreaKind { kRoom, kCorridor };
 struct Area {
     int32_t id = -1;
     AreaKind kind = AreaKind::kRoom;
-    int32_t roomId = -1;              ///< alpha room it came from, -1 for non-room areas
-    std::vector<Polygon> polygons;    ///< outline(s) with holes [px]
+    int32_t roomId = -1;           ///< alpha room it came from, -1 for non-room areas
+    std::vector<Polygon> polygons; ///< outline(s) with holes [px]
     double areaM2 = 0.0;
-    long cells = 0;                   ///< free cells labelled with this area
-    std::vector<int32_t> neighbours;  ///< areas sharing a passage (sorted, unique)
-    std::vector<int32_t> passages;    ///< passage ids
-    Point2 labelPoint;                ///< a point well inside the area (for labels) [px]
+    long cells = 0;                  ///< free cells labelled with this area
+    std::vector<int32_t> neighbours; ///< areas sharing a passage (sorted, unique)
+    std::vector<int32_t> passages;   ///< passage ids
+    Point2 labelPoint;               ///< a point well inside the area (for labels) [px]
     bool operator==(const Area &) const = default;
 };
 
 struct Passage {
     int32_t id = -1;
-    Segment line;          ///< the passage line between the two nearest obstacle sites [px]
+    Segment line; ///< the passage line between the two nearest obstacle sites [px]
     int32_t areaA = -1;
     int32_t areaB = -1;
-    Point2 center;         ///< where the Topology Graph crosses the passage [px]
+    Point2 center; ///< where the Topology Graph crosses the passage [px]
     double widthM = 0.0;
     bool operator==(const Passage &) const = default;
 };
@@ -47,13 +47,12 @@ struct AreaGraph {
     MapMeta meta;
     std::vector<Area> areas;
     std::vector<Passage> passages;
-    std::vector<int32_t> labels;            ///< per cell: area id or -1 (row-major, meta.width x meta.height)
-    std::vector<EdgePolygon> unmerged;      ///< polygons per Topology Graph edge before merging
+    std::vector<int32_t> labels;       ///< per cell: area id or -1 (row-major, meta.width x meta.height)
+    std::vector<EdgePolygon> unmerged; ///< polygons per Topology Graph edge before merging
     bool operator==(const AreaGraph &) const = default;
 };
 
 /// Splits the Topology Graph at passages, merges polygons by room id, labels the grid.
-AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const RoomSet &rooms,
-                         const AreaParams &p);
+AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const RoomSet &rooms, const AreaParams &p);
 
 } // namespace ag

@@ -9,13 +9,13 @@ namespace ag {
 /// Process exit codes (documented in README).
 enum class ExitCode : int {
     kOk = 0,
-    kInternal = 1,     ///< broken invariant / unexpected failure
-    kUsage = 2,        ///< bad command line or bad parameter/config/style
-    kInput = 3,        ///< bad input data (map file, YAML, image, ground truth)
-    kOutput = 4,       ///< output cannot be written
-    kNoPath = 5,       ///< plan: goal unreachable from start
-    kBadQuery = 6,     ///< plan: start/goal outside the map or in an obstacle
-    kTooLarge = 7,     ///< map exceeds the configured size/memory limit
+    kInternal = 1, ///< broken invariant / unexpected failure
+    kUsage = 2,    ///< bad command line or bad parameter/config/style
+    kInput = 3,    ///< bad input data (map file, YAML, image, ground truth)
+    kOutput = 4,   ///< output cannot be written
+    kNoPath = 5,   ///< plan: goal unreachable from start
+    kBadQuery = 6, ///< plan: start/goal outside the map or in an obstacle
+    kTooLarge = 7, ///< map exceeds the configured size/memory limit
 };
 
 /// Base of all errors the tool reports; carries its exit code.

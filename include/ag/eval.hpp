@@ -7,9 +7,9 @@
 namespace ag {
 
 struct SegmentationScore {
-    double recallPerRoom = 0.0;       ///< mean over GT rooms ("micro" in the benchmark code)
-    double precisionPerRoom = 0.0;    ///< mean over segments
-    double recallPixel = 0.0;         ///< pixel-weighted ("macro")
+    double recallPerRoom = 0.0;    ///< mean over GT rooms ("micro" in the benchmark code)
+    double precisionPerRoom = 0.0; ///< mean over segments
+    double recallPixel = 0.0;      ///< pixel-weighted ("macro")
     double precisionPixel = 0.0;
     int gtRooms = 0;
     int segments = 0;

@@ -16,8 +16,8 @@ namespace ag {
 OccupancyGrid loadMap(const std::string &path, const MapParams &p, double resolutionM = 0.0);
 
 /// Decodes a bare image from memory (used by loadMap and the fuzzers). `name` is used in messages.
-OccupancyGrid decodeMapImage(const std::string &bytes, const std::string &name, const MapParams &p,
-                             double resolutionM, bool negate, double occupiedThresh, double freeThresh);
+OccupancyGrid decodeMapImage(const std::string &bytes, const std::string &name, const MapParams &p, double resolutionM,
+                             bool negate, double occupiedThresh, double freeThresh);
 
 /// The embedded default map (one of maps/, compiled into the binary).
 OccupancyGrid defaultMap(const MapParams &p);

@@ -22,7 +22,7 @@ struct StageTiming {
 
 /// Log sink and stage timers. Default: silent.
 struct BuildContext {
-    std::function<void(const std::string &)> log;  ///< info messages (may be empty)
+    std::function<void(const std::string &)> log; ///< info messages (may be empty)
     std::vector<StageTiming> timings;
     void info(const std::string &msg) const {
         if (log) {
@@ -50,12 +50,12 @@ class ScopedTimer {
 };
 
 struct PipelineResult {
-    Params params;             ///< effective parameters
-    OccupancyGrid grid;        ///< as loaded
-    CleanGrid clean;           ///< step 1
-    VoronoiResult voronoi;     ///< steps 2-3
-    RoomSet rooms;             ///< step 4
-    AreaGraph areaGraph;       ///< step 5
+    Params params;         ///< effective parameters
+    OccupancyGrid grid;    ///< as loaded
+    CleanGrid clean;       ///< step 1
+    VoronoiResult voronoi; ///< steps 2-3
+    RoomSet rooms;         ///< step 4
+    AreaGraph areaGraph;   ///< step 5
     std::vector<StageTiming> timings;
 };
 

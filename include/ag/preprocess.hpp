@@ -7,9 +7,9 @@
 namespace ag {
 
 struct CleanGrid {
-    OccupancyGrid grid;      ///< the denoised grid (specks turned free)
-    int specksRemoved = 0;   ///< obstacle components removed
-    long cellsCleared = 0;   ///< cells turned free
+    OccupancyGrid grid;    ///< the denoised grid (specks turned free)
+    int specksRemoved = 0; ///< obstacle components removed
+    long cellsCleared = 0; ///< cells turned free
     long freeCells = 0;
     long obstacleCells = 0;
 };

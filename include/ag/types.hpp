@@ -21,7 +21,9 @@ struct Point2 {
     bool operator==(const Point2 &) const = default;
 };
 
-inline double dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+inline double dist(Point2 a, Point2 b) {
+    return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 /// A closed ring of points (first point not repeated at the end).
 using Ring = std::vector<Point2>;
@@ -41,13 +43,13 @@ struct Segment {
 
 /// Map metadata: size, resolution and world origin.
 struct MapMeta {
-    std::string name;           ///< map name (file stem)
-    std::string sourcePath;     ///< file the map was loaded from ("" for built-in)
-    int width = 0;              ///< [cells]
-    int height = 0;             ///< [cells]
-    double resolutionM = 0.05;  ///< [m/cell] [> 0]
-    Point2 originM;             ///< world pose of the image's lower-left corner [m]
-    double originYawRad = 0.0;  ///< kept for round trips; geometry ignores it
+    std::string name;          ///< map name (file stem)
+    std::string sourcePath;    ///< file the map was loaded from ("" for built-in)
+    int width = 0;             ///< [cells]
+    int height = 0;            ///< [cells]
+    double resolutionM = 0.05; ///< [m/cell] [> 0]
+    Point2 originM;            ///< world pose of the image's lower-left corner [m]
+    double originYawRad = 0.0; ///< kept for round trips; geometry ignores it
 
     /// Pixel frame -> world frame.
     [[nodiscard]] Point2 toWorld(Point2 px) const {
@@ -70,7 +72,7 @@ enum class Cell : uint8_t { kFree = 0, kOccupied = 1, kUnknown = 2 };
 struct OccupancyGrid {
     MapMeta meta;
     std::vector<Cell> cells;
-    std::vector<uint8_t> grey;  ///< the image as loaded, grey 0..255 (for rendering the `map` layer)
+    std::vector<uint8_t> grey; ///< the image as loaded, grey 0..255 (for rendering the `map` layer)
 
     [[nodiscard]] Cell at(int c, int r) const { return cells[static_cast<size_t>(r) * meta.width + c]; }
     [[nodiscard]] bool isFree(int c, int r) const { return meta.inside(c, r) && at(c, r) == Cell::kFree; }

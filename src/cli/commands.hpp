@@ -5,9 +5,9 @@
 
 namespace ag::cli {
 
-void registerRun(CLI::App &app);       // cmd_run.cpp     areagraph run
-void registerEval(CLI::App &app);      // cmd_eval.cpp    areagraph eval
-void registerPlan(CLI::App &app);      // cmd_plan.cpp    areagraph plan, areagraph bench-plan
-void registerSweep(CLI::App &app);     // cmd_sweep.cpp   areagraph sweep, areagraph gallery
+void registerRun(CLI::App &app);   // cmd_run.cpp     areagraph run
+void registerEval(CLI::App &app);  // cmd_eval.cpp    areagraph eval
+void registerPlan(CLI::App &app);  // cmd_plan.cpp    areagraph plan, areagraph bench-plan
+void registerSweep(CLI::App &app); // cmd_sweep.cpp   areagraph sweep, areagraph gallery
 
 } // namespace ag::cli

@@ -1,7 +1,6 @@
 // areagraph command line: argument parsing and exit codes only.
-#include "commands.hpp"
-
 #include "ag/errors.hpp"
+#include "commands.hpp"
 
 #include <exception>
 #include <iostream>

@@ -20,7 +20,7 @@ ag::OccupancyGrid scaled(const ag::OccupancyGrid &g, int k) {
     ag::OccupancyGrid out = g;
     out.meta.width = g.meta.width * k;
     out.meta.height = g.meta.height * k;
-    out.meta.resolutionM = g.meta.resolutionM / k;  // same building, finer cells
+    out.meta.resolutionM = g.meta.resolutionM / k; // same building, finer cells
     out.cells.assign(static_cast<size_t>(out.meta.width) * out.meta.height, ag::Cell::kFree);
     out.grey.assign(out.cells.size(), 254);
     for (int r = 0; r < out.meta.height; ++r) {

@@ -86,7 +86,7 @@ class TempDir {
 /// Runs `AG_CLI args...` (each argument quoted) in `cwd` (if given), capturing both streams.
 inline CliResult runCli(const std::vector<std::string> &args, const std::string &cwd = "") {
     static int counter = 0;
-    std::string capName = "ag_cli_capture_";  // built by appending: GCC 12 warns falsely on "lit" + string&&
+    std::string capName = "ag_cli_capture_"; // built by appending: GCC 12 warns falsely on "lit" + string&&
     capName += std::to_string(::getpid());
     capName += '_';
     capName += std::to_string(counter++);

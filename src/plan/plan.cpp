@@ -558,17 +558,23 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     if (as == ag && visible(sc, gc)) {
         return finish({sc, gc});
     }
-    TopoLink ls;
-    TopoLink lg;
-    std::string why;
-    if (!linkEnds(g, pg, ep, ws, ls, lg, why)) {
-        return fallbackGrid(g, ep.s, ep.g, ws, r, why);
-    }
+    // An end whose area holds no Topology point it can reach (the graph was pruned there entirely) is joined to
+    // its area's passages by grid paths inside the area instead (see costs()).
+    const TopoLink ls = linkToTopology(g, pg, ep.s1, as, ws);
+    const TopoLink lg = linkToTopology(g, pg, ep.g1, ag, ws);
     // Same area: the direct path inside it, unless a route out through its passages and back is shorter (see
     // worthRouteAround).
     std::vector<Point2> direct;
     double directPx = kInf;
-    if (as == ag) {
+    if (as == ag && (ls.point < 0 || lg.point < 0)) {
+        std::vector<int32_t> cells;
+        if (gridPath(
+                g, ep.s1, ep.g1, ws, [&](int32_t u) { return g.labels[u] == as; }, cells)) {
+            appendCells(direct, g, cells);
+            direct = shortenPathWith(g, direct, thr, kQueryPasses, kQueryCornerRounds);
+            directPx = polylineLengthPx(direct);
+        }
+    } else if (as == ag) {
         std::vector<Point2> topo = topoPathBetween(pg, as, sc, ls, gc, lg, ws);
         if (topo.empty()) {
             const std::vector<Point2> between = topoPath(pg, ls.point, lg.point, as, ws);
@@ -627,6 +633,35 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     auto costs = [&](int32_t area, const TopoLink &link, int32_t endCell, std::vector<LegPlan> &known) {
         const Point2 end = cellCentre(g, endCell);
         std::vector<NodeCost> out;
+        if (link.point < 0) {
+            // Off the graph: one grid Dijkstra inside the area to all its nodes; every leg is a grid path.
+            ensureGridBuffers(ws, g.traversable.size());
+            const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
+            int goals = 0;
+            for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+                const int32_t cell = pg.nodes[pg.areaNodes[k]].cell;
+                if (cell >= 0 && ws.target[cell] != ts) {
+                    ws.target[cell] = ts;
+                    ++goals;
+                }
+            }
+            gridSearch(
+                g, ws, &endCell, nullptr, 1, [&](int32_t u) { return ws.target[u] == ts || g.labels[u] == area; },
+                [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, goals);
+            for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+                const int32_t n = pg.areaNodes[k];
+                const int32_t cell = pg.nodes[n].cell;
+                if (cell >= 0 && ws.seen[cell] == ws.stamp && ws.closed[cell] == ws.stamp) {
+                    LegPlan plan;
+                    plan.node = n;
+                    plan.kind = LegPlan::kGrid;
+                    traceCells(ws, cell, plan.cells);
+                    out.push_back({n, static_cast<float>(ws.g[cell] * res)});
+                    known.push_back(std::move(plan));
+                }
+            }
+            return out;
+        }
         std::vector<size_t> detours; // entries of `known` for a grid check: near, and the sight path long or none
         float bound = 0.0f;
         // An end that sees no Topology point (it was joined by a grid walk, maybe the wrong way) lies where the

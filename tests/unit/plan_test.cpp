@@ -318,18 +318,40 @@ TEST(Plan, UnreachableGoalIsNotFoundByAnyPlanner) {
     }
 }
 
-TEST(Plan, CutOffPartOfAnAreaFallsBackAndSaysSo) {
-    // Both cells in area 2 but inside the closed box: no Topology point in reach, so voronoi uses the grid.
-    const ThreeRooms t = threeRooms();
+TEST(Plan, EndsTheTopologyGraphDoesNotReachAreJoinedOnTheGrid) {
+    // Both cells in area 2 but inside the closed box: no Topology point in reach, so voronoi plans on the grid
+    // inside the area, as astar does, instead of falling back to the whole grid.
+    {
+        const ThreeRooms t = threeRooms();
+        const Planners p = makePlanners(t);
+        ag::PlanWorkspace ws;
+        for (const PlannerKind k : {PlannerKind::kVoronoi, PlannerKind::kAStar}) {
+            const ag::PlanResult r = plan(p, k, {49.5, 15.5}, {55.5, 19.5}, ws);
+            ASSERT_TRUE(r.found) << ag::plannerName(k);
+            EXPECT_FALSE(r.fallback) << r.note;
+            EXPECT_EQ(r.areas, (std::vector<int32_t>{2}));
+            std::string why;
+            EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
+        }
+    }
+    // Room 1 has no Topology Graph at all: a query from inside it reaches its passages by grid legs.
+    ThreeRooms t = threeRooms();
+    t.topo.edges.clear();
+    addEdge(t.topo, 0, 1);
+    addEdge(t.topo, 3, 4);
+    addEdge(t.topo, 4, 6);
     const Planners p = makePlanners(t);
     ag::PlanWorkspace ws;
-    const ag::PlanResult v = plan(p, PlannerKind::kVoronoi, {49.5, 15.5}, {55.5, 19.5}, ws);
+    const Point2 s{30.5, 15.5};
+    const Point2 g{10.5, 12.5};
+    const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
+    const ag::PlanResult v = plan(p, PlannerKind::kVoronoi, s, g, ws);
     ASSERT_TRUE(v.found);
-    EXPECT_TRUE(v.fallback);
-    EXPECT_NE(v.note.find("fell back"), std::string::npos);
-    const ag::PlanResult a = plan(p, PlannerKind::kAStar, {49.5, 15.5}, {55.5, 19.5}, ws);
-    ASSERT_TRUE(a.found); // same-area query, planned inside the area
-    EXPECT_FALSE(a.fallback);
+    EXPECT_FALSE(v.fallback) << v.note;
+    EXPECT_EQ(v.areas, (std::vector<int32_t>{1, 0}));
+    EXPECT_LT(v.lengthM, 1.15 * grid.lengthM);
+    std::string why;
+    EXPECT_TRUE(collisionFree(p.grid, v.path, why)) << why;
 }
 
 TEST(Plan, BadQueriesThrowQueryError) {

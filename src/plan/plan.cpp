@@ -504,10 +504,12 @@ constexpr double kGridLegDetour = 1.5;
 /// Only nodes this close to a query end [m] get that grid check (its search is bounded by kGridLegDetour times
 /// this), so the check stays local and cheap.
 constexpr double kGridLegReachM = 3.0;
-constexpr double kSameAreaReachM = 2.0 * kGridLegReachM;    ///< the same for a same-area query (one A*, not many)
-constexpr double kOffTopologyReachM = 3.0 * kGridLegReachM; ///< and for an end that sees no Topology point
+constexpr double kSameAreaReachM = 2.0 * kGridLegReachM; ///< the same for a same-area query (one A*, not many)
 /// At most this many cells are settled by one such check, whatever the resolution: it stays a local repair.
 constexpr int64_t kGridCheckCells = 6000;
+/// An end that sees no Topology point gets the check for every leg, however far, within 4 times the cells: such
+/// an end lies in a narrow place (a slot, a strip along the map border), where the search stays narrow too.
+constexpr int64_t kOffTopologyCheckCells = 4 * kGridCheckCells;
 /// With more candidate nodes than this the check is a plain Dijkstra (the heuristic would cost more than it saves).
 constexpr size_t kGridCheckHeuristicGoals = 4;
 
@@ -665,9 +667,8 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         std::vector<size_t> detours; // entries of `known` for a grid check: near, and the sight path long or none
         float bound = 0.0f;
         // An end that sees no Topology point (it was joined by a grid walk, maybe the wrong way) lies where the
-        // graph does not go: every leg longer than the straight line gets the grid check, farther out.
+        // graph does not go: every leg longer than the straight line gets the grid check, however far.
         const bool offTopology = link.inSight.empty();
-        const double reach = offTopology ? kOffTopologyReachM / res : reachPx;
         for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
             const int32_t n = pg.areaNodes[k];
             const double euclid = dist(end, pg.nodes[n].p);
@@ -681,10 +682,13 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 if (along > kSightSlack * euclid && visible(end, pg.nodes[n].p)) {
                     plan.kind = LegPlan::kStraight;
                     along = static_cast<float>(euclid);
-                } else if (along > (offTopology ? kSightSlack : kGridLegDetour) * euclid && euclid <= reach &&
-                           pg.nodes[n].cell >= 0) {
-                    detours.push_back(known.size());
-                    bound = std::max(bound, std::min(along, static_cast<float>(kGridLegDetour * reach)));
+                } else if (offTopology ? along > kSightSlack * euclid
+                                       : along > kGridLegDetour * euclid && euclid <= reachPx) {
+                    if (pg.nodes[n].cell >= 0) {
+                        detours.push_back(known.size());
+                        bound = std::max(
+                            bound, offTopology ? along : std::min(along, static_cast<float>(kGridLegDetour * reachPx)));
+                    }
                 }
                 known.push_back(std::move(plan));
                 c = static_cast<float>(along * res);
@@ -698,7 +702,15 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                                        res);
                 known.push_back({n, LegPlan::kUntested, {}});
             } else {
-                known.push_back({n, LegPlan::kUntested, {}});
+                // The node has no Topology point on this side: a grid path inside the area, if there is one.
+                LegPlan plan{n, LegPlan::kGrid, {}};
+                if (pg.nodes[n].cell < 0 ||
+                    !gridPath(
+                        g, endCell, pg.nodes[n].cell, ws, [&](int32_t u) { return g.labels[u] == area; }, plan.cells)) {
+                    continue;
+                }
+                c = static_cast<float>(ws.g[pg.nodes[n].cell] * res);
+                known.push_back(std::move(plan));
             }
             out.push_back({n, c});
         }
@@ -732,7 +744,8 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                     }
                     return h;
                 },
-                [&](int32_t u) { return ws.target[u] == ts; }, goals, bound, kGridCheckCells);
+                [&](int32_t u) { return ws.target[u] == ts; }, goals, bound,
+                offTopology ? kOffTopologyCheckCells : kGridCheckCells);
             for (const size_t d : detours) {
                 LegPlan &plan = known[d];
                 const int32_t cell = pg.nodes[plan.node].cell;
@@ -817,15 +830,36 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             }
             return true;
         }
+        // Along the Topology Graph; where it does not join the two (the node has no Topology point on this side,
+        // or its field misses the end's point), a grid path inside the area.
+        auto viaGrid = [&] {
+            out.clear();
+            std::vector<int32_t> cells;
+            if (n.cell < 0 ||
+                !gridPath(
+                    g, cellOf(g, end), n.cell, ws, [&](int32_t u) { return g.labels[u] == area; }, cells)) {
+                return false;
+            }
+            appendCells(out, g, cells);
+            out.front() = end;
+            out.back() = n.p;
+            out = shortenPathWith(g, out, thr, kQueryPasses, kQueryCornerRounds);
+            return true;
+        };
+        if (link.point < 0) {
+            return viaGrid();
+        }
         appendPoints(out, link.path);
         if (fields && !pg.topoFields[slot].empty()) {
             if (!descendTopoField(pg.topo, pg.topoFields[slot], link.point, ws, out)) {
-                return false;
+                return viaGrid();
             }
         } else {
-            const std::vector<Point2> topo = topoPath(pg, link.point, n.port[sideOf(n, area)], area, ws);
+            const int32_t port = n.port[sideOf(n, area)];
+            const std::vector<Point2> topo =
+                port < 0 ? std::vector<Point2>{} : topoPath(pg, link.point, port, area, ws);
             if (topo.empty()) {
-                return false;
+                return viaGrid();
             }
             appendPoints(out, topo);
         }

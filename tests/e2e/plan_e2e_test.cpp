@@ -148,7 +148,10 @@ TEST(PlanE2E, SharedMapsRandomPairs) {
         GTEST_SKIP() << "shared maps not found at " << dir;
     }
     int maps = 0;
-    for (const char *name : {"lab_ipa.png", "lab_c_scan_furnitures.png", "Freiburg52_scan.png", "NLB.png"}) {
+    // Two maps of the original authors too (../shared/maps/areagraph/input): intel_map's areas include some the
+    // Topology Graph never reaches, lab_e has passages without a Topology point on one side.
+    for (const char *name : {"lab_ipa.png", "lab_c_scan_furnitures.png", "Freiburg52_scan.png", "NLB.png",
+                             "../areagraph/input/intel_map.png", "../areagraph/input/lab_e.png"}) {
         const std::string path = dir + "/" + name;
         if (!fs::exists(path)) {
             continue;
@@ -165,6 +168,7 @@ TEST(PlanE2E, SharedMapsRandomPairs) {
         EXPECT_LE(vMed, 1.05) << name;
         EXPECT_LE(*std::max_element(r.voronoi.begin(), r.voronoi.end()), 1.15) << name;
         EXPECT_LE(median(r.astar), 1.03) << name;
+        EXPECT_EQ(r.fallbacks, 0) << name << ": a Passage Graph planner fell back to grid A* on the whole map";
     }
     if (maps == 0) {
         GTEST_SKIP() << "none of the chosen shared maps is present in " << dir;

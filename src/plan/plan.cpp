@@ -507,9 +507,7 @@ constexpr double kGridLegReachM = 3.0;
 constexpr double kSameAreaReachM = 2.0 * kGridLegReachM; ///< the same for a same-area query (one A*, not many)
 /// At most this many cells are settled by one such check, whatever the resolution: it stays a local repair.
 constexpr int64_t kGridCheckCells = 6000;
-/// An end that sees no Topology point gets the check for every leg, however far, within 4 times the cells: such
-/// an end lies in a narrow place (a slot, a strip along the map border), where the search stays narrow too.
-constexpr int64_t kOffTopologyCheckCells = 4 * kGridCheckCells;
+
 /// With more candidate nodes than this the check is a plain Dijkstra (the heuristic would cost more than it saves).
 constexpr size_t kGridCheckHeuristicGoals = 4;
 
@@ -667,7 +665,9 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         std::vector<size_t> detours; // entries of `known` for a grid check: near, and the sight path long or none
         float bound = 0.0f;
         // An end that sees no Topology point (it was joined by a grid walk, maybe the wrong way) lies where the
-        // graph does not go: every leg longer than the straight line gets the grid check, however far.
+        // graph does not go: every leg longer than the straight line gets the grid check, however far (within the
+        // same budget of cells: such an end usually lies in a narrow place, a slot or a strip along the map
+        // border, where the search stays narrow too).
         const bool offTopology = link.inSight.empty();
         for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
             const int32_t n = pg.areaNodes[k];
@@ -744,8 +744,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                     }
                     return h;
                 },
-                [&](int32_t u) { return ws.target[u] == ts; }, goals, bound,
-                offTopology ? kOffTopologyCheckCells : kGridCheckCells);
+                [&](int32_t u) { return ws.target[u] == ts; }, goals, bound, kGridCheckCells);
             for (const size_t d : detours) {
                 LegPlan &plan = known[d];
                 const int32_t cell = pg.nodes[plan.node].cell;

@@ -58,36 +58,26 @@ struct Source {
     int f4 = 2; ///< factor for ~4 MP
 };
 
-/// Which = 0: the hall (Freiburg101_scan), 1: the rooms (sistD); the office map when ../shared is absent.
+/// A map from ../shared (path relative to it), or the office map scaled when ../shared is absent.
+Source loadSource(const std::string &shared) {
+    Source out;
+    ag::Params p;
+    const std::string path = std::string(AG_SOURCE_DIR) + "/../shared/" + shared;
+    if (std::filesystem::exists(path)) {
+        out.grid = ag::loadMap(path, p.map);
+        return out;
+    }
+    std::fprintf(stderr, "bench_plan: %s absent, using maps/office.yaml scaled\n", path.c_str());
+    out.grid = ag::loadMap(std::string(AG_SOURCE_DIR) + "/maps/office.yaml", p.map);
+    out.f1 = 2;
+    out.f4 = 3;
+    return out;
+}
+
+/// Which = 0: the hall (Freiburg101_scan), 1: the rooms (sistD).
 const Source &source(int which) {
-    static const Source s[2] = {
-        [] {
-            Source out;
-            ag::Params p;
-            const std::string shared = std::string(AG_SOURCE_DIR) + "/../shared/maps/bormann/Freiburg101_scan.png";
-            if (std::filesystem::exists(shared)) {
-                out.grid = ag::loadMap(shared, p.map);
-                return out;
-            }
-            std::fprintf(stderr, "bench_plan: %s absent, using maps/office.yaml scaled\n", shared.c_str());
-            out.grid = ag::loadMap(std::string(AG_SOURCE_DIR) + "/maps/office.yaml", p.map);
-            out.f1 = 2;
-            out.f4 = 3;
-            return out;
-        }(),
-        [] {
-            Source out;
-            ag::Params p;
-            const std::string shared = std::string(AG_SOURCE_DIR) + "/../shared/maps/areagraph/input/sistD.png";
-            if (std::filesystem::exists(shared)) {
-                out.grid = ag::loadMap(shared, p.map);
-                return out;
-            }
-            out.grid = ag::loadMap(std::string(AG_SOURCE_DIR) + "/maps/office.yaml", p.map);
-            out.f1 = 2;
-            out.f4 = 3;
-            return out;
-        }()};
+    static const Source s[2] = {loadSource("maps/bormann/Freiburg101_scan.png"),
+                                loadSource("maps/areagraph/input/sistD.png")};
     return s[which];
 }
 

@@ -73,6 +73,40 @@ struct ThreeRooms {
     ag::TopologyGraph topo;
 };
 
+/// A passage (door) from a to b between two areas; its centre is the middle of the line.
+ag::Passage door(int32_t id, Point2 a, Point2 b, int32_t areaA, int32_t areaB) {
+    ag::Passage p;
+    p.id = id;
+    p.line = {a, b};
+    p.areaA = areaA;
+    p.areaB = areaB;
+    p.center = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+    return p;
+}
+
+/// A scene from ASCII rows (see fromAscii), its passages, and Topology vertices joined by the given edges.
+ThreeRooms scene(const std::vector<std::string> &rows, std::vector<ag::Passage> passages,
+                 const std::vector<Point2> &vertices, const std::vector<std::pair<int32_t, int32_t>> &edges) {
+    ThreeRooms t;
+    t.map = fromAscii(rows);
+    t.areas.meta = t.map.grid.meta;
+    t.areas.labels = t.map.labels;
+    for (int32_t i = 0; i < t.map.areaCount; ++i) {
+        ag::Area a;
+        a.id = i;
+        t.areas.areas.push_back(a);
+    }
+    t.areas.passages = std::move(passages);
+    t.topo.meta = t.map.grid.meta;
+    for (const Point2 p : vertices) {
+        t.topo.vertices.push_back({p, 3.0});
+    }
+    for (const auto &[a, b] : edges) {
+        addEdge(t.topo, a, b);
+    }
+    return t;
+}
+
 ThreeRooms threeRooms() {
     std::vector<std::string> rows(24, std::string(60, '#'));
     for (int r = 1; r < 23; ++r) {
@@ -99,40 +133,9 @@ ThreeRooms threeRooms() {
             rows[r][c] = (r == 14 || r == 20 || c == 48 || c == 56) ? '#' : '2';
         }
     }
-    ThreeRooms t;
-    t.map = fromAscii(rows);
-    t.areas.meta = t.map.grid.meta;
-    t.areas.labels = t.map.labels;
-    for (int i = 0; i < 3; ++i) {
-        ag::Area a;
-        a.id = i;
-        t.areas.areas.push_back(a);
-    }
-    ag::Passage p0;
-    p0.id = 0;
-    p0.line = {{20.5, 9.5}, {20.5, 14.5}};
-    p0.areaA = 0;
-    p0.areaB = 1;
-    p0.center = {20.5, 12.0};
-    ag::Passage p1;
-    p1.id = 1;
-    p1.line = {{40.5, 3.5}, {40.5, 8.5}};
-    p1.areaA = 1;
-    p1.areaB = 2;
-    p1.center = {40.5, 6.0};
-    t.areas.passages = {p0, p1};
-    t.topo.meta = t.map.grid.meta;
-    for (const Point2 p : {Point2{10.5, 12.0}, Point2{20.5, 12.0}, Point2{30.5, 9.0}, Point2{40.5, 6.0},
-                           Point2{50.5, 6.0}, Point2{30.5, 20.0}, Point2{50.5, 11.0}}) {
-        t.topo.vertices.push_back({p, 3.0});
-    }
-    addEdge(t.topo, 0, 1);
-    addEdge(t.topo, 1, 2);
-    addEdge(t.topo, 2, 3);
-    addEdge(t.topo, 3, 4);
-    addEdge(t.topo, 2, 5);
-    addEdge(t.topo, 4, 6);
-    return t;
+    return scene(rows, {door(0, {20.5, 9.5}, {20.5, 14.5}, 0, 1), door(1, {40.5, 3.5}, {40.5, 8.5}, 1, 2)},
+                 {{10.5, 12.0}, {20.5, 12.0}, {30.5, 9.0}, {40.5, 6.0}, {50.5, 6.0}, {30.5, 20.0}, {50.5, 11.0}},
+                 {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {2, 5}, {4, 6}});
 }
 
 struct Planners {
@@ -584,32 +587,9 @@ ThreeRooms neckRooms() {
             }
         }
     }
-    ThreeRooms t;
-    t.map = fromAscii(rows);
-    t.areas.meta = t.map.grid.meta;
-    t.areas.labels = t.map.labels;
-    for (int i = 0; i < 2; ++i) {
-        ag::Area a;
-        a.id = i;
-        t.areas.areas.push_back(a);
-    }
-    ag::Passage p0;
-    p0.id = 0;
-    p0.line = {{45.5, 7.5}, {45.5, 14.5}};
-    p0.areaA = 0;
-    p0.areaB = 1;
-    p0.center = {45.5, 11.0};
-    t.areas.passages = {p0};
-    t.topo.meta = t.map.grid.meta;
-    for (const Point2 p :
-         {Point2{15.5, 12.0}, Point2{30.5, 21.0}, Point2{40.5, 12.0}, Point2{45.5, 11.0}, Point2{52.5, 11.0}}) {
-        t.topo.vertices.push_back({p, 3.0});
-    }
-    addEdge(t.topo, 0, 1);
-    addEdge(t.topo, 1, 2);
-    addEdge(t.topo, 2, 3);
-    addEdge(t.topo, 3, 4);
-    return t;
+    return scene(rows, {door(0, {45.5, 7.5}, {45.5, 14.5}, 0, 1)},
+                 {{15.5, 12.0}, {30.5, 21.0}, {40.5, 12.0}, {45.5, 11.0}, {52.5, 11.0}},
+                 {{0, 1}, {1, 2}, {2, 3}, {3, 4}});
 }
 
 TEST(Plan, VoronoiGoesThroughANeckTheTopologyGraphMisses) {
@@ -649,38 +629,10 @@ TEST(Plan, SameAreaQueryTakesARouteOutAndBackWhenShorter) {
     for (int c = 10; c <= 29; ++c) {
         rows[20][c] = '#';
     }
-    ThreeRooms t;
-    t.map = fromAscii(rows);
-    t.areas.meta = t.map.grid.meta;
-    t.areas.labels = t.map.labels;
-    for (int i = 0; i < 2; ++i) {
-        ag::Area a;
-        a.id = i;
-        t.areas.areas.push_back(a);
-    }
-    ag::Passage left;
-    left.id = 0;
-    left.line = {{10.5, 7.5}, {10.5, 12.5}};
-    left.areaA = 0;
-    left.areaB = 1;
-    left.center = {10.5, 10.0};
-    ag::Passage right = left;
-    right.id = 1;
-    right.line = {{29.5, 7.5}, {29.5, 12.5}};
-    right.center = {29.5, 10.0};
-    t.areas.passages = {left, right};
-    t.topo.meta = t.map.grid.meta;
-    for (const Point2 q : {Point2{5.5, 10.0}, Point2{10.5, 10.0}, Point2{20.0, 10.0}, Point2{29.5, 10.0},
-                           Point2{34.5, 10.0}, Point2{5.5, 24.5}, Point2{34.5, 24.5}}) {
-        t.topo.vertices.push_back({q, 3.0});
-    }
-    addEdge(t.topo, 0, 1);
-    addEdge(t.topo, 1, 2);
-    addEdge(t.topo, 2, 3);
-    addEdge(t.topo, 3, 4);
-    addEdge(t.topo, 0, 5);
-    addEdge(t.topo, 5, 6);
-    addEdge(t.topo, 6, 4);
+    const ThreeRooms t =
+        scene(rows, {door(0, {10.5, 7.5}, {10.5, 12.5}, 0, 1), door(1, {29.5, 7.5}, {29.5, 12.5}, 0, 1)},
+              {{5.5, 10.0}, {10.5, 10.0}, {20.0, 10.0}, {29.5, 10.0}, {34.5, 10.0}, {5.5, 24.5}, {34.5, 24.5}},
+              {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {0, 5}, {5, 6}, {6, 4}});
     const Planners p = makePlanners(t);
     ag::PlanWorkspace ws;
     const Point2 s{4.5, 9.5};

@@ -82,6 +82,57 @@ int32_t joinArea(const PlanGrid &g, int32_t cell, PlanWorkspace &ws, std::vector
     return hit;
 }
 
+/// Whether the last grid search settled cell `c` (ws.g[c] is then its shortest distance) [c >= 0].
+bool settledCell(const PlanWorkspace &ws, int32_t c) {
+    return ws.seen[c] == ws.stamp && ws.closed[c] == ws.stamp;
+}
+
+/// The cells of an area's nodes (those that could be placed).
+std::vector<int32_t> areaNodeCells(const PassageGraph &pg, int32_t area) {
+    std::vector<int32_t> out;
+    for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+        const int32_t c = pg.nodes[pg.areaNodes[k]].cell;
+        if (c >= 0) {
+            out.push_back(c);
+        }
+    }
+    return out;
+}
+
+/// Grid search from `from` to all of `targets`, through the cells `allowed` admits (targets are always in).
+/// A* towards the nearest target when there are at most `heuristicGoals` distinct ones (the octile distance to
+/// the nearest is consistent, so every settled target has its shortest distance), else Dijkstra. Stops once all
+/// are settled, at key `maxKey`, or after `maxSettled` cells; read the result with settledCell, ws.g, traceCells.
+template <class Allowed>
+void searchTargets(const PlanGrid &g, PlanWorkspace &ws, int32_t from, const std::vector<int32_t> &targets,
+                   Allowed &&allowed, size_t heuristicGoals = 0, float maxKey = kInf,
+                   int64_t maxSettled = std::numeric_limits<int64_t>::max()) {
+    ensureGridBuffers(ws, g.traversable.size());
+    const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
+    std::vector<int32_t> distinct;
+    for (const int32_t c : targets) {
+        if (ws.target[c] != ts) {
+            ws.target[c] = ts;
+            distinct.push_back(c);
+        }
+    }
+    if (distinct.empty()) {
+        return;
+    }
+    const bool guided = distinct.size() <= heuristicGoals;
+    const int w = g.meta.width;
+    gridSearch(
+        g, ws, &from, nullptr, 1, [&](int32_t u) { return ws.target[u] == ts || allowed(u); },
+        [&](int32_t u) {
+            float h = guided ? kInf : 0.0f;
+            for (size_t i = 0; guided && i < distinct.size(); ++i) {
+                h = std::min(h, octile(u, distinct[i], w));
+            }
+            return h;
+        },
+        [&](int32_t u) { return ws.target[u] == ts; }, static_cast<int>(distinct.size()), maxKey, maxSettled);
+}
+
 /// Costs from a search tree (already run, in ws.g for grid or ws.pg for points) to the nodes of one area.
 std::vector<NodeCost> collectGridCosts(const PassageGraph &pg, int32_t area, const PlanWorkspace &ws, double res,
                                        float extra) {
@@ -89,7 +140,7 @@ std::vector<NodeCost> collectGridCosts(const PassageGraph &pg, int32_t area, con
     for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
         const int32_t n = pg.areaNodes[k];
         const int32_t c = pg.nodes[n].cell;
-        if (ws.seen[c] == ws.stamp && ws.closed[c] == ws.stamp) {
+        if (c >= 0 && settledCell(ws, c)) {
             out.push_back({n, static_cast<float>(ws.g[c] * res) + extra});
         }
     }
@@ -111,14 +162,14 @@ std::vector<NodeCost> collectPointCosts(const PassageGraph &pg, int32_t area, co
     return out;
 }
 
-/// A direct path inside one area within this factor of the straight distance is taken without searching for a
-/// route out of the area and back.
-constexpr double kDirectSlack = 1.02;
+/// A path (a same-area direct path, a leg's sight path) within this factor of the straight distance counts as
+/// about straight: it is taken as it is, without a segment test or a search for something shorter.
+constexpr double kStraightSlack = 1.02;
 
 /// Whether a same-area query whose direct path is `directPx` long should also search the Passage Graph: only if
 /// the area has two passage sides to leave and re-enter by and the direct path is not about straight.
 bool worthRouteAround(const PassageGraph &pg, int32_t area, double directPx, Point2 a, Point2 b) {
-    return pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area] >= 2 && directPx > kDirectSlack * dist(a, b);
+    return pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area] >= 2 && directPx > kStraightSlack * dist(a, b);
 }
 
 /// A* over the Passage Graph from the virtual start (costs `fromStart`) to the virtual goal (`toGoal`).
@@ -332,20 +383,8 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
         }
     }
     auto areaSearch = [&](int32_t from, int32_t area) {
-        ensureGridBuffers(ws, g.traversable.size());
-        const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
-        int goals = 0;
-        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
-            const int32_t c = pg.nodes[pg.areaNodes[k]].cell;
-            if (ws.target[c] != ts) {
-                ws.target[c] = ts;
-                ++goals;
-            }
-        }
-        gridSearch(
-            g, ws, &from, nullptr, 1,
-            [&](int32_t u) { return ws.target[u] == ts || usableInArea(pg, area, g.labels[u], pg.zone[u]); },
-            [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, goals);
+        searchTargets(g, ws, from, areaNodeCells(pg, area),
+                      [&](int32_t u) { return usableInArea(pg, area, g.labels[u], pg.zone[u]); });
         return collectGridCosts(pg, area, ws, res, 0.0f);
     };
     const bool fields = !pg.fields.empty();
@@ -493,9 +532,6 @@ bool descendTopoField(const TopoPointGraph &t, const std::vector<float> &f, int3
     return true;
 }
 
-/// A leg's sight path within this factor of the straight distance is taken as it is (no segment test).
-constexpr double kSightSlack = 1.02;
-
 /// A leg (or same-area path) along the Topology Graph longer than this factor of the straight distance is
 /// checked against a grid path no longer than it, inside the area: where the Topology Graph was pruned (a neck
 /// narrower than the Voronoi clearance, a strip along the map border) the grid goes through.
@@ -543,6 +579,16 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     const EndRamp ends{sc, gc, g.clearancePx[ep.s1], g.clearancePx[ep.g1]};
     auto clearOf = [&](Point2 q) { return g.clearancePx[cellOf(g, q)]; };
     auto visible = [&](Point2 a, Point2 b) { return segmentOk(g, a, b, clearOf(a), clearOf(b), thr, ends); };
+    // Grid paths stay on the area's cells (PassageGraph::zone is per Topology point here, not per cell).
+    auto onArea = [&g](int32_t area) { return [&g, area](int32_t u) { return g.labels[u] == area; }; };
+    // A grid path (cells) as a piece of the query's path from `from` to `to`, shortened as the query's pieces are.
+    auto gridPiece = [&](const std::vector<int32_t> &cells, Point2 from, Point2 to) {
+        std::vector<Point2> pts;
+        appendCells(pts, g, cells);
+        pts.front() = from;
+        pts.back() = to;
+        return shortenPathWith(g, pts, thr, kQueryPasses, kQueryCornerRounds);
+    };
     std::vector<Point2> mid;
     // Where the pieces meet (the area cells of start and goal, the passages of the route) the joined path is
     // pulled tight once more; inside the pieces that is done already.
@@ -568,10 +614,8 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     double directPx = kInf;
     if (as == ag && (ls.point < 0 || lg.point < 0)) {
         std::vector<int32_t> cells;
-        if (gridPath(
-                g, ep.s1, ep.g1, ws, [&](int32_t u) { return g.labels[u] == as; }, cells)) {
-            appendCells(direct, g, cells);
-            direct = shortenPathWith(g, direct, thr, kQueryPasses, kQueryCornerRounds);
+        if (gridPath(g, ep.s1, ep.g1, ws, onArea(as), cells)) {
+            direct = gridPiece(cells, sc, gc);
             directPx = polylineLengthPx(direct);
         }
     } else if (as == ag) {
@@ -591,12 +635,10 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         std::vector<int32_t> cells;
         const double straightPx = dist(sc, gc);
         if (directPx > kGridLegDetour * straightPx && straightPx <= kSameAreaReachM / res &&
-            gridPath(
-                g, ep.s1, ep.g1, ws, [&](int32_t u) { return g.labels[u] == as; }, cells,
-                static_cast<float>(std::min(directPx, kGridLegDetour * kSameAreaReachM / res)), 2 * kGridCheckCells)) {
-            std::vector<Point2> viaGrid;
-            appendCells(viaGrid, g, cells);
-            viaGrid = shortenPathWith(g, viaGrid, thr, kQueryPasses, kQueryCornerRounds);
+            gridPath(g, ep.s1, ep.g1, ws, onArea(as), cells,
+                     static_cast<float>(std::min(directPx, kGridLegDetour * kSameAreaReachM / res)),
+                     2 * kGridCheckCells)) {
+            std::vector<Point2> viaGrid = gridPiece(cells, sc, gc);
             const double viaGridPx = polylineLengthPx(viaGrid);
             if (viaGridPx < directPx) {
                 direct = std::move(viaGrid);
@@ -635,23 +677,11 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         std::vector<NodeCost> out;
         if (link.point < 0) {
             // Off the graph: one grid Dijkstra inside the area to all its nodes; every leg is a grid path.
-            ensureGridBuffers(ws, g.traversable.size());
-            const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
-            int goals = 0;
-            for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
-                const int32_t cell = pg.nodes[pg.areaNodes[k]].cell;
-                if (cell >= 0 && ws.target[cell] != ts) {
-                    ws.target[cell] = ts;
-                    ++goals;
-                }
-            }
-            gridSearch(
-                g, ws, &endCell, nullptr, 1, [&](int32_t u) { return ws.target[u] == ts || g.labels[u] == area; },
-                [](int32_t) { return 0.0f; }, [&](int32_t u) { return ws.target[u] == ts; }, goals);
+            searchTargets(g, ws, endCell, areaNodeCells(pg, area), onArea(area));
             for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
                 const int32_t n = pg.areaNodes[k];
                 const int32_t cell = pg.nodes[n].cell;
-                if (cell >= 0 && ws.seen[cell] == ws.stamp && ws.closed[cell] == ws.stamp) {
+                if (cell >= 0 && settledCell(ws, cell)) {
                     LegPlan plan;
                     plan.node = n;
                     plan.kind = LegPlan::kGrid;
@@ -679,10 +709,10 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 // A sight path about as long as the straight line is as good as it; only a longer one is worth
                 // a segment test.
                 LegPlan plan{n, LegPlan::kSight, {}};
-                if (along > kSightSlack * euclid && visible(end, pg.nodes[n].p)) {
+                if (along > kStraightSlack * euclid && visible(end, pg.nodes[n].p)) {
                     plan.kind = LegPlan::kStraight;
                     along = static_cast<float>(euclid);
-                } else if (offTopology ? along > kSightSlack * euclid
+                } else if (offTopology ? along > kStraightSlack * euclid
                                        : along > kGridLegDetour * euclid && euclid <= reachPx) {
                     if (pg.nodes[n].cell >= 0) {
                         detours.push_back(known.size());
@@ -704,9 +734,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             } else {
                 // The node has no Topology point on this side: a grid path inside the area, if there is one.
                 LegPlan plan{n, LegPlan::kGrid, {}};
-                if (pg.nodes[n].cell < 0 ||
-                    !gridPath(
-                        g, endCell, pg.nodes[n].cell, ws, [&](int32_t u) { return g.labels[u] == area; }, plan.cells)) {
+                if (pg.nodes[n].cell < 0 || !gridPath(g, endCell, pg.nodes[n].cell, ws, onArea(area), plan.cells)) {
                     continue;
                 }
                 c = static_cast<float>(ws.g[pg.nodes[n].cell] * res);
@@ -719,36 +747,15 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             // the grid passes, or the end lies where it does not go): one grid A* inside the area, as far as
             // such a grid path could be worth it, settles them all. Its heuristic, the octile distance to the
             // nearest of them (none for many), is consistent, so every node it settles has its shortest distance.
-            ensureGridBuffers(ws, g.traversable.size());
-            const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
-            int goals = 0;
-            std::vector<int32_t> goalCells;
+            std::vector<int32_t> cells;
             for (const size_t d : detours) {
-                const int32_t cell = pg.nodes[known[d].node].cell;
-                if (ws.target[cell] != ts) {
-                    ++goals;
-                    goalCells.push_back(cell);
-                }
-                ws.target[cell] = ts;
+                cells.push_back(pg.nodes[known[d].node].cell);
             }
-            const int w = g.meta.width;
-            gridSearch(
-                g, ws, &endCell, nullptr, 1, [&](int32_t u) { return ws.target[u] == ts || g.labels[u] == area; },
-                [&](int32_t u) {
-                    if (goalCells.size() > kGridCheckHeuristicGoals) {
-                        return 0.0f;
-                    }
-                    float h = kInf;
-                    for (const int32_t t : goalCells) {
-                        h = std::min(h, octile(u, t, w));
-                    }
-                    return h;
-                },
-                [&](int32_t u) { return ws.target[u] == ts; }, goals, bound, kGridCheckCells);
+            searchTargets(g, ws, endCell, cells, onArea(area), kGridCheckHeuristicGoals, bound, kGridCheckCells);
             for (const size_t d : detours) {
                 LegPlan &plan = known[d];
                 const int32_t cell = pg.nodes[plan.node].cell;
-                const float viaGrid = ws.seen[cell] == ws.stamp && ws.closed[cell] == ws.stamp ? ws.g[cell] : kInf;
+                const float viaGrid = settledCell(ws, cell) ? ws.g[cell] : kInf;
                 if (viaGrid * res < out[d].cost) {
                     plan.kind = LegPlan::kGrid;
                     traceCells(ws, cell, plan.cells);
@@ -779,10 +786,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         const PassageNode &n = pg.nodes[node];
         const auto it = std::find_if(known.begin(), known.end(), [&](const LegPlan &k) { return k.node == node; });
         if (it != known.end() && it->kind == LegPlan::kGrid) {
-            appendCells(out, g, it->cells);
-            out.back() = n.p;
-            out.front() = end;
-            out = shortenPathWith(g, out, thr, kQueryPasses, kQueryCornerRounds);
+            out = gridPiece(it->cells, end, n.p);
             return true;
         }
         const bool straight =
@@ -824,7 +828,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             }
             // The sight tree was shortened from the node; from this end it can still bend more than needed
             // (it is any-angle only towards its root), so a leg that is not about straight is pulled once more.
-            if (out.size() > 2 && polylineLengthPx(out) > kSightSlack * dist(end, n.p)) {
+            if (out.size() > 2 && polylineLengthPx(out) > kStraightSlack * dist(end, n.p)) {
                 out = shortenPathWith(g, out, thr, kLegPasses, kQueryCornerRounds);
             }
             return true;
@@ -832,17 +836,12 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         // Along the Topology Graph; where it does not join the two (the node has no Topology point on this side,
         // or its field misses the end's point), a grid path inside the area.
         auto viaGrid = [&] {
-            out.clear();
             std::vector<int32_t> cells;
-            if (n.cell < 0 ||
-                !gridPath(
-                    g, cellOf(g, end), n.cell, ws, [&](int32_t u) { return g.labels[u] == area; }, cells)) {
+            if (n.cell < 0 || !gridPath(g, cellOf(g, end), n.cell, ws, onArea(area), cells)) {
+                out.clear();
                 return false;
             }
-            appendCells(out, g, cells);
-            out.front() = end;
-            out.back() = n.p;
-            out = shortenPathWith(g, out, thr, kQueryPasses, kQueryCornerRounds);
+            out = gridPiece(cells, end, n.p);
             return true;
         };
         if (link.point < 0) {

@@ -159,6 +159,26 @@ ag::PlanResult plan(const Planners &p, PlannerKind k, Point2 s, Point2 g, ag::Pl
     return ag::planPath(k, p.grid, pg, s, g, params, ws);
 }
 
+/// Plans s -> g with planner k and checks that it is found, without a fall-back, collision-free and at most
+/// `maxRatio` times as long as grid A*'s path. @return the plan, for further checks.
+ag::PlanResult expectNearGrid(const Planners &p, PlannerKind k, Point2 s, Point2 g, double maxRatio,
+                              ag::PlanWorkspace &ws) {
+    const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
+    const ag::PlanResult r = plan(p, k, s, g, ws);
+    const std::string what = std::string(ag::plannerName(k)) + " from " + std::to_string(s.x) + "," +
+                             std::to_string(s.y) + " to " + std::to_string(g.x) + "," + std::to_string(g.y);
+    EXPECT_TRUE(grid.found) << what;
+    EXPECT_TRUE(r.found) << what;
+    if (!grid.found || !r.found) {
+        return r;
+    }
+    EXPECT_FALSE(r.fallback) << what << ": " << r.note;
+    EXPECT_LT(r.lengthM, maxRatio * grid.lengthM) << what;
+    std::string why;
+    EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << what << ": " << why;
+    return r;
+}
+
 TEST(PlanGrid, ClearanceMatchesBruteForce) {
     std::mt19937 rng(7);
     std::vector<std::string> rows(17, std::string(23, '.'));
@@ -345,16 +365,8 @@ TEST(Plan, EndsTheTopologyGraphDoesNotReachAreJoinedOnTheGrid) {
     addEdge(t.topo, 4, 6);
     const Planners p = makePlanners(t);
     ag::PlanWorkspace ws;
-    const Point2 s{30.5, 15.5};
-    const Point2 g{10.5, 12.5};
-    const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
-    const ag::PlanResult v = plan(p, PlannerKind::kVoronoi, s, g, ws);
-    ASSERT_TRUE(v.found);
-    EXPECT_FALSE(v.fallback) << v.note;
+    const ag::PlanResult v = expectNearGrid(p, PlannerKind::kVoronoi, {30.5, 15.5}, {10.5, 12.5}, 1.15, ws);
     EXPECT_EQ(v.areas, (std::vector<int32_t>{1, 0}));
-    EXPECT_LT(v.lengthM, 1.15 * grid.lengthM);
-    std::string why;
-    EXPECT_TRUE(collisionFree(p.grid, v.path, why)) << why;
 }
 
 TEST(Plan, BadQueriesThrowQueryError) {
@@ -598,16 +610,8 @@ TEST(Plan, VoronoiGoesThroughANeckTheTopologyGraphMisses) {
     const ThreeRooms t = neckRooms();
     const Planners p = makePlanners(t);
     ag::PlanWorkspace ws;
-    for (const auto &[s, g] :
-         {std::pair{Point2{27.5, 10.5}, Point2{52.5, 11.5}}, std::pair{Point2{27.5, 10.5}, Point2{33.5, 10.5}}}) {
-        const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
-        const ag::PlanResult vor = plan(p, PlannerKind::kVoronoi, s, g, ws);
-        ASSERT_TRUE(grid.found);
-        ASSERT_TRUE(vor.found);
-        EXPECT_FALSE(vor.fallback) << vor.note;
-        EXPECT_LT(vor.lengthM, 1.15 * grid.lengthM) << "goal " << g.x << "," << g.y;
-        std::string why;
-        EXPECT_TRUE(collisionFree(p.grid, vor.path, why)) << why;
+    for (const Point2 goal : {Point2{52.5, 11.5}, Point2{33.5, 10.5}}) {
+        expectNearGrid(p, PlannerKind::kVoronoi, {27.5, 10.5}, goal, 1.15, ws);
     }
 }
 
@@ -639,15 +643,9 @@ TEST(Plan, SameAreaQueryTakesARouteOutAndBackWhenShorter) {
     const Point2 g{35.5, 9.5};
     ASSERT_EQ(p.grid.labels[p.grid.index(4, 9)], 0);
     ASSERT_EQ(p.grid.labels[p.grid.index(35, 9)], 0);
-    const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
-    ASSERT_TRUE(grid.found);
     for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
-        const ag::PlanResult r = plan(p, k, s, g, ws);
-        ASSERT_TRUE(r.found) << ag::plannerName(k);
-        EXPECT_LT(r.lengthM, 1.1 * grid.lengthM) << ag::plannerName(k);
+        const ag::PlanResult r = expectNearGrid(p, k, s, g, 1.1, ws);
         EXPECT_NE(std::find(r.areas.begin(), r.areas.end(), 1), r.areas.end()) << ag::plannerName(k);
-        std::string why;
-        EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
     }
 }
 

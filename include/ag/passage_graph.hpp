@@ -33,7 +33,8 @@ struct PlanGrid {
     std::vector<float> clearancePx;   ///< distance from the cell centre to the nearest non-free cell centre [px]
     std::vector<int32_t> labels;      ///< area id on traversable cells, -1 elsewhere
     std::vector<uint8_t> labelRunPx;  ///< distance [px] to the nearest cell on a border between two `labels`
-                                      ///< values (capped at 255): a walk may skip that far minus a margin
+                                      ///< values of traversable cells (capped at 255): a walk through
+                                      ///< traversable cells may skip that far minus a margin
     std::vector<int32_t> component;   ///< connected component of traversable cells (moves without corner
                                       ///< cutting, i.e. 4-connectivity), -1 on blocked cells
     int32_t components = 0;

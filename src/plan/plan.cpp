@@ -1169,7 +1169,8 @@ std::vector<int32_t> areasAlong(const PlanGrid &grid, const std::vector<Point2> 
         walkSegment(path[0], path[0], visit);
     }
     // Cells closer than labelRunPx to q cannot carry another label (with 2.5 px for the cell spans), so the walk
-    // jumps over them.
+    // jumps over them. That holds along a path through traversable cells (a label change on it is a border of
+    // traversable cells); at a blocked cell the walk goes cell by cell.
     const bool skip = grid.labelRunPx.size() == grid.labels.size();
     for (size_t i = 1; i < path.size(); ++i) {
         if (!skip) {
@@ -1178,7 +1179,7 @@ std::vector<int32_t> areasAlong(const PlanGrid &grid, const std::vector<Point2> 
         }
         walkSegmentSkipping(path[i - 1], path[i], [&](int c, int r) -> double {
             visit(c, r);
-            if (!m.inside(c, r)) {
+            if (!m.inside(c, r) || grid.traversable[grid.index(c, r)] == 0) {
                 return 0.0;
             }
             const double run = grid.labelRunPx[grid.index(c, r)] - 2.5;

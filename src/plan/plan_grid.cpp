@@ -140,10 +140,12 @@ PlanGrid buildPlanGrid(const OccupancyGrid &grid, const std::vector<int32_t> &la
             }
         }
     }
-    // Cells on a border between two label values (area ids or -1), and each cell's distance to the nearest one.
+    // Cells on a border between two label values (area ids or -1) of traversable cells, and each cell's distance
+    // to the nearest one. A border with a blocked cell is none: no path passes it, and walls would otherwise
+    // make every run near them short.
     std::vector<uint8_t> border(n, 0);
     auto pair = [&](size_t i, size_t j) {
-        if (pg.labels[i] != pg.labels[j]) {
+        if (pg.labels[i] != pg.labels[j] && pg.traversable[i] != 0 && pg.traversable[j] != 0) {
             border[i] = 1;
             border[j] = 1;
         }

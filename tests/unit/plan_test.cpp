@@ -503,8 +503,12 @@ TEST(PlanGrid, LabelRunIsTheDistanceToTheNearestLabelBorderAndAreasAlongMatchesA
     for (int r = 0; r < h; ++r) {
         for (int c = 0; c < w; ++c) {
             const int32_t i = r * w + c;
-            const bool b = (c + 1 < w && g.labels[i] != g.labels[i + 1]) || (c > 0 && g.labels[i] != g.labels[i - 1]) ||
-                           (r + 1 < h && g.labels[i] != g.labels[i + w]) || (r > 0 && g.labels[i] != g.labels[i - w]);
+            // A border between two labels of traversable cells (a blocked cell borders nothing).
+            auto differs = [&](int32_t j) {
+                return g.traversable[i] != 0 && g.traversable[j] != 0 && g.labels[i] != g.labels[j];
+            };
+            const bool b = (c + 1 < w && differs(i + 1)) || (c > 0 && differs(i - 1)) || (r + 1 < h && differs(i + w)) ||
+                           (r > 0 && differs(i - w));
             if (b) {
                 border.push_back(i);
             }
@@ -517,10 +521,18 @@ TEST(PlanGrid, LabelRunIsTheDistanceToTheNearestLabelBorderAndAreasAlongMatchesA
         }
         ASSERT_NEAR(g.labelRunPx[i], std::min(255.0, std::floor(best)), 1.0) << "cell " << i;
     }
+    // areasAlong is for paths, whose segments run through traversable cells only.
     std::mt19937 rng(9);
-    for (int q = 0; q < 500; ++q) {
+    int walked = 0;
+    for (int q = 0; q < 20000 && walked < 300; ++q) {
         const Point2 a{(rng() % 11900) / 100.0, (rng() % 8900) / 100.0};
-        const Point2 b{(rng() % 11900) / 100.0, (rng() % 8900) / 100.0};
+        const double len = 2.0 + (rng() % 4000) / 100.0;
+        const double ang = (rng() % 6283) / 1000.0;
+        const Point2 b{a.x + len * std::cos(ang), a.y + len * std::sin(ang)};
+        if (!ag::segmentTraversable(g, a, b)) {
+            continue;
+        }
+        ++walked;
         std::vector<int32_t> want;
         ag::plan_detail::walkSegment(a, b, [&](int c, int r) {
             const int32_t lab = g.labels[g.index(c, r)];
@@ -531,6 +543,7 @@ TEST(PlanGrid, LabelRunIsTheDistanceToTheNearestLabelBorderAndAreasAlongMatchesA
         });
         EXPECT_EQ(ag::areasAlong(g, {a, b}), want) << "segment " << q;
     }
+    EXPECT_EQ(walked, 300) << "too few traversable segments to mean anything";
 }
 
 TEST(PassageGraph, GridJoinsPassagesTheTopologyGraphDoesNotReach) {

@@ -543,6 +543,9 @@ constexpr double kGridLegReachM = 3.0;
 constexpr double kSameAreaReachM = 2.0 * kGridLegReachM; ///< the same for a same-area query (one A*, not many)
 /// At most this many cells are settled by one such check, whatever the resolution: it stays a local repair.
 constexpr int64_t kGridCheckCells = 6000;
+/// The budget for an end off the graph, whose check covers every bent leg however far: a third, so that such a
+/// query costs about what others do (on 17 maps no worst or median length changed against the full budget).
+constexpr int64_t kOffGraphCheckCells = kGridCheckCells / 3;
 
 /// With more candidate nodes than this the check is a plain Dijkstra (the heuristic would cost more than it saves).
 constexpr size_t kGridCheckHeuristicGoals = 4;
@@ -751,7 +754,8 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             for (const size_t d : detours) {
                 cells.push_back(pg.nodes[known[d].node].cell);
             }
-            searchTargets(g, ws, endCell, cells, onArea(area), kGridCheckHeuristicGoals, bound, kGridCheckCells);
+            searchTargets(g, ws, endCell, cells, onArea(area), kGridCheckHeuristicGoals, bound,
+                          offTopology ? kOffGraphCheckCells : kGridCheckCells);
             for (const size_t d : detours) {
                 LegPlan &plan = known[d];
                 const int32_t cell = pg.nodes[plan.node].cell;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace ag::plan_detail {
@@ -363,30 +365,94 @@ struct EndRamp {
 /// cell by cell, or d > 0 to resume the walk d px past the point where the segment entered cell (c, r) (the cells
 /// in between are not visited).
 template <class Visit> bool walkSegmentSkipping(Point2 a, Point2 b, Visit &&visit) {
-    const double len = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));
-    double s0 = 0.0;
-    for (;;) {
-        const double f = len > 0.0 ? s0 / len : 0.0;
-        const Point2 p{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
-        double resume = -1.0;
-        const bool ok = walkSegment(p, b, [&](int c, int r) {
-            const double d = visit(c, r);
-            if (d > 0.0) {
-                resume = s0 + entryDistance(p, b, c, r) + d;
-                return false;
-            }
-            return d == 0.0;
-        });
-        if (ok) {
-            return true;
-        }
-        if (resume < 0.0) {
+    // One cell walk (as walkSegment) over the parameter t in [0, 1] of a-b. A skip moves t on from where the
+    // segment entered the cell (from the landing point, for a cell landed in) and goes on in the cell there,
+    // without setting the walk up again. Cells only ever move towards b's, so the steps are bounded as there.
+    const double dx = b.x - a.x;
+    const double dy = b.y - a.y;
+    const double len = std::sqrt(dx * dx + dy * dy);
+    const double inf = std::numeric_limits<double>::infinity();
+    const double perPx = len > 0.0 ? 1.0 / len : inf; // t per px along the segment
+    const int sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0);
+    const int sy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+    const double invX = sx != 0 ? 1.0 / dx : 0.0;
+    const double invY = sy != 0 ? 1.0 / dy : 0.0;
+    const double tDeltaX = sx != 0 ? std::abs(invX) : inf;
+    const double tDeltaY = sy != 0 ? std::abs(invY) : inf;
+    const int ex = static_cast<int>(std::floor(b.x));
+    const int ey = static_cast<int>(std::floor(b.y));
+    int cx = static_cast<int>(std::floor(a.x));
+    int cy = static_cast<int>(std::floor(a.y));
+    auto boundaries = [&] {
+        return std::pair{sx != 0 ? ((sx > 0 ? cx + 1.0 : static_cast<double>(cx)) - a.x) * invX : inf,
+                         sy != 0 ? ((sy > 0 ? cy + 1.0 : static_cast<double>(cy)) - a.y) * invY : inf};
+    };
+    auto [tMaxX, tMaxY] = boundaries();
+    double tEnter = 0.0;
+    // Moves to d px past parameter `from`: @return false when that is past b.
+    auto jump = [&](double from, double d) {
+        tEnter = from + d * perPx;
+        if (tEnter >= 1.0) {
             return false;
         }
-        if (resume >= len) {
+        cx = static_cast<int>(std::floor(a.x + tEnter * dx));
+        cy = static_cast<int>(std::floor(a.y + tEnter * dy));
+        std::tie(tMaxX, tMaxY) = boundaries();
+        return true;
+    };
+    constexpr double kEps = 1e-9;
+    int guard = std::abs(ex - cx) + std::abs(ey - cy) + 2;
+    for (;;) {
+        const double d = visit(cx, cy);
+        if (d < 0.0) {
+            return false;
+        }
+        if (d > 0.0) {
+            if (!jump(tEnter, d)) {
+                return true;
+            }
+            continue;
+        }
+        if ((cx == ex && cy == ey) || guard-- <= 0) {
             return true;
         }
-        s0 = resume;
+        if (std::abs(tMaxX - tMaxY) < kEps) {
+            if (tMaxX > 1.0 + kEps) {
+                return true;
+            }
+            // An exact corner crossing: both side cells too.
+            const double tc = tMaxX;
+            const double d1 = visit(cx + sx, cy);
+            const double d2 = d1 < 0.0 ? -1.0 : visit(cx, cy + sy);
+            if (d1 < 0.0 || d2 < 0.0) {
+                return false;
+            }
+            if (d1 > 0.0 || d2 > 0.0) {
+                if (!jump(tc, std::max(d1, d2))) {
+                    return true;
+                }
+                continue;
+            }
+            cx += sx;
+            cy += sy;
+            tEnter = tc;
+            tMaxX += tDeltaX;
+            tMaxY += tDeltaY;
+        } else if (tMaxX < tMaxY) {
+            if (tMaxX > 1.0 + kEps) {
+                return true;
+            }
+            tEnter = tMaxX;
+            cx += sx;
+            tMaxX += tDeltaX;
+        } else {
+            if (tMaxY > 1.0 + kEps) {
+                return true;
+            }
+            tEnter = tMaxY;
+            cy += sy;
+            tMaxY += tDeltaY;
+        }
     }
 }
 

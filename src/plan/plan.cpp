@@ -1068,23 +1068,27 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
 
 int32_t queryCell(const PlanGrid &grid, Point2 px, const std::string &what) {
     const MapMeta &m = grid.meta;
-    char where[160];
-    const Point2 w = m.toWorld(px);
-    std::snprintf(where, sizeof where, "pixel (%.2f, %.2f) = world (%.3f, %.3f) m", px.x, px.y, w.x, w.y);
+    // Formatted only for an error: a query must not pay for its message.
+    auto where = [&] {
+        char buf[160];
+        const Point2 w = m.toWorld(px);
+        std::snprintf(buf, sizeof buf, "pixel (%.2f, %.2f) = world (%.3f, %.3f) m", px.x, px.y, w.x, w.y);
+        return std::string(buf);
+    };
     if (!std::isfinite(px.x) || !std::isfinite(px.y) || px.x < 0.0 || px.y < 0.0 || px.x >= m.width ||
         px.y >= m.height) {
         char size[96];
         std::snprintf(size, sizeof size, "%d x %d px", m.width, m.height);
-        throw QueryError("plan: " + what + " " + where + " is outside the map (" + size + ")");
+        throw QueryError("plan: " + what + " " + where() + " is outside the map (" + size + ")");
     }
     const int32_t cell = cellOf(grid, px);
     if (grid.traversable[cell] == 0) {
         if (grid.robotRadiusM > 0.0 && grid.clearancePx[cell] > 0.0f) {
             char rr[64];
             std::snprintf(rr, sizeof rr, "%.3f m", grid.robotRadiusM);
-            throw QueryError("plan: " + what + " " + where + " is closer to an obstacle than the robot radius " + rr);
+            throw QueryError("plan: " + what + " " + where() + " is closer to an obstacle than the robot radius " + rr);
         }
-        throw QueryError("plan: " + what + " " + where + " is in an obstacle or unknown space");
+        throw QueryError("plan: " + what + " " + where() + " is in an obstacle or unknown space");
     }
     return cell;
 }

@@ -1225,9 +1225,20 @@ void cutCorners(const PlanGrid &g, std::vector<Point2> &p, std::vector<float> &s
     };
     std::vector<Point2> np;
     std::vector<float> nf;
+    // A vertex kept in one round, with the same neighbours and floor in the next, would fail the same tests
+    // again: what it was tested with is kept along (parallel to p), so the next round skips it.
+    struct Tried {
+        bool failed = false;
+        Point2 u;
+        Point2 w;
+        float thr = 0.0f;
+    };
+    std::vector<Tried> tried(p.size());
+    std::vector<Tried> nt;
     for (int round = 0; round < rounds && p.size() > 2; ++round) {
         np.assign(1, p[0]);
         nf.clear();
+        nt.assign(1, Tried{});
         bool changed = false;
         size_t k = 1;
         Point2 u = p[0];
@@ -1236,9 +1247,12 @@ void cutCorners(const PlanGrid &g, std::vector<Point2> &p, std::vector<float> &s
             const Point2 v = p[k];
             const Point2 w = p[k + 1];
             const float thr = std::min(uFloor, segFloor[k]);
-            if (only != nullptr && std::find(only->begin(), only->end(), v) == only->end()) {
+            const Tried &was = tried[k];
+            if ((only != nullptr && std::find(only->begin(), only->end(), v) == only->end()) ||
+                (was.failed && was.u == u && was.w == w && was.thr == thr)) {
                 np.push_back(v);
                 nf.push_back(uFloor);
+                nt.push_back(was);
                 u = v;
                 uFloor = segFloor[k];
                 ++k;
@@ -1265,8 +1279,10 @@ void cutCorners(const PlanGrid &g, std::vector<Point2> &p, std::vector<float> &s
                     }
                     np.push_back(a);
                     nf.push_back(uFloor);
+                    nt.push_back(Tried{});
                     np.push_back(b);
                     nf.push_back(thr);
+                    nt.push_back(Tried{});
                     u = b;
                     uFloor = segFloor[k];
                     cut = true;
@@ -1277,6 +1293,7 @@ void cutCorners(const PlanGrid &g, std::vector<Point2> &p, std::vector<float> &s
             if (!cut) {
                 np.push_back(v);
                 nf.push_back(uFloor);
+                nt.push_back(Tried{true, u, w, thr});
                 u = v;
                 uFloor = segFloor[k];
             }
@@ -1284,8 +1301,10 @@ void cutCorners(const PlanGrid &g, std::vector<Point2> &p, std::vector<float> &s
         }
         np.push_back(p.back());
         nf.push_back(uFloor);
+        nt.push_back(Tried{});
         p.swap(np);
         segFloor.swap(nf);
+        tried.swap(nt);
         if (!changed) {
             break;
         }

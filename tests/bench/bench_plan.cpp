@@ -179,6 +179,11 @@ void BM_Query(benchmark::State &state, PlannerKind kind, int which) {
         kind == PlannerKind::kAStar ? &m.astar : (kind == PlannerKind::kVoronoi ? &m.voronoi : nullptr);
     ag::PlanWorkspace ws;
     const ag::PlanParams params;
+    // One untimed pass first, for every planner alike: the workspace's buffers are then allocated and touched,
+    // so the timed queries are the steady state of a planner that keeps its workspace.
+    for (const auto &[s, g] : m.pairs) {
+        benchmark::DoNotOptimize(ag::planPath(kind, m.grid, pg, s, g, params, ws));
+    }
     size_t i = 0;
     double len = 0.0;
     int found = 0;

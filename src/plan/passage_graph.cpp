@@ -19,7 +19,8 @@ using namespace plan_detail;
 
 namespace plan_detail {
 
-TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, PlanWorkspace &ws) {
+TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, PlanWorkspace &ws,
+                        bool walk) {
     const TopoPointGraph &t = pg.topo;
     TopoLink link;
     const Point2 c = cellCentre(g, cell);
@@ -82,7 +83,7 @@ TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell,
             link.inSight.push_back(i);
         }
     }
-    if (link.point >= 0 || nb == 0) {
+    if (link.point >= 0 || nb == 0 || !walk) {
         return link;
     }
     // No point in sight: walk the grid inside the area to the nearest cell that holds a point of the area.

@@ -565,6 +565,51 @@ constexpr int kLegPasses = 0; ///< a leg along a sight tree (see leg())
 constexpr int kQueryCornerRounds = 2;
 constexpr int kJoinCornerRounds = 2; ///< the whole path, once its pieces are joined
 
+/// A query end closer to obstacles than the clearance that sees no Topology point (boxed in by a speck of noise,
+/// say) first moves up the clearance field, a cell at a time and at most kClimbSteps, until it has the clearance
+/// or sees the graph; the cells go onto its end path (`cells`, as joinArea's) and the planner starts from there.
+/// Without that its link would be a grid walk, and every leg a grid check.
+constexpr int kClimbSteps = 16;
+
+void climbIfBlind(const PlanGrid &g, const PassageGraph &pg, int32_t &cell, std::vector<int32_t> &cells, float thr,
+                  PlanWorkspace &ws) {
+    const int32_t area = g.labels[cell];
+    if (g.clearancePx[cell] >= thr || !linkToTopology(g, pg, cell, area, ws, false).inSight.empty()) {
+        return;
+    }
+    const int w = g.meta.width;
+    std::vector<int32_t> climbed;
+    int32_t c = cell;
+    for (int step = 0; step < kClimbSteps && g.clearancePx[c] < thr; ++step) {
+        const int cx = c % w;
+        const int cy = c / w;
+        int32_t best = -1;
+        for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+                // Moves as the grid searches make them: a diagonal one needs both side cells.
+                if ((dx == 0 && dy == 0) || !g.free(cx + dx, cy + dy) ||
+                    (dx != 0 && dy != 0 && (!g.free(cx + dx, cy) || !g.free(cx, cy + dy)))) {
+                    continue;
+                }
+                const int32_t u = g.index(cx + dx, cy + dy);
+                if (g.labels[u] == area && g.clearancePx[u] > g.clearancePx[best < 0 ? c : best]) {
+                    best = u;
+                }
+            }
+        }
+        if (best < 0) {
+            break;
+        }
+        c = best;
+        climbed.push_back(c);
+        if (!linkToTopology(g, pg, c, area, ws, false).inSight.empty()) {
+            cells.insert(cells.end(), climbed.begin(), climbed.end());
+            cell = c;
+            return;
+        }
+    }
+}
+
 /// The voronoi query when its Passage Graph was built for shortened paths (PassageGraph::shortenedPx >= 0): the
 /// edges are already shortened, so the query only joins its ends and pulls the string where the pieces meet.
 /// Start and goal costs to the passages of their areas are sight-tree lookups (the straight distance where a
@@ -573,6 +618,8 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                                 PlanWorkspace &ws) {
     PlanResult r;
     r.planner = PlannerKind::kVoronoi;
+    climbIfBlind(g, pg, ep.s1, ep.prefix, static_cast<float>(params.minClearanceM / g.meta.resolutionM), ws);
+    climbIfBlind(g, pg, ep.g1, ep.suffix, static_cast<float>(params.minClearanceM / g.meta.resolutionM), ws);
     const int32_t as = g.labels[ep.s1];
     const int32_t ag = g.labels[ep.g1];
     const double res = g.meta.resolutionM;

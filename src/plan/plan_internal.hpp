@@ -521,7 +521,9 @@ struct TopoLink {
 };
 
 /// Joins a cell to the Topology Graph inside `area`: a straight segment to one of the nearest points of the area
-/// if one is visible, else a grid path inside the area to the first point reached. point = -1 if none.
-TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, PlanWorkspace &ws);
+/// if one is visible, else (with `walk`) a grid path inside the area to the first point reached. point = -1 if
+/// none.
+TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, PlanWorkspace &ws,
+                        bool walk = true);
 
 } // namespace ag::plan_detail

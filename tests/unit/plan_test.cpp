@@ -369,6 +369,33 @@ TEST(Plan, EndsTheTopologyGraphDoesNotReachAreJoinedOnTheGrid) {
     EXPECT_EQ(v.areas, (std::vector<int32_t>{1, 0}));
 }
 
+TEST(Plan, EndsBoxedInBySpecksNextToThemStillGetShortPaths) {
+    // A query end tucked into the corner of an L-shaped speck that hides room 1's Topology Graph from it (and
+    // closer to it than the clearance), as start and as goal: the voronoi path (which moves that end out of the
+    // corner first) still starts and ends exactly at the query points, is collision-free and about as short as
+    // grid A*'s.
+    ThreeRooms t = threeRooms();
+    const int w = t.map.grid.meta.width;
+    auto block = [&](int c, int r) {
+        t.map.grid.cells[static_cast<size_t>(r * w + c)] = Cell::kOccupied;
+        t.map.labels[static_cast<size_t>(r * w + c)] = -1;
+    };
+    for (const auto &[c, r] : {std::pair{25, 15}, {26, 15}, {27, 15}, {27, 16}, {27, 17}}) {
+        block(c, r); // above and right of the start (26.5, 16.5), towards room 1's Topology Graph
+    }
+    t.areas.labels = t.map.labels;
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    for (const auto &[s, g] : {std::pair<Point2, Point2>{{26.5, 16.5}, {52.5, 7.5}},
+                               {{52.5, 7.5}, {26.5, 16.5}},
+                               {{26.5, 16.5}, {10.5, 18.5}}}) {
+        const ag::PlanResult r = expectNearGrid(p, PlannerKind::kVoronoi, s, g, 1.15, ws);
+        ASSERT_TRUE(r.found);
+        EXPECT_EQ(r.path.front(), s);
+        EXPECT_EQ(r.path.back(), g);
+    }
+}
+
 TEST(Plan, BadQueriesThrowQueryError) {
     const ThreeRooms t = threeRooms();
     const Planners p = makePlanners(t);
@@ -507,8 +534,8 @@ TEST(PlanGrid, LabelRunIsTheDistanceToTheNearestLabelBorderAndAreasAlongMatchesA
             auto differs = [&](int32_t j) {
                 return g.traversable[i] != 0 && g.traversable[j] != 0 && g.labels[i] != g.labels[j];
             };
-            const bool b = (c + 1 < w && differs(i + 1)) || (c > 0 && differs(i - 1)) || (r + 1 < h && differs(i + w)) ||
-                           (r > 0 && differs(i - w));
+            const bool b = (c + 1 < w && differs(i + 1)) || (c > 0 && differs(i - 1)) ||
+                           (r + 1 < h && differs(i + w)) || (r > 0 && differs(i - w));
             if (b) {
                 border.push_back(i);
             }

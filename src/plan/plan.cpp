@@ -353,6 +353,9 @@ PlanResult fallbackGrid(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &
     return r;
 }
 
+/// How far along the path either side of a passage node the astar query re-plans the crossing [m].
+constexpr double kCrossReplanM = 1.5;
+
 PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, PlanWorkspace &ws) {
     PlanResult r;
     r.planner = PlannerKind::kAStar;
@@ -470,6 +473,36 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
         return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: goal leg vanished");
     }
     appendCells(mid, g, cells);
+    // The route crosses each passage at its node; the grid path may cross it anywhere along the passage. Around
+    // each node (kCrossReplanM of path either side) one grid A* inside the passage's two areas, no longer than
+    // the piece it replaces, finds where.
+    const auto reach = static_cast<size_t>(std::ceil(kCrossReplanM / res));
+    for (size_t st = route.size(); st-- > 0;) {
+        const PassageNode &n = pg.nodes[route[st].node];
+        const auto at = std::find(mid.begin(), mid.end(), n.p);
+        if (at == mid.end()) {
+            continue;
+        }
+        const auto k = static_cast<size_t>(at - mid.begin());
+        const size_t a = k > reach ? k - reach : 0;
+        const size_t b = std::min(mid.size() - 1, k + reach);
+        double pieceM = 0.0;
+        for (size_t i = a + 1; i <= b; ++i) {
+            pieceM += dist(mid[i - 1], mid[i]) * res;
+        }
+        const int32_t ca = cellOf(g, mid[a]);
+        const int32_t cb = cellOf(g, mid[b]);
+        if (ca < 0 || cb < 0 ||
+            !gridPath(
+                g, ca, cb, ws, [&](int32_t u) { return g.labels[u] == n.areaA || g.labels[u] == n.areaB; }, cells,
+                static_cast<float>(pieceM / res - 1e-3))) {
+            continue;
+        }
+        std::vector<Point2> piece;
+        appendCells(piece, g, cells);
+        mid.erase(mid.begin() + static_cast<std::ptrdiff_t>(a), mid.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+        mid.insert(mid.begin() + static_cast<std::ptrdiff_t>(a), piece.begin(), piece.end());
+    }
     return finish(std::move(mid));
 }
 

@@ -396,6 +396,28 @@ TEST(Plan, EndsBoxedInBySpecksNextToThemStillGetShortPaths) {
     }
 }
 
+TEST(Plan, AStarCrossesAWidePassageWhereTheGridPathDoes) {
+    // Two rooms joined by an opening as tall as they are: the passage node sits in its middle, but a query near
+    // its top end must not be sent down to the middle and back (astar re-plans the crossing on the grid, voronoi
+    // pulls the string through it).
+    std::vector<std::string> rows(24, std::string(41, '#'));
+    for (int r = 1; r < 23; ++r) {
+        for (int c = 1; c < 40; ++c) {
+            rows[r][c] = c <= 20 ? '0' : '1';
+        }
+    }
+    const ThreeRooms t = scene(rows, {door(0, {20.5, 1.0}, {20.5, 23.0}, 0, 1)},
+                               {{10.5, 12.0}, {20.5, 12.0}, {30.5, 12.0}}, {{0, 1}, {1, 2}});
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    for (const auto &[s, g] : {std::pair<Point2, Point2>{{17.5, 5.5}, {24.5, 4.5}}, {{24.5, 18.5}, {15.5, 19.5}}}) {
+        for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+            const ag::PlanResult r = expectNearGrid(p, k, s, g, 1.02, ws);
+            EXPECT_EQ(r.areas, (std::vector<int32_t>{g.x > 20.0 ? 0 : 1, g.x > 20.0 ? 1 : 0}));
+        }
+    }
+}
+
 TEST(Plan, BadQueriesThrowQueryError) {
     const ThreeRooms t = threeRooms();
     const Planners p = makePlanners(t);

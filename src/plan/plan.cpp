@@ -597,6 +597,9 @@ constexpr int kQueryPasses = 0;
 constexpr int kLegPasses = 0; ///< a leg along a sight tree (see leg())
 constexpr int kQueryCornerRounds = 2;
 constexpr int kJoinCornerRounds = 2; ///< the whole path, once its pieces are joined
+constexpr double kShortPathM = 10.0; ///< a joined path up to this long [m] gets instead:
+constexpr int kShortPasses = 2;
+constexpr int kShortCornerRounds = 8;
 
 /// A query end closer to obstacles than the clearance that sees no Topology point (boxed in by a speck of noise,
 /// say) first moves up the clearance field, a cell at a time and at most kClimbSteps, until it has the clearance
@@ -680,7 +683,11 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         appendCells(r.path, g, ep.prefix);
         appendPoints(r.path, pts);
         appendCells(r.path, g, ep.suffix, true);
-        r.path = shortenPathWith(g, r.path, thr, kQueryPasses, kJoinCornerRounds, &joins);
+        // A short path gets the full effort everywhere (its tests are short): there a few px of a corner
+        // matter most, relatively.
+        r.path = polylineLengthPx(r.path) * res <= kShortPathM
+                     ? shortenPathWith(g, r.path, thr, kShortPasses, kShortCornerRounds)
+                     : shortenPathWith(g, r.path, thr, kQueryPasses, kJoinCornerRounds, &joins);
         r.found = true;
         return r;
     };

@@ -149,9 +149,11 @@ TEST(PlanE2E, SharedMapsRandomPairs) {
     }
     int maps = 0;
     // Two maps of the original authors too (../shared/maps/areagraph/input): intel_map's areas include some the
-    // Topology Graph never reaches, lab_e has passages without a Topology point on one side.
-    for (const char *name : {"lab_ipa.png", "lab_c_scan_furnitures.png", "Freiburg52_scan.png", "NLB.png",
-                             "../areagraph/input/intel_map.png", "../areagraph/input/lab_e.png"}) {
+    // Topology Graph never reaches, lab_e has passages without a Topology point on one side. lab_b and lab_d have
+    // short pairs round door frames, where a few px of a corner count.
+    for (const char *name :
+         {"lab_ipa.png", "lab_c_scan_furnitures.png", "Freiburg52_scan.png", "NLB.png", "lab_b_scan.png",
+          "lab_d_scan.png", "../areagraph/input/intel_map.png", "../areagraph/input/lab_e.png"}) {
         const std::string path = dir + "/" + name;
         if (!fs::exists(path)) {
             continue;
@@ -159,15 +161,7 @@ TEST(PlanE2E, SharedMapsRandomPairs) {
         ++maps;
         const Planning pl = prepare(path);
         const Ratios r = checkRandomPairs(pl, 60, 21);
-        ASSERT_FALSE(r.voronoi.empty()) << name;
-        const double vMed = median(r.voronoi);
-        std::printf("[ plan ] %s: %d found, voronoi/grid median %.4f worst %.4f, astar/grid median %.4f, %d "
-                    "fallbacks\n",
-                    name, r.found, vMed, *std::max_element(r.voronoi.begin(), r.voronoi.end()), median(r.astar),
-                    r.fallbacks);
-        EXPECT_LE(vMed, 1.05) << name;
-        EXPECT_LE(*std::max_element(r.voronoi.begin(), r.voronoi.end()), 1.15) << name;
-        EXPECT_LE(median(r.astar), 1.03) << name;
+        expectLengths(r, name);
         EXPECT_EQ(r.fallbacks, 0) << name << ": a Passage Graph planner fell back to grid A* on the whole map";
     }
     if (maps == 0) {

@@ -159,23 +159,35 @@ ag::PlanResult plan(const Planners &p, PlannerKind k, Point2 s, Point2 g, ag::Pl
     return ag::planPath(k, p.grid, pg, s, g, params, ws);
 }
 
-/// Plans s -> g with planner k and checks that it is found, without a fall-back, collision-free and at most
-/// `maxRatio` times as long as grid A*'s path. @return the plan, for further checks.
-ag::PlanResult expectNearGrid(const Planners &p, PlannerKind k, Point2 s, Point2 g, double maxRatio,
-                              ag::PlanWorkspace &ws) {
-    const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
+/// Plans s -> g with planner k and checks that it is found, without a fall-back, collision-free and passing
+/// through `areas` (unless empty). @return the plan, for further checks.
+ag::PlanResult expectFound(const Planners &p, PlannerKind k, Point2 s, Point2 g, ag::PlanWorkspace &ws,
+                           const std::vector<int32_t> &areas = {}) {
     const ag::PlanResult r = plan(p, k, s, g, ws);
     const std::string what = std::string(ag::plannerName(k)) + " from " + std::to_string(s.x) + "," +
                              std::to_string(s.y) + " to " + std::to_string(g.x) + "," + std::to_string(g.y);
-    EXPECT_TRUE(grid.found) << what;
     EXPECT_TRUE(r.found) << what;
-    if (!grid.found || !r.found) {
+    if (!r.found) {
         return r;
     }
     EXPECT_FALSE(r.fallback) << what << ": " << r.note;
-    EXPECT_LT(r.lengthM, maxRatio * grid.lengthM) << what;
+    if (!areas.empty()) {
+        EXPECT_EQ(r.areas, areas) << what;
+    }
     std::string why;
     EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << what << ": " << why;
+    return r;
+}
+
+/// expectFound, and at most `maxRatio` times as long as grid A*'s path.
+ag::PlanResult expectNearGrid(const Planners &p, PlannerKind k, Point2 s, Point2 g, double maxRatio,
+                              ag::PlanWorkspace &ws) {
+    const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws);
+    EXPECT_TRUE(grid.found);
+    const ag::PlanResult r = expectFound(p, k, s, g, ws);
+    if (grid.found && r.found) {
+        EXPECT_LT(r.lengthM, maxRatio * grid.lengthM) << ag::plannerName(k) << " vs grid " << grid.lengthM;
+    }
     return r;
 }
 
@@ -307,11 +319,7 @@ TEST(Plan, SameAreaQueryStaysInsideTheArea) {
     const Planners p = makePlanners(t);
     ag::PlanWorkspace ws;
     for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
-        const ag::PlanResult r = plan(p, k, {22.5, 2.5}, {38.5, 21.5}, ws);
-        ASSERT_TRUE(r.found);
-        EXPECT_EQ(r.areas, (std::vector<int32_t>{1}));
-        std::string why;
-        EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
+        expectFound(p, k, {22.5, 2.5}, {38.5, 21.5}, ws, {1});
     }
 }
 
@@ -320,12 +328,7 @@ TEST(Plan, StartOutsideEveryAreaIsJoinedToTheNearestArea) {
     const Planners p = makePlanners(t);
     ag::PlanWorkspace ws;
     for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
-        const ag::PlanResult r = plan(p, k, {1.5, 1.5}, {30.5, 15.5}, ws);
-        ASSERT_TRUE(r.found);
-        EXPECT_FALSE(r.fallback) << r.note;
-        EXPECT_EQ(r.areas, (std::vector<int32_t>{0, 1}));
-        std::string why;
-        EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
+        expectFound(p, k, {1.5, 1.5}, {30.5, 15.5}, ws, {0, 1});
     }
 }
 
@@ -349,12 +352,7 @@ TEST(Plan, EndsTheTopologyGraphDoesNotReachAreJoinedOnTheGrid) {
         const Planners p = makePlanners(t);
         ag::PlanWorkspace ws;
         for (const PlannerKind k : {PlannerKind::kVoronoi, PlannerKind::kAStar}) {
-            const ag::PlanResult r = plan(p, k, {49.5, 15.5}, {55.5, 19.5}, ws);
-            ASSERT_TRUE(r.found) << ag::plannerName(k);
-            EXPECT_FALSE(r.fallback) << r.note;
-            EXPECT_EQ(r.areas, (std::vector<int32_t>{2}));
-            std::string why;
-            EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
+            expectFound(p, k, {49.5, 15.5}, {55.5, 19.5}, ws, {2});
         }
     }
     // Room 1 has no Topology Graph at all: a query from inside it reaches its passages by grid legs.
@@ -612,10 +610,7 @@ TEST(PassageGraph, GridJoinsPassagesTheTopologyGraphDoesNotReach) {
     EXPECT_TRUE(collisionFree(p.grid, ag::edgePoints(p.voronoi, e), why)) << why;
     EXPECT_LT(e.lengthM, ag::dist(p.voronoi.nodes[0].p, p.voronoi.nodes[1].p) * 0.05 * 1.3);
     ag::PlanWorkspace ws;
-    const ag::PlanResult r = plan(p, PlannerKind::kVoronoi, {10.5, 12.5}, {50.5, 6.5}, ws);
-    ASSERT_TRUE(r.found);
-    EXPECT_FALSE(r.fallback) << r.note;
-    EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
+    expectFound(p, PlannerKind::kVoronoi, {10.5, 12.5}, {50.5, 6.5}, ws);
 }
 
 TEST(PassageGraph, SightTreesLeadEveryReachedPointToItsNodeInSight) {

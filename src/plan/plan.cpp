@@ -574,10 +574,12 @@ constexpr double kGridLegDetour = 1.5;
 /// this), so the check stays local and cheap.
 constexpr double kGridLegReachM = 3.0;
 constexpr double kSameAreaReachM = 2.0 * kGridLegReachM; ///< the same for a same-area query (one A*, not many)
+constexpr double kSameAreaDetour = 1.15;                 ///< and its detour factor: its own path, not one leg of many
 /// At most this many cells are settled by one such check, whatever the resolution: it stays a local repair.
 constexpr int64_t kGridCheckCells = 6000;
-/// The budget for an end off the graph, whose check covers every bent leg however far: a third, so that such a
-/// query costs about what others do (on 17 maps no worst or median length changed against the full budget).
+/// An end off the graph checks its kOffGraphChecks nearest bent legs, however far, each with its own guided
+/// A* of at most kOffGraphCheckCells cells.
+constexpr size_t kOffGraphChecks = 4;
 constexpr int64_t kOffGraphCheckCells = kGridCheckCells / 3;
 
 /// With more candidate nodes than this the check is a plain Dijkstra (the heuristic would cost more than it saves).
@@ -724,7 +726,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         std::vector<int32_t> cells;
         const double straightPx = dist(sc, gc);
-        if (directPx > kGridLegDetour * straightPx && straightPx <= kSameAreaReachM / res &&
+        if (directPx > kSameAreaDetour * straightPx && straightPx <= kSameAreaReachM / res &&
             gridPath(g, ep.s1, ep.g1, ws, onArea(as), cells,
                      static_cast<float>(std::min(directPx, kGridLegDetour * kSameAreaReachM / res)),
                      2 * kGridCheckCells)) {
@@ -832,7 +834,27 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             }
             out.push_back({n, c});
         }
-        if (!detours.empty()) {
+        if (offTopology && !detours.empty()) {
+            // Off the graph the walk may have gone the wrong way (along a strip the graph does not cover, where the
+            // node may lie too): the nearest such nodes each get a guided grid A*, bounded by the leg it would
+            // replace, which in a strip runs straight along it.
+            std::sort(detours.begin(), detours.end(), [&](size_t x, size_t y) {
+                return dist(end, pg.nodes[known[x].node].p) < dist(end, pg.nodes[known[y].node].p);
+            });
+            detours.resize(std::min(detours.size(), kOffGraphChecks));
+            for (const size_t d : detours) {
+                LegPlan &plan = known[d];
+                std::vector<int32_t> cells;
+                const int32_t cell = pg.nodes[plan.node].cell;
+                if (gridPath(g, endCell, cell, ws, onArea(area), cells, static_cast<float>(out[d].cost / res),
+                             kOffGraphCheckCells) &&
+                    ws.g[cell] * res < out[d].cost) {
+                    plan.kind = LegPlan::kGrid;
+                    plan.cells = std::move(cells);
+                    out[d].cost = static_cast<float>(ws.g[cell] * res);
+                }
+            }
+        } else if (!detours.empty()) {
             // Near nodes the Topology Graph reaches only the long way round, or not at all (it was pruned in a neck
             // the grid passes, or the end lies where it does not go): one grid A* inside the area, as far as
             // such a grid path could be worth it, settles them all. Its heuristic, the octile distance to the
@@ -841,8 +863,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             for (const size_t d : detours) {
                 cells.push_back(pg.nodes[known[d].node].cell);
             }
-            searchTargets(g, ws, endCell, cells, onArea(area), kGridCheckHeuristicGoals, bound,
-                          offTopology ? kOffGraphCheckCells : kGridCheckCells);
+            searchTargets(g, ws, endCell, cells, onArea(area), kGridCheckHeuristicGoals, bound, kGridCheckCells);
             for (const size_t d : detours) {
                 LegPlan &plan = known[d];
                 const int32_t cell = pg.nodes[plan.node].cell;

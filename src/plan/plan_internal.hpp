@@ -387,7 +387,9 @@ template <class Visit> bool walkSegmentSkipping(Point2 a, Point2 b, Visit &&visi
         return std::pair{sx != 0 ? ((sx > 0 ? cx + 1.0 : static_cast<double>(cx)) - a.x) * invX : inf,
                          sy != 0 ? ((sy > 0 ? cy + 1.0 : static_cast<double>(cy)) - a.y) * invY : inf};
     };
-    auto [tMaxX, tMaxY] = boundaries();
+    double tMaxX = 0.0;
+    double tMaxY = 0.0;
+    std::tie(tMaxX, tMaxY) = boundaries();
     double tEnter = 0.0;
     // Moves to d px past parameter `from`: @return false when that is past b.
     auto jump = [&](double from, double d) {

@@ -417,10 +417,7 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
             int br = -1;
             for (int dr = -1; dr <= 1; ++dr) {
                 for (int dc = -1; dc <= 1; ++dc) {
-                    if ((dr == 0 && dc == 0) || !g.free(c + dc, rr + dr)) {
-                        continue;
-                    }
-                    if (dr != 0 && dc != 0 && (!g.free(c + dc, rr) || !g.free(c, rr + dr))) {
+                    if (!canStep(g, c, rr, dc, dr)) {
                         continue;
                     }
                     const float v = f.at(c + dc, rr + dr);
@@ -624,9 +621,7 @@ void climbIfBlind(const PlanGrid &g, const PassageGraph &pg, int32_t &cell, std:
         int32_t best = -1;
         for (int dy = -1; dy <= 1; ++dy) {
             for (int dx = -1; dx <= 1; ++dx) {
-                // Moves as the grid searches make them: a diagonal one needs both side cells.
-                if ((dx == 0 && dy == 0) || !g.free(cx + dx, cy + dy) ||
-                    (dx != 0 && dy != 0 && (!g.free(cx + dx, cy) || !g.free(cx, cy + dy)))) {
+                if (!canStep(g, cx, cy, dx, dy)) {
                     continue;
                 }
                 const int32_t u = g.index(cx + dx, cy + dy);
@@ -656,14 +651,14 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                                 PlanWorkspace &ws) {
     PlanResult r;
     r.planner = PlannerKind::kVoronoi;
-    climbIfBlind(g, pg, ep.s1, ep.prefix, static_cast<float>(params.minClearanceM / g.meta.resolutionM), ws);
-    climbIfBlind(g, pg, ep.g1, ep.suffix, static_cast<float>(params.minClearanceM / g.meta.resolutionM), ws);
+    const double res = g.meta.resolutionM;
+    const float thr = static_cast<float>(params.minClearanceM / res);
+    climbIfBlind(g, pg, ep.s1, ep.prefix, thr, ws);
+    climbIfBlind(g, pg, ep.g1, ep.suffix, thr, ws);
     const int32_t as = g.labels[ep.s1];
     const int32_t ag = g.labels[ep.g1];
-    const double res = g.meta.resolutionM;
     const Point2 sc = cellCentre(g, ep.s1);
     const Point2 gc = cellCentre(g, ep.g1);
-    const float thr = static_cast<float>(params.minClearanceM / res);
     const EndRamp ends{sc, gc, g.clearancePx[ep.s1], g.clearancePx[ep.g1]};
     auto clearOf = [&](Point2 q) { return g.clearancePx[cellOf(g, q)]; };
     auto visible = [&](Point2 a, Point2 b) { return segmentOk(g, a, b, clearOf(a), clearOf(b), thr, ends); };

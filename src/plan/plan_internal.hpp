@@ -68,23 +68,11 @@ template <class Visit> bool walkSegment(Point2 a, Point2 b, Visit &&visit) {
     return true;
 }
 
-/// Distance from p along the segment p-b at which it first enters cell (c, r) (0 if p is in it): the near end of
-/// the segment's clip against the cell box.
-inline double entryDistance(Point2 p, Point2 b, int c, int r) {
-    const double dx = b.x - p.x;
-    const double dy = b.y - p.y;
-    double t0 = 0.0;
-    auto clip = [&](double p0, double d, double lo, double hi) {
-        if (d == 0.0) {
-            return;
-        }
-        const double ta = (lo - p0) / d;
-        const double tb = (hi - p0) / d;
-        t0 = std::max(t0, std::min(ta, tb));
-    };
-    clip(p.x, dx, c, c + 1.0);
-    clip(p.y, dy, r, r + 1.0);
-    return std::min(1.0, t0) * std::sqrt(dx * dx + dy * dy);
+/// Whether the grid searches' move from cell (c, r) by (dc, dr), one of the 8 neighbours, is allowed: onto a
+/// traversable cell, and diagonally only with both side cells traversable (no corner cutting).
+inline bool canStep(const PlanGrid &g, int c, int r, int dc, int dr) {
+    return (dc != 0 || dr != 0) && g.free(c + dc, r + dr) &&
+           (dc == 0 || dr == 0 || (g.free(c + dc, r) && g.free(c, r + dr)));
 }
 
 inline Point2 cellCentre(const PlanGrid &g, int32_t idx) {

@@ -138,6 +138,17 @@ ThreeRooms threeRooms() {
                  {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {2, 5}, {4, 6}});
 }
 
+/// threeRooms with the Topology Graph of room 1 (its edges 1-2, 2-3 and 2-5) left out, as when the Voronoi edges
+/// there were pruned.
+ThreeRooms threeRoomsWithoutRoom1Graph() {
+    ThreeRooms t = threeRooms();
+    t.topo.edges.clear();
+    addEdge(t.topo, 0, 1);
+    addEdge(t.topo, 3, 4);
+    addEdge(t.topo, 4, 6);
+    return t;
+}
+
 struct Planners {
     ag::PlanGrid grid;
     ag::PassageGraph astar;
@@ -177,6 +188,14 @@ ag::PlanResult expectFound(const Planners &p, PlannerKind k, Point2 s, Point2 g,
     std::string why;
     EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << what << ": " << why;
     return r;
+}
+
+/// expectFound for both Passage Graph planners.
+void expectFoundByGraphPlanners(const Planners &p, Point2 s, Point2 g, const std::vector<int32_t> &areas) {
+    ag::PlanWorkspace ws;
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        expectFound(p, k, s, g, ws, areas);
+    }
 }
 
 /// expectFound, and at most `maxRatio` times as long as grid A*'s path.
@@ -316,20 +335,12 @@ TEST(Plan, AllPlannersCrossThreeRoomsCollisionFree) {
 
 TEST(Plan, SameAreaQueryStaysInsideTheArea) {
     const ThreeRooms t = threeRooms();
-    const Planners p = makePlanners(t);
-    ag::PlanWorkspace ws;
-    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
-        expectFound(p, k, {22.5, 2.5}, {38.5, 21.5}, ws, {1});
-    }
+    expectFoundByGraphPlanners(makePlanners(t), {22.5, 2.5}, {38.5, 21.5}, {1});
 }
 
 TEST(Plan, StartOutsideEveryAreaIsJoinedToTheNearestArea) {
     const ThreeRooms t = threeRooms();
-    const Planners p = makePlanners(t);
-    ag::PlanWorkspace ws;
-    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
-        expectFound(p, k, {1.5, 1.5}, {30.5, 15.5}, ws, {0, 1});
-    }
+    expectFoundByGraphPlanners(makePlanners(t), {1.5, 1.5}, {30.5, 15.5}, {0, 1});
 }
 
 TEST(Plan, UnreachableGoalIsNotFoundByAnyPlanner) {
@@ -349,18 +360,10 @@ TEST(Plan, EndsTheTopologyGraphDoesNotReachAreJoinedOnTheGrid) {
     // inside the area, as astar does, instead of falling back to the whole grid.
     {
         const ThreeRooms t = threeRooms();
-        const Planners p = makePlanners(t);
-        ag::PlanWorkspace ws;
-        for (const PlannerKind k : {PlannerKind::kVoronoi, PlannerKind::kAStar}) {
-            expectFound(p, k, {49.5, 15.5}, {55.5, 19.5}, ws, {2});
-        }
+        expectFoundByGraphPlanners(makePlanners(t), {49.5, 15.5}, {55.5, 19.5}, {2});
     }
     // Room 1 has no Topology Graph at all: a query from inside it reaches its passages by grid legs.
-    ThreeRooms t = threeRooms();
-    t.topo.edges.clear();
-    addEdge(t.topo, 0, 1);
-    addEdge(t.topo, 3, 4);
-    addEdge(t.topo, 4, 6);
+    const ThreeRooms t = threeRoomsWithoutRoom1Graph();
     const Planners p = makePlanners(t);
     ag::PlanWorkspace ws;
     const ag::PlanResult v = expectNearGrid(p, PlannerKind::kVoronoi, {30.5, 15.5}, {10.5, 12.5}, 1.15, ws);
@@ -596,11 +599,7 @@ TEST(PlanGrid, LabelRunIsTheDistanceToTheNearestLabelBorderAndAreasAlongMatchesA
 TEST(PassageGraph, GridJoinsPassagesTheTopologyGraphDoesNotReach) {
     // Room 1 has no Topology Graph at all (as when the Voronoi edges there were pruned); its two passages must
     // still be joined, by a grid path inside room 1.
-    ThreeRooms t = threeRooms();
-    t.topo.edges.clear();
-    addEdge(t.topo, 0, 1);
-    addEdge(t.topo, 3, 4);
-    addEdge(t.topo, 4, 6);
+    const ThreeRooms t = threeRoomsWithoutRoom1Graph();
     const Planners p = makePlanners(t);
     ASSERT_EQ(p.voronoi.edges.size(), 1u);
     const ag::PassageEdge &e = p.voronoi.edges[0];

@@ -5,7 +5,7 @@
 #   Stage 2 (when AG_TEST_SANITIZE=1 or CI is set): clang build with AddressSanitizer + UndefinedBehavior-
 #            Sanitizer and libFuzzer instrumentation into build-sanitize/, ctest again (unit, e2e, golden),
 #            then every libFuzzer target in tests/fuzz for AG_FUZZ_SECONDS seconds each (default 60).
-# Environment: AG_JOBS (parallel jobs, default: all cores), AG_TEST_SANITIZE, CI, AG_FUZZ_SECONDS,
+# Environment: AG_JOBS (parallel jobs, default: all cores), AG_TEST_SANITIZE, CI, AG_FUZZ_SECONDS, AG_FUZZ_SEED,
 #              AG_CTEST_ARGS (extra ctest arguments, e.g. "-L unit").
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +14,7 @@ jobs="${AG_JOBS:-$(nproc)}"
 sanitize=0
 if [[ "${AG_TEST_SANITIZE:-0}" == "1" || -n "${CI:-}" ]]; then sanitize=1; fi
 fuzz_seconds="${AG_FUZZ_SECONDS:-60}"
+fuzz_seed="${AG_FUZZ_SEED:-1}"
 # shellcheck disable=SC2206
 ctest_extra=(${AG_CTEST_ARGS:-})
 start=$SECONDS
@@ -88,7 +89,8 @@ for seeds in tests/fuzz/corpus/*/; do
     shopt -u nullglob
     if ((${#extra[@]})); then cp "${extra[@]}" "$work/"; fi
     log="$root/build-sanitize/fuzz-$name.log"
-    if ! "$bin" "$work" "$seeds" -max_total_time="$fuzz_seconds" -timeout=20 -rss_limit_mb=3072 \
+    # A fixed seed makes a failing run reproducible: the same seed on the same corpus retraces the same inputs.
+    if ! "$bin" "$work" "$seeds" -seed="$fuzz_seed" -max_total_time="$fuzz_seconds" -timeout=20 -rss_limit_mb=3072 \
         -artifact_prefix="$artifacts/$name-" -print_final_stats=1 >"$log" 2>&1; then
         tail -n 60 "$log"
         echo "fuzz target $name FAILED; reproducer in $artifacts (run: $bin <file>)" >&2

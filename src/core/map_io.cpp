@@ -608,6 +608,11 @@ struct PnmHeader {
 PnmHeader parsePnm(const std::string &b, const std::string &name) {
     PnmHeader h;
     h.kind = b[1];
+    // Netpbm requires whitespace after the magic number; without it the file is not PNM at all.
+    if (b.size() < 3 || std::isspace(static_cast<unsigned char>(b[2])) == 0) {
+        throw InputError(
+            err(name, "corrupt PNM header: no whitespace after the magic number P" + std::string(1, h.kind)));
+    }
     size_t pos = 2;
     auto token = [&](const char *what) -> long long {
         // Skip whitespace and comments.
@@ -712,38 +717,53 @@ std::string checkImage(const std::string &bytes, const std::string &name, const 
     throw InputError(err(name, "not a PNG or PGM image (unrecognised file header)"));
 }
 
-/// Decodes P2/P5 grey maps ourselves (OpenCV does not rescale maxval != 255); other PNM kinds and PNG via OpenCV.
-cv::Mat decodePgm(const std::string &b, const std::string &name) {
+/// Decodes every PNM kind (P1-P6) ourselves, never through cv::imdecode: OpenCV does not rescale maxval != 255,
+/// and it picks a decoder by content signature, so a damaged PNM could reach an unrelated codec (DICOM's asserts).
+/// @return 8-bit grey (P1, P2, P4, P5) or 8-bit BGR (P3, P6), maxval rescaled to 255, bitmaps' 1 = black.
+cv::Mat decodePnm(const std::string &b, const std::string &name) {
     const PnmHeader h = parsePnm(b, name);
     const int w = static_cast<int>(h.width);
     const int ht = static_cast<int>(h.height);
-    cv::Mat out(ht, w, CV_8UC1);
-    const size_t n = static_cast<size_t>(w) * static_cast<size_t>(ht);
+    const bool colour = h.kind == '3' || h.kind == '6';
+    const int ch = colour ? 3 : 1;
+    cv::Mat out(ht, w, colour ? CV_8UC3 : CV_8UC1);
+    const size_t n = static_cast<size_t>(w) * static_cast<size_t>(ht) * static_cast<size_t>(ch);
     auto scale = [&](long long v) -> uint8_t {
         if (v > h.maxval) {
-            throw InputError(err(name, "corrupt PGM: pixel value " + std::to_string(v) + " above maxval"));
+            throw InputError(err(name, "corrupt PNM: sample value " + std::to_string(v) + " above maxval " +
+                                           std::to_string(h.maxval)));
         }
         return static_cast<uint8_t>(h.maxval == 255 ? v : (v * 255 + h.maxval / 2) / h.maxval);
     };
     uint8_t *dst = out.ptr<uint8_t>();
-    if (h.kind == '5') {
-        const auto *src = reinterpret_cast<const unsigned char *>(b.data() + h.dataOffset);
-        if (h.maxval <= 255) {
-            if (h.maxval == 255) {
-                std::memcpy(dst, src, n);
-            } else {
-                for (size_t i = 0; i < n; ++i) {
-                    dst[i] = scale(src[i]);
-                }
-            }
-        } else {
-            for (size_t i = 0; i < n; ++i) {
-                dst[i] = scale((static_cast<long long>(src[2 * i]) << 8) | src[2 * i + 1]);
+    // Sample i of the file goes to byte `at(i)` of `out`: colour files store RGB, OpenCV's order is BGR.
+    auto at = [&](size_t i) { return colour ? i - i % 3 + (2 - i % 3) : i; };
+    const auto *src = reinterpret_cast<const unsigned char *>(b.data() + h.dataOffset);
+    if (h.kind == '4') {
+        const size_t rowBytes = (static_cast<size_t>(w) + 7) / 8;
+        for (int r = 0; r < ht; ++r) {
+            for (int c = 0; c < w; ++c) {
+                const unsigned bit =
+                    (src[static_cast<size_t>(r) * rowBytes + static_cast<size_t>(c) / 8] >> (7 - c % 8)) & 1U;
+                dst[static_cast<size_t>(r) * static_cast<size_t>(w) + static_cast<size_t>(c)] = bit != 0 ? 0 : 255;
             }
         }
         return out;
     }
-    // P2: ASCII values.
+    if (h.kind == '5' || h.kind == '6') {
+        if (h.maxval <= 255) {
+            for (size_t i = 0; i < n; ++i) {
+                dst[at(i)] = scale(src[i]);
+            }
+        } else {
+            for (size_t i = 0; i < n; ++i) {
+                dst[at(i)] = scale((static_cast<long long>(src[2 * i]) << 8) | src[2 * i + 1]);
+            }
+        }
+        return out;
+    }
+    // P1, P2, P3: ASCII samples; P1's bits need no separating whitespace.
+    const bool bits = h.kind == '1';
     size_t pos = h.dataOffset;
     for (size_t i = 0; i < n; ++i) {
         while (pos < b.size() && (std::isspace(static_cast<unsigned char>(b[pos])) != 0 || b[pos] == '#')) {
@@ -757,16 +777,23 @@ cv::Mat decodePgm(const std::string &b, const std::string &name) {
         }
         long long v = 0;
         size_t digits = 0;
-        while (pos < b.size() && std::isdigit(static_cast<unsigned char>(b[pos])) != 0 && digits < 7) {
+        while (pos < b.size() && std::isdigit(static_cast<unsigned char>(b[pos])) != 0 && digits < (bits ? 1U : 7U)) {
             v = v * 10 + (b[pos] - '0');
             ++pos;
             ++digits;
         }
         if (digits == 0) {
-            throw InputError(err(name, "truncated or corrupt PGM: pixel " + std::to_string(i) + " of " +
+            throw InputError(err(name, "truncated or corrupt PNM: sample " + std::to_string(i) + " of " +
                                            std::to_string(n) + " missing"));
         }
-        dst[i] = scale(v);
+        if (bits) {
+            if (v > 1) {
+                throw InputError(err(name, "corrupt PBM: bit value " + std::to_string(v)));
+            }
+            dst[i] = v != 0 ? 0 : 255;
+        } else {
+            dst[at(i)] = scale(v);
+        }
     }
     return out;
 }
@@ -774,8 +801,8 @@ cv::Mat decodePgm(const std::string &b, const std::string &name) {
 cv::Mat decodeRaw(const std::string &bytes, const std::string &name, const MapParams &limits) {
     const std::string clean = checkImage(bytes, name, limits);
     cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-    if (sniff(bytes) == Format::kPnm && (bytes[1] == '2' || bytes[1] == '5')) {
-        return decodePgm(bytes, name);
+    if (sniff(bytes) == Format::kPnm) {
+        return decodePnm(bytes, name);
     }
     cv::Mat img;
     try {

@@ -7,6 +7,8 @@ corpus/map_image/: one option byte (bit 0 negate, bit 1/2 thresholds) + image by
 corpus/pipeline/:  small map images (two rooms and a door, a corridor, clutter) for the whole pipeline.
 corpus/map_yaml/:  ROS map_server YAML naming the fixture image map.pgm written by the target.
 corpus/config/:    configuration YAML mirroring ag::Params.
+Files named crash_* are inputs that once crashed a target (kept as seeds and replayed by ctest); this script
+leaves them alone.
 """
 import os
 import struct
@@ -92,6 +94,12 @@ def main():
         "png_huge_header.png": png(w, h, 0, 8, rows8, claimed=(100000, 100000)),
         "pgm_huge_header.pgm": b"P5\n100000 100000\n255\n" + bytes(rooms),
         "text.png": b"this is not an image\n",
+        "pbm_p1.pbm": (b"P1\n%d %d\n" % (w, h)) + "".join("1" if v == 0 else "0" for v in rooms).encode() + b"\n",
+        "pbm_p4.pbm": (b"P4\n%d %d\n" % (w, h)) + b"".join(
+            bytes(sum(0x80 >> k for k in range(8) if c + k < w and rooms[r * w + c + k] == 0) for c in range(0, w, 8))
+            for r in range(h)),
+        "ppm_p3.ppm": (b"P3\n%d %d\n255\n" % (w, h)) + " ".join("%d %d %d" % (v, v, v) for v in rooms).encode(),
+        "ppm_p6.ppm": (b"P6\n%d %d\n255\n" % (w, h)) + bytes(x for v in rooms for x in (v, v, v)),
     }
     for i, (name, data) in enumerate(sorted(images.items())):
         write("map_image", name, bytes([i % 8]) + data)

@@ -116,6 +116,48 @@ TEST_F(MapIo, SixteenBitPgm) {
     EXPECT_EQ(test::asciiFromGrid(loadMap(file("w.pgm", bytes), p_)), (std::vector<std::string>{"#."}));
 }
 
+TEST_F(MapIo, EveryPnmKindDecodesTheSameMap) {
+    // One 3 x 2 map (black, white, unknown / white, black, white) in all six Netpbm kinds. Bitmaps have no unknown:
+    // their 1 is black, 0 white.
+    const std::vector<std::string> grey = {"#.?", ".#."};
+    const std::vector<std::string> bitmap = {"#..", ".#."};
+    const std::string rgb = std::string("P6\n3 2\n255\n") + std::string("\0\0\0", 3) + "\xff\xff\xff" + "\xcd\xcd\xcd" +
+                            "\xff\xff\xff" + std::string("\0\0\0", 3) + "\xff\xff\xff";
+    EXPECT_EQ(test::asciiFromGrid(loadMap(file("p2.pgm", "P2 3 2 255 0 255 205 255 0 255\n"), p_)), grey);
+    EXPECT_EQ(test::asciiFromGrid(loadMap(file("p5.pgm", test::greyPgm(3, 2, {0, 255, 205, 255, 0, 255})), p_)), grey);
+    EXPECT_EQ(test::asciiFromGrid(loadMap(file("p3.ppm", "P3\n3 2\n255\n0 0 0 255 255 255 205 205 205\n"
+                                                         "255 255 255 0 0 0 255 255 255\n"),
+                                          p_)),
+              grey);
+    EXPECT_EQ(test::asciiFromGrid(loadMap(file("p6.ppm", rgb), p_)), grey);
+    // P1 bits need no whitespace between them; P4 rows are padded to whole bytes.
+    EXPECT_EQ(test::asciiFromGrid(loadMap(file("p1.pbm", "P1\n3 2\n100\n0 1 0\n"), p_)), bitmap);
+    EXPECT_EQ(test::asciiFromGrid(loadMap(file("p4.pbm", std::string("P4\n3 2\n") + '\x80' + '\x40'), p_)), bitmap);
+}
+
+TEST_F(MapIo, ColourPnmChannelsAreRgb) {
+    // The file stores RGB: by luminance pure red is 76 and pure blue 29, the other way round if read as BGR.
+    const std::string ppm = std::string("P6\n2 1\n255\n") + '\xff' + '\0' + '\0' + '\0' + '\0' + '\xff';
+    int w = 0;
+    int h = 0;
+    EXPECT_EQ(loadGreyImage(file("rb.ppm", ppm), w, h), (std::vector<uint8_t>{76, 29}));
+}
+
+TEST_F(MapIo, DamagedPnmNeverReachesAnotherDecoder) {
+    // Found by fuzz_map_image: "P44" (no whitespace after the magic) followed by bytes that put "DICM" at offset 128.
+    // OpenCV then chose its DICOM decoder, which aborts on such input. A PNM must be refused or decoded by us.
+    std::string bytes = "P44\n1\n";
+    bytes.resize(128, '\xff');
+    bytes += "DICM";
+    bytes.resize(200, '\0');
+    const std::string f = file("dicm.pgm", bytes);
+    expectError<InputError>([&] { loadMap(f, p_); }, {f, "whitespace after the magic number"});
+    const std::string bad = file("bits.pbm", "P1\n2 1\n1 2\n");
+    expectError<InputError>([&] { loadMap(bad, p_); }, {bad, "bit value 2"});
+    const std::string hi = file("hi.ppm", "P3\n1 1\n100\n0 101 0\n");
+    expectError<InputError>([&] { loadMap(hi, p_); }, {hi, "above maxval"});
+}
+
 TEST_F(MapIo, GreyPng) {
     const std::string img = file("g.png", test::greyPng(3, 1, {0, 255, 205}));
     EXPECT_EQ(test::asciiFromGrid(loadMap(img, p_)), (std::vector<std::string>{"#.?"}));

@@ -473,6 +473,9 @@ PngInfo checkPng(const std::string &b, const std::string &name, const MapParams 
     }
     // Refuse huge maps on the header's word, before reading (or letting libpng allocate) anything else.
     checkSize(h.width, h.height, name, p);
+    if (crc32(b.data() + 12, 17) != be32(b, 29)) {
+        throw InputError(err(name, "corrupt PNG: IHDR chunk CRC mismatch"));
+    }
     info.clean.assign(b, 0, 8 + 25);
     std::string idat;
     size_t off = 8 + 25;

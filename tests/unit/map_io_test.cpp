@@ -364,6 +364,13 @@ TEST_F(MapIo, CorruptPngCrc) {
     bytes[45] = static_cast<char>(bytes[45] ^ 0x55); // inside IDAT
     const std::string f = file("crc.png", bytes);
     expectError<InputError>([&] { loadMap(f, p_); }, {f, "CRC"});
+    // The header's own CRC too (fuzz_map_image found libpng printing "IHDR: CRC error" to stderr).
+    std::string head = test::greyPng(4, 4, std::vector<uint8_t>(16, 254));
+    head[30] = static_cast<char>(head[30] ^ 0x01);
+    const std::string h = file("ihdr.png", head);
+    ::testing::internal::CaptureStderr();
+    expectError<InputError>([&] { loadMap(h, p_); }, {h, "IHDR chunk CRC"});
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
 
 TEST_F(MapIo, CorruptPngPixelDataWithValidCrc) {

@@ -472,33 +472,56 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
     appendCells(mid, g, cells);
     // The route crosses each passage at its node; the grid path may cross it anywhere along the passage. Around
     // each node (kCrossReplanM of path either side) one grid A* inside the passage's two areas, no longer than
-    // the piece it replaces, finds where.
+    // the piece it replaces, finds where. Nodes whose pieces overlap (passages close together, where the grid
+    // path may cut across the area between them) are re-planned as one piece inside all their areas.
     const auto reach = static_cast<size_t>(std::ceil(kCrossReplanM / res));
-    for (size_t st = route.size(); st-- > 0;) {
-        const PassageNode &n = pg.nodes[route[st].node];
-        const auto at = std::find(mid.begin(), mid.end(), n.p);
+    struct Window {
+        size_t a = 0;
+        size_t b = 0;
+        std::vector<int32_t> areas;
+    };
+    std::vector<Window> windows;
+    size_t from = 0;
+    for (const RouteStep &step : route) {
+        const PassageNode &n = pg.nodes[step.node];
+        const auto at = std::find(mid.begin() + static_cast<std::ptrdiff_t>(from), mid.end(), n.p);
         if (at == mid.end()) {
             continue;
         }
         const auto k = static_cast<size_t>(at - mid.begin());
+        from = k;
         const size_t a = k > reach ? k - reach : 0;
         const size_t b = std::min(mid.size() - 1, k + reach);
+        if (windows.empty() || a > windows.back().b) {
+            windows.push_back({a, b, {}});
+        }
+        Window &win = windows.back();
+        win.b = std::max(win.b, b);
+        for (const int32_t area : {n.areaA, n.areaB}) {
+            if (std::find(win.areas.begin(), win.areas.end(), area) == win.areas.end()) {
+                win.areas.push_back(area);
+            }
+        }
+    }
+    for (size_t wi = windows.size(); wi-- > 0;) {
+        const Window &win = windows[wi];
         double pieceM = 0.0;
-        for (size_t i = a + 1; i <= b; ++i) {
+        for (size_t i = win.a + 1; i <= win.b; ++i) {
             pieceM += dist(mid[i - 1], mid[i]) * res;
         }
-        const int32_t ca = cellOf(g, mid[a]);
-        const int32_t cb = cellOf(g, mid[b]);
-        if (ca < 0 || cb < 0 ||
-            !gridPath(
-                g, ca, cb, ws, [&](int32_t u) { return g.labels[u] == n.areaA || g.labels[u] == n.areaB; }, cells,
-                static_cast<float>(pieceM / res - 1e-3))) {
+        const int32_t ca = cellOf(g, mid[win.a]);
+        const int32_t cb = cellOf(g, mid[win.b]);
+        auto inWindow = [&](int32_t u) {
+            return std::find(win.areas.begin(), win.areas.end(), g.labels[u]) != win.areas.end();
+        };
+        if (ca < 0 || cb < 0 || !gridPath(g, ca, cb, ws, inWindow, cells, static_cast<float>(pieceM / res - 1e-3))) {
             continue;
         }
         std::vector<Point2> piece;
         appendCells(piece, g, cells);
-        mid.erase(mid.begin() + static_cast<std::ptrdiff_t>(a), mid.begin() + static_cast<std::ptrdiff_t>(b) + 1);
-        mid.insert(mid.begin() + static_cast<std::ptrdiff_t>(a), piece.begin(), piece.end());
+        mid.erase(mid.begin() + static_cast<std::ptrdiff_t>(win.a),
+                  mid.begin() + static_cast<std::ptrdiff_t>(win.b) + 1);
+        mid.insert(mid.begin() + static_cast<std::ptrdiff_t>(win.a), piece.begin(), piece.end());
     }
     return finish(std::move(mid));
 }
@@ -569,7 +592,7 @@ constexpr double kGridLegDetour = 1.5;
 
 /// Only nodes this close to a query end [m] get that grid check (its search is bounded by kGridLegDetour times
 /// this), so the check stays local and cheap.
-constexpr double kGridLegReachM = 3.0;
+constexpr double kGridLegReachM = 4.0;
 constexpr double kSameAreaReachM = 2.0 * kGridLegReachM; ///< the same for a same-area query (one A*, not many)
 constexpr double kSameAreaDetour = 1.15;                 ///< and its detour factor: its own path, not one leg of many
 /// At most this many cells are settled by one such check, whatever the resolution: it stays a local repair.

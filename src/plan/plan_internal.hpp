@@ -480,12 +480,18 @@ inline bool segmentOk(const PlanGrid &g, Point2 a, Point2 b, float ca, float cb,
         return false;
     }
     const double sure = std::max(static_cast<double>(thr), leastTraversableClearancePx(g));
+    // A cell with clearance >= thr is traversable when thr itself is enough for the robot (traversable means
+    // clearance - 0.5 px >= the radius, and blocked cells have clearance 0): then most cells need one read.
+    const bool clearImpliesFree = thr > 0.0f && thr - 0.5 >= g.robotRadiusM / g.meta.resolutionM;
     return walkSegmentSkipping(a, b, [&](int c, int r) -> double {
         const int32_t idx = g.index(c, r);
+        const float have = g.clearancePx[idx];
+        if (clearImpliesFree && have >= thr) {
+            return clearanceSkip(have, sure);
+        }
         if (g.traversable[idx] == 0) {
             return -1.0;
         }
-        const float have = g.clearancePx[idx];
         if (have >= thr) {
             return clearanceSkip(have, sure);
         }

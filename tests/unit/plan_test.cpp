@@ -419,6 +419,30 @@ TEST(Plan, AStarCrossesAWidePassageWhereTheGridPathDoes) {
     }
 }
 
+TEST(Plan, AStarCrossesTwoClosePassagesAsOnePiece) {
+    // A strip of area 1, three cells wide, between rooms 0 and 2, all open along their whole height: both
+    // passage nodes sit in the middle. A query across near the top crosses both passages within a few cells, so
+    // astar re-plans the two crossings as one piece inside all three areas (each alone, inside its own two
+    // areas, cannot reach the far room, and the path would go down to the nodes and back up).
+    std::vector<std::string> rows(40, std::string(48, '#'));
+    for (int r = 1; r < 39; ++r) {
+        for (int c = 1; c < 47; ++c) {
+            rows[r][c] = c < 22 ? '0' : (c < 25 ? '1' : '2');
+        }
+    }
+    const ThreeRooms t =
+        scene(rows, {door(0, {22.0, 1.0}, {22.0, 39.0}, 0, 1), door(1, {25.0, 1.0}, {25.0, 39.0}, 1, 2)},
+              {{10.5, 20.0}, {23.5, 20.0}, {35.5, 20.0}}, {{0, 1}, {1, 2}});
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    for (const auto &[s, g] : {std::pair<Point2, Point2>{{19.5, 3.5}, {28.5, 4.5}}, {{29.5, 35.5}, {18.5, 36.5}}}) {
+        for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+            const ag::PlanResult r = expectNearGrid(p, k, s, g, 1.03, ws);
+            EXPECT_EQ(r.areas.size(), 3U) << ag::plannerName(k);
+        }
+    }
+}
+
 TEST(Plan, BadQueriesThrowQueryError) {
     const ThreeRooms t = threeRooms();
     const Planners p = makePlanners(t);

@@ -597,6 +597,15 @@ constexpr double kSameAreaReachM = 2.0 * kGridLegReachM; ///< the same for a sam
 constexpr double kSameAreaDetour = 1.15;                 ///< and its detour factor: its own path, not one leg of many
 /// At most this many cells are settled by one such check, whatever the resolution: it stays a local repair.
 constexpr int64_t kGridCheckCells = 6000;
+/// Near each end the final voronoi path (kEndWindowM of it, inside the end's area) is checked against a grid
+/// path when it is longer than kEndWindowDetour times its chord: there the Topology Graph may go round clutter
+/// the grid passes, or the wide way round an obstacle whose other side is a neck it was pruned from. The factor
+/// is close to the sqrt(2) of one right-angle turn, so paths round one corner, which the grid cannot beat, are
+/// rarely searched. The search is bounded by the window's length over kEndWindowGain: only a clearly shorter
+/// grid path is looked for.
+constexpr double kEndWindowM = 6.0;
+constexpr double kEndWindowDetour = 1.4;
+constexpr double kEndWindowGain = 1.05;
 /// An end off the graph checks its kOffGraphChecks nearest bent legs, however far, each with its own guided
 /// A* of at most kOffGraphCheckCells cells.
 constexpr size_t kOffGraphChecks = 4;
@@ -699,6 +708,59 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     // Where the pieces meet (the area cells of start and goal, the passages of the route) the joined path is
     // pulled tight once more; inside the pieces that is done already.
     std::vector<Point2> joins{sc, gc};
+    // The first kEndWindowM of `pts` from its front (the end whose area cell is `endCell`), as far as it stays
+    // in that area or outside every area, is re-planned by one bounded grid A* on those cells when it is bent
+    // (see kEndWindowDetour). @return whether it was, with the new path in `out`.
+    std::vector<Point2> windowJoins;
+    auto repairFront = [&](const std::vector<Point2> &pts, int32_t endCell, std::vector<Point2> &out) {
+        const int32_t area = g.labels[endCell];
+        // The end's area and the cells outside every area (an end joined to its area from there).
+        auto nearEnd = [&](int32_t u) { return g.labels[u] == area || g.labels[u] < 0; };
+        const double windowPx = kEndWindowM / res;
+        double along = 0.0;
+        Point2 q = pts.front();
+        size_t rest = pts.size(); // pts[rest..] is kept after the window
+        for (size_t i = 1; i < pts.size(); ++i) {
+            const int32_t ci = cellOf(g, pts[i]);
+            if (ci < 0 || !nearEnd(ci)) {
+                rest = i;
+                break;
+            }
+            const double step = dist(pts[i - 1], pts[i]);
+            if (along + step > windowPx) {
+                const double t = (windowPx - along) / step;
+                const Point2 cut{pts[i - 1].x + t * (pts[i].x - pts[i - 1].x),
+                                 pts[i - 1].y + t * (pts[i].y - pts[i - 1].y)};
+                const int32_t cc = cellOf(g, cut);
+                if (cc >= 0 && nearEnd(cc)) {
+                    q = cut;
+                    along = windowPx;
+                } else {
+                    q = pts[i - 1];
+                }
+                rest = i;
+                break;
+            }
+            along += step;
+            q = pts[i];
+            rest = i + 1;
+        }
+        if (along <= kEndWindowDetour * dist(pts.front(), q)) {
+            return false;
+        }
+        std::vector<int32_t> cells;
+        if (!gridPath(g, cellOf(g, pts.front()), cellOf(g, q), ws, nearEnd, cells,
+                      static_cast<float>(along / kEndWindowGain), kGridCheckCells)) {
+            return false;
+        }
+        out = gridPiece(cells, pts.front(), q);
+        if (polylineLengthPx(out) >= along) {
+            return false;
+        }
+        windowJoins.push_back(q);
+        out.insert(out.end(), pts.begin() + static_cast<std::ptrdiff_t>(rest), pts.end());
+        return true;
+    };
     auto finish = [&](const std::vector<Point2> &pts) {
         appendCells(r.path, g, ep.prefix);
         appendPoints(r.path, pts);
@@ -708,6 +770,20 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         r.path = polylineLengthPx(r.path) * res <= kShortPathM
                      ? shortenPathWith(g, r.path, thr, kShortPasses, kShortCornerRounds)
                      : shortenPathWith(g, r.path, thr, kQueryPasses, kJoinCornerRounds, &joins);
+        // The ends' windows are checked on the final path, which is tight elsewhere; where one is replaced, its
+        // far end is pulled tight once more.
+        std::vector<Point2> repaired;
+        if (r.path.size() > 2 && repairFront(r.path, ep.s1, repaired)) {
+            r.path = std::move(repaired);
+        }
+        std::reverse(r.path.begin(), r.path.end());
+        if (r.path.size() > 2 && repairFront(r.path, ep.g1, repaired)) {
+            r.path = std::move(repaired);
+        }
+        std::reverse(r.path.begin(), r.path.end());
+        if (!windowJoins.empty()) {
+            r.path = shortenPathWith(g, r.path, thr, kQueryPasses, kJoinCornerRounds, &windowJoins);
+        }
         r.found = true;
         return r;
     };

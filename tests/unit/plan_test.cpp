@@ -397,6 +397,28 @@ TEST(Plan, EndsBoxedInBySpecksNextToThemStillGetShortPaths) {
     }
 }
 
+TEST(Plan, VoronoiTakesTheShortSideOfAnObstacleNextToAnEnd) {
+    // One long room with a tall, thin block near its right end. Its Topology Graph only passes below the block,
+    // while the grid passes above it. The query runs near the top to just beside the block, its ends too far
+    // apart for the same-area grid check: the voronoi path follows the graph below the block (1.35x grid A*), and
+    // only the check of its last metres, near the goal, finds the way above it.
+    std::vector<std::string> rows(90, std::string(240, '#'));
+    for (int r = 1; r < 89; ++r) {
+        for (int c = 1; c < 239; ++c) {
+            rows[r][c] = (c >= 203 && c <= 208 && r >= 8 && r <= 75) ? '#' : '0';
+        }
+    }
+    const ThreeRooms t = scene(rows, {}, {{5.0, 45.0}, {150.0, 82.0}, {205.5, 82.0}, {225.0, 82.0}, {235.0, 45.0}},
+                               {{0, 1}, {1, 2}, {2, 3}, {3, 4}});
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    for (const auto &[s, g] : {std::pair<Point2, Point2>{{5.5, 12.5}, {215.5, 12.5}}, {{215.5, 12.5}, {5.5, 12.5}}}) {
+        const ag::PlanResult r = expectNearGrid(p, PlannerKind::kVoronoi, s, g, 1.05, ws);
+        EXPECT_EQ(r.path.front(), s);
+        EXPECT_EQ(r.path.back(), g);
+    }
+}
+
 TEST(Plan, AStarCrossesAWidePassageWhereTheGridPathDoes) {
     // Two rooms joined by an opening as tall as they are: the passage node sits in its middle, but a query near
     // its top end must not be sent down to the middle and back (astar re-plans the crossing on the grid, voronoi

@@ -1305,6 +1305,37 @@ std::vector<Point2> gridAStar(const PlanGrid &grid, int32_t startCell, int32_t g
     return out;
 }
 
+namespace {
+
+/// The planners work from cell centres; a path is to start and end at the query points themselves. Each end's
+/// centre is replaced by the query point where the segment from there to the next point is traversable, else
+/// the query point is put before it (a segment inside one traversable cell).
+void attachQueryPoints(const PlanGrid &grid, std::vector<Point2> &path, Point2 startPx, Point2 goalPx) {
+    if (path.size() < 2) {
+        path = {startPx, goalPx}; // start and goal in one cell
+        if (startPx == goalPx) {
+            path.pop_back();
+        }
+        return;
+    }
+    if (path.front() != startPx) {
+        if (segmentTraversable(grid, startPx, path[1])) {
+            path.front() = startPx;
+        } else {
+            path.insert(path.begin(), startPx);
+        }
+    }
+    if (path.back() != goalPx) {
+        if (segmentTraversable(grid, path[path.size() - 2], goalPx)) {
+            path.back() = goalPx;
+        } else {
+            path.push_back(goalPx);
+        }
+    }
+}
+
+} // namespace
+
 PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *graph, Point2 startPx, Point2 goalPx,
                     const PlanParams &params, PlanWorkspace &ws) {
     if (kind != PlannerKind::kGrid && (graph == nullptr || graph->kind != kind)) {
@@ -1344,6 +1375,7 @@ PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *
         }
     }
     if (r.found) {
+        attachQueryPoints(grid, r.path, startPx, goalPx);
         r.lengthM = polylineLengthPx(r.path) * grid.meta.resolutionM;
         r.areas = areasAlong(grid, r.path);
     }

@@ -465,6 +465,25 @@ TEST(Plan, AStarCrossesTwoClosePassagesAsOnePiece) {
     }
 }
 
+TEST(Plan, PathsStartAndEndAtTheQueryPointsNotTheirCellCentres) {
+    // Query points anywhere in a cell (here near its corners, one tucked against a wall): every planner's path
+    // begins and ends exactly there and stays collision-free; two points in one cell give their segment.
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    for (const PlannerKind k : {PlannerKind::kGrid, PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        for (const auto &[s, g] : {std::pair<Point2, Point2>{{10.1, 11.95}, {50.9, 6.02}},
+                                   {{1.01, 22.99}, {57.98, 1.03}},
+                                   {{30.2, 9.3}, {30.8, 9.7}}}) {
+            const ag::PlanResult r = expectFound(p, k, s, g, ws);
+            ASSERT_FALSE(r.path.empty());
+            EXPECT_EQ(r.path.front(), s) << ag::plannerName(k);
+            EXPECT_EQ(r.path.back(), g) << ag::plannerName(k);
+            EXPECT_NEAR(r.lengthM, ag::polylineLengthPx(r.path) * 0.05, 1e-9);
+        }
+    }
+}
+
 TEST(Plan, BadQueriesThrowQueryError) {
     const ThreeRooms t = threeRooms();
     const Planners p = makePlanners(t);

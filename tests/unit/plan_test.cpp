@@ -84,6 +84,17 @@ ag::Passage door(int32_t id, Point2 a, Point2 b, int32_t areaA, int32_t areaB) {
     return p;
 }
 
+/// ASCII rows (see fromAscii) of a width x height map walled all round; inside it, cell (c, r) is inside(c, r).
+template <class Inside> std::vector<std::string> walledRows(int width, int height, Inside &&inside) {
+    std::vector<std::string> rows(static_cast<size_t>(height), std::string(static_cast<size_t>(width), '#'));
+    for (int r = 1; r + 1 < height; ++r) {
+        for (int c = 1; c + 1 < width; ++c) {
+            rows[static_cast<size_t>(r)][static_cast<size_t>(c)] = inside(c, r);
+        }
+    }
+    return rows;
+}
+
 /// A scene from ASCII rows (see fromAscii), its passages, and Topology vertices joined by the given edges.
 ThreeRooms scene(const std::vector<std::string> &rows, std::vector<ag::Passage> passages,
                  const std::vector<Point2> &vertices, const std::vector<std::pair<int32_t, int32_t>> &edges) {
@@ -108,15 +119,8 @@ ThreeRooms scene(const std::vector<std::string> &rows, std::vector<ag::Passage> 
 }
 
 ThreeRooms threeRooms() {
-    std::vector<std::string> rows(24, std::string(60, '#'));
-    for (int r = 1; r < 23; ++r) {
-        for (int c = 1; c < 59; ++c) {
-            if (c == 20 || c == 40) {
-                continue;
-            }
-            rows[r][c] = c < 20 ? '0' : (c < 40 ? '1' : '2');
-        }
-    }
+    std::vector<std::string> rows = walledRows(
+        60, 24, [](int c, int) { return (c == 20 || c == 40) ? '#' : (c < 20 ? '0' : (c < 40 ? '1' : '2')); });
     for (int r = 10; r <= 13; ++r) {
         rows[r][20] = '0';
     }
@@ -402,12 +406,8 @@ TEST(Plan, VoronoiTakesTheShortSideOfAnObstacleNextToAnEnd) {
     // while the grid passes above it. The query runs near the top to just beside the block, its ends too far
     // apart for the same-area grid check: the voronoi path follows the graph below the block (1.35x grid A*), and
     // only the check of its last metres, near the goal, finds the way above it.
-    std::vector<std::string> rows(90, std::string(240, '#'));
-    for (int r = 1; r < 89; ++r) {
-        for (int c = 1; c < 239; ++c) {
-            rows[r][c] = (c >= 203 && c <= 208 && r >= 8 && r <= 75) ? '#' : '0';
-        }
-    }
+    const std::vector<std::string> rows =
+        walledRows(240, 90, [](int c, int r) { return (c >= 203 && c <= 208 && r >= 8 && r <= 75) ? '#' : '0'; });
     const ThreeRooms t = scene(rows, {}, {{5.0, 45.0}, {150.0, 82.0}, {205.5, 82.0}, {225.0, 82.0}, {235.0, 45.0}},
                                {{0, 1}, {1, 2}, {2, 3}, {3, 4}});
     const Planners p = makePlanners(t);
@@ -423,12 +423,7 @@ TEST(Plan, AStarCrossesAWidePassageWhereTheGridPathDoes) {
     // Two rooms joined by an opening as tall as they are: the passage node sits in its middle, but a query near
     // its top end must not be sent down to the middle and back (astar re-plans the crossing on the grid, voronoi
     // pulls the string through it).
-    std::vector<std::string> rows(24, std::string(41, '#'));
-    for (int r = 1; r < 23; ++r) {
-        for (int c = 1; c < 40; ++c) {
-            rows[r][c] = c <= 20 ? '0' : '1';
-        }
-    }
+    const std::vector<std::string> rows = walledRows(41, 24, [](int c, int) { return c <= 20 ? '0' : '1'; });
     const ThreeRooms t = scene(rows, {door(0, {20.5, 1.0}, {20.5, 23.0}, 0, 1)},
                                {{10.5, 12.0}, {20.5, 12.0}, {30.5, 12.0}}, {{0, 1}, {1, 2}});
     const Planners p = makePlanners(t);
@@ -446,12 +441,8 @@ TEST(Plan, AStarCrossesTwoClosePassagesAsOnePiece) {
     // passage nodes sit in the middle. A query across near the top crosses both passages within a few cells, so
     // astar re-plans the two crossings as one piece inside all three areas (each alone, inside its own two
     // areas, cannot reach the far room, and the path would go down to the nodes and back up).
-    std::vector<std::string> rows(40, std::string(48, '#'));
-    for (int r = 1; r < 39; ++r) {
-        for (int c = 1; c < 47; ++c) {
-            rows[r][c] = c < 22 ? '0' : (c < 25 ? '1' : '2');
-        }
-    }
+    const std::vector<std::string> rows =
+        walledRows(48, 40, [](int c, int) { return c < 22 ? '0' : (c < 25 ? '1' : '2'); });
     const ThreeRooms t =
         scene(rows, {door(0, {22.0, 1.0}, {22.0, 39.0}, 0, 1), door(1, {25.0, 1.0}, {25.0, 39.0}, 1, 2)},
               {{10.5, 20.0}, {23.5, 20.0}, {35.5, 20.0}}, {{0, 1}, {1, 2}});
@@ -711,15 +702,10 @@ TEST(PassageGraph, SightTreesLeadEveryReachedPointToItsNodeInSight) {
 /// behind a door at column 45. The Topology Graph goes round by the bottom opening only (as when the Voronoi
 /// edge through the gap was pruned for clearance).
 ThreeRooms neckRooms() {
-    std::vector<std::string> rows(24, std::string(60, '#'));
-    for (int r = 1; r < 23; ++r) {
-        for (int c = 1; c < 59; ++c) {
-            const bool wall = (c == 30 && r <= 19 && r != 10 && r != 11) || (c == 45 && (r < 8 || r > 14));
-            if (!wall) {
-                rows[r][c] = c <= 45 ? '0' : '1';
-            }
-        }
-    }
+    const std::vector<std::string> rows = walledRows(60, 24, [](int c, int r) {
+        const bool wall = (c == 30 && r <= 19 && r != 10 && r != 11) || (c == 45 && (r < 8 || r > 14));
+        return wall ? '#' : (c <= 45 ? '0' : '1');
+    });
     return scene(rows, {door(0, {45.5, 7.5}, {45.5, 14.5}, 0, 1)},
                  {{15.5, 12.0}, {30.5, 21.0}, {40.5, 12.0}, {45.5, 11.0}, {52.5, 11.0}},
                  {{0, 1}, {1, 2}, {2, 3}, {3, 4}});
@@ -739,12 +725,7 @@ TEST(Plan, VoronoiGoesThroughANeckTheTopologyGraphMisses) {
 TEST(Plan, SameAreaQueryTakesARouteOutAndBackWhenShorter) {
     // Room 0 is a U round a block whose middle is room 1 with a door on each side: from one arm of the U to the
     // other, crossing room 1 is far shorter than staying in room 0.
-    std::vector<std::string> rows(30, std::string(40, '#'));
-    for (int r = 1; r < 29; ++r) {
-        for (int c = 1; c < 39; ++c) {
-            rows[r][c] = '0';
-        }
-    }
+    std::vector<std::string> rows = walledRows(40, 30, [](int, int) { return '0'; });
     for (int r = 1; r <= 20; ++r) {
         for (int c = 10; c <= 29; ++c) {
             const bool wall = (c == 10 || c == 29) && !(r >= 8 && r <= 11);
@@ -772,14 +753,8 @@ TEST(Plan, SameAreaQueryTakesARouteOutAndBackWhenShorter) {
 
 TEST(ShortenPath, PullsAroundACornerAndKeepsClearance) {
     // L-shaped corridor 9 cells wide; the raw path follows its centre line.
-    std::vector<std::string> rows(40, std::string(40, '#'));
-    for (int r = 1; r < 39; ++r) {
-        for (int c = 1; c < 39; ++c) {
-            if (c <= 9 || r >= 29) {
-                rows[r][c] = '.';
-            }
-        }
-    }
+    const std::vector<std::string> rows =
+        walledRows(40, 40, [](int c, int r) { return (c <= 9 || r >= 29) ? '.' : '#'; });
     const TinyMap m = fromAscii(rows);
     const ag::PlanGrid g = ag::buildPlanGrid(m.grid, m.labels, 0, 0.0);
     std::vector<Point2> raw = line({5.5, 1.5}, {5.5, 33.5});

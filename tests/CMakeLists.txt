@@ -75,6 +75,7 @@ ag_add_test(report_e2e_tests e2e
   LIBS ag_report)
 add_dependencies(report_e2e_tests areagraph)
 add_subdirectory(browser)
+add_subdirectory(gen)
 
 if(AG_BUILD_BENCH)
   add_subdirectory(bench)

@@ -1,0 +1,11 @@
+# ag_floorgen: seeded synthetic floor plans with room ground truth (test data generator, see README.md).
+add_library(ag_floorgen_lib STATIC floorgen.cpp)
+target_include_directories(ag_floorgen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ag_floorgen_lib PUBLIC ag_opencv nlohmann_json::nlohmann_json PRIVATE ag_warnings)
+
+add_executable(ag_floorgen main.cpp)
+target_link_libraries(ag_floorgen PRIVATE ag_warnings ag_floorgen_lib)
+
+ag_add_test(floorgen_unit_tests unit
+  floorgen_test.cpp
+  LIBS ag_floorgen_lib)

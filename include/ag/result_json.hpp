@@ -31,10 +31,11 @@ namespace ag {
 nlohmann::json areaGraphJson(const PipelineResult &r, const SegmentationScore *score);
 
 /// The scores as a JSON object {recall_per_room, precision_per_room, recall_pixel, precision_pixel, gt_rooms,
-/// segments}.
+/// segments, room_f1, matched_rooms}.
 nlohmann::json scoreJson(const SegmentationScore &s);
 
-/// The scores as text, one `name value` line each (as printed by `areagraph eval`).
+/// The scores as text, one `name value` line each (as printed by `areagraph eval`): the six lines of the
+/// per-room and pixel-weighted scores, then room_f1 and matched_rooms.
 std::string scoreText(const SegmentationScore &s);
 
 /// The label image of `labels.png`: area id + 1 on labelled cells, 0 elsewhere, row-major.

@@ -2,24 +2,71 @@
 
 #include "ag/errors.hpp"
 
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 #include <string>
 #include <unordered_map>
 
 namespace ag {
 
-SegmentationScore scoreSegmentation(const std::vector<uint8_t> &gt, const std::vector<uint16_t> &labels, int width,
-                                    int height, int minPixels) {
-    const size_t n = static_cast<size_t>(std::max(width, 0)) * static_cast<size_t>(std::max(height, 0));
-    if (gt.size() != n || labels.size() != n) {
-        throw InputError("eval: ground truth (" + std::to_string(gt.size()) + " pixels) and labels (" +
-                         std::to_string(labels.size()) + " pixels) do not both match " + std::to_string(width) + " x " +
-                         std::to_string(height));
+namespace {
+
+size_t pixelCount(int width, int height) {
+    return static_cast<size_t>(std::max(width, 0)) * static_cast<size_t>(std::max(height, 0));
+}
+
+std::string err(const std::string &file, const std::string &what) {
+    return "eval: " + file + ": " + what;
+}
+
+std::string readWholeFile(const std::string &path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) {
+        throw InputError(err(path, "cannot open the file"));
     }
-    SegmentationScore score;
+    std::ostringstream os;
+    os << f.rdbuf();
+    if (f.bad()) {
+        throw InputError(err(path, "cannot read the file"));
+    }
+    return os.str();
+}
+
+nlohmann::json parseJsonFile(const std::string &path) {
+    const std::string text = readWholeFile(path);
+    nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+    if (doc.is_discarded()) {
+        throw InputError(err(path, "not valid JSON"));
+    }
+    if (!doc.is_object()) {
+        throw InputError(err(path, "not a JSON object"));
+    }
+    return doc;
+}
+
+bool isInt(const nlohmann::json &j) {
+    return j.is_number_integer() || j.is_number_unsigned();
+}
+
+} // namespace
+
+GroundTruthRooms groundTruthFromGrey(const std::vector<uint8_t> &gt, int width, int height) {
+    const size_t n = pixelCount(width, height);
+    if (gt.size() != n) {
+        throw InputError("eval: ground truth has " + std::to_string(gt.size()) + " pixels, not " +
+                         std::to_string(width) + " x " + std::to_string(height));
+    }
+    GroundTruthRooms out;
+    out.width = std::max(width, 0);
+    out.height = std::max(height, 0);
     if (n == 0) {
-        return score;
+        return out;
     }
     // Ground-truth rooms: white regions after thresholding at 250 (cv::threshold THRESH_BINARY keeps v > 250),
     // each 8-connected region one room, as in the benchmark's evaluation code.
@@ -29,14 +76,131 @@ SegmentationScore scoreSegmentation(const std::vector<uint8_t> &gt, const std::v
         wp[i] = gt[i] > 250 ? 255 : 0;
     }
     cv::Mat roomOf;
-    cv::Mat stats;
-    cv::Mat centroids;
-    const int roomCount = cv::connectedComponentsWithStats(white, roomOf, stats, centroids, 8, CV_32S);
-    std::vector<long> roomSize(static_cast<size_t>(roomCount), 0);
-    std::vector<char> roomKept(static_cast<size_t>(roomCount), 0);
-    for (int r = 1; r < roomCount; ++r) {
-        roomSize[static_cast<size_t>(r)] = stats.at<int>(r, cv::CC_STAT_AREA);
-        roomKept[static_cast<size_t>(r)] = roomSize[static_cast<size_t>(r)] > minPixels ? 1 : 0;
+    out.count = cv::connectedComponents(white, roomOf, 8, CV_32S);
+    out.roomOf.assign(roomOf.ptr<int32_t>(), roomOf.ptr<int32_t>() + n);
+    return out;
+}
+
+GroundTruthRooms groundTruthFromColour(const std::vector<uint32_t> &rgb, int width, int height) {
+    const size_t n = pixelCount(width, height);
+    if (rgb.size() != n) {
+        throw InputError("eval: ground truth has " + std::to_string(rgb.size()) + " pixels, not " +
+                         std::to_string(width) + " x " + std::to_string(height));
+    }
+    GroundTruthRooms out;
+    out.width = std::max(width, 0);
+    out.height = std::max(height, 0);
+    out.roomOf.assign(n, 0);
+    constexpr uint32_t kWhite = 0xFFFFFFU;
+    constexpr uint32_t kBlack = 0U;
+    std::vector<size_t> stack;
+    int next = 0;
+    for (size_t seed = 0; seed < n; ++seed) {
+        const uint32_t colour = rgb[seed] & kWhite;
+        if (colour == kWhite || colour == kBlack || out.roomOf[seed] != 0) {
+            continue;
+        }
+        ++next;
+        out.roomOf[seed] = next;
+        stack.push_back(seed);
+        while (!stack.empty()) {
+            const size_t i = stack.back();
+            stack.pop_back();
+            const int c = static_cast<int>(i % static_cast<size_t>(width));
+            const int r = static_cast<int>(i / static_cast<size_t>(width));
+            for (int dr = -1; dr <= 1; ++dr) {
+                for (int dc = -1; dc <= 1; ++dc) {
+                    const int rr = r + dr;
+                    const int cc = c + dc;
+                    if (rr < 0 || cc < 0 || rr >= height || cc >= width) {
+                        continue;
+                    }
+                    const size_t j = static_cast<size_t>(rr) * static_cast<size_t>(width) + static_cast<size_t>(cc);
+                    if (out.roomOf[j] == 0 && (rgb[j] & kWhite) == colour) {
+                        out.roomOf[j] = next;
+                        stack.push_back(j);
+                    }
+                }
+            }
+        }
+    }
+    out.count = next + 1;
+    return out;
+}
+
+std::vector<uint32_t> loadColourImage(const std::string &path, int &width, int &height) {
+    const std::string bytes = readWholeFile(path);
+    if (bytes.empty()) {
+        throw InputError(err(path, "the file is empty"));
+    }
+    const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char *>(bytes.data()));
+    cv::Mat img;
+    try {
+        img = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception &) {
+        img.release();
+    }
+    if (img.empty()) {
+        throw InputError(err(path, "cannot decode the file as an image"));
+    }
+    if (img.depth() == CV_16U) {
+        cv::Mat eight;
+        img.convertTo(eight, CV_8U, 1.0 / 257.0);
+        img = eight;
+    } else if (img.depth() != CV_8U) {
+        throw InputError(err(path, "unsupported pixel depth (8 or 16 bit expected)"));
+    }
+    const int ch = img.channels();
+    if (ch != 1 && ch != 2 && ch != 3 && ch != 4) {
+        throw InputError(err(path, "unsupported number of channels: " + std::to_string(ch)));
+    }
+    width = img.cols;
+    height = img.rows;
+    std::vector<uint32_t> out(pixelCount(width, height), 0);
+    size_t k = 0;
+    for (int r = 0; r < img.rows; ++r) {
+        const uint8_t *p = img.ptr<uint8_t>(r);
+        for (int c = 0; c < img.cols; ++c, ++k) {
+            const uint8_t *px = p + static_cast<ptrdiff_t>(c) * ch;
+            uint32_t v = 0;
+            bool transparent = false;
+            if (ch <= 2) {
+                v = (static_cast<uint32_t>(px[0]) << 16) | (static_cast<uint32_t>(px[0]) << 8) | px[0];
+                transparent = ch == 2 && px[1] == 0;
+            } else { // OpenCV order: B, G, R (, A)
+                v = (static_cast<uint32_t>(px[2]) << 16) | (static_cast<uint32_t>(px[1]) << 8) | px[0];
+                transparent = ch == 4 && px[3] == 0;
+            }
+            out[k] = transparent ? 0U : v;
+        }
+    }
+    return out;
+}
+
+SegmentationDetail scoreRooms(const GroundTruthRooms &gt, const std::vector<uint16_t> &labels, int minPixels) {
+    const size_t n = pixelCount(gt.width, gt.height);
+    if (gt.roomOf.size() != n || labels.size() != n) {
+        throw InputError("eval: ground truth (" + std::to_string(gt.roomOf.size()) + " pixels) and labels (" +
+                         std::to_string(labels.size()) + " pixels) do not both match " + std::to_string(gt.width) +
+                         " x " + std::to_string(gt.height));
+    }
+    SegmentationDetail detail;
+    SegmentationScore &score = detail.score;
+    const auto roomCount = static_cast<size_t>(std::max(gt.count, 1));
+    detail.rooms.assign(roomCount, RoomMatch{});
+    if (n == 0) {
+        return detail;
+    }
+    const auto *rp = gt.roomOf.data();
+    for (size_t i = 0; i < n; ++i) {
+        const int32_t r = rp[i];
+        if (r < 0 || static_cast<size_t>(r) >= roomCount) {
+            throw InternalError("eval: room id " + std::to_string(r) + " outside 0.." + std::to_string(roomCount - 1));
+        }
+        ++detail.rooms[static_cast<size_t>(r)].pixels;
+    }
+    for (size_t r = 1; r < roomCount; ++r) {
+        detail.rooms[r].kept = detail.rooms[r].pixels > minPixels;
     }
     // Segment sizes count every labelled pixel, also those in no room.
     std::vector<long> segSize(65536, 0);
@@ -45,34 +209,43 @@ SegmentationScore scoreSegmentation(const std::vector<uint8_t> &gt, const std::v
     }
     // Overlap counts per (room, segment) pair, only for pairs that occur: O(pixels).
     std::unordered_map<uint64_t, long> overlap;
-    const auto *rp = roomOf.ptr<int32_t>();
     for (size_t i = 0; i < n; ++i) {
         const int32_t r = rp[i];
         const uint16_t s = labels[i];
-        if (r > 0 && s != 0 && roomKept[static_cast<size_t>(r)] != 0 && segSize[s] > minPixels) {
+        if (r > 0 && s != 0 && detail.rooms[static_cast<size_t>(r)].kept && segSize[s] > minPixels) {
             ++overlap[(static_cast<uint64_t>(r) << 16) | s];
         }
     }
-    std::vector<long> bestForRoom(static_cast<size_t>(roomCount), 0);
+    std::vector<long> bestForRoom(roomCount, 0);
     std::vector<long> bestForSeg(65536, 0);
     for (const auto &[key, count] : overlap) {
         const auto r = static_cast<size_t>(key >> 16);
-        const auto s = static_cast<size_t>(key & 0xFFFFU);
-        bestForRoom[r] = std::max(bestForRoom[r], count);
+        const auto s = static_cast<uint16_t>(key & 0xFFFFU);
+        RoomMatch &room = detail.rooms[r];
+        if (count > bestForRoom[r] || (count == bestForRoom[r] && s < room.best)) {
+            bestForRoom[r] = count;
+            room.best = s;
+        }
         bestForSeg[s] = std::max(bestForSeg[s], count);
+        // IoU = count / (room + segment - count) > 0.5, in integers: 3 · count > room + segment. More than half
+        // of each side lies in the other, so neither has a second partner: the matching is one to one.
+        if (3 * count > room.pixels + segSize[s]) {
+            room.matched = s;
+            ++score.matchedRooms;
+        }
     }
     double recallSum = 0;
     long recallHit = 0;
     long roomPixels = 0;
-    for (int r = 1; r < roomCount; ++r) {
-        const auto ri = static_cast<size_t>(r);
-        if (roomKept[ri] == 0) {
+    for (size_t r = 1; r < roomCount; ++r) {
+        const RoomMatch &room = detail.rooms[r];
+        if (!room.kept) {
             continue;
         }
         ++score.gtRooms;
-        recallSum += static_cast<double>(bestForRoom[ri]) / static_cast<double>(roomSize[ri]);
-        recallHit += bestForRoom[ri];
-        roomPixels += roomSize[ri];
+        recallSum += static_cast<double>(bestForRoom[r]) / static_cast<double>(room.pixels);
+        recallHit += bestForRoom[r];
+        roomPixels += room.pixels;
     }
     double precisionSum = 0;
     long precisionHit = 0;
@@ -94,7 +267,157 @@ SegmentationScore scoreSegmentation(const std::vector<uint8_t> &gt, const std::v
         score.precisionPerRoom = precisionSum / score.segments;
         score.precisionPixel = static_cast<double>(precisionHit) / static_cast<double>(segPixels);
     }
-    return score;
+    if (score.gtRooms + score.segments > 0) {
+        score.roomF1 = 2.0 * score.matchedRooms / static_cast<double>(score.gtRooms + score.segments);
+    }
+    return detail;
+}
+
+SegmentationScore scoreSegmentation(const std::vector<uint8_t> &gt, const std::vector<uint16_t> &labels, int width,
+                                    int height, int minPixels) {
+    const size_t n = pixelCount(width, height);
+    if (gt.size() != n || labels.size() != n) {
+        throw InputError("eval: ground truth (" + std::to_string(gt.size()) + " pixels) and labels (" +
+                         std::to_string(labels.size()) + " pixels) do not both match " + std::to_string(width) + " x " +
+                         std::to_string(height));
+    }
+    return scoreRooms(groundTruthFromGrey(gt, width, height), labels, minPixels).score;
+}
+
+SegmentationScore recallCap(const GroundTruthRooms &gt, const std::vector<uint8_t> &freeMask, int minPixels) {
+    const size_t n = pixelCount(gt.width, gt.height);
+    if (gt.roomOf.size() != n || freeMask.size() != n) {
+        throw InputError("eval: ground truth (" + std::to_string(gt.roomOf.size()) + " pixels) and map (" +
+                         std::to_string(freeMask.size()) + " pixels) do not both match " + std::to_string(gt.width) +
+                         " x " + std::to_string(gt.height));
+    }
+    if (gt.count - 1 > std::numeric_limits<uint16_t>::max()) {
+        throw InputError("eval: the ground truth has " + std::to_string(gt.count - 1) +
+                         " rooms, more than a 16-bit label image holds");
+    }
+    std::vector<uint16_t> labels(n, 0);
+    for (size_t i = 0; i < n; ++i) {
+        if (freeMask[i] != 0) {
+            labels[i] = static_cast<uint16_t>(gt.roomOf[i]);
+        }
+    }
+    return scoreRooms(gt, labels, minPixels).score;
+}
+
+std::vector<GtKindRoom> loadGtKinds(const std::string &path) {
+    const nlohmann::json doc = parseJsonFile(path);
+    if (!doc.contains("format") || !doc["format"].is_string() || doc["format"] != "areagraph-floorgen") {
+        throw InputError(err(path, "\"format\" is not \"areagraph-floorgen\""));
+    }
+    if (!doc.contains("version") || !isInt(doc["version"]) || doc["version"].get<int64_t>() != 1) {
+        throw InputError(err(path, "\"version\" is not 1"));
+    }
+    if (!doc.contains("rooms") || !doc["rooms"].is_array()) {
+        throw InputError(err(path, "\"rooms\" is missing or not an array"));
+    }
+    std::vector<GtKindRoom> out;
+    size_t index = 0;
+    for (const nlohmann::json &r : doc["rooms"]) {
+        const std::string where = "rooms[" + std::to_string(index++) + "]";
+        if (!r.is_object()) {
+            throw InputError(err(path, where + " is not an object"));
+        }
+        GtKindRoom room;
+        if (!r.contains("id") || !isInt(r["id"])) {
+            throw InputError(err(path, where + ".id is missing or not an integer"));
+        }
+        room.id = r["id"].get<int>();
+        if (!r.contains("kind") || !r["kind"].is_string() || (r["kind"] != "room" && r["kind"] != "corridor")) {
+            throw InputError(err(path, where + ".kind is not \"room\" or \"corridor\""));
+        }
+        room.corridor = r["kind"] == "corridor";
+        const nlohmann::json *p = r.contains("point_px") ? &r["point_px"] : nullptr;
+        if (p == nullptr || !p->is_array() || p->size() != 2 || !(*p)[0].is_number() || !(*p)[1].is_number()) {
+            throw InputError(err(path, where + ".point_px is not [x, y]"));
+        }
+        const double x = (*p)[0].get<double>();
+        const double y = (*p)[1].get<double>();
+        constexpr double kLimit = 1e9;
+        if (!std::isfinite(x) || !std::isfinite(y) || std::abs(x) > kLimit || std::abs(y) > kLimit) {
+            throw InputError(err(path, where + ".point_px is not a finite pixel position"));
+        }
+        // A pixel position: integers name a pixel, fractions are inside the pixel they fall in.
+        room.x = static_cast<int>(std::floor(x));
+        room.y = static_cast<int>(std::floor(y));
+        out.push_back(room);
+    }
+    return out;
+}
+
+std::vector<int8_t> loadAreaKinds(const std::string &path) {
+    const nlohmann::json doc = parseJsonFile(path);
+    if (!doc.contains("areas") || !doc["areas"].is_array()) {
+        throw InputError(err(path, "\"areas\" is missing or not an array"));
+    }
+    std::vector<int8_t> out(65536, -1);
+    size_t index = 0;
+    for (const nlohmann::json &a : doc["areas"]) {
+        const std::string where = "areas[" + std::to_string(index++) + "]";
+        if (!a.is_object() || !a.contains("id") || !isInt(a["id"])) {
+            throw InputError(err(path, where + ".id is missing or not an integer"));
+        }
+        const int64_t id = a["id"].get<int64_t>();
+        if (id < 0 || id > 65534) {
+            throw InputError(err(path, where + ".id " + std::to_string(id) + " does not fit a 16-bit label image"));
+        }
+        if (!a.contains("kind") || !a["kind"].is_string()) {
+            throw InputError(err(path, where + ".kind is missing or not a string"));
+        }
+        // Only "corridor" counts as a corridor; every other kind ("room", or any finer kind) as not one.
+        out[static_cast<size_t>(id + 1)] = a["kind"] == "corridor" ? 1 : 0;
+    }
+    return out;
+}
+
+KindScore scoreKinds(const GroundTruthRooms &gt, const SegmentationDetail &detail, const std::vector<GtKindRoom> &rooms,
+                     const std::vector<int8_t> &segmentIsCorridor, const std::string &gtName,
+                     const std::string &areasName) {
+    KindScore out;
+    auto kindOf = [&](uint16_t segment) {
+        const int8_t k = segment < segmentIsCorridor.size() ? segmentIsCorridor[segment] : int8_t{-1};
+        if (k < 0) {
+            throw InputError(err(areasName, "label " + std::to_string(segment) + " (area id " +
+                                                std::to_string(segment - 1) + ") is not among its areas"));
+        }
+        return k == 1;
+    };
+    for (const GtKindRoom &room : rooms) {
+        if (room.x < 0 || room.y < 0 || room.x >= gt.width || room.y >= gt.height) {
+            throw InputError(err(gtName, "room " + std::to_string(room.id) + ": point_px [" + std::to_string(room.x) +
+                                             ", " + std::to_string(room.y) + "] is outside the " +
+                                             std::to_string(gt.width) + " x " + std::to_string(gt.height) + " image"));
+        }
+        const int32_t r =
+            gt.roomOf[static_cast<size_t>(room.y) * static_cast<size_t>(gt.width) + static_cast<size_t>(room.x)];
+        if (r <= 0) {
+            throw InputError(err(gtName, "room " + std::to_string(room.id) + ": point_px [" + std::to_string(room.x) +
+                                             ", " + std::to_string(room.y) + "] is in no ground-truth room"));
+        }
+        const RoomMatch &m = detail.rooms.at(static_cast<size_t>(r));
+        if (!m.kept) {
+            continue; // dropped by the scoring as well
+        }
+        if (room.corridor) {
+            ++out.gtCorridors;
+            const uint16_t s = m.matched != 0 ? m.matched : m.best;
+            if (s != 0 && kindOf(s)) {
+                ++out.corridorsRight;
+            }
+        } else {
+            ++out.gtKindRooms;
+            if (m.matched != 0 && kindOf(m.matched)) {
+                ++out.roomsAsCorridor;
+            }
+        }
+    }
+    out.corridorAccuracy = out.gtCorridors > 0 ? static_cast<double>(out.corridorsRight) / out.gtCorridors
+                                               : std::numeric_limits<double>::quiet_NaN();
+    return out;
 }
 
 } // namespace ag

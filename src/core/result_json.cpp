@@ -224,15 +224,18 @@ nlohmann::json scoreJson(const SegmentationScore &s) {
             {"recall_pixel", s.recallPixel},
             {"precision_pixel", s.precisionPixel},
             {"gt_rooms", s.gtRooms},
-            {"segments", s.segments}};
+            {"segments", s.segments},
+            {"room_f1", s.roomF1},
+            {"matched_rooms", s.matchedRooms}};
 }
 
 std::string scoreText(const SegmentationScore &s) {
     char buf[512];
     std::snprintf(buf, sizeof buf,
                   "recall_per_room %.4f\nprecision_per_room %.4f\nrecall_pixel %.4f\nprecision_pixel %.4f\n"
-                  "gt_rooms %d\nsegments %d\n",
-                  s.recallPerRoom, s.precisionPerRoom, s.recallPixel, s.precisionPixel, s.gtRooms, s.segments);
+                  "gt_rooms %d\nsegments %d\nroom_f1 %.4f\nmatched_rooms %d\n",
+                  s.recallPerRoom, s.precisionPerRoom, s.recallPixel, s.precisionPixel, s.gtRooms, s.segments, s.roomF1,
+                  s.matchedRooms);
     return buf;
 }
 

@@ -35,7 +35,8 @@ double numField(const json &j, const std::string &key) {
 }
 
 bool isScoreMetric(const std::string &k) {
-    return k == "recall_per_room" || k == "precision_per_room" || k == "recall_pixel" || k == "precision_pixel";
+    return k == "recall_per_room" || k == "precision_per_room" || k == "recall_pixel" || k == "precision_pixel" ||
+           k == "room_f1";
 }
 
 std::string shortKey(const std::string &key) {
@@ -155,8 +156,13 @@ std::string scoreLine(const json &row) {
     if (!s.is_object()) {
         return "";
     }
-    return "room R " + fmtMetric(numField(s, "recall_per_room")) + " / P " +
-           fmtMetric(numField(s, "precision_per_room")) + " · F1 " + fmtMetric(metricValue(row, "f1_per_room"));
+    std::string line = "room R " + fmtMetric(numField(s, "recall_per_room")) + " / P " +
+                       fmtMetric(numField(s, "precision_per_room")) + " · F1 " +
+                       fmtMetric(metricValue(row, "f1_per_room"));
+    if (std::isfinite(numField(s, "room_f1"))) {
+        line += " · matched F1 " + fmtMetric(numField(s, "room_f1"));
+    }
+    return line;
 }
 
 void cellHtml(std::ostringstream &o, const json &row, int index, const std::vector<std::string> &keys, bool best,
@@ -296,11 +302,17 @@ void mapGrid(std::ostringstream &o, const json &results, const std::string &map,
 void jobsTable(std::ostringstream &o, const json &results, const std::vector<std::string> &keys,
                const std::string &metric) {
     const json &jobs = field(results, "jobs");
-    const std::vector<std::pair<std::string, std::string>> cols = {
-        {"f1_per_room", "F1 room"}, {"recall_per_room", "R room"}, {"precision_per_room", "P room"},
-        {"recall_pixel", "R px"},   {"precision_pixel", "P px"},   {"areas", "areas"},
-        {"passages", "passages"},   {"alpha_radius_m", "α m"},     {"time_total_ms", "pipeline ms"},
-        {"elapsed_s", "job s"}};
+    const std::vector<std::pair<std::string, std::string>> cols = {{"f1_per_room", "F1 room"},
+                                                                   {"recall_per_room", "R room"},
+                                                                   {"precision_per_room", "P room"},
+                                                                   {"recall_pixel", "R px"},
+                                                                   {"precision_pixel", "P px"},
+                                                                   {"room_f1", "F1 matched"},
+                                                                   {"areas", "areas"},
+                                                                   {"passages", "passages"},
+                                                                   {"alpha_radius_m", "α m"},
+                                                                   {"time_total_ms", "pipeline ms"},
+                                                                   {"elapsed_s", "job s"}};
     std::map<std::string, int> best;
     if (!metric.empty()) {
         for (const std::string &m : mapsOf(results)) {
@@ -489,6 +501,7 @@ const std::vector<Metric> &galleryMetrics() {
                                                  {"precision_per_room", "precision per room", true},
                                                  {"recall_pixel", "recall (pixels)", true},
                                                  {"precision_pixel", "precision (pixels)", true},
+                                                 {"room_f1", "room F1 (one-to-one, IoU > 0.5)", true},
                                                  {"areas", "areas", true},
                                                  {"passages", "passages", true},
                                                  {"rooms", "alpha rooms", true},
@@ -563,6 +576,15 @@ std::string resultsCsv(const json &results) {
     }
     // "total" last among the timings.
     std::stable_partition(stages.begin(), stages.end(), [](const std::string &s) { return s != "total"; });
+    // The room-F1 scores come after f1_per_room, so the columns that were there before keep their order.
+    std::vector<std::string> lateScores;
+    for (const char *k : {"room_f1", "matched_rooms"}) {
+        const auto it = std::find(scores.begin(), scores.end(), k);
+        if (it != scores.end()) {
+            scores.erase(it);
+            lateScores.emplace_back(k);
+        }
+    }
     std::ostringstream o;
     o << "id,index,map,map_hash";
     for (const std::string &k : keys) {
@@ -578,8 +600,11 @@ std::string resultsCsv(const json &results) {
     for (const std::string &k : scores) {
         o << "," << csvField(k);
     }
-    if (!scores.empty()) {
+    if (!scores.empty() || !lateScores.empty()) {
         o << ",f1_per_room";
+    }
+    for (const std::string &k : lateScores) {
+        o << "," << csvField(k);
     }
     o << ",dir\n";
     for (const json &r : jobs) {
@@ -600,9 +625,12 @@ std::string resultsCsv(const json &results) {
         for (const std::string &k : scores) {
             o << "," << text(field(field(r, "scores"), k));
         }
-        if (!scores.empty()) {
+        if (!scores.empty() || !lateScores.empty()) {
             const double f1 = metricValue(r, "f1_per_room");
             o << "," << (std::isfinite(f1) ? num(f1, 6) : "");
+        }
+        for (const std::string &k : lateScores) {
+            o << "," << text(field(field(r, "scores"), k));
         }
         o << "," << csvField(text(field(r, "dir"))) << "\n";
     }

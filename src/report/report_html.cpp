@@ -220,9 +220,20 @@ void scoresSection(std::ostringstream &o, const json &doc) {
     o << "<tr><th>per room</th><td class=\"n\">" << num(numOr(field(s, "recall_per_room"), NAN), 4)
       << "</td><td class=\"n\">" << num(numOr(field(s, "precision_per_room"), NAN), 4) << "</td></tr>\n";
     o << "<tr><th>pixel-weighted</th><td class=\"n\">" << num(numOr(field(s, "recall_pixel"), NAN), 4)
-      << "</td><td class=\"n\">" << num(numOr(field(s, "precision_pixel"), NAN), 4) << "</td></tr>\n</table>\n";
+      << "</td><td class=\"n\">" << num(numOr(field(s, "precision_pixel"), NAN), 4) << "</td></tr>\n";
+    const bool hasF1 = field(s, "room_f1").is_number();
+    if (hasF1) {
+        // One number for both sides: rooms and segments matched one to one (IoU > 0.5).
+        o << "<tr><th>room F1</th><td class=\"n\" colspan=\"2\" id=\"room-f1\">"
+          << num(numOr(field(s, "room_f1"), NAN), 4) << "</td></tr>\n";
+    }
+    o << "</table>\n";
     o << "<p class=\"muted\">" << text(field(s, "gt_rooms")) << " ground-truth rooms, " << text(field(s, "segments"))
-      << " segments.</p></div>\n";
+      << " segments";
+    if (hasF1) {
+        o << ", " << text(field(s, "matched_rooms")) << " matched one to one (IoU &gt; 0.5)";
+    }
+    o << ".</p></div>\n";
 }
 
 // Plans are added to the document by the planning step; their exact shape belongs to that step, so they are

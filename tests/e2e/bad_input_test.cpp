@@ -67,6 +67,21 @@ std::vector<std::string> runMap(const TempDir &d, const std::string &map) {
     return {"run", map, "-o", d / "out"};
 }
 
+std::string genset(const std::string &file) {
+    return std::string(AG_SOURCE_DIR) + "/tests/data/good/genset/" + file;
+}
+
+/// An empty label image of the generated-set fixture's size (160 x 100), written into `d`.
+std::string floorLabels(const TempDir &d) {
+    writeAll(d / "floor_labels.png", ag::encodeLabelPng(std::vector<uint16_t>(160 * 100, 0), 160, 100));
+    return d / "floor_labels.png";
+}
+
+/// eval on the fixture with a kind score from `kinds` and `areas`.
+std::vector<std::string> evalKinds(const TempDir &d, const std::string &kinds, const std::string &areas) {
+    return {"eval", genset("floor_a_gt.png"), floorLabels(d), "--gt-kinds", kinds, "--areas", areas};
+}
+
 std::vector<BadCase> catalogue() {
     const std::string office = mapPath("office.yaml");
     return {
@@ -348,6 +363,83 @@ std::vector<BadCase> catalogue() {
          },
          kInput, "labels.png"},
         {"EvalMissingArgument", [](const TempDir &) { return std::vector<std::string>{"eval"}; }, kUsage, "GT"},
+        {"EvalCapMapMissing",
+         [](const TempDir &d) {
+             return std::vector<std::string>{"eval", genset("floor_a_gt.png"), floorLabels(d), "--cap",
+                                             d / "nocap.pgm"};
+         },
+         kInput, "nocap.pgm"},
+        {"EvalCapMapWrongSize",
+         [](const TempDir &d) {
+             return std::vector<std::string>{"eval", genset("floor_a_gt.png"), floorLabels(d), "--cap",
+                                             mapPath("office.pgm")};
+         },
+         kInput, "office.pgm"},
+        {"EvalGtKindsMissing",
+         [](const TempDir &d) { return evalKinds(d, d / "nokinds.json", genset("../kinds_areagraph.json")); }, kInput,
+         "nokinds.json"},
+        {"EvalGtKindsNotJson",
+         [](const TempDir &d) {
+             writeAll(d / "kinds.json", "{\"format\": \"areagraph-floorgen\", \"rooms\": [\n");
+             return evalKinds(d, d / "kinds.json", genset("../kinds_areagraph.json"));
+         },
+         kInput, "kinds.json"},
+        {"EvalGtKindsWrongFormat",
+         [](const TempDir &d) {
+             writeAll(d / "other.json", "{\"format\": \"something-else\", \"version\": 1, \"rooms\": []}\n");
+             return evalKinds(d, d / "other.json", genset("../kinds_areagraph.json"));
+         },
+         kInput, "other.json"},
+        {"EvalGtKindsUnknownKind",
+         [](const TempDir &d) {
+             writeAll(d / "kitchen.json", "{\"format\": \"areagraph-floorgen\", \"version\": 1, \"rooms\": "
+                                          "[{\"id\": 0, \"kind\": \"kitchen\", \"point_px\": [27, 30]}]}\n");
+             return evalKinds(d, d / "kitchen.json", genset("../kinds_areagraph.json"));
+         },
+         kInput, "kitchen.json"},
+        {"EvalGtKindsPointOutsideTheImage",
+         [](const TempDir &d) {
+             writeAll(d / "far.json", "{\"format\": \"areagraph-floorgen\", \"version\": 1, \"rooms\": "
+                                      "[{\"id\": 0, \"kind\": \"corridor\", \"point_px\": [2700, 30]}]}\n");
+             return evalKinds(d, d / "far.json", genset("../kinds_areagraph.json"));
+         },
+         kInput, "far.json"},
+        {"EvalAreasMissing",
+         [](const TempDir &d) { return evalKinds(d, genset("floor_a_gt.json"), d / "noareas.json"); }, kInput,
+         "noareas.json"},
+        {"EvalAreasMalformed",
+         [](const TempDir &d) {
+             writeAll(d / "areas.json", "{\"areas\": {\"id\": 0}}\n");
+             return evalKinds(d, genset("floor_a_gt.json"), d / "areas.json");
+         },
+         kInput, "areas.json"},
+        {"EvalAreasNotTheLabelsRun",
+         [](const TempDir &d) {
+             // labels.png holds label 1 (area 0) everywhere, the document has only area 5.
+             writeAll(d / "stranger.json", "{\"areas\": [{\"id\": 5, \"kind\": \"room\"}]}\n");
+             std::vector<std::string> args = evalKinds(d, genset("floor_a_gt.json"), d / "stranger.json");
+             writeAll(d / "ones.png", ag::encodeLabelPng(std::vector<uint16_t>(160 * 100, 1), 160, 100));
+             args[2] = d / "ones.png";
+             return args;
+         },
+         kInput, "stranger.json"},
+        {"EvalGtKindsWithoutAreas",
+         [](const TempDir &d) {
+             return std::vector<std::string>{"eval", genset("floor_a_gt.png"), floorLabels(d), "--gt-kinds",
+                                             genset("floor_a_gt.json")};
+         },
+         kUsage, "--areas"},
+        {"EvalUnknownGtFormat",
+         [](const TempDir &d) {
+             return std::vector<std::string>{"eval", genset("floor_a_gt.png"), floorLabels(d), "--gt-format", "sepia"};
+         },
+         kUsage, "--gt-format"},
+        {"EvalColourGtNotAnImage",
+         [](const TempDir &d) {
+             writeAll(d / "gt.png", "GIF89a but not really\n");
+             return std::vector<std::string>{"eval", d / "gt.png", floorLabels(d), "--gt-format", "colour"};
+         },
+         kInput, "gt.png"},
     };
 }
 

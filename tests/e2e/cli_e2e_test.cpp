@@ -170,6 +170,10 @@ TEST(CliRun, ClutteredWithGroundTruthPutsScoresIntoJson) {
     }
     EXPECT_GT(doc["scores"]["gt_rooms"].get<int>(), 0);
     EXPECT_NE(r.out.find("recall_per_room"), std::string::npos) << describe(r);
+    EXPECT_GE(doc["scores"]["room_f1"].get<double>(), 0.0);
+    EXPECT_LE(doc["scores"]["room_f1"].get<double>(), 1.0);
+    EXPECT_GE(doc["scores"]["matched_rooms"].get<int>(), 0);
+    EXPECT_NE(r.out.find("room_f1 "), std::string::npos) << describe(r);
 }
 
 TEST(CliRun, NoMapUsesTheEmbeddedOfficeMapAndDefaultOutDir) {
@@ -247,6 +251,130 @@ TEST(CliEval, PrintsScoresOfARunsLabels) {
     ASSERT_FALSE(s.is_discarded()) << j.out;
     EXPECT_GT(s["gt_rooms"].get<int>(), 5);
     EXPECT_GT(s["segments"].get<int>(), 0);
+    // Room F1 comes after every line printed before it, in JSON as keys of the same object.
+    const size_t segmentsAt = r.out.find("\nsegments ");
+    const size_t f1At = r.out.find("\nroom_f1 ");
+    const size_t matchedAt = r.out.find("\nmatched_rooms ");
+    ASSERT_NE(f1At, std::string::npos) << r.out;
+    ASSERT_NE(matchedAt, std::string::npos) << r.out;
+    EXPECT_LT(segmentsAt, f1At);
+    EXPECT_LT(f1At, matchedAt);
+    const int matched = s["matched_rooms"].get<int>();
+    EXPECT_GT(matched, 0);
+    EXPECT_NEAR(s["room_f1"].get<double>(), 2.0 * matched / (s["gt_rooms"].get<int>() + s["segments"].get<int>()),
+                1e-12);
+}
+
+TEST(CliEval, RecallCapOfAFurnishedMap) {
+    // maps/cluttered has furniture inside its rooms: cells that are room space in the ground truth but not free.
+    TempDir tmp;
+    const std::string out = tmp / "cl";
+    ASSERT_EQ(runCli({"run", mapPath("cluttered.yaml"), "-o", out, "--export", "none"}).code, 0);
+    const CliResult r =
+        runCli({"eval", mapPath("cluttered_gt.png"), out + "/labels.png", "--cap", mapPath("cluttered.pgm"), "--json"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json s = json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(s.is_discarded()) << r.out;
+    const double cap = s["recall_cap_pixel"].get<double>();
+    EXPECT_GT(cap, 0.5);
+    EXPECT_LT(cap, 1.0);
+    EXPECT_GT(s["recall_cap_per_room"].get<double>(), 0.5);
+    EXPECT_LE(s["recall_cap_per_room"].get<double>(), 1.0);
+    // No labelling of free cells beats the cap.
+    EXPECT_LE(s["recall_pixel"].get<double>(), cap + 1e-12);
+    EXPECT_NEAR(s["recall_pixel_of_cap"].get<double>(), s["recall_pixel"].get<double>() / cap, 1e-12);
+    EXPECT_TRUE(s.contains("room_f1"));
+    // Text: after the normal scores. The map YAML loads the same free cells as the bare image.
+    const CliResult t =
+        runCli({"eval", mapPath("cluttered_gt.png"), out + "/labels.png", "--cap", mapPath("cluttered.yaml")});
+    ASSERT_EQ(t.code, 0) << describe(t);
+    const size_t at = t.out.find("\nrecall_cap_pixel ");
+    ASSERT_NE(at, std::string::npos) << t.out;
+    EXPECT_LT(t.out.find("\nmatched_rooms "), at);
+    EXPECT_NE(t.out.find("\nrecall_cap_per_room "), std::string::npos) << t.out;
+    EXPECT_NE(t.out.find("\nrecall_pixel_of_cap "), std::string::npos) << t.out;
+    EXPECT_NEAR(std::stod(t.out.substr(at + 18)), cap, 1e-4);
+}
+
+TEST(CliEval, KindScoreOnAGeneratedFloor) {
+    const std::string dir = AG_SOURCE_DIR "/tests/data/good/genset/";
+    TempDir tmp;
+    const std::string out = tmp / "floor";
+    const CliResult run = runCli({"run", dir + "floor_a.yaml", "-o", out, "--export", "none"});
+    ASSERT_EQ(run.code, 0) << describe(run);
+    const CliResult r = runCli({"eval", dir + "floor_a_gt.png", out + "/labels.png", "--gt-kinds",
+                                dir + "floor_a_gt.json", "--areas", out + "/areagraph.json", "--json"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json s = json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(s.is_discarded()) << r.out;
+    EXPECT_EQ(s["gt_rooms"].get<int>(), 4);
+    EXPECT_EQ(s["gt_corridors"].get<int>(), 1);
+    const int right = s["corridors_right"].get<int>();
+    EXPECT_GE(right, 0);
+    EXPECT_LE(right, 1);
+    EXPECT_DOUBLE_EQ(s["corridor_kind_accuracy"].get<double>(), right);
+    EXPECT_GE(s["rooms_as_corridor"].get<int>(), 0);
+    EXPECT_LE(s["rooms_as_corridor"].get<int>(), 3);
+    // Against what the run says: the corridor's best segment is the area under its point (one area covers it).
+    const json doc = readJson(out + "/areagraph.json");
+    int w = 0;
+    int h = 0;
+    const std::vector<uint16_t> labels = ag::loadLabelImage(out + "/labels.png", w, h);
+    const uint16_t under = labels[static_cast<size_t>(80 * w + 80)];
+    ASSERT_GT(under, 0);
+    const bool corridor = doc["areas"][under - 1]["kind"] == "corridor";
+    EXPECT_EQ(right, corridor ? 1 : 0) << r.out;
+
+    const CliResult t = runCli({"eval", dir + "floor_a_gt.png", out + "/labels.png", "--gt-kinds",
+                                dir + "floor_a_gt.json", "--areas", out + "/areagraph.json"});
+    ASSERT_EQ(t.code, 0) << describe(t);
+    for (const char *k :
+         {"\ngt_corridors ", "\ncorridors_right ", "\ncorridor_kind_accuracy ", "\nrooms_as_corridor "}) {
+        EXPECT_NE(t.out.find(k), std::string::npos) << k << " missing in\n" << t.out;
+    }
+    EXPECT_LT(t.out.find("\nmatched_rooms "), t.out.find("\ngt_corridors "));
+}
+
+TEST(CliEval, ColourGroundTruth) {
+    // Two rooms of 20 x 10 in two flat colours on white with a black wall between (a binary PPM): a room each
+    // with --gt-format colour; in the grey reading neither colour is above 250, so only the white margin is.
+    const int w = 45;
+    const int h = 12;
+    std::string ppm = "P6\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
+    std::vector<uint16_t> labels(static_cast<size_t>(w * h), 0);
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            const bool inside = r >= 1 && r <= 10 && c >= 1 && c <= 43;
+            std::string px = "\xff\xff\xff";
+            if (inside && c <= 20) {
+                px = "\xc8\x78\x78";
+                labels[static_cast<size_t>(r * w + c)] = 1;
+            } else if (inside && c == 21) {
+                px = std::string(3, '\0');
+            } else if (inside && c <= 42) {
+                px = "\x5a\xa0\xe6";
+                labels[static_cast<size_t>(r * w + c)] = 2;
+            }
+            ppm += px;
+        }
+    }
+    TempDir tmp;
+    ag::test::writeAll(tmp / "gt.ppm", ppm);
+    ag::test::writeAll(tmp / "labels.png", ag::encodeLabelPng(labels, w, h));
+    const CliResult r = runCli({"eval", tmp / "gt.ppm", tmp / "labels.png", "--gt-format", "colour", "--json"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json s = json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(s.is_discarded()) << r.out;
+    EXPECT_EQ(s["gt_rooms"].get<int>(), 2);
+    EXPECT_EQ(s["matched_rooms"].get<int>(), 2);
+    EXPECT_DOUBLE_EQ(s["room_f1"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(s["recall_pixel"].get<double>(), 1.0);
+    const CliResult g = runCli({"eval", tmp / "gt.ppm", tmp / "labels.png", "--json"});
+    ASSERT_EQ(g.code, 0) << describe(g);
+    const json grey = json::parse(g.out);
+    EXPECT_EQ(grey["gt_rooms"].get<int>(), 1); // only the white margin (114 px)
+    EXPECT_EQ(grey["matched_rooms"].get<int>(), 0);
+    EXPECT_DOUBLE_EQ(grey["recall_pixel"].get<double>(), 0.0);
 }
 
 TEST(CliEval, PerfectSegmentationScoresOne) {

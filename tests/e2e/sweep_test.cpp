@@ -232,6 +232,31 @@ TEST(Gallery, HtmlHasOneGridCellPerJobTheBestMarkedAndFailuresListed) {
     EXPECT_NE(html.find("<option value=\"f1_per_room\" selected>"), std::string::npos);
 }
 
+TEST(Gallery, RoomF1IsAMetricAndCsvColumnsAfterTheOlderScores) {
+    json r = fixtureResults();
+    const std::string before = csvLines(ag::report::resultsCsv(r))[0];
+    const double f1s[3] = {0.5, 0.6, 0.7};
+    for (int i = 0; i < 3; ++i) {
+        r["jobs"][i]["scores"]["room_f1"] = f1s[i];
+        r["jobs"][i]["scores"]["matched_rooms"] = 5 + i;
+    }
+    const auto lines = csvLines(ag::report::resultsCsv(r));
+    ASSERT_EQ(lines.size(), 5u);
+    // The older columns keep their order; room_f1 and matched_rooms follow f1_per_room.
+    const size_t f1 = before.find(",f1_per_room,");
+    ASSERT_NE(f1, std::string::npos) << before;
+    const std::string expected = before.substr(0, f1) + ",f1_per_room,room_f1,matched_rooms," +
+                                 before.substr(f1 + std::string(",f1_per_room,").size());
+    EXPECT_EQ(lines[0], expected);
+    EXPECT_NE(lines[3].find(",0.7,7,"), std::string::npos) << lines[3];
+    EXPECT_NEAR(ag::report::metricValue(r["jobs"][1], "room_f1"), 0.6, 1e-12);
+    EXPECT_EQ(ag::report::bestJob(r, "office", "room_f1"), 2);
+    const std::string html = ag::report::galleryHtml(r);
+    EXPECT_NE(html.find("<option value=\"room_f1\""), std::string::npos);
+    EXPECT_NE(html.find("<th>F1 matched</th>"), std::string::npos);
+    EXPECT_NE(html.find("matched F1 0.700"), std::string::npos);
+}
+
 TEST(Gallery, MoreThanTwoParametersPutCombinationsOfTheRestIntoColumns) {
     json r = fixtureResults();
     r["params"].push_back({{"key", "areas.min_area_m2"}, {"values", {"1"}}});
@@ -322,6 +347,17 @@ TEST(Report, ShowsEverySectionFromTheDocument) {
     EXPECT_LT(html.find("<td>preprocess</td>"), html.find("<td>voronoi</td>"));
     EXPECT_LT(html.find("<td>voronoi</td>"), html.find("<td>rooms</td>"));
     EXPECT_EQ(html.find("http"), std::string::npos);
+}
+
+TEST(Report, ShowsRoomF1WhenTheScoresHaveIt) {
+    json doc = fixtureAreagraph();
+    doc["scores"]["room_f1"] = 0.6667;
+    doc["scores"]["matched_rooms"] = 1;
+    const std::string html = ag::report::runReportHtml(doc, {});
+    EXPECT_NE(html.find("<th>room F1</th><td class=\"n\" colspan=\"2\" id=\"room-f1\">0.6667</td>"), std::string::npos);
+    EXPECT_NE(html.find("1 matched one to one"), std::string::npos);
+    // Documents written before room F1 existed have no such row.
+    EXPECT_EQ(ag::report::runReportHtml(fixtureAreagraph(), {}).find("room-f1"), std::string::npos);
 }
 
 TEST(Report, SurvivesAPartialDocument) {

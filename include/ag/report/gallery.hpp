@@ -32,7 +32,8 @@ double metricValue(const nlohmann::json &row, const std::string &metric);
 int bestJob(const nlohmann::json &results, const std::string &map, const std::string &metric);
 
 /// results.csv: a header and one row per job; columns map, params..., status, exit_code, error, elapsed_s,
-/// alpha, counts, timings (time_<stage>_ms), scores, dir. RFC 4180 quoting.
+/// alpha, counts, timings (time_<stage>_ms), scores, f1_per_room (harmonic mean of the per-room recall and
+/// precision), room_f1 and matched_rooms (one-to-one matching, when the scores have them), dir. RFC 4180 quoting.
 std::string resultsCsv(const nlohmann::json &results);
 
 /// index.html: one grid per map (rows = first parameter, columns = combinations of the others), captions

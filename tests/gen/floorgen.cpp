@@ -1194,7 +1194,7 @@ GeneratedMap generate(std::uint64_t seed, int index, const std::string &familyIn
     Rng g = stream(seed, index, 1), f = stream(seed, index, 2), nz = stream(seed, index, 3);
     Plan p;
     p.t = g.uni(0.1, 0.3);
-    p.tOut = std::min(0.35, p.t + g.uni(0, 0.1));
+    p.tOut = std::min(0.3, p.t + g.uni(0, 0.1));
     const bool rotated = f.chance(0.35);
     const double theta = rotated ? f.uni(0, 360) : (f.chance(0.2) ? 90.0 * f.irange(1, 3) : 0.0);
     const bool noise = f.chance(0.45), cracksOn = f.chance(0.35), raysOn = f.chance(0.45), furnOn = f.chance(0.75);

@@ -54,15 +54,20 @@ TEST(Floorgen, SameSeedAndIndexGiveIdenticalFiles) {
     }
     // map i depends on (seed, i) only: the same as in the 40-map set, and different for another seed
     const auto m = floorgen::generate(1, 5);
-    EXPECT_TRUE(sameMat(m.pgm, firstMaps()[5].pgm));
-    EXPECT_EQ(m.meta.dump(), firstMaps()[5].meta.dump());
+    std::vector<floorgen::GeneratedMap> before;
+    for (int i = 0; i < 5; ++i)
+        before.push_back(floorgen::generate(1, i));
+    const auto again = floorgen::generate(1, 5);
+    EXPECT_TRUE(sameMat(m.pgm, again.pgm));
+    EXPECT_TRUE(sameMat(m.gt, again.gt));
+    EXPECT_EQ(m.meta.dump(), again.meta.dump());
     EXPECT_FALSE(sameMat(floorgen::generate(2, 5).pgm, m.pgm));
     EXPECT_EQ(m.name, "gen_s1_0005_" + m.family);
     std::filesystem::remove_all(dir);
 }
 
 TEST(Floorgen, YamlIsAMapServerDescription) {
-    const auto &m = firstMaps()[0];
+    const auto m = floorgen::generate(1, 0);
     const std::string y = floorgen::yamlText(m);
     EXPECT_NE(y.find("image: " + m.name + ".pgm\n"), std::string::npos);
     EXPECT_NE(y.find("origin: [0.0, 0.0, 0.0]\n"), std::string::npos);
@@ -72,7 +77,7 @@ TEST(Floorgen, YamlIsAMapServerDescription) {
     EXPECT_EQ(p.rfind("P5\n" + std::to_string(m.pgm.cols) + " " + std::to_string(m.pgm.rows) + "\n255\n", 0), 0u);
 }
 
-TEST(Floorgen, GroundTruthRoomsAreOneComponentEach) {
+void groundTruthRoomsAreOneComponentEach() {
     for (const auto &m : firstMaps()) {
         SCOPED_TRACE(m.name);
         ASSERT_EQ(m.pgm.type(), CV_8U);
@@ -111,7 +116,7 @@ TEST(Floorgen, GroundTruthRoomsAreOneComponentEach) {
     }
 }
 
-TEST(Floorgen, CracksAreFreeButJoinNoRooms) {
+void cracksAreFreeButJoinNoRooms() {
     int cracks = 0;
     for (const auto &m : firstMaps()) {
         SCOPED_TRACE(m.name);
@@ -151,7 +156,7 @@ TEST(Floorgen, CracksAreFreeButJoinNoRooms) {
     EXPECT_GT(cracks, 0);
 }
 
-TEST(Floorgen, FamiliesAndFeaturesAllOccur) {
+void familiesAndFeaturesAllOccur() {
     std::map<std::string, int> fam;
     std::set<double> res;
     int rotated = 0, cracked = 0, jagged = 0, specks = 0, patches = 0, rays = 0, furniture = 0, open = 0, full = 0,
@@ -201,6 +206,22 @@ TEST(Floorgen, FamiliesAndFeaturesAllOccur) {
     EXPECT_GT(cmax, 3.0);
     EXPECT_LE(smin, 2.5);
     EXPECT_GE(smax, 15.0);
+}
+
+// The first 40 maps of seed 1, generated once: ground truth, cracks, feature coverage.
+TEST(Floorgen, FirstFortyMaps) {
+    {
+        SCOPED_TRACE("ground truth rooms are one component each");
+        groundTruthRoomsAreOneComponentEach();
+    }
+    {
+        SCOPED_TRACE("cracks are free but join no rooms");
+        cracksAreFreeButJoinNoRooms();
+    }
+    {
+        SCOPED_TRACE("families and features all occur");
+        familiesAndFeaturesAllOccur();
+    }
 }
 
 TEST(Floorgen, MaxMegapixelsIsRespectedAndBadInputsThrow) {

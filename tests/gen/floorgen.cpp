@@ -1245,7 +1245,7 @@ GeneratedMap generate(std::uint64_t seed, int index, const std::string &familyIn
     if (!fitsMp(res)) {
         res = std::ceil(std::sqrt(Wm * Hm / (max_mp * 1e6)) * 1000) / 1000;
         while (!fitsMp(res))
-            res += 0.001;
+            res = std::round(res * 1000 + 1) / 1000;
     }
     rs.res = res;
     rs.W = static_cast<int>(std::ceil(Wm / res));
@@ -1356,6 +1356,24 @@ GeneratedMap generate(std::uint64_t seed, int index, const std::string &familyIn
         return ps;
     };
     const auto planned = touchingPairs();
+    int sealed = 0;
+    {
+        std::vector<int> comp(p.cells.size());
+        for (std::size_t i = 0; i < comp.size(); ++i)
+            comp[i] = static_cast<int>(i);
+        std::function<int(int)> find = [&](int x) {
+            return comp[static_cast<std::size_t>(x)] == x
+                       ? x
+                       : comp[static_cast<std::size_t>(x)] = find(comp[static_cast<std::size_t>(x)]);
+        };
+        for (const Door &d : p.doors)
+            if (d.cb >= 0)
+                comp[static_cast<std::size_t>(find(d.ca))] = find(d.cb);
+        std::set<int> parts;
+        for (std::size_t i = 0; i < comp.size(); ++i)
+            parts.insert(find(static_cast<int>(i)));
+        sealed = static_cast<int>(parts.size()) - 1;
+    }
     int unplanned = 0;
     {
         std::set<std::pair<int, int>> doorPairs;
@@ -1622,7 +1640,7 @@ GeneratedMap generate(std::uint64_t seed, int index, const std::string &familyIn
                 {"height", H},
                 {"rooms", rooms},
                 {"features", feat},
-                {"checks", {{"unplanned_room_contacts", unplanned}}}};
+                {"checks", {{"unplanned_room_contacts", unplanned}, {"disconnected_parts", sealed}}}};
     out.rooms = id;
     out.pgm = pgm;
     out.gt = gt;

@@ -92,6 +92,8 @@ void groundTruthRoomsAreOneComponentEach() {
         EXPECT_EQ(cv::countNonZero((m.gt == 255) & (m.pgm != 254)), 0);
         // rooms touch in the map only through their doors (no wall leaks from rasterising or noise)
         EXPECT_EQ(m.meta["checks"]["unplanned_room_contacts"], 0);
+        // and every room and corridor is reachable through doors from the others
+        EXPECT_EQ(m.meta["checks"]["disconnected_parts"], 0);
         // walls at least 2 px
         EXPECT_GE(m.meta["features"]["wall_thickness_m"].get<double>() / m.resolution, 2.0);
 

@@ -65,6 +65,7 @@ struct PlanParams {
     double robotRadiusM = 0.0;   ///< obstacle inflation for planning [m] [>= 0]
     double minClearanceM = 0.15; ///< shortened paths keep at least this distance from obstacles [m] [>= 0]
     bool shorten = true;         ///< shorten `voronoi` paths by string pulling
+    bool operator==(const PlanParams &) const = default;
 };
 
 /// All parameters.

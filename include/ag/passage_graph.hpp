@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -141,8 +142,10 @@ struct PassageGraph {
     static constexpr int32_t kSightNone = -1;
     static constexpr int32_t kSightNode = -2;
     static constexpr int32_t kSightPort = -3;
-    std::vector<DistanceField> fields; ///< astar: per node and side (2 * node + side); empty when the map is too
-                                       ///< large for them (queries then search the area)
+    std::vector<DistanceField> fields; ///< per node and side (2 * node + side). astar: every side; empty when the
+                                       ///< map is too large for them (queries then search the area). voronoi:
+                                       ///< only sides without a Topology point (port -1), within a cell budget;
+                                       ///< the others hold an empty field
     std::vector<int32_t> zone;         ///< per cell (astar) or per Topology point (voronoi): the node whose
                                        ///< port zone (the few cells/points around where paths cross the
                                        ///< passage, on both sides) contains it, -1 = none. Searches inside
@@ -159,9 +162,11 @@ struct PassageGraph {
 ///            < 0 = always follow the Topology Graph. Pass PlanParams::minClearanceM in pixels when paths are
 ///            shortened: then every other edge is shortened once here (PassageEdge::shortcut), so a query only
 ///            has to join the pieces.
+/// @param[in] progress called about once a second while a build runs longer than a second (may be empty)
 /// @throws InternalError for kGrid.
 PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const AreaGraph &areaGraph,
-                               const TopologyGraph &topo, double straightClearancePx = -1.0);
+                               const TopologyGraph &topo, double straightClearancePx = -1.0,
+                               const std::function<void(const std::string &)> &progress = {});
 
 /// True if a cell (astar) or Topology point (voronoi) with this label and zone entry may be used by a search
 /// inside `area`.

@@ -2,6 +2,8 @@
 // Helpers shared by the sub-commands: number formatting, the stderr log line, and `--set KEY=VALUE`.
 #include "ag/errors.hpp"
 #include "ag/params.hpp"
+#include "ag/passage_graph.hpp"
+#include "ag/render/layers.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -31,6 +33,20 @@ inline void applySets(Params &p, const std::vector<std::string> &sets, const std
         }
         setParam(p, kv.substr(0, eq), kv.substr(eq + 1));
     }
+}
+
+/// The passage-graph layer's data: the vertices that could be placed and every edge as a straight segment.
+inline render::PlanOverlay passageGraphOverlay(const PassageGraph &pg) {
+    render::PlanOverlay ov;
+    for (const PassageNode &n : pg.nodes) {
+        if (n.cell >= 0) {
+            ov.passageVertices.push_back(n.p);
+        }
+    }
+    for (const PassageEdge &e : pg.edges) {
+        ov.passageEdges.push_back({pg.nodes[e.a].p, pg.nodes[e.b].p});
+    }
+    return ov;
 }
 
 } // namespace ag::cli

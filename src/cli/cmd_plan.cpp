@@ -8,6 +8,7 @@
 #include "ag/passage_graph.hpp"
 #include "ag/pipeline.hpp"
 #include "ag/plan.hpp"
+#include "ag/planning.hpp"
 #include "ag/render/figure.hpp"
 #include "ag/render/style.hpp"
 #include "cli_util.hpp"
@@ -74,24 +75,17 @@ Params effectiveParams(const MapOptions &opt) {
     return p;
 }
 
-/// Everything a query needs, built once.
+/// Everything a query needs, built once: the pipeline result and the planning stage.
 struct Session {
     Params params;
     PipelineResult result;
     std::string outDir;
-    PlanGrid grid;
-    PassageGraph astar;
-    PassageGraph voronoi;
-    double gridBuildMs = 0.0;
+    Planning planning;
 };
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-/// Loads the map, runs the pipeline and builds the planning grid and the Passage Graphs that are needed.
+/// Loads the map, runs the pipeline and the planning stage (with the Passage Graphs that are needed).
 /// `precheck` runs on the loaded map before the pipeline, so a bad query costs no pipeline run.
-Session prepare(const MapOptions &opt, bool needAStar, bool needVoronoi, BuildContext &ctx,
+Session prepare(const MapOptions &opt, const PlanningNeeds &needs, BuildContext &ctx,
                 const std::function<void(const OccupancyGrid &)> &precheck = {}) {
     if (opt.resolutionM != 0.0 && (!std::isfinite(opt.resolutionM) || opt.resolutionM <= 0.0)) {
         throw UsageError("--resolution: value " + fmt(opt.resolutionM, 6) + " must be > 0");
@@ -113,39 +107,8 @@ Session prepare(const MapOptions &opt, bool needAStar, bool needVoronoi, BuildCo
     ctx.info("map " + grid.meta.name + ": " + std::to_string(grid.meta.width) + " x " +
              std::to_string(grid.meta.height) + " cells, " + std::to_string(ag.areas.size()) + " areas, " +
              std::to_string(ag.passages.size()) + " passages");
-    // Planning runs on the denoised grid the Area Graph was built from (specks removed, unknown = obstacle).
-    auto t0 = std::chrono::steady_clock::now();
-    s.grid = buildPlanGrid(s.result.clean.grid, ag.labels, static_cast<int32_t>(ag.areas.size()),
-                           s.params.plan.robotRadiusM);
-    s.gridBuildMs = msSince(t0);
-    ctx.info("planning grid: " + fmt(s.gridBuildMs, 1) + " ms (clearance transform, robot radius " +
-             fmt(s.params.plan.robotRadiusM, 3) + " m, " + std::to_string(s.grid.components) + " free components)");
-    auto build = [&](PlannerKind k, PassageGraph &out) {
-        const double straightPx = s.params.plan.shorten ? s.params.plan.minClearanceM / s.grid.meta.resolutionM : -1.0;
-        out = buildPassageGraph(k, s.grid, ag, s.result.voronoi.graph, straightPx);
-        ctx.info(std::string("passage graph ") + plannerName(k) + ": " + std::to_string(out.nodes.size()) +
-                 " vertices, " + std::to_string(out.edges.size()) + " edges, built in " + fmt(out.buildMs, 1) + " ms" +
-                 (out.missingPairs > 0
-                      ? " (" + std::to_string(out.missingPairs) + " passage pairs not joined inside their area)"
-                      : ""));
-    };
-    if (needAStar) {
-        build(PlannerKind::kAStar, s.astar);
-    }
-    if (needVoronoi) {
-        build(PlannerKind::kVoronoi, s.voronoi);
-    }
+    s.planning = buildPlanning(s.result, s.params.plan, ctx, needs);
     return s;
-}
-
-const PassageGraph *graphFor(const Session &s, PlannerKind k) {
-    if (k == PlannerKind::kAStar) {
-        return &s.astar;
-    }
-    if (k == PlannerKind::kVoronoi) {
-        return &s.voronoi;
-    }
-    return nullptr;
 }
 
 /// "X,Y" -> point. @throws UsageError naming the flag.
@@ -207,15 +170,10 @@ render::PlanOverlay overlayFor(const Session &s, const std::vector<PlanResult> &
             ov.names.emplace_back(plannerName(r.planner));
         }
     }
-    const PassageGraph &pg = !s.voronoi.nodes.empty() || s.astar.nodes.empty() ? s.voronoi : s.astar;
-    for (const PassageNode &n : pg.nodes) {
-        if (n.cell >= 0) {
-            ov.passageVertices.push_back(n.p);
-        }
-    }
-    for (const PassageEdge &e : pg.edges) {
-        ov.passageEdges.push_back({pg.nodes[e.a].p, pg.nodes[e.b].p});
-    }
+    const Planning &pl = s.planning;
+    const render::PlanOverlay graph = passageGraphOverlay(pl.hasVoronoi || !pl.hasAStar ? pl.voronoi : pl.astar);
+    ov.passageVertices = graph.passageVertices;
+    ov.passageEdges = graph.passageEdges;
     return ov;
 }
 
@@ -262,18 +220,18 @@ void planCommand(const PlanOptions &opt) {
         queryCell(raw, units.toPx(g.meta, toIn), "goal --to " + opt.to);
     };
     // The voronoi Passage Graph is cheap and feeds the passage-graph layer, so it is always built.
-    const Session s = prepare(opt.m, has(PlannerKind::kAStar), true, ctx, precheck);
-    const MapMeta &meta = s.grid.meta;
+    const Session s = prepare(opt.m, PlanningNeeds{has(PlannerKind::kAStar), true}, ctx, precheck);
+    const MapMeta &meta = s.planning.grid.meta;
     const Point2 startPx = units.toPx(meta, fromIn);
     const Point2 goalPx = units.toPx(meta, toIn);
     // Denoising and the robot radius may still close a cell.
-    queryCell(s.grid, startPx, "start --from " + opt.from);
-    queryCell(s.grid, goalPx, "goal --to " + opt.to);
+    queryCell(s.planning.grid, startPx, "start --from " + opt.from);
+    queryCell(s.planning.grid, goalPx, "goal --to " + opt.to);
 
     PlanWorkspace ws;
     std::vector<PlanResult> results;
     for (const PlannerKind k : kinds) {
-        results.push_back(planPath(k, s.grid, graphFor(s, k), startPx, goalPx, s.params.plan, ws));
+        results.push_back(planPath(k, s.planning, startPx, goalPx, s.params.plan, ws));
     }
     nlohmann::json doc;
     doc["planners"] = nlohmann::json::array();
@@ -369,11 +327,12 @@ void benchCommand(const BenchOptions &opt) {
     }
     BuildContext ctx;
     ctx.log = logLine;
-    const Session s = prepare(opt.m, true, true, ctx);
-    const MapMeta &meta = s.grid.meta;
+    const Session s = prepare(opt.m, PlanningNeeds{true, true}, ctx);
+    const PlanGrid &grid = s.planning.grid;
+    const MapMeta &meta = grid.meta;
     // Pairs are drawn from the largest connected free region (the space a robot drives in), with a fixed seed.
-    std::vector<int32_t> compSize(static_cast<size_t>(s.grid.components), 0);
-    for (const int32_t c : s.grid.component) {
+    std::vector<int32_t> compSize(static_cast<size_t>(grid.components), 0);
+    for (const int32_t c : grid.component) {
         if (c >= 0) {
             ++compSize[static_cast<size_t>(c)];
         }
@@ -384,8 +343,8 @@ void benchCommand(const BenchOptions &opt) {
     }
     const auto big = static_cast<int32_t>(std::max_element(compSize.begin(), compSize.end()) - compSize.begin());
     std::vector<int32_t> cells;
-    for (size_t i = 0; i < s.grid.component.size(); ++i) {
-        if (s.grid.component[i] == big) {
+    for (size_t i = 0; i < grid.component.size(); ++i) {
+        if (grid.component[i] == big) {
             cells.push_back(static_cast<int32_t>(i));
         }
     }
@@ -403,7 +362,7 @@ void benchCommand(const BenchOptions &opt) {
         row.goal = {b % w + 0.5, b / w + 0.5};
         row.straightM = dist(row.start, row.goal) * meta.resolutionM;
         for (int k = 0; k < 3; ++k) {
-            row.r[k] = planPath(kinds[k], s.grid, graphFor(s, kinds[k]), row.start, row.goal, s.params.plan, ws);
+            row.r[k] = planPath(kinds[k], s.planning, row.start, row.goal, s.params.plan, ws);
         }
         rows.push_back(std::move(row));
     }
@@ -465,7 +424,9 @@ void benchCommand(const BenchOptions &opt) {
     doc["robot_radius_m"] = s.params.plan.robotRadiusM;
     doc["shorten"] = s.params.plan.shorten;
     doc["min_clearance_m"] = s.params.plan.minClearanceM;
-    doc["build_ms"] = {{"planning_grid", s.gridBuildMs}, {"astar", s.astar.buildMs}, {"voronoi", s.voronoi.buildMs}};
+    doc["build_ms"] = {{"planning_grid", s.planning.gridMs},
+                       {"astar", s.planning.astar.buildMs},
+                       {"voronoi", s.planning.voronoi.buildMs}};
     doc["long_query_min_grid_length_m"] = longCut;
     for (int k = 0; k < 3; ++k) {
         doc["summary"][plannerName(kinds[k])] = summarise(all, k);
@@ -481,8 +442,8 @@ void benchCommand(const BenchOptions &opt) {
     };
     std::printf("map %s (%d x %d, %.3f m/px), %d pairs, seed %u\n", meta.name.c_str(), meta.width, meta.height,
                 meta.resolutionM, opt.pairs, opt.seed);
-    std::printf("Passage Graph build: astar %.1f ms, voronoi %.1f ms (planning grid %.1f ms)\n", s.astar.buildMs,
-                s.voronoi.buildMs, s.gridBuildMs);
+    std::printf("Passage Graph build: astar %.1f ms, voronoi %.1f ms (planning grid %.1f ms)\n",
+                s.planning.astar.buildMs, s.planning.voronoi.buildMs, s.planning.gridMs);
     for (const auto &[title, key] : {std::pair<const char *, const char *>{"all pairs", "summary"},
                                      {"long pairs (top quarter by grid length)", "summary_long"}}) {
         std::printf("\n%s:\n%-8s %6s %6s %11s %11s %11s %7s %10s %10s %9s\n", title, "planner", "found", "fallbk",

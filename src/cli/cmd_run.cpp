@@ -24,9 +24,11 @@
 // HOOK-INCLUDES: other parts add their headers below this line.
 #include "ag/export/export.hpp"
 #include "ag/passage_graph.hpp"
+#include "ag/planning.hpp"
 #include "ag/render/figure.hpp"
 #include "ag/report/report.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -119,13 +121,39 @@ void logSummary(const RunState &st) {
             " vertices / " + std::to_string(r.voronoi.graph.edges.size()) + " edges, " +
             std::to_string(r.rooms.rooms.size()) + " rooms, " + std::to_string(r.areaGraph.areas.size()) + " areas, " +
             std::to_string(r.areaGraph.passages.size()) + " passages");
-    std::string t = "timings:";
+}
+
+/// The `timings` object of areagraph.json (as result_json writes it: ms per stage, summed over repeats, and the
+/// total), for every part of the command timed so far.
+nlohmann::json timingsObject(const std::vector<StageTiming> &timings) {
+    nlohmann::json out = nlohmann::json::object();
     double total = 0.0;
-    for (const StageTiming &tm : r.timings) {
-        t += " " + tm.stage + " " + fmt(tm.ms, 1) + " ms,";
+    for (const StageTiming &tm : timings) {
+        out[tm.stage] = (out.contains(tm.stage) ? out[tm.stage].get<double>() : 0.0) + tm.ms;
         total += tm.ms;
     }
-    logLine(t + " total " + fmt(total, 1) + " ms");
+    for (auto &[k, v] : out.items()) {
+        v = std::round(v.get<double>() * 1e3) / 1e3;
+    }
+    out["total"] = std::round(total * 1e3) / 1e3;
+    return out;
+}
+
+/// The log's timing line: every stage and output, the pipeline's share (steps 1-5) and the total.
+void logTimings(const std::vector<StageTiming> &timings, size_t pipelineStages) {
+    std::string t = "timings:";
+    double total = 0.0;
+    double pipeline = 0.0;
+    for (size_t i = 0; i < timings.size(); ++i) {
+        t += " " + timings[i].stage + " " + fmt(timings[i].ms, 1) + " ms,";
+        total += timings[i].ms;
+        pipeline += i < pipelineStages ? timings[i].ms : 0.0;
+    }
+    logLine(t + " pipeline " + fmt(pipeline, 1) + " ms, total " + fmt(total, 1) + " ms");
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void runCommand(const RunOptions &opt) {
@@ -148,7 +176,6 @@ void runCommand(const RunOptions &opt) {
     // Input data: the map, then the ground truth (checked before any work is done).
     const auto t0 = std::chrono::steady_clock::now();
     OccupancyGrid grid = opt.map.empty() ? defaultMap(st.params.map) : loadMap(opt.map, st.params.map, opt.resolutionM);
-    const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (opt.resolutionGiven && grid.meta.resolutionM != opt.resolutionM) {
         logLine("note: --resolution " + fmt(opt.resolutionM, 4) + " ignored, the map YAML gives " +
                 fmt(grid.meta.resolutionM, 4) + " m/cell");
@@ -164,6 +191,18 @@ void runCommand(const RunOptions &opt) {
                              std::to_string(grid.meta.height));
         }
     }
+    const double loadMs = msSince(t0);
+
+    // Figure and export choices, so the planning stage is built only when an output reads it.
+    const render::FigureOptions fo =
+        render::makeFigureOptions(opt.figStyle, opt.figLayers, opt.figFormats, opt.figScale, opt.figDpi, opt.figCrop);
+    const std::vector<ExportFormat> exportFormats = parseExportFormats(opt.exportList);
+    const std::vector<std::string> layers = render::effectiveLayers(fo);
+    const bool figureNeedsPlanning =
+        !fo.formats.empty() && std::find(layers.begin(), layers.end(), std::string("passage-graph")) != layers.end();
+    const bool exportNeedsPlanning = std::any_of(exportFormats.begin(), exportFormats.end(), [](ExportFormat f) {
+        return f == ExportFormat::kGraphMl || f == ExportFormat::kDot;
+    });
 
     // Output folder: created (or refused) before the pipeline runs.
     st.outDir = opt.outDir.empty() ? "out/" + grid.meta.name : opt.outDir;
@@ -174,40 +213,41 @@ void runCommand(const RunOptions &opt) {
 
     st.result = runPipeline(grid, st.params, ctx);
     st.result.timings.insert(st.result.timings.begin(), StageTiming{"load_map", loadMs});
+    const size_t pipelineStages = st.result.timings.size();
+    // Every later part of the command is timed too, so the logged timings add up to its wall time.
+    std::vector<StageTiming> &timings = st.result.timings;
+    auto timed = [&timings](const char *stage, const auto &work) {
+        const auto ts = std::chrono::steady_clock::now();
+        work();
+        timings.push_back({stage, msSince(ts)});
+    };
 
-    const std::vector<uint16_t> labels = labelsImage(st.result.areaGraph);
-    if (!opt.gt.empty()) {
-        st.score = scoreSegmentation(gt, labels, grid.meta.width, grid.meta.height);
-    }
+    std::vector<uint16_t> labels;
+    timed("labels", [&] {
+        labels = labelsImage(st.result.areaGraph);
+        if (!opt.gt.empty()) {
+            st.score = scoreSegmentation(gt, labels, grid.meta.width, grid.meta.height);
+        }
+    });
     logSummary(st);
-    st.doc = areaGraphJson(st.result, st.score ? &*st.score : nullptr);
 
     // HOOK(plan): passage graph
-    // The `voronoi` Passage Graph (step 6) for the passage-graph layer and the passage_graph.* exports.
-    const PlanGrid planGrid =
-        buildPlanGrid(st.result.clean.grid, st.result.areaGraph.labels,
-                      static_cast<int32_t>(st.result.areaGraph.areas.size()), st.params.plan.robotRadiusM);
-    const PassageGraph passageGraph =
-        buildPassageGraph(PlannerKind::kVoronoi, planGrid, st.result.areaGraph, st.result.voronoi.graph,
-                          st.params.plan.shorten ? st.params.plan.minClearanceM / grid.meta.resolutionM : -1.0);
+    // Step 6, the planning stage, for the passage-graph layer and the passage_graph.* exports (only if one is
+    // written).
+    Planning planning;
     render::PlanOverlay planOverlay;
-    for (const PassageNode &n : passageGraph.nodes) {
-        if (n.cell >= 0) {
-            planOverlay.passageVertices.push_back(n.p);
-        }
-    }
-    for (const PassageEdge &e : passageGraph.edges) {
-        planOverlay.passageEdges.push_back({passageGraph.nodes[e.a].p, passageGraph.nodes[e.b].p});
+    if (figureNeedsPlanning || exportNeedsPlanning) {
+        const size_t before = ctx.timings.size();
+        planning = buildPlanning(st.result, st.params.plan, ctx);
+        timings.insert(timings.end(), ctx.timings.begin() + static_cast<std::ptrdiff_t>(before), ctx.timings.end());
+        planOverlay = passageGraphOverlay(planning.voronoi);
     }
 
     // The core outputs; each file is written to a temporary name and renamed (fs_util.hpp).
-    st.writeFile("labels.png", encodeLabelPng(labels, grid.meta.width, grid.meta.height));
-    st.writeFile("areagraph.json", dumpJson(st.doc));
+    timed("write", [&] { st.writeFile("labels.png", encodeLabelPng(labels, grid.meta.width, grid.meta.height)); });
 
     // HOOK(render): figures
-    {
-        const render::FigureOptions fo = render::makeFigureOptions(opt.figStyle, opt.figLayers, opt.figFormats,
-                                                                   opt.figScale, opt.figDpi, opt.figCrop);
+    timed("figures", [&] {
         st.written.push_back(render::writeOverview(st.result, fo, st.outDir));
         size_t layerPngs = 0;
         for (const std::string &name : render::writeFigures(st.result, planOverlay, fo, st.outDir)) {
@@ -220,25 +260,35 @@ void runCommand(const RunOptions &opt) {
         if (layerPngs > 0) {
             st.written.push_back("layers/*.png (" + std::to_string(layerPngs) + ")");
         }
-    }
+    });
 
     // HOOK(export): exports
-    {
+    timed("export", [&] {
         ExportOptions ex;
-        ex.formats = parseExportFormats(opt.exportList);
-        ex.passageGraph = &passageGraph;
+        ex.formats = exportFormats;
+        ex.passageGraph = planning.hasVoronoi ? &planning.voronoi : nullptr;
+        ex.planPassageGraph = false; // the planning stage above is the only build
         if (!opt.osmOrigin.empty()) {
             ex.osm = parseOsmOrigin(opt.osmOrigin);
         }
         for (const std::string &name : writeExports(st.result, st.outDir, ex)) {
             st.written.push_back(name);
         }
-    }
+    });
+
+    // areagraph.json after the outputs, so its timings hold them; its own writing goes to the log line.
+    timed("write", [&] {
+        st.doc = areaGraphJson(st.result, st.score ? &*st.score : nullptr);
+        st.doc["timings"] = timingsObject(timings);
+        st.writeFile("areagraph.json", dumpJson(st.doc));
+    });
 
     // HOOK(report): report.html
     // Written last, so it finds every figure; rebuilt any time by `areagraph report DIR`.
-    st.writeFile("report.html", report::runReportHtml(st.doc, report::scanFigures(st.outDir)));
+    timed("report",
+          [&] { st.writeFile("report.html", report::runReportHtml(st.doc, report::scanFigures(st.outDir))); });
 
+    logTimings(timings, pipelineStages);
     if (st.score) {
         std::cout << scoreText(*st.score);
     }

@@ -6,9 +6,11 @@
 #include "ag/export/rosmap.hpp"
 #include "ag/fs_util.hpp"
 #include "ag/passage_graph.hpp"
+#include "ag/planning.hpp"
 
 #include <algorithm>
 #include <cctype>
+#include <utility>
 
 namespace ag {
 
@@ -121,9 +123,9 @@ bool planExportPassageGraph(const PipelineResult &r, PassageGraph &out) {
     if (g.passages.empty() || cells == 0 || grid.cells.size() != cells || g.labels.size() != cells) {
         return false;
     }
-    const PlanGrid planGrid =
-        buildPlanGrid(grid, g.labels, static_cast<int32_t>(g.areas.size()), r.params.plan.robotRadiusM);
-    out = buildPassageGraph(PlannerKind::kVoronoi, planGrid, g, r.voronoi.graph);
+    // The planning stage itself, so the exported graph is the one `plan` and the figures read.
+    BuildContext quiet;
+    out = std::move(buildPlanning(r, r.params.plan, quiet).voronoi);
     return true;
 }
 

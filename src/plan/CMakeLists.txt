@@ -2,6 +2,7 @@
 add_library(ag_plan STATIC
   plan_grid.cpp
   passage_graph.cpp
-  plan.cpp)
+  plan.cpp
+  planning.cpp)
 target_include_directories(ag_plan PUBLIC ${AG_SOURCE_DIR}/include)
 target_link_libraries(ag_plan PUBLIC ag_core PRIVATE ag_warnings)

@@ -11,11 +11,45 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <tuple>
 #include <vector>
 
 namespace ag {
 
 using namespace plan_detail;
+
+namespace {
+
+/// Reports a long build's progress about once a second (issue 14: a build over 1 s shows progress).
+class BuildProgress {
+  public:
+    explicit BuildProgress(const std::function<void(const std::string &)> &sink)
+        : sink_(sink), start_(std::chrono::steady_clock::now()), last_(start_) {}
+    /// `done` of `total` units of `what` finished.
+    void tick(const char *what, size_t done, size_t total) {
+        if (!sink_) {
+            return;
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_).count() < 1.0) {
+            return;
+        }
+        last_ = now;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s %zu/%zu after %.1f s", what, done, total,
+                      std::chrono::duration<double>(now - start_).count());
+        sink_(buf);
+    }
+
+  private:
+    const std::function<void(const std::string &)> &sink_;
+    std::chrono::steady_clock::time_point start_;
+    std::chrono::steady_clock::time_point last_;
+};
+
+} // namespace
 
 namespace plan_detail {
 
@@ -392,7 +426,7 @@ std::vector<std::array<int, 4>> areaBoxes(const PassageGraph &pg, const PlanGrid
     return box;
 }
 
-void buildAStarEdges(PassageGraph &pg, const PlanGrid &g) {
+void buildAStarEdges(PassageGraph &pg, const PlanGrid &g, BuildProgress &progress) {
     PlanWorkspace ws;
     const double res = g.meta.resolutionM;
     const int w = g.meta.width;
@@ -416,6 +450,7 @@ void buildAStarEdges(PassageGraph &pg, const PlanGrid &g) {
     for (int32_t area = 0; area < g.areaCount; ++area) {
         const int32_t *nb = pg.areaNodes.data() + pg.areaNodeOffset[area];
         const int32_t cnt = pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area];
+        progress.tick("areas", static_cast<size_t>(area), static_cast<size_t>(g.areaCount));
         for (int32_t i = 0; i < cnt; ++i) {
             const PassageNode &src = pg.nodes[nb[i]];
             ensureGridBuffers(ws, g.traversable.size());
@@ -730,7 +765,36 @@ std::vector<Point2> sightPath(const PassageGraph &pg, const PassageEdge &e) {
     return out;
 }
 
-void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClearancePx) {
+/// The voronoi variant keeps grid distance fields only for node sides without a Topology point, within this many
+/// cells in total (floats: 128 MiB); beyond it such legs are searched per query.
+constexpr size_t kVoronoiFieldBudgetCells = size_t{32} << 20;
+
+/// Bounding boxes of each area's cells and its passages' node cells (the voronoi variant's grid fields).
+std::vector<std::array<int, 4>> voronoiAreaBoxes(const PassageGraph &pg, const PlanGrid &g) {
+    const int w = g.meta.width;
+    std::vector<std::array<int, 4>> box(static_cast<size_t>(g.areaCount), {w, g.meta.height, -1, -1});
+    auto grow = [&](int32_t area, int32_t cell) {
+        auto &b = box[static_cast<size_t>(area)];
+        const int r = cell / w;
+        const int c = cell - r * w;
+        b = {std::min(b[0], c), std::min(b[1], r), std::max(b[2], c), std::max(b[3], r)};
+    };
+    for (int32_t i = 0; i < static_cast<int32_t>(g.labels.size()); ++i) {
+        if (g.labels[i] >= 0 && g.labels[i] < g.areaCount) {
+            grow(g.labels[i], i);
+        }
+    }
+    for (const PassageNode &n : pg.nodes) {
+        for (const int32_t a : {n.areaA, n.areaB}) {
+            if (n.cell >= 0 && a >= 0 && a < g.areaCount) {
+                grow(a, n.cell);
+            }
+        }
+    }
+    return box;
+}
+
+void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClearancePx, BuildProgress &progress) {
     const TopoPointGraph &t = pg.topo;
     PlanWorkspace ws;
     const double res = g.meta.resolutionM;
@@ -758,6 +822,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     for (int32_t area = 0; area < g.areaCount; ++area) {
         const int32_t *nb = pg.areaNodes.data() + pg.areaNodeOffset[area];
         const int32_t cnt = pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area];
+        progress.tick("areas", static_cast<size_t>(area), static_cast<size_t>(g.areaCount));
         for (int32_t i = 0; i < cnt; ++i) {
             const int32_t s = portOf(nb[i], area);
             ensurePointBuffers(ws, t.points.size());
@@ -816,6 +881,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     if (straightClearancePx >= 0.0) {
         const auto thr = static_cast<float>(straightClearancePx);
         for (PassageEdge &e : pg.edges) {
+            progress.tick("edges shortened", static_cast<size_t>(&e - pg.edges.data()), pg.edges.size());
             const Point2 a = pg.nodes[e.a].p;
             const Point2 b = pg.nodes[e.b].p;
             const float ca = g.clearancePx[pg.nodes[e.a].cell];
@@ -835,25 +901,104 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     }
     // Pairs the Topology Graph does not join inside their area (it was pruned where the area is narrower than
     // twice the Voronoi clearance) get a grid path inside the area instead, so the graph has the connections the
-    // grid has. Only the pairs that need it pay for a grid search.
+    // grid has. One exact distance field per node side (boxDistanceField over the area's box, the area's passage
+    // cells as sinks) joins that node to all its such partners at once, instead of one grid A* per pair. The fields
+    // of node sides without a Topology point are kept for queries (their legs are lookups and descents).
+    const std::vector<std::array<int, 4>> box = voronoiAreaBoxes(pg, g);
+    std::vector<uint8_t> keep(2 * pg.nodes.size(), 0);
+    size_t keptCells = 0;
+    for (size_t i = 0; i < pg.nodes.size(); ++i) {
+        const PassageNode &n = pg.nodes[i];
+        for (int side = 0; side < 2; ++side) {
+            const int32_t area = side == 0 ? n.areaA : n.areaB;
+            if (n.cell >= 0 && n.port[side] < 0 && area >= 0 && area < g.areaCount && box[area][2] >= box[area][0]) {
+                const size_t cells = static_cast<size_t>(box[area][2] - box[area][0] + 1) *
+                                     static_cast<size_t>(box[area][3] - box[area][1] + 1);
+                if (keptCells + cells <= kVoronoiFieldBudgetCells) {
+                    keep[2 * i + side] = 1;
+                    keptCells += cells;
+                }
+            }
+        }
+    }
+    pg.fields.assign(2 * pg.nodes.size(), {});
+    std::array<std::vector<int32_t>, 3> buckets;
+    auto fieldOf = [&](int32_t node, int32_t area, DistanceField &scratch) -> const DistanceField & {
+        const size_t slot = 2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area);
+        DistanceField &f = keep[slot] != 0 ? pg.fields[slot] : scratch;
+        if (keep[slot] != 0 && !f.d.empty()) {
+            return f;
+        }
+        ensureGridBuffers(ws, g.traversable.size());
+        const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
+        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+            const int32_t c = pg.nodes[pg.areaNodes[k]].cell;
+            if (c >= 0) {
+                ws.target[c] = ts;
+            }
+        }
+        boxDistanceField(
+            g, pg.nodes[node].cell, box[area], [&](int32_t u) { return g.labels[u] == area; },
+            [&](int32_t u) { return ws.target[u] == ts; }, f, buckets);
+        return f;
+    };
+    for (size_t slot = 0; slot < keep.size(); ++slot) {
+        if (keep[slot] != 0) {
+            const int32_t node = static_cast<int32_t>(slot / 2);
+            const PassageNode &n = pg.nodes[node];
+            DistanceField unused;
+            fieldOf(node, slot % 2 == 0 ? n.areaA : n.areaB, unused);
+        }
+    }
+    // Pairs grouped by the node whose field joins them: a node side with a kept field, else the first node.
+    std::sort(gridPairs.begin(), gridPairs.end(),
+              [](const Pair &x, const Pair &y) { return std::tie(x.area, x.a, x.b) < std::tie(y.area, y.a, y.b); });
+    for (Pair &pair : gridPairs) {
+        const size_t sa = 2 * static_cast<size_t>(pair.a) + sideOf(pg.nodes[pair.a], pair.area);
+        const size_t sb = 2 * static_cast<size_t>(pair.b) + sideOf(pg.nodes[pair.b], pair.area);
+        if (keep[sa] == 0 && keep[sb] != 0) {
+            std::swap(pair.a, pair.b); // the source is pair.a from here on; the edge keeps a < b below
+        }
+    }
+    std::stable_sort(gridPairs.begin(), gridPairs.end(),
+                     [](const Pair &x, const Pair &y) { return std::tie(x.area, x.a) < std::tie(y.area, y.a); });
+    DistanceField scratch;
+    int32_t scratchNode = -1;
+    int32_t scratchArea = -1;
     std::vector<int32_t> cells;
     for (const Pair &pair : gridPairs) {
+        progress.tick("grid-joined pairs", static_cast<size_t>(&pair - gridPairs.data()), gridPairs.size());
         const int32_t area = pair.area;
-        if (!gridPath(
-                g, pg.nodes[pair.a].cell, pg.nodes[pair.b].cell, ws, [&](int32_t u) { return g.labels[u] == area; },
-                cells)) {
+        const PassageNode &src = pg.nodes[pair.a];
+        const PassageNode &dst = pg.nodes[pair.b];
+        if (src.cell < 0 || dst.cell < 0) {
+            ++pg.missingPairs;
+            continue;
+        }
+        const size_t slot = 2 * static_cast<size_t>(pair.a) + sideOf(src, area);
+        if (keep[slot] == 0 && (scratchNode != pair.a || scratchArea != area)) {
+            fieldOf(pair.a, area, scratch);
+            scratchNode = pair.a;
+            scratchArea = area;
+        }
+        const DistanceField &f = keep[slot] != 0 ? pg.fields[slot] : scratch;
+        // The descent runs from the partner to the field's source.
+        if (!descendField(g, f, dst.cell, cells)) {
             ++pg.missingPairs;
             continue;
         }
         PassageEdge e;
-        e.a = pair.a;
-        e.b = pair.b;
+        e.a = std::min(pair.a, pair.b);
+        e.b = std::max(pair.a, pair.b);
         e.area = area;
+        if (e.a == pair.a) {
+            std::reverse(cells.begin(), cells.end());
+        }
         for (const int32_t c : cells) {
             e.shortcut.push_back(cellCentre(g, c));
         }
-        e.shortcut.front() = pg.nodes[pair.a].p;
-        e.shortcut.back() = pg.nodes[pair.b].p;
+        e.shortcut.front() = pg.nodes[e.a].p;
+        e.shortcut.back() = pg.nodes[e.b].p;
         if (straightClearancePx >= 0.0) {
             e.shortcut = shortenPath(g, e.shortcut, straightClearancePx);
         }
@@ -865,11 +1010,13 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
 } // namespace
 
 PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const AreaGraph &areaGraph,
-                               const TopologyGraph &topo, double straightClearancePx) {
+                               const TopologyGraph &topo, double straightClearancePx,
+                               const std::function<void(const std::string &)> &progressSink) {
     if (kind == PlannerKind::kGrid) {
         throw InternalError("plan: the grid planner has no Passage Graph");
     }
     const auto t0 = std::chrono::steady_clock::now();
+    BuildProgress progress(progressSink);
     PassageGraph pg;
     pg.kind = kind;
     pg.meta = grid.meta;
@@ -921,9 +1068,9 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
         buildGridZones(pg, grid);
     }
     if (kind == PlannerKind::kAStar) {
-        buildAStarEdges(pg, grid);
+        buildAStarEdges(pg, grid, progress);
     } else {
-        buildVoronoiEdges(pg, grid, straightClearancePx);
+        buildVoronoiEdges(pg, grid, straightClearancePx, progress);
         pg.shortenedPx = straightClearancePx < 0.0 ? -1.0 : straightClearancePx;
     }
     buildAdjacency(pg);

@@ -406,38 +406,7 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
     };
     // Steepest descent on a node's field from `cell` to the node (each step follows a Dijkstra tree edge).
     auto descend = [&](int32_t cell, int32_t node, int32_t area, std::vector<int32_t> &out) {
-        const DistanceField &f = pg.fields[2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area)];
-        out.assign(1, cell);
-        int c = cell % w;
-        int rr = cell / w;
-        float d = f.at(c, rr);
-        for (size_t guard = f.d.size(); d > 0.0f && guard > 0; --guard) {
-            float best = kInf;
-            int bc = -1;
-            int br = -1;
-            for (int dr = -1; dr <= 1; ++dr) {
-                for (int dc = -1; dc <= 1; ++dc) {
-                    if (!canStep(g, c, rr, dc, dr)) {
-                        continue;
-                    }
-                    const float v = f.at(c + dc, rr + dr);
-                    const float via = v + ((dr != 0 && dc != 0) ? kSqrt2 : 1.0f);
-                    if (v < d && via < best) {
-                        best = via;
-                        bc = c + dc;
-                        br = rr + dr;
-                    }
-                }
-            }
-            if (bc < 0) {
-                return false;
-            }
-            c = bc;
-            rr = br;
-            d = f.at(c, rr);
-            out.push_back(rr * w + c);
-        }
-        return d == 0.0f;
+        return descendField(g, pg.fields[2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area)], cell, out);
     };
     const std::vector<NodeCost> fromStart = fields ? fieldCosts(ep.s1, as) : areaSearch(ep.s1, as);
     const std::vector<NodeCost> toGoal = fields ? fieldCosts(ep.g1, ag) : areaSearch(ep.g1, ag);
@@ -616,7 +585,8 @@ constexpr size_t kGridCheckHeuristicGoals = 4;
 
 /// How the voronoi query joins one of its ends to one node of the end's area.
 struct LegPlan {
-    enum Kind : uint8_t { kUntested, kSight, kStraight, kGrid }; ///< kUntested: no sight tree, test in leg()
+    /// kUntested: no sight tree, test in leg(); kField: descend the node's grid field (PassageGraph::fields)
+    enum Kind : uint8_t { kUntested, kSight, kStraight, kGrid, kField };
     int32_t node = -1;
     Kind kind = kSight;
     std::vector<int32_t> cells; ///< kGrid: from the end's cell to the node's cell
@@ -917,6 +887,15 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 c = static_cast<float>((visible(end, pg.nodes[n].p) ? euclid : std::min(topo, kLegDetour * euclid)) *
                                        res);
                 known.push_back({n, LegPlan::kUntested, {}});
+            } else if (slot < pg.fields.size() && !pg.fields[slot].d.empty()) {
+                // The node has no Topology point on this side: its grid field inside the area (built with the
+                // graph) gives the leg's length; the leg itself is its descent, made only for the route's node.
+                const float f = pg.fields[slot].at(endCell % g.meta.width, endCell / g.meta.width);
+                if (f == kInf) {
+                    continue;
+                }
+                c = static_cast<float>(f * res);
+                known.push_back({n, LegPlan::kField, {}});
             } else {
                 // The node has no Topology point on this side: a grid path inside the area, if there is one.
                 LegPlan plan{n, LegPlan::kGrid, {}};
@@ -993,6 +972,15 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         const auto it = std::find_if(known.begin(), known.end(), [&](const LegPlan &k) { return k.node == node; });
         if (it != known.end() && it->kind == LegPlan::kGrid) {
             out = gridPiece(it->cells, end, n.p);
+            return true;
+        }
+        if (it != known.end() && it->kind == LegPlan::kField) {
+            std::vector<int32_t> cells;
+            const size_t fslot = 2 * static_cast<size_t>(node) + sideOf(n, area);
+            if (!descendField(g, pg.fields[fslot], cellOf(g, end), cells)) {
+                return false;
+            }
+            out = gridPiece(cells, end, n.p);
             return true;
         }
         const bool straight =

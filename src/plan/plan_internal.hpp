@@ -3,6 +3,7 @@
 #include "ag/plan.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -227,6 +228,138 @@ inline void traceCells(const PlanWorkspace &ws, int32_t cell, std::vector<int32_
         out.push_back(v);
     }
     std::reverse(out.begin(), out.end());
+}
+
+/// Exact grid distances (8-connected, no corner cutting, steps 1 / sqrt 2 px, as gridSearch) from `source` over the
+/// cells of a box [x0, y0, x1, y1], into `f` (+inf where not reached). Cells with expand(idx) are entered and
+/// searched on; cells with only sink(idx) get a distance but are not searched from (the source always is). Each
+/// step costs at least 1 px, so a bucket queue of 1 px wide buckets settles every cell of a bucket exactly, in
+/// any order (Dial's algorithm): linear in the cells reached, no heap. `bucket` is scratch.
+template <class Expand, class Sink>
+void boxDistanceField(const PlanGrid &g, int32_t source, const std::array<int, 4> &box, Expand &&expand, Sink &&sink,
+                      DistanceField &f, std::array<std::vector<int32_t>, 3> &bucket) {
+    const int w = g.meta.width;
+    f.x0 = box[0];
+    f.y0 = box[1];
+    f.w = box[2] - box[0] + 1;
+    f.h = box[3] - box[1] + 1;
+    f.d.assign(static_cast<size_t>(f.w) * static_cast<size_t>(f.h), kInf);
+    auto local = [&](int32_t idx) {
+        const int r = idx / w;
+        return static_cast<size_t>(r - f.y0) * static_cast<size_t>(f.w) + static_cast<size_t>(idx - r * w - f.x0);
+    };
+    for (auto &b : bucket) {
+        b.clear();
+    }
+    const int sr = source / w;
+    const int sc = source - sr * w;
+    if (sc < f.x0 || sr < f.y0 || sc >= f.x0 + f.w || sr >= f.y0 + f.h) {
+        return;
+    }
+    f.d[local(source)] = 0.0f;
+    bucket[0].push_back(source);
+    size_t pending = 1;
+    const uint8_t *trav = g.traversable.data();
+    for (int k = 0; pending > 0; ++k) {
+        std::vector<int32_t> &cur = bucket[static_cast<size_t>(k % 3)];
+        // A cell of this bucket (value in [k, k + 1)) relaxes others to k + 1 or more, so the bucket does not
+        // grow while it is processed and its values are final.
+        for (size_t i = 0; i < cur.size(); ++i) {
+            const int32_t v = cur[i];
+            --pending;
+            const float dv = f.d[local(v)];
+            if (static_cast<int>(dv) != k) {
+                continue; // stale: improved into an earlier bucket
+            }
+            if (v != source && !expand(v)) {
+                continue; // a sink
+            }
+            const int r = v / w;
+            const int c = v - r * w;
+            const bool left = c > f.x0 && trav[v - 1] != 0;
+            const bool right = c + 1 < f.x0 + f.w && trav[v + 1] != 0;
+            const bool up = r > f.y0 && trav[v - w] != 0;
+            const bool down = r + 1 < f.y0 + f.h && trav[v + w] != 0;
+            auto relax = [&](int32_t u, float step) {
+                if (!expand(u) && !sink(u)) {
+                    return;
+                }
+                const float du = dv + step;
+                float &cur_d = f.d[local(u)];
+                if (du < cur_d) {
+                    cur_d = du;
+                    bucket[static_cast<size_t>(static_cast<int>(du) % 3)].push_back(u);
+                    ++pending;
+                }
+            };
+            if (left) {
+                relax(v - 1, 1.0f);
+            }
+            if (right) {
+                relax(v + 1, 1.0f);
+            }
+            if (up) {
+                relax(v - w, 1.0f);
+                if (left && trav[v - w - 1] != 0) {
+                    relax(v - w - 1, kSqrt2);
+                }
+                if (right && trav[v - w + 1] != 0) {
+                    relax(v - w + 1, kSqrt2);
+                }
+            }
+            if (down) {
+                relax(v + w, 1.0f);
+                if (left && trav[v + w - 1] != 0) {
+                    relax(v + w - 1, kSqrt2);
+                }
+                if (right && trav[v + w + 1] != 0) {
+                    relax(v + w + 1, kSqrt2);
+                }
+            }
+        }
+        cur.clear();
+    }
+}
+
+/// Steepest descent on a distance field from `cell` to its source (value 0): each step goes to the 8-neighbour
+/// (no corner cutting) with the lowest value plus step, among those below the current value. Fills `out` with the
+/// cells from `cell` to the source. @return false if the source is not reached.
+inline bool descendField(const PlanGrid &g, const DistanceField &f, int32_t cell, std::vector<int32_t> &out) {
+    const int w = g.meta.width;
+    out.assign(1, cell);
+    int c = cell % w;
+    int rr = cell / w;
+    float d = f.at(c, rr);
+    if (d == kInf) {
+        return false;
+    }
+    for (size_t guard = f.d.size(); d > 0.0f && guard > 0; --guard) {
+        float best = kInf;
+        int bc = -1;
+        int br = -1;
+        for (int dr = -1; dr <= 1; ++dr) {
+            for (int dc = -1; dc <= 1; ++dc) {
+                if (!canStep(g, c, rr, dc, dr)) {
+                    continue;
+                }
+                const float v = f.at(c + dc, rr + dr);
+                const float via = v + ((dr != 0 && dc != 0) ? kSqrt2 : 1.0f);
+                if (v < d && via < best) {
+                    best = via;
+                    bc = c + dc;
+                    br = rr + dr;
+                }
+            }
+        }
+        if (bc < 0) {
+            return false;
+        }
+        c = bc;
+        rr = br;
+        d = f.at(c, rr);
+        out.push_back(rr * w + c);
+    }
+    return d == 0.0f;
 }
 
 inline float octile(int32_t a, int32_t b, int w) {

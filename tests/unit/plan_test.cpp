@@ -2,6 +2,7 @@
 #include "ag/errors.hpp"
 #include "ag/passage_graph.hpp"
 #include "ag/plan.hpp"
+#include "ag/planning.hpp"
 #include "plan/plan_internal.hpp"
 #include "plan_check.hpp"
 
@@ -493,6 +494,67 @@ TEST(Plan, BadQueriesThrowQueryError) {
     }
     const Planners inflated = makePlanners(t, 0.1);
     EXPECT_THROW(plan(inflated, PlannerKind::kGrid, {1.5, 12.5}, {10.5, 10.5}, ws), ag::QueryError);
+}
+
+/// threeRooms as a pipeline result, for the planning stage.
+ag::PipelineResult asPipelineResult(const ThreeRooms &t) {
+    ag::PipelineResult r;
+    r.grid = t.map.grid;
+    r.clean.grid = t.map.grid;
+    r.areaGraph = t.areas;
+    r.voronoi.graph = t.topo;
+    return r;
+}
+
+TEST(Planning, BuildsTheGraphsAskedForWithItsParametersAndTimesThem) {
+    const ThreeRooms t = threeRooms();
+    const ag::PipelineResult r = asPipelineResult(t);
+    ag::BuildContext ctx;
+    ag::PlanParams params;
+    params.minClearanceM = 0.15; // 3 px at 0.05 m/cell, as makePlanners builds it
+    const ag::Planning pl = ag::buildPlanning(r, params, ctx, {true, true});
+    ASSERT_TRUE(pl.hasAStar && pl.hasVoronoi);
+    EXPECT_EQ(pl.params, params);
+    EXPECT_DOUBLE_EQ(pl.voronoi.shortenedPx, 3.0);
+    const Planners direct = makePlanners(t);
+    EXPECT_EQ(pl.voronoi.edges, direct.voronoi.edges);
+    EXPECT_EQ(pl.astar.edges, direct.astar.edges);
+    std::vector<std::string> stages;
+    for (const ag::StageTiming &tm : ctx.timings) {
+        stages.push_back(tm.stage);
+    }
+    EXPECT_EQ(stages, (std::vector<std::string>{"plan_grid", "passage_graph_astar", "passage_graph_voronoi"}));
+    ag::PlanWorkspace ws;
+    for (const PlannerKind k : {PlannerKind::kGrid, PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PlanResult a = ag::planPath(k, pl, {5.5, 12.5}, {55.5, 5.5}, params, ws);
+        const ag::PlanResult b = plan(direct, k, {5.5, 12.5}, {55.5, 5.5}, ws, params);
+        ASSERT_TRUE(a.found) << ag::plannerName(k);
+        EXPECT_EQ(a.path, b.path) << ag::plannerName(k);
+    }
+}
+
+TEST(Planning, AQueryWithOtherParametersThanTheBuildIsAnError) {
+    const ThreeRooms t = threeRooms();
+    const ag::PipelineResult r = asPipelineResult(t);
+    ag::BuildContext ctx;
+    const ag::Planning pl = ag::buildPlanning(r, ag::PlanParams{}, ctx);
+    ag::PlanWorkspace ws;
+    for (const PlannerKind k : {PlannerKind::kGrid, PlannerKind::kVoronoi}) {
+        ag::PlanParams other;
+        other.minClearanceM = 0.3;
+        EXPECT_THROW(ag::planPath(k, pl, {5.5, 12.5}, {55.5, 5.5}, other, ws), ag::InternalError);
+        other = {};
+        other.robotRadiusM = 0.05;
+        EXPECT_THROW(ag::planPath(k, pl, {5.5, 12.5}, {55.5, 5.5}, other, ws), ag::InternalError);
+        other = {};
+        other.shorten = false;
+        EXPECT_THROW(ag::planPath(k, pl, {5.5, 12.5}, {55.5, 5.5}, other, ws), ag::InternalError);
+        EXPECT_TRUE(ag::planPath(k, pl, {5.5, 12.5}, {55.5, 5.5}, ag::PlanParams{}, ws).found);
+    }
+    // A graph the stage did not build is an error too, not a silent empty graph.
+    EXPECT_FALSE(pl.hasAStar);
+    EXPECT_THROW(ag::planPath(PlannerKind::kAStar, pl, {5.5, 12.5}, {55.5, 5.5}, ag::PlanParams{}, ws),
+                 ag::InternalError);
 }
 
 TEST(Plan, ConnectivityParityWithGridOnRandomPairs) {

@@ -23,7 +23,8 @@ enum class ExportFormat { kGeoJson, kOsmAg, kGraphMl, kDot, kRosMap };
 struct ExportOptions {
     std::vector<ExportFormat> formats;          ///< what to write, in this order (no duplicates)
     OsmAgOptions osm;                           ///< geodetic reference of areagraph.osm
-    const PassageGraph *passageGraph = nullptr; ///< Passage Graph to export; null = build one (see writeExports)
+    const PassageGraph *passageGraph = nullptr; ///< Passage Graph to export (the planning stage's `voronoi` graph,
+                                                ///< planning.hpp); null = build one (see writeExports)
     bool planPassageGraph = true;               ///< null passageGraph: build the `voronoi` Passage Graph (else the
                                                 ///< Euclidean fallback of graph_export.hpp)
 };
@@ -42,8 +43,8 @@ std::vector<std::string> exportFileNames(ExportFormat f);
 /// @throws UsageError naming the unknown entry and listing the known names.
 std::vector<ExportFormat> parseExportFormats(const std::string &list);
 
-/// The `voronoi` Passage Graph of `r`, built as `areagraph plan` builds it (planning grid on the denoised grid with
-/// r.params.plan.robotRadiusM). @return false (and leaves `out` alone) if `r` has no grid or no passages.
+/// The `voronoi` Passage Graph of `r` from the planning stage (buildPlanning with r.params.plan), i.e. exactly as
+/// `areagraph plan` builds it. @return false (and leaves `out` alone) if `r` has no grid or no passages.
 bool planExportPassageGraph(const PipelineResult &r, PassageGraph &out);
 
 /// Writes the selected exports of `r` into `dir` (which must exist).

@@ -983,7 +983,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
         }
         const DistanceField &f = keep[slot] != 0 ? pg.fields[slot] : scratch;
         // The descent runs from the partner to the field's source.
-        if (!descendField(g, f, dst.cell, cells)) {
+        if (!descendField(g, f, dst.cell, cells, [&](int32_t u) { return g.labels[u] == area; })) {
             ++pg.missingPairs;
             continue;
         }

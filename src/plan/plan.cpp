@@ -977,7 +977,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         if (it != known.end() && it->kind == LegPlan::kField) {
             std::vector<int32_t> cells;
             const size_t fslot = 2 * static_cast<size_t>(node) + sideOf(n, area);
-            if (!descendField(g, pg.fields[fslot], cellOf(g, end), cells)) {
+            if (!descendField(g, pg.fields[fslot], cellOf(g, end), cells, onArea(area))) {
                 return false;
             }
             out = gridPiece(cells, end, n.p);

@@ -322,9 +322,12 @@ void boxDistanceField(const PlanGrid &g, int32_t source, const std::array<int, 4
 }
 
 /// Steepest descent on a distance field from `cell` to its source (value 0): each step goes to the 8-neighbour
-/// (no corner cutting) with the lowest value plus step, among those below the current value. Fills `out` with the
+/// (no corner cutting) with the lowest value plus step, among those below the current value that the field was
+/// searched from (`through`, e.g. boxDistanceField's `expand`; the source always counts). Fills `out` with the
 /// cells from `cell` to the source. @return false if the source is not reached.
-inline bool descendField(const PlanGrid &g, const DistanceField &f, int32_t cell, std::vector<int32_t> &out) {
+template <class Through>
+bool descendField(const PlanGrid &g, const DistanceField &f, int32_t cell, std::vector<int32_t> &out,
+                  Through &&through) {
     const int w = g.meta.width;
     out.assign(1, cell);
     int c = cell % w;
@@ -344,7 +347,7 @@ inline bool descendField(const PlanGrid &g, const DistanceField &f, int32_t cell
                 }
                 const float v = f.at(c + dc, rr + dr);
                 const float via = v + ((dr != 0 && dc != 0) ? kSqrt2 : 1.0f);
-                if (v < d && via < best) {
+                if (v < d && via < best && (v == 0.0f || through((rr + dr) * w + c + dc))) {
                     best = via;
                     bc = c + dc;
                     br = rr + dr;
@@ -360,6 +363,11 @@ inline bool descendField(const PlanGrid &g, const DistanceField &f, int32_t cell
         out.push_back(rr * w + c);
     }
     return d == 0.0f;
+}
+
+/// descendField on a field searched from every cell it reached (no sinks).
+inline bool descendField(const PlanGrid &g, const DistanceField &f, int32_t cell, std::vector<int32_t> &out) {
+    return descendField(g, f, cell, out, [](int32_t) { return true; });
 }
 
 inline float octile(int32_t a, int32_t b, int w) {

@@ -7,6 +7,7 @@
 #include "plan_check.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <gtest/gtest.h>
@@ -658,6 +659,96 @@ TEST(PlanInternal, SkippingShortcutTestAgreesWithTheCellByCellTest) {
             agreeTrue += got ? 1 : 0;
         }
         EXPECT_GT(agreeTrue, 100) << "too few free segments to mean anything";
+    }
+}
+
+TEST(PlanInternal, BucketDistanceFieldIsExactAndItsDescentIsAShortestPath) {
+    for (const unsigned seed : {1u, 2u, 3u}) {
+        const TinyMap m = randomBlocks(seed);
+        const ag::PlanGrid g = ag::buildPlanGrid(m.grid, m.labels, m.areaCount, 0.0);
+        std::mt19937 rng(seed + 200);
+        std::vector<int32_t> freeCells;
+        for (int32_t i = 0; i < static_cast<int32_t>(g.traversable.size()); ++i) {
+            if (g.traversable[i] != 0) {
+                freeCells.push_back(i);
+            }
+        }
+        ASSERT_FALSE(freeCells.empty());
+        // A box inside the map (not all of it), with a few cells that are sinks only.
+        const std::array<int, 4> box{10, 5, 100, 80};
+        std::vector<uint8_t> sink(g.traversable.size(), 0);
+        for (int k = 0; k < 40; ++k) {
+            sink[freeCells[rng() % freeCells.size()]] = 1;
+        }
+        auto inBox = [&](int32_t u) {
+            const int c = u % g.meta.width;
+            const int r = u / g.meta.width;
+            return c >= box[0] && c <= box[2] && r >= box[1] && r <= box[3];
+        };
+        std::array<std::vector<int32_t>, 3> buckets;
+        ag::PlanWorkspace ws;
+        for (int q = 0; q < 5; ++q) {
+            int32_t src = freeCells[rng() % freeCells.size()];
+            while (!inBox(src) || sink[src] != 0) {
+                src = freeCells[rng() % freeCells.size()];
+            }
+            ag::DistanceField f;
+            ag::plan_detail::boxDistanceField(
+                g, src, box, [&](int32_t u) { return inBox(u) && sink[u] == 0; },
+                [&](int32_t u) { return inBox(u) && sink[u] != 0; }, f, buckets);
+            // Reference: the heap search with the same rule (sinks are entered, not searched from).
+            ag::plan_detail::gridSearch(
+                g, ws, &src, nullptr, 1, [&](int32_t u) { return inBox(u); }, [](int32_t) { return 0.0f; },
+                [](int32_t) { return false; }, 1);
+            int reached = 0;
+            for (int32_t u = 0; u < static_cast<int32_t>(g.traversable.size()); ++u) {
+                if (!inBox(u)) {
+                    continue;
+                }
+                const float got = f.at(u % g.meta.width, u / g.meta.width);
+                // gridSearch searches from sinks too; compare where no sink can lie on the way: the reference
+                // value is a lower bound, and equal when the field's path avoids sinks.
+                const bool seen = ws.seen[u] == ws.stamp && ws.closed[u] == ws.stamp;
+                if (got == ag::plan_detail::kInf) {
+                    continue;
+                }
+                ++reached;
+                ASSERT_TRUE(seen);
+                ASSERT_GE(got, ws.g[u] - 1e-3f) << "seed " << seed << " cell " << u;
+                std::vector<int32_t> cells;
+                if (q == 0 && u % 7 == 0) {
+                    ASSERT_TRUE(ag::plan_detail::descendField(g, f, u, cells,
+                                                              [&](int32_t c) { return inBox(c) && sink[c] == 0; }));
+                    ASSERT_EQ(cells.back(), src);
+                    double len = 0.0;
+                    for (size_t i = 1; i < cells.size(); ++i) {
+                        const int dc = std::abs(cells[i] % g.meta.width - cells[i - 1] % g.meta.width);
+                        const int dr = std::abs(cells[i] / g.meta.width - cells[i - 1] / g.meta.width);
+                        ASSERT_LE(std::max(dc, dr), 1);
+                        len += (dc != 0 && dr != 0) ? std::sqrt(2.0) : 1.0;
+                    }
+                    ASSERT_NEAR(len, got, 1e-3 * (1.0 + got));
+                }
+            }
+            EXPECT_GT(reached, 100);
+        }
+        // Without sinks the field equals the heap search exactly.
+        const int32_t src = freeCells[rng() % freeCells.size()];
+        const std::array<int, 4> whole{0, 0, g.meta.width - 1, g.meta.height - 1};
+        ag::DistanceField f;
+        ag::plan_detail::boxDistanceField(
+            g, src, whole, [](int32_t) { return true; }, [](int32_t) { return false; }, f, buckets);
+        ag::plan_detail::gridSearch(
+            g, ws, &src, nullptr, 1, [](int32_t) { return true; }, [](int32_t) { return 0.0f; },
+            [](int32_t) { return false; }, 1);
+        for (int32_t u = 0; u < static_cast<int32_t>(g.traversable.size()); ++u) {
+            const bool seen = ws.seen[u] == ws.stamp && ws.closed[u] == ws.stamp;
+            const float got = f.at(u % g.meta.width, u / g.meta.width);
+            ASSERT_EQ(seen, got != ag::plan_detail::kInf) << "cell " << u;
+            if (seen) {
+                ASSERT_NEAR(got, ws.g[u], 1e-3f) << "seed " << seed << " cell " << u;
+            }
+        }
     }
 }
 

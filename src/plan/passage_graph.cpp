@@ -904,6 +904,12 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     // grid has. One exact distance field per node side (boxDistanceField over the area's box, the area's passage
     // cells as sinks) joins that node to all its such partners at once, instead of one grid A* per pair. The fields
     // of node sides without a Topology point are kept for queries (their legs are lookups and descents).
+    const bool anyPortless = std::any_of(pg.nodes.begin(), pg.nodes.end(), [&](const PassageNode &n) {
+        return n.cell >= 0 && (n.port[0] < 0 || n.port[1] < 0);
+    });
+    if (gridPairs.empty() && !anyPortless) {
+        return; // the Topology Graph joins everything: no grid work (and no per-cell buffers) at all
+    }
     const std::vector<std::array<int, 4>> box = voronoiAreaBoxes(pg, g);
     std::vector<uint8_t> keep(2 * pg.nodes.size(), 0);
     size_t keptCells = 0;

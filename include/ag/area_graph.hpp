@@ -10,7 +10,23 @@
 
 namespace ag {
 
-enum class AreaKind { kRoom, kCorridor };
+/// What an area is. Rooms and corridors are numbered in figures; pockets, slivers and unknown areas keep their
+/// cells in labels.png and their polygons in every export but are never numbered (see classifyAreas).
+enum class AreaKind {
+    kRoom,     ///< a room (or any open space that is not elongated)
+    kCorridor, ///< elongated, joining at least two areas
+    kPocket,   ///< no passage to any other area and smaller than a room (a free pocket inside a wall)
+    kSliver,   ///< narrower than the narrowest door everywhere (laser-ray slivers, gaps along walls)
+    kUnknown,  ///< mostly the map's unknown grey, made free by the map's thresholds
+};
+
+/// "room", "corridor", "pocket", "sliver" or "unknown" (areagraph.json, exports, legend, report).
+const char *areaKindName(AreaKind k);
+
+/// Rooms and corridors carry a number in figures; the other kinds are drawn but not numbered.
+inline bool isNumberedKind(AreaKind k) {
+    return k == AreaKind::kRoom || k == AreaKind::kCorridor;
+}
 
 struct Area {
     int32_t id = -1;

@@ -42,8 +42,12 @@ struct RoomParams {
     double clutterMaxAreaM2 = 1.5;  ///< obstacle blobs up to this size are furniture, not walls, for rooms [m^2] [>= 0]
     double wallMinElongation = 4.0; ///< blobs at least this elongated (axis ratio) are walls, never clutter [>= 1]
     double doorMinWidthM = 0.5;     ///< auto mode: necks narrower than this are cracks, not doors [m] [>= 0]
-    double doorMaxWidthM = 2.2;     ///< auto mode: necks wider than this are not doors [m] [> 0]
-    double neckRatio = 0.75;        ///< auto mode: a neck is a door if narrower than this times both sides [0..1]
+    double doorMaxWidthM = 4.0;     ///< auto mode: necks wider than this are not doors [m] [> 0]
+    double neckRatio = 0.6;         ///< auto mode: a neck is a door if at most this times the wider side's widest empty
+                                    ///< circle (radius) [0..1]
+    double neckRatioNarrowSide = 0.9; ///< auto mode: ... and at most this times the narrower side's [0..1]
+    int porousMinGaps = 3; ///< auto mode: two regions apart at this many door necks or more are one (a porous
+                           ///< partition: racking, screens); 0 = never [>= 0]
 };
 
 /// Step 5: areas and passages.
@@ -53,11 +57,13 @@ struct AreaParams {
                                     ///< areas; smaller ones (door gaps) are split between their rooms [m^2] [>= 0]
     double islandMinAreaM2 =
         0.2; ///< free pockets not reached from the Topology Graph become areas from this size [m^2] [>= 0]
-    double openContactRatio = 0.75; ///< areas (not both rooms) touching along at least this share of the narrower
-                                    ///< one's width are one space and merge; 0 = never [0..1]
-    double junctionMaxDisks = 3.0;  ///< alpha-shape rooms up to this many alpha disks large that open to two or
-                                    ///< more neighbours (corridor junctions) merge into them; 0 = never [>= 0]
-    bool splitCorridors = false;    ///< give every non-room Topology Graph edge its own area (paper behaviour)
+    double openContactRatio = 0.75;  ///< areas (not both rooms) touching along at least this share of the narrower
+                                     ///< one's width are one space and merge; 0 = never [0..1]
+    double junctionMaxDisks = 3.0;   ///< alpha-shape rooms up to this many alpha disks large that open to two or
+                                     ///< more neighbours (corridor junctions) merge into them; 0 = never [>= 0]
+    double corridorElongation = 4.0; ///< an area joining two or more others is a corridor when its area is at
+                                     ///< least this times its widest empty circle's diameter squared (L / w) [>= 0]
+    bool splitCorridors = false;     ///< give every non-room Topology Graph edge its own area (paper behaviour)
 };
 
 /// Step 6: Passage Graph and planning.

@@ -68,6 +68,9 @@ struct MapMeta {
 /// Cell classes of an occupancy grid.
 enum class Cell : uint8_t { kFree = 0, kOccupied = 1, kUnknown = 2 };
 
+/// The grey value map_server writes for unknown space (and this tool for transparent pixels).
+inline constexpr uint8_t kMapUnknownGrey = 205;
+
 /// An occupancy grid, row-major, `cells[r * width + c]`.
 struct OccupancyGrid {
     MapMeta meta;

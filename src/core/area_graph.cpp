@@ -271,7 +271,7 @@ void mergeOpenAreas(const DelaunayMesh &m, const std::vector<int32_t> &label, co
         return kind[l] == AreaKind::kRoom && roomOf[l] >= 0 &&
                static_cast<double>(size[l]) <= p.junctionMaxDisks * disk;
     };
-    for (int32_t l = 0; l < nLab && p.junctionMaxDisks > 0.0; ++l) {
+    for (int32_t l = 0; l < nLab && p.junctionMaxDisks > 0.0 && !rooms.perNeck; ++l) {
         if (!smallRoom(l)) {
             continue;
         }
@@ -315,6 +315,79 @@ void mergeOpenAreas(const DelaunayMesh &m, const std::vector<int32_t> &label, co
 }
 
 } // namespace
+
+namespace {
+
+/// Kinds from each area's shape (after the merge, so they describe the final areas):
+///  - unknown: most of its cells are the map's unknown grey made free by the map's thresholds;
+///  - sliver: no empty circle in it is as wide as the narrowest door (laser-ray slivers, gaps along walls);
+///  - pocket: no passage to any other area and smaller than a room (free pockets inside walls);
+///  - corridor: elongated (its area is at least corridorElongation times the square of its widest empty circle's
+///    diameter: for a strip of width w and length L that is L / w) and joining at least two areas;
+///  - room otherwise.
+void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomSet &rooms, const AreaParams &p,
+                   AreaGraph &ag) {
+    const size_t n = ag.areas.size();
+    const int w = grid.meta.width;
+    const int h = grid.meta.height;
+    auto labelAt = [&](Point2 q) {
+        const int c = static_cast<int>(std::floor(q.x));
+        const int r = static_cast<int>(std::floor(q.y));
+        return c >= 0 && r >= 0 && c < w && r < h ? ag.labels[static_cast<size_t>(r) * w + c] : -1;
+    };
+    // Widest empty circle per area, by the cell its centre lies in (pockets the flood never reached too).
+    std::vector<double> maxR(n, 0.0);
+    for (const auto &f : m.faces) {
+        if (f.inFree) {
+            const int32_t l = labelAt(f.circumcenter);
+            if (l >= 0) {
+                maxR[l] = std::max(maxR[l], f.radiusPx);
+            }
+        }
+    }
+    std::vector<long> unknownGrey(n, 0);
+    if (grid.grey.size() == ag.labels.size()) {
+        for (size_t i = 0; i < ag.labels.size(); ++i) {
+            if (ag.labels[i] >= 0 && grid.grey[i] == kMapUnknownGrey) {
+                ++unknownGrey[ag.labels[i]];
+            }
+        }
+    }
+    const double minRoomPx = rooms.minRoomAreaPx;
+    for (size_t l = 0; l < n; ++l) {
+        Area &a = ag.areas[l];
+        const auto cells = static_cast<double>(a.cells);
+        if (a.cells > 0 && 2 * unknownGrey[l] > a.cells) {
+            a.kind = AreaKind::kUnknown;
+        } else if (2.0 * maxR[l] < rooms.doorMinPx) {
+            a.kind = AreaKind::kSliver;
+        } else if (a.passages.empty() && cells < minRoomPx) {
+            a.kind = AreaKind::kPocket;
+        } else if (a.neighbours.size() >= 2 && cells >= p.corridorElongation * 4.0 * maxR[l] * maxR[l]) {
+            a.kind = AreaKind::kCorridor;
+        } else {
+            a.kind = AreaKind::kRoom;
+        }
+    }
+}
+
+} // namespace
+
+const char *areaKindName(AreaKind k) {
+    switch (k) {
+    case AreaKind::kRoom:
+        return "room";
+    case AreaKind::kCorridor:
+        return "corridor";
+    case AreaKind::kPocket:
+        return "pocket";
+    case AreaKind::kSliver:
+        return "sliver";
+    case AreaKind::kUnknown:
+        return "unknown";
+    }
+    return "room";
+}
 
 AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const RoomSet &rooms, const AreaParams &p) {
     AreaGraph ag;
@@ -620,7 +693,8 @@ AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const
                     }
                 }
             }
-            if (bestD < 2.0) {
+            // A gap narrower than the narrowest door is a crack in a wall, never a passage.
+            if (bestD < std::max(2.0, rooms.doorMinPx)) {
                 continue;
             }
             Passage ps;
@@ -647,6 +721,7 @@ AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const
         std::sort(a.neighbours.begin(), a.neighbours.end());
     }
     contoursOf(ag.labels, w, h, ag.areas);
+    classifyAreas(m, grid, rooms, p, ag);
 
     // Edge polygons before the merge: the same flood seeded with each Topology Graph edge's vertices.
     std::vector<int32_t> edgeLabel(m.faces.size(), -1);

@@ -37,7 +37,6 @@ namespace {
 constexpr double kPeakBytesPerCell = 200.0;
 
 /// Grey value written into `OccupancyGrid::grey` for transparent pixels (map_server's unknown grey).
-constexpr uint8_t kUnknownGrey = 205;
 
 enum class Mode { kTrinary, kScale, kRaw };
 
@@ -887,7 +886,7 @@ OccupancyGrid classify(const cv::Mat &img, const std::string &name, const Thresh
     for (size_t i = 0; i < n; ++i) {
         if (ap[i] == 0) {
             g.cells[i] = Cell::kUnknown;
-            g.grey[i] = kUnknownGrey;
+            g.grey[i] = kMapUnknownGrey;
         } else {
             g.cells[i] = lut[gp[i]];
             g.grey[i] = gp[i];

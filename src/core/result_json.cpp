@@ -95,7 +95,7 @@ json areasJson(const AreaGraph &g) {
     json out = json::array();
     for (const Area &a : g.areas) {
         out.push_back({{"id", a.id},
-                       {"kind", a.kind == AreaKind::kRoom ? "room" : "corridor"},
+                       {"kind", areaKindName(a.kind)},
                        {"room_id", a.roomId},
                        {"polygons_px", polygonsPx(a.polygons)},
                        {"polygons_world", polygonsWorld(g.meta, a.polygons)},
@@ -177,9 +177,9 @@ json paramsJson(const PipelineResult &r) {
 
 json countsJson(const PipelineResult &r) {
     const VoronoiStats &s = r.voronoi.stats;
-    long roomAreas = 0;
+    std::map<AreaKind, int64_t> kinds;
     for (const Area &a : r.areaGraph.areas) {
-        roomAreas += a.kind == AreaKind::kRoom ? 1 : 0;
+        ++kinds[a.kind];
     }
     return {{"voronoi_sites", s.sites},
             {"voronoi_raw_vertices", s.rawVertices},
@@ -196,8 +196,11 @@ json countsJson(const PipelineResult &r) {
             {"obstacle_cells", r.clean.obstacleCells},
             {"rooms", static_cast<int64_t>(r.rooms.rooms.size())},
             {"areas", static_cast<int64_t>(r.areaGraph.areas.size())},
-            {"room_areas", roomAreas},
-            {"corridor_areas", static_cast<int64_t>(r.areaGraph.areas.size()) - roomAreas},
+            {"room_areas", kinds[AreaKind::kRoom]},
+            {"corridor_areas", kinds[AreaKind::kCorridor]},
+            {"pocket_areas", kinds[AreaKind::kPocket]},
+            {"sliver_areas", kinds[AreaKind::kSliver]},
+            {"unknown_areas", kinds[AreaKind::kUnknown]},
             {"passages", static_cast<int64_t>(r.areaGraph.passages.size())}};
 }
 

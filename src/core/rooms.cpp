@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -43,41 +44,107 @@ std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
     return edges;
 }
 
-/// Door-like necks: while the exterior of the alpha complex shrinks (decreasing R), two components that are
-/// both room-sized and both much wider than the edge joining them meet through a neck. The neck clearances
-/// of these events are the door half-widths of the map.
-std::vector<double> findNecks(const DelaunayMesh &m, std::vector<MeshEdge> edges, double minAreaPx, double neckRatio,
-                              double maxNeckPx) {
+/// Per-neck alpha (the alpha filtration read as a merge tree). Faces enter in the order of their empty-circle
+/// radius and Delaunay edges join them in the order of their clearance, from the widest down to the narrowest
+/// door (doorMinPx): this is the exterior of the alpha complex as R shrinks, one component per region. When
+/// two regions meet, the edge joining them is the narrowest point between them (the neck). It is a door, and the
+/// two stay apart, when the wider region is clearly wider than the neck (neck <= wideRatio x its largest empty
+/// circle), the narrower one still widens beyond the neck (neck <= narrowRatio x its circle), both are
+/// room-sized and the neck is no wider than a door can be. Otherwise they are one region: a bulge of a corridor,
+/// aisles between racks (a crossing is only about 1.4x wider than an aisle), a hall's alcove. So every region
+/// gets its own alpha (the neck where it would join its neighbour), not one disk for the whole map. Edges
+/// narrower than doorMinPx never join regions: a gap narrower than any door is a wall.
+struct NeckSplit {
+    std::vector<int32_t> faceRegion; ///< per face: region id, or -1 (too narrow, or in a too small region)
+    std::vector<double> regionArea;  ///< [px^2]
+    std::vector<double> regionMaxR;  ///< largest empty circle [px]
+    std::vector<double> necks;       ///< clearance of every door neck [px], sorted
+};
+
+NeckSplit splitAtNecks(const DelaunayMesh &m, std::vector<MeshEdge> edges, double doorMinPx, double doorMaxPx,
+                       double minAreaPx, double wideRatio, double narrowRatio, int porousGaps) {
+    std::erase_if(edges, [&](const MeshEdge &e) { return e.clearance < doorMinPx; });
     std::sort(edges.begin(), edges.end(), [](const MeshEdge &a, const MeshEdge &b) {
         return a.clearance != b.clearance ? a.clearance > b.clearance : (a.f != b.f ? a.f < b.f : a.g < b.g);
     });
+    const auto nf = static_cast<int32_t>(m.faces.size());
     UnionFind uf(m.faces.size());
     std::vector<double> area(m.faces.size());
-    std::vector<double> maxClear(m.faces.size());
-    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+    std::vector<double> maxR(m.faces.size());
+    for (int32_t fi = 0; fi < nf; ++fi) {
         area[fi] = mesh::faceArea(m, fi);
-        maxClear[fi] = m.faces[fi].radiusPx;
+        maxR[fi] = m.faces[fi].radiusPx;
     }
-    std::vector<double> necks;
+    NeckSplit out;
+    std::vector<MeshEdge> doors;
     for (const MeshEdge &e : edges) {
         int32_t a = uf.find(e.f);
         int32_t b = uf.find(e.g);
         if (a == b) {
             continue;
         }
-        if (area[a] >= minAreaPx && area[b] >= minAreaPx && e.clearance <= maxNeckPx &&
-            e.clearance <= neckRatio * std::min(maxClear[a], maxClear[b])) {
-            necks.push_back(e.clearance);
+        const int32_t wide = maxR[a] >= maxR[b] ? a : b;
+        const int32_t narrow = wide == a ? b : a;
+        const double c = e.clearance;
+        if (c <= doorMaxPx && c <= wideRatio * maxR[wide] && c <= narrowRatio * maxR[narrow] &&
+            area[wide] >= minAreaPx && area[narrow] >= minAreaPx) {
+            doors.push_back({e.f, e.g, c});
+            continue;
         }
         if (a > b) {
             std::swap(a, b);
         }
         uf.parent[b] = a;
         area[a] += area[b];
-        maxClear[a] = std::max(maxClear[a], maxClear[b]);
+        maxR[a] = std::max(maxR[a], maxR[b]);
     }
-    std::sort(necks.begin(), necks.end());
-    return necks;
+    // A partition with porousGaps or more door-wide gaps onto the same region is porous (racking, a
+    // colonnade, screens): a room has one or two doors onto one neighbour. Such regions are one space.
+    for (bool changed = porousGaps > 0; changed;) {
+        changed = false;
+        std::map<std::pair<int32_t, int32_t>, int> count;
+        for (const MeshEdge &d : doors) {
+            const int32_t a = uf.find(d.f);
+            const int32_t b = uf.find(d.g);
+            if (a != b) {
+                ++count[{std::min(a, b), std::max(a, b)}];
+            }
+        }
+        for (const auto &[pr, k] : count) {
+            if (k >= porousGaps && uf.find(pr.first) != uf.find(pr.second)) {
+                const int32_t a = uf.find(pr.first);
+                const int32_t b = uf.find(pr.second);
+                uf.parent[std::max(a, b)] = std::min(a, b);
+                area[std::min(a, b)] += area[std::max(a, b)];
+                maxR[std::min(a, b)] = std::max(maxR[a], maxR[b]);
+                changed = true;
+            }
+        }
+    }
+    for (const MeshEdge &d : doors) {
+        if (uf.find(d.f) != uf.find(d.g)) {
+            out.necks.push_back(d.clearance);
+        }
+    }
+    std::sort(out.necks.begin(), out.necks.end());
+    out.faceRegion.assign(m.faces.size(), -1);
+    std::vector<int32_t> regionOfRoot(m.faces.size(), -1);
+    for (int32_t fi = 0; fi < nf; ++fi) {
+        if (!m.faces[fi].inFree || m.faces[fi].radiusPx < doorMinPx) {
+            continue;
+        }
+        const int32_t root = uf.find(fi);
+        if (area[root] < minAreaPx) {
+            continue;
+        }
+        if (regionOfRoot[root] < 0) {
+            regionOfRoot[root] = static_cast<int32_t>(out.regionArea.size());
+            out.regionArea.push_back(area[root]);
+            out.regionMaxR.push_back(maxR[root]);
+        }
+        out.faceRegion[fi] = regionOfRoot[root];
+    }
+    return out;
 }
 
 /// The building structure: the map without clutter. Clutter is a compact obstacle blob (furniture, bins,
@@ -160,6 +227,8 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     const DelaunayMesh m = buildDelaunay(structure, vp.boundaryAlphaM * pxPerM);
     const double minAreaPx = p.minRoomAreaM2 * pxPerM * pxPerM;
     auto edges = innerEdges(m);
+    rs.doorMinPx = p.doorMinWidthM * pxPerM;
+    rs.minRoomAreaPx = minAreaPx;
 
     // Choose R.
     if (p.alphaRadiusM > 0) {
@@ -179,81 +248,72 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
         rs.alphaSource = "widths";
         rs.alphaReason = "from given widths (door " + fmt(p.doorWidthM) + " m, corridor " + fmt(p.corridorWidthM) +
                          " m): disk diameter " + fmt(w) + " m";
-    } else {
-        rs.neckClearancesPx = findNecks(m, edges, minAreaPx, p.neckRatio, p.doorMaxWidthM / 2 * pxPerM);
+    }
+    std::vector<int32_t> faceRoom;
+    if (rs.alphaSource.empty()) {
+        const double doorMinPx = rs.doorMinPx / 2; // a clearance: half the width
+        NeckSplit ns = splitAtNecks(m, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx,
+                                    p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps);
+        rs.perNeck = true;
+        rs.alphaSource = "per-neck";
+        rs.neckClearancesPx = ns.necks;
         const auto &n = rs.neckClearancesPx;
-        rs.alphaSource = "auto";
-        if (n.empty()) {
-            rs.radiusPx = 0.5 * pxPerM;
-            rs.alphaReason = "no door-like necks found in the clearance profile; default disk diameter 1.00 m";
-        } else {
-            // Doors of one building share a few standard widths; wide openings and cracks are the exceptions.
-            // Door necks are those no narrower than a door can be and at most kDoorSpread times the median
-            // neck; the disk is just wider than the widest of them, so every door closes.
-            constexpr double kDoorSpread = 1.2;
-            const double minNeck = p.doorMinWidthM / 2 * pxPerM;
-            std::vector<double> doors;
-            for (double x : n) {
-                if (x >= minNeck) {
-                    doors.push_back(x);
-                }
-            }
-            if (doors.empty()) {
-                doors = n;
-            }
-            const double median = doors[doors.size() / 2];
-            double neck = doors.front();
-            size_t used = 0;
-            for (double x : doors) {
-                if (x <= kDoorSpread * median) {
-                    neck = x;
-                    ++used;
-                }
-            }
-            rs.radiusPx = neck + std::max(1.0, 0.05 * pxPerM);
-            rs.alphaReason = std::to_string(n.size()) + " door-like necks (clearance minima between room-sized " +
-                             "regions), widths " + fmt(2 * n.front() / pxPerM) + ".." + fmt(2 * n.back() / pxPerM) +
-                             " m; " + std::to_string(used) + " of them within " + fmt(kDoorSpread) +
-                             "x the median door width " + fmt(2 * median / pxPerM) + " m, widest " +
-                             fmt(2 * neck / pxPerM) + " m; disk diameter " + fmt(2 * rs.radiusPx / pxPerM) + " m";
-        }
-    }
-    rs.alphaPx2 = rs.radiusPx * rs.radiusPx;
-
-    // Exterior of the alpha complex: faces wider than R joined through edges wider than R.
-    const double R = rs.radiusPx;
-    UnionFind uf(m.faces.size());
-    for (const MeshEdge &e : edges) {
-        if (e.clearance > R && m.faces[e.f].radiusPx > R && m.faces[e.g].radiusPx > R) {
-            uf.unite(e.f, e.g);
-        }
-    }
-    std::vector<double> compArea(m.faces.size(), 0.0);
-    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
-        if (m.faces[fi].inFree && m.faces[fi].radiusPx > R) {
-            compArea[uf.find(fi)] += mesh::faceArea(m, fi);
-        }
-    }
-    std::vector<int32_t> roomOfRoot(m.faces.size(), -1);
-    std::vector<int32_t> faceRoom(m.faces.size(), -1);
-    for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
-        if (!m.faces[fi].inFree || m.faces[fi].radiusPx <= R) {
-            continue;
-        }
-        const int32_t root = uf.find(fi);
-        if (compArea[root] < minAreaPx) {
-            continue;
-        }
-        if (roomOfRoot[root] < 0) {
-            roomOfRoot[root] = static_cast<int32_t>(rs.rooms.size());
+        // R reported for the figures and the log: just wider than the widest door neck (every door closes).
+        rs.radiusPx = (n.empty() ? doorMinPx : n.back()) + std::max(1.0, 0.05 * pxPerM);
+        rs.alphaReason =
+            "per-neck alpha: " + std::to_string(ns.regionArea.size()) + " regions apart at " +
+            std::to_string(n.size()) + " door necks" +
+            (n.empty() ? std::string()
+                       : " (widths " + fmt(2 * n.front() / pxPerM) + ".." + fmt(2 * n.back() / pxPerM) + " m)") +
+            "; a neck is a door when it is at most " + fmt(p.neckRatio) + "x the wider and " +
+            fmt(p.neckRatioNarrowSide) + "x the narrower side's widest circle; gaps under " + fmt(p.doorMinWidthM) +
+            " m are walls";
+        for (size_t r = 0; r < ns.regionArea.size(); ++r) {
             AlphaRoom room;
-            room.id = roomOfRoot[root];
-            room.areaPx = compArea[root];
+            room.id = static_cast<int32_t>(r);
+            room.areaPx = ns.regionArea[r];
+            room.maxClearancePx = ns.regionMaxR[r];
             rs.rooms.push_back(room);
         }
-        const int32_t id = roomOfRoot[root];
-        faceRoom[fi] = id;
-        rs.rooms[id].maxClearancePx = std::max(rs.rooms[id].maxClearancePx, m.faces[fi].radiusPx);
+        faceRoom = std::move(ns.faceRegion);
+        rs.alphaPx2 = rs.radiusPx * rs.radiusPx;
+    } else {
+        rs.alphaPx2 = rs.radiusPx * rs.radiusPx;
+        // Exterior of the alpha complex: faces wider than R joined through edges wider than R.
+        const double R = rs.radiusPx;
+        UnionFind uf(m.faces.size());
+        for (const MeshEdge &e : edges) {
+            if (e.clearance > R && m.faces[e.f].radiusPx > R && m.faces[e.g].radiusPx > R) {
+                uf.unite(e.f, e.g);
+            }
+        }
+        std::vector<double> compArea(m.faces.size(), 0.0);
+        for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+            if (m.faces[fi].inFree && m.faces[fi].radiusPx > R) {
+                compArea[uf.find(fi)] += mesh::faceArea(m, fi);
+            }
+        }
+        std::vector<int32_t> roomOfRoot(m.faces.size(), -1);
+        faceRoom.assign(m.faces.size(), -1);
+        for (int32_t fi = 0; fi < static_cast<int32_t>(m.faces.size()); ++fi) {
+            if (!m.faces[fi].inFree || m.faces[fi].radiusPx <= R) {
+                continue;
+            }
+            const int32_t root = uf.find(fi);
+            if (compArea[root] < minAreaPx) {
+                continue;
+            }
+            if (roomOfRoot[root] < 0) {
+                roomOfRoot[root] = static_cast<int32_t>(rs.rooms.size());
+                AlphaRoom room;
+                room.id = roomOfRoot[root];
+                room.areaPx = compArea[root];
+                rs.rooms.push_back(room);
+            }
+            const int32_t id = roomOfRoot[root];
+            faceRoom[fi] = id;
+            rs.rooms[id].maxClearancePx = std::max(rs.rooms[id].maxClearancePx, m.faces[fi].radiusPx);
+        }
     }
     auto rings = mesh::traceLabelRings(m, faceRoom, static_cast<int32_t>(rs.rooms.size()));
     for (size_t r = 0; r < rs.rooms.size(); ++r) {

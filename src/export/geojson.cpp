@@ -63,20 +63,20 @@ json areaGeometry(const MapMeta &meta, const Area &a) {
     return {{"type", "MultiPolygon"}, {"coordinates", polys}};
 }
 
-const char *kindName(AreaKind k) {
-    return k == AreaKind::kRoom ? "room" : "corridor";
-}
-
 } // namespace
 
 nlohmann::json areaGraphGeoJson(const AreaGraph &g) {
     const MapMeta &meta = g.meta;
     json features = json::array();
     for (const Area &a : g.areas) {
-        json props = {{"feature", "area"},        {"id", a.id},
-                      {"kind", kindName(a.kind)}, {"area_m2", roundM(a.areaM2)},
-                      {"cells", a.cells},         {"neighbours", a.neighbours},
-                      {"passages", a.passages},   {"centroid", position(meta, areaCentroidPx(a))}};
+        json props = {{"feature", "area"},
+                      {"id", a.id},
+                      {"kind", areaKindName(a.kind)},
+                      {"area_m2", roundM(a.areaM2)},
+                      {"cells", a.cells},
+                      {"neighbours", a.neighbours},
+                      {"passages", a.passages},
+                      {"centroid", position(meta, areaCentroidPx(a))}};
         features.push_back({{"type", "Feature"},
                             {"id", "area/" + std::to_string(a.id)},
                             {"geometry", areaGeometry(meta, a)},

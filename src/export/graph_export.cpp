@@ -32,10 +32,6 @@ Point2 ringMoment(const Ring &r, double &areaOut) {
     return {cx / 6.0, cy / 6.0};
 }
 
-const char *kindName(AreaKind k) {
-    return k == AreaKind::kRoom ? "room" : "corridor";
-}
-
 /// "a3", "p7": built by appending, because `"a" + std::to_string(id)` trips GCC 12's false -Wrestrict (PR 105329).
 std::string vertexKey(char prefix, int32_t id) {
     std::string s(1, prefix);
@@ -146,7 +142,7 @@ ExportGraph areaGraphExport(const AreaGraph &g) {
         centroidM[a.id] = c;
         out.vertices.push_back({vertexKey('a', a.id),
                                 {{"id", int64_t{a.id}},
-                                 {"kind", std::string(kindName(a.kind))},
+                                 {"kind", std::string(areaKindName(a.kind))},
                                  {"area_m2", roundM(a.areaM2)},
                                  {"cells", int64_t{a.cells}},
                                  {"x", roundM(c.x)},

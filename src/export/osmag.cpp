@@ -388,7 +388,7 @@ std::string osmAgXml(const AreaGraph &g, const OsmAgOptions &o) {
     for (const Area &a : g.areas) {
         const std::vector<AreaRing> &rings = ringsOf[a.id];
         const std::vector<WayNodes> &ways = wayNodesOf[a.id];
-        const std::string kind = a.kind == AreaKind::kRoom ? "room" : "corridor";
+        const std::string kind = areaKindName(a.kind);
         for (size_t i = 0; i < rings.size(); ++i) {
             if (ways[i].nodes.size() < 3) {
                 continue; // collapsed by node snapping; not a polygon any more

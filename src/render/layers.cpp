@@ -509,7 +509,9 @@ void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
     std::vector<std::pair<Point2, std::string>> items;
     for (size_t i : order) {
         const Area &a = graph.areas[i];
-        items.emplace_back(a.labelPoint, std::to_string(a.id));
+        if (isNumberedKind(a.kind)) {
+            items.emplace_back(a.labelPoint, std::to_string(a.id));
+        }
     }
     placeTexts(c, items, s.label, leaderStroke(s.label));
 }
@@ -568,7 +570,17 @@ std::vector<LegendEntry> legendEntries(const PipelineResult &r, const PlanOverla
                            {}});
     }
     if (on("areas")) {
-        LegendEntry e{Sym::kSwatches, "areas (" + std::to_string(g.areas.size()) + ")", s.areaOutline, {}, {}, {}};
+        // Counted by kind; pockets, slivers and unknown areas are drawn but not numbered.
+        size_t rooms = 0;
+        size_t corridors = 0;
+        for (const Area &a : g.areas) {
+            rooms += a.kind == AreaKind::kRoom ? 1 : 0;
+            corridors += a.kind == AreaKind::kCorridor ? 1 : 0;
+        }
+        const size_t other = g.areas.size() - rooms - corridors;
+        std::string label = "areas (" + std::to_string(rooms) + " rooms, " + std::to_string(corridors) + " corridors";
+        label += other > 0 ? ", " + std::to_string(other) + " unnumbered)" : ")";
+        LegendEntry e{Sym::kSwatches, label, s.areaOutline, {}, {}, {}};
         for (int i = 0; i < 3; ++i) {
             e.colors.push_back(withOpacity(paletteColor(s, i), s.areaFillOpacity));
         }

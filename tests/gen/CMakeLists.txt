@@ -9,3 +9,8 @@ target_link_libraries(ag_floorgen PRIVATE ag_warnings ag_floorgen_lib)
 ag_add_test(floorgen_unit_tests unit
   floorgen_test.cpp
   LIBS ag_floorgen_lib)
+
+# The CI share of the generated benchmark set: the pipeline on one map of each family.
+ag_add_test(genset_e2e_tests e2e
+  genset_quality_test.cpp
+  LIBS ag_floorgen_lib)

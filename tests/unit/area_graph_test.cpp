@@ -74,8 +74,7 @@ size_t corridorPieces(const PipelineResult &r, double x0, double x1) {
 TEST(AreaGraph, CorridorJunctionsAtWideDoorsStayPartOfTheCorridor) {
     const OccupancyGrid g = test::narrowCorridorWideDoors();
     const PipelineResult r = run(g);
-    // Where the doors meet the corridor the alpha disk just fits: small junction "rooms". They join the corridor
-    // parts next to them, so the whole corridor is one area.
+    // The doors are as wide as the corridor; still the whole corridor is one area.
     EXPECT_EQ(corridorPieces(r, 0.1, 16.0), 1u);
     // Every room keeps its own area: the eight rooms are eight different areas, none of them the corridor's.
     const AreaGraph &ag = r.areaGraph;
@@ -89,10 +88,15 @@ TEST(AreaGraph, CorridorJunctionsAtWideDoorsStayPartOfTheCorridor) {
             roomLabels.push_back(l);
         }
     }
-    // Without the junction rule the junctions cut the corridor into pieces.
+    // Per-neck alpha needs no junction rule: the doors are as wide as the corridor, but each is a neck between
+    // a room much wider than it and the corridor, which widens beyond it where the doors meet it. The corridor is
+    // one region of the filtration, the rooms eight more.
     Params off;
     off.areas.junctionMaxDisks = 0.0;
-    EXPECT_GT(corridorPieces(run(g, off), 3.3, 12.9), 1u);
+    const PipelineResult r2 = run(g, off);
+    EXPECT_EQ(corridorPieces(r2, 0.1, 16.0), 1u);
+    EXPECT_EQ(r2.rooms.rooms.size(), 9u);
+    EXPECT_EQ(r2.rooms.alphaSource, "per-neck");
 }
 
 TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {

@@ -554,31 +554,16 @@ bool descendTopoField(const TopoPointGraph &t, const std::vector<float> &f, int3
     return true;
 }
 
-/// A leg (or same-area path) along the Topology Graph longer than this factor of the straight distance is
-/// checked against a grid path no longer than it, inside the area: where the Topology Graph was pruned (a neck
-/// narrower than the Voronoi clearance, a strip along the map border) the grid goes through.
-constexpr double kGridLegDetour = 1.5;
-
-/// Only nodes this close to a query end [m] get that grid check (its search is bounded by kGridLegDetour times
-/// this), so the check stays local and cheap.
-constexpr double kGridLegReachM = 4.0;
-constexpr double kSameAreaReachM = 2.0 * kGridLegReachM; ///< the same for a same-area query (one A*, not many)
-constexpr double kSameAreaDetour = 1.15;                 ///< and its detour factor: its own path, not one leg of many
-/// At most this many cells are settled by one such check, whatever the resolution: it stays a local repair.
-constexpr int64_t kGridCheckCells = 6000;
-/// Near each end the final voronoi path (kEndWindowM of it, inside the end's area) is checked against a grid
-/// path when it is longer than kEndWindowDetour times its chord: there the Topology Graph may go round clutter
-/// the grid passes, or the wide way round an obstacle whose other side is a neck it was pruned from. The factor
-/// is close to the sqrt(2) of one right-angle turn, so paths round one corner, which the grid cannot beat, are
-/// rarely searched. The search is bounded by the window's length over kEndWindowGain: only a clearly shorter
-/// grid path is looked for.
-constexpr double kEndWindowM = 6.0;
-constexpr double kEndWindowDetour = 1.4;
-constexpr double kEndWindowGain = 1.05;
-/// An end off the graph checks its kOffGraphChecks nearest bent legs, however far, each with its own guided
-/// A* of at most kOffGraphCheckCells cells.
-constexpr size_t kOffGraphChecks = 4;
-constexpr int64_t kOffGraphCheckCells = kGridCheckCells / 3;
+// The voronoi query's grid checks are bounded by PlanParams (legCheckDetour, legCheckReachM, sameAreaCheck*,
+// gridCheckCells, endWindow*, offGraphCheck*; see params.hpp). Why those defaults: a leg (or same-area path)
+// along the Topology Graph much longer than the straight distance is where the graph was pruned (a neck narrower
+// than the Voronoi clearance, a strip along the map border) and the grid goes through; only nodes near an end are
+// checked, and each check settles a bounded number of cells whatever the resolution, so it stays a local repair.
+// Near each end the final path is checked when longer than endWindowDetour times its chord: there the graph may go
+// round clutter the grid passes, or the wide way round an obstacle whose other side is a neck it was pruned from;
+// the default is close to the sqrt(2) of one right-angle turn, so paths round one corner, which the grid cannot
+// beat, are rarely searched, and only a clearly shorter grid path (endWindowGain) is looked for. An end off the
+// graph checks its offGraphChecks nearest bent legs, however far, each with its own guided A*.
 
 /// With more candidate nodes than this the check is a plain Dijkstra (the heuristic would cost more than it saves).
 constexpr size_t kGridCheckHeuristicGoals = 4;
@@ -598,7 +583,7 @@ constexpr int kQueryPasses = 0;
 constexpr int kLegPasses = 0; ///< a leg along a sight tree (see leg())
 constexpr int kQueryCornerRounds = 2;
 constexpr int kJoinCornerRounds = 2; ///< the whole path, once its pieces are joined
-constexpr double kShortPathM = 10.0; ///< a joined path up to this long [m] gets instead:
+/// A joined path up to PlanParams::shortPathM long gets instead:
 constexpr int kShortPasses = 2;
 constexpr int kShortCornerRounds = 8;
 
@@ -655,6 +640,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     r.planner = PlannerKind::kVoronoi;
     const double res = g.meta.resolutionM;
     const float thr = static_cast<float>(params.minClearanceM / res);
+    const auto gridCheckCells = static_cast<int64_t>(params.gridCheckCells);
     climbIfBlind(g, pg, ep.s1, ep.prefix, thr, ws);
     climbIfBlind(g, pg, ep.g1, ep.suffix, thr, ws);
     const int32_t as = g.labels[ep.s1];
@@ -678,15 +664,15 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     // Where the pieces meet (the area cells of start and goal, the passages of the route) the joined path is
     // pulled tight once more; inside the pieces that is done already.
     std::vector<Point2> joins{sc, gc};
-    // The first kEndWindowM of `pts` from its front (the end whose area cell is `endCell`), as far as it stays
+    // The first params.endWindowM of `pts` from its front (the end whose area cell is `endCell`), as far as it stays
     // in that area or outside every area, is re-planned by one bounded grid A* on those cells when it is bent
-    // (see kEndWindowDetour). @return whether it was, with the new path in `out`.
+    // (see params.endWindowDetour). @return whether it was, with the new path in `out`.
     std::vector<Point2> windowJoins;
     auto repairFront = [&](const std::vector<Point2> &pts, int32_t endCell, std::vector<Point2> &out) {
         const int32_t area = g.labels[endCell];
         // The end's area and the cells outside every area (an end joined to its area from there).
         auto nearEnd = [&](int32_t u) { return g.labels[u] == area || g.labels[u] < 0; };
-        const double windowPx = kEndWindowM / res;
+        const double windowPx = params.endWindowM / res;
         double along = 0.0;
         Point2 q = pts.front();
         size_t rest = pts.size(); // pts[rest..] is kept after the window
@@ -715,12 +701,12 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             q = pts[i];
             rest = i + 1;
         }
-        if (along <= kEndWindowDetour * dist(pts.front(), q)) {
+        if (along <= params.endWindowDetour * dist(pts.front(), q)) {
             return false;
         }
         std::vector<int32_t> cells;
         if (!gridPath(g, cellOf(g, pts.front()), cellOf(g, q), ws, nearEnd, cells,
-                      static_cast<float>(along / kEndWindowGain), kGridCheckCells)) {
+                      static_cast<float>(along / params.endWindowGain), gridCheckCells)) {
             return false;
         }
         out = gridPiece(cells, pts.front(), q);
@@ -737,7 +723,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         appendCells(r.path, g, ep.suffix, true);
         // A short path gets the full effort everywhere (its tests are short): there a few px of a corner
         // matter most, relatively.
-        r.path = polylineLengthPx(r.path) * res <= kShortPathM
+        r.path = polylineLengthPx(r.path) * res <= params.shortPathM
                      ? shortenPathWith(g, r.path, thr, kShortPasses, kShortCornerRounds)
                      : shortenPathWith(g, r.path, thr, kQueryPasses, kJoinCornerRounds, &joins);
         // The ends' windows are checked on the final path, which is tight elsewhere; where one is replaced, its
@@ -790,10 +776,10 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         std::vector<int32_t> cells;
         const double straightPx = dist(sc, gc);
-        if (directPx > kSameAreaDetour * straightPx && straightPx <= kSameAreaReachM / res &&
+        if (directPx > params.sameAreaCheckDetour * straightPx && straightPx <= params.sameAreaCheckReachM / res &&
             gridPath(g, ep.s1, ep.g1, ws, onArea(as), cells,
-                     static_cast<float>(std::min(directPx, kGridLegDetour * kSameAreaReachM / res)),
-                     2 * kGridCheckCells)) {
+                     static_cast<float>(std::min(directPx, params.legCheckDetour * params.sameAreaCheckReachM / res)),
+                     2 * gridCheckCells)) {
             std::vector<Point2> viaGrid = gridPiece(cells, sc, gc);
             const double viaGridPx = polylineLengthPx(viaGrid);
             if (viaGridPx < directPx) {
@@ -827,7 +813,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     // sight path about as long as the straight line is taken without a segment test).
     std::vector<LegPlan> knownS;
     std::vector<LegPlan> knownG;
-    const double reachPx = kGridLegReachM / res;
+    const double reachPx = params.legCheckReachM / res;
     auto costs = [&](int32_t area, const TopoLink &link, int32_t endCell, std::vector<LegPlan> &known) {
         const Point2 end = cellCentre(g, endCell);
         std::vector<NodeCost> out;
@@ -869,11 +855,12 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                     plan.kind = LegPlan::kStraight;
                     along = static_cast<float>(euclid);
                 } else if (offTopology ? along > kStraightSlack * euclid
-                                       : along > kGridLegDetour * euclid && euclid <= reachPx) {
+                                       : along > params.legCheckDetour * euclid && euclid <= reachPx) {
                     if (pg.nodes[n].cell >= 0) {
                         detours.push_back(known.size());
                         bound = std::max(
-                            bound, offTopology ? along : std::min(along, static_cast<float>(kGridLegDetour * reachPx)));
+                            bound,
+                            offTopology ? along : std::min(along, static_cast<float>(params.legCheckDetour * reachPx)));
                     }
                 }
                 known.push_back(std::move(plan));
@@ -914,13 +901,13 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             std::sort(detours.begin(), detours.end(), [&](size_t x, size_t y) {
                 return dist(end, pg.nodes[known[x].node].p) < dist(end, pg.nodes[known[y].node].p);
             });
-            detours.resize(std::min(detours.size(), kOffGraphChecks));
+            detours.resize(std::min(detours.size(), static_cast<size_t>(params.offGraphChecks)));
             for (const size_t d : detours) {
                 LegPlan &plan = known[d];
                 std::vector<int32_t> cells;
                 const int32_t cell = pg.nodes[plan.node].cell;
                 if (gridPath(g, endCell, cell, ws, onArea(area), cells, static_cast<float>(out[d].cost / res),
-                             kOffGraphCheckCells) &&
+                             static_cast<int64_t>(params.offGraphCheckCells)) &&
                     ws.g[cell] * res < out[d].cost) {
                     plan.kind = LegPlan::kGrid;
                     plan.cells = std::move(cells);
@@ -936,7 +923,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             for (const size_t d : detours) {
                 cells.push_back(pg.nodes[known[d].node].cell);
             }
-            searchTargets(g, ws, endCell, cells, onArea(area), kGridCheckHeuristicGoals, bound, kGridCheckCells);
+            searchTargets(g, ws, endCell, cells, onArea(area), kGridCheckHeuristicGoals, bound, gridCheckCells);
             for (const size_t d : detours) {
                 LegPlan &plan = known[d];
                 const int32_t cell = pg.nodes[plan.node].cell;

@@ -5,9 +5,13 @@
 /// Coordinate conventions (the only place they are defined):
 ///   pixel frame: x = column, y = row, rows grow downwards; cell (c, r) covers [c, c+1) x [r, r+1),
 ///                its centre is (c + 0.5, r + 0.5). All geometry in stage results is in this frame.
-///   world frame: ROS map_server convention, metres, y up. `origin` is the world pose of the
-///                lower-left corner of the image (the corner of cell (0, height-1)).
-///                world.x = origin.x + x * res,  world.y = origin.y + (height - y) * res.
+///   world frame: ROS map_server convention, metres, y up. `origin` is the world pose (x, y, yaw) of
+///                the lower-left corner of the image (the corner of cell (0, height-1)); the image is
+///                rotated by yaw (counter-clockwise) about that corner:
+///                  u = x * res,  v = (height - y) * res              (metres in the image's own frame)
+///                  world.x = origin.x + u cos(yaw) - v sin(yaw)
+///                  world.y = origin.y + u sin(yaw) + v cos(yaw)
+///                With yaw 0 this is world.x = origin.x + x * res, world.y = origin.y + (height - y) * res.
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -48,16 +52,32 @@ struct MapMeta {
     int width = 0;             ///< [cells]
     int height = 0;            ///< [cells]
     double resolutionM = 0.05; ///< [m/cell] [> 0]
-    Point2 originM;            ///< world pose of the image's lower-left corner [m]
-    double originYawRad = 0.0; ///< kept for round trips; geometry ignores it
+    Point2 originM;            ///< world position of the image's lower-left corner [m]
+    double originYawRad = 0.0; ///< rotation of the image about that corner, counter-clockwise [rad]
 
-    /// Pixel frame -> world frame.
+    /// Pixel frame -> world frame (rotated by originYawRad about the origin).
     [[nodiscard]] Point2 toWorld(Point2 px) const {
-        return {originM.x + px.x * resolutionM, originM.y + (height - px.y) * resolutionM};
+        const double u = px.x * resolutionM;
+        const double v = (height - px.y) * resolutionM;
+        if (originYawRad == 0.0) { // exactly the unrotated formula, so yaw-0 outputs stay byte-identical
+            return {originM.x + u, originM.y + v};
+        }
+        const double c = std::cos(originYawRad);
+        const double s = std::sin(originYawRad);
+        return {originM.x + u * c - v * s, originM.y + u * s + v * c};
     }
-    /// World frame -> pixel frame (continuous).
+    /// World frame -> pixel frame (continuous); the inverse of toWorld.
     [[nodiscard]] Point2 toPixel(Point2 w) const {
-        return {(w.x - originM.x) / resolutionM, height - (w.y - originM.y) / resolutionM};
+        double du = w.x - originM.x;
+        double dv = w.y - originM.y;
+        if (originYawRad != 0.0) {
+            const double c = std::cos(originYawRad);
+            const double s = std::sin(originYawRad);
+            const double u = du * c + dv * s;
+            dv = -du * s + dv * c;
+            du = u;
+        }
+        return {du / resolutionM, height - dv / resolutionM};
     }
     [[nodiscard]] double toMetres(double px) const { return px * resolutionM; }
     [[nodiscard]] double toPixels(double m) const { return m / resolutionM; }

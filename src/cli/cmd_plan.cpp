@@ -13,6 +13,7 @@
 #include "ag/render/style.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "map_flags.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -36,9 +37,7 @@ namespace {
 struct MapOptions {
     std::string map;
     std::string outDir;
-    std::string config;
-    std::vector<std::string> sets;
-    double resolutionM = 0.0;
+    MapFlags flags;                ///< --config, --set, --resolution, --door-width, --corridor-width (as run)
     double robotRadiusM = 0.0;     ///< used only when robotRadiusGiven
     bool robotRadiusGiven = false; ///< --robot-radius was on the command line
 };
@@ -58,21 +57,17 @@ struct BenchOptions {
     unsigned seed = 1;
 };
 
-/// --config, then --robot-radius, then every --set in order, then validate() (the same order as `run`).
+/// --config, --door-width / --corridor-width, then --robot-radius, then every --set in order, then validate() (the
+/// same order as `run`).
 Params effectiveParams(const MapOptions &opt) {
-    Params p;
-    if (!opt.config.empty()) {
-        loadParamsYaml(p, opt.config);
-    }
-    if (opt.robotRadiusGiven) {
-        if (!std::isfinite(opt.robotRadiusM) || opt.robotRadiusM < 0.0) {
-            throw UsageError("--robot-radius: value " + fmt(opt.robotRadiusM, 6) + " must be >= 0");
+    return paramsFromFlags(opt.flags, [&opt](Params &p) {
+        if (opt.robotRadiusGiven) {
+            if (!std::isfinite(opt.robotRadiusM) || opt.robotRadiusM < 0.0) {
+                throw UsageError("--robot-radius: value " + fmt(opt.robotRadiusM, 6) + " must be >= 0");
+            }
+            setParam(p, "plan.robot_radius_m", fmt(opt.robotRadiusM, 9));
         }
-        setParam(p, "plan.robot_radius_m", fmt(opt.robotRadiusM, 9));
-    }
-    applySets(p, opt.sets, "plan.min_clearance_m=0.2");
-    validate(p);
-    return p;
+    });
 }
 
 /// Everything a query needs, built once: the pipeline result and the planning stage.
@@ -87,20 +82,13 @@ struct Session {
 /// `precheck` runs on the loaded map before the pipeline, so a bad query costs no pipeline run.
 Session prepare(const MapOptions &opt, const PlanningNeeds &needs, BuildContext &ctx,
                 const std::function<void(const OccupancyGrid &)> &precheck = {}) {
-    if (opt.resolutionM != 0.0 && (!std::isfinite(opt.resolutionM) || opt.resolutionM <= 0.0)) {
-        throw UsageError("--resolution: value " + fmt(opt.resolutionM, 6) + " must be > 0");
-    }
     Session s;
     s.params = effectiveParams(opt);
-    const OccupancyGrid grid =
-        opt.map.empty() ? defaultMap(s.params.map) : loadMap(opt.map, s.params.map, opt.resolutionM);
+    const OccupancyGrid grid = loadMapWithFlags(opt.map, opt.flags, s.params);
     if (precheck) {
         precheck(grid);
     }
-    s.outDir = opt.outDir.empty() ? "out/" + grid.meta.name : opt.outDir;
-    while (s.outDir.size() > 1 && s.outDir.back() == '/') {
-        s.outDir.pop_back();
-    }
+    s.outDir = outputFolder(opt.outDir, grid.meta, "plan");
     ensureDir(s.outDir);
     s.result = runPipeline(grid, s.params, ctx);
     const AreaGraph &ag = s.result.areaGraph;
@@ -465,10 +453,7 @@ void benchCommand(const BenchOptions &opt) {
 CLI::Option *addMapOptions(CLI::App *cmd, MapOptions &m) {
     cmd->add_option("MAP", m.map, "ROS map_server YAML or bare PGM/PNG (default: the embedded office map)");
     cmd->add_option("-o,--out", m.outDir, "output folder (default: out/<map name>/)");
-    cmd->add_option("--config", m.config, "YAML configuration mirroring the parameter structs");
-    cmd->add_option("--set", m.sets, "override one parameter, KEY=VALUE (e.g. plan.min_clearance_m=0.2); repeatable")
-        ->allow_extra_args(false);
-    cmd->add_option("--resolution", m.resolutionM, "resolution of a bare image [m/cell] (default 0.05)");
+    addMapFlags(cmd, m.flags, "plan.min_clearance_m=0.2");
     return cmd->add_option("--robot-radius", m.robotRadiusM,
                            "robot radius [m]: obstacles are inflated by it (sets plan.robot_radius_m; default 0)");
 }

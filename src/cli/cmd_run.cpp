@@ -21,6 +21,7 @@
 #include "ag/result_json.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "map_flags.hpp"
 // HOOK-INCLUDES: other parts add their headers below this line.
 #include "ag/export/export.hpp"
 #include "ag/passage_graph.hpp"
@@ -44,17 +45,10 @@ namespace ag::cli {
 namespace {
 
 struct RunOptions {
-    std::string map;               ///< map YAML or bare image; empty = embedded default map
-    std::string outDir;            ///< empty = out/<map name>/
-    std::string config;            ///< YAML config mirroring Params
-    std::vector<std::string> sets; ///< KEY=VALUE overrides, applied in order after the config
-    double resolutionM = 0.0;      ///< resolution of a bare image [m/cell]; 0 = map.default_resolution_m
-    double doorWidthM = 0.0;       ///< --door-width [m], used when doorGiven
-    double corridorWidthM = 0.0;   ///< --corridor-width [m], used when corridorGiven
-    bool resolutionGiven = false;
-    bool doorGiven = false;
-    bool corridorGiven = false;
-    std::string gt; ///< ground-truth image
+    std::string map;    ///< map YAML or bare image; empty = embedded default map
+    std::string outDir; ///< empty = out/<map name>/ (map_flags.hpp: outputFolder)
+    MapFlags flags;     ///< --config, --set, --resolution, --door-width, --corridor-width
+    std::string gt;     ///< ground-truth image
     // HOOK-FIELDS(render)
     std::string figStyle = "paper";         ///< --style NAME|FILE
     std::string figLayers;                  ///< --layers a,b,c; empty = the style's layers
@@ -83,29 +77,6 @@ struct RunState {
         written.push_back(name);
     }
 };
-
-/// --config, then --door-width / --corridor-width, then every --set in order, then validate().
-Params effectiveParams(const RunOptions &opt) {
-    Params p;
-    if (!opt.config.empty()) {
-        loadParamsYaml(p, opt.config);
-    }
-    if (opt.doorGiven) {
-        setParam(p, "rooms.door_width_m", fmt(opt.doorWidthM, 9));
-    }
-    if (opt.corridorGiven) {
-        setParam(p, "rooms.corridor_width_m", fmt(opt.corridorWidthM, 9));
-    }
-    applySets(p, opt.sets, "voronoi.clearance_m=0.2");
-    validate(p);
-    return p;
-}
-
-void checkFlagValue(const char *flag, double v, bool allowZero) {
-    if (!std::isfinite(v) || v < 0.0 || (!allowZero && v == 0.0)) {
-        throw UsageError(std::string(flag) + ": value " + fmt(v, 6) + " must be " + (allowZero ? ">= 0" : "> 0"));
-    }
-}
 
 void logSummary(const RunState &st) {
     const PipelineResult &r = st.result;
@@ -162,24 +133,11 @@ void runCommand(const RunOptions &opt) {
     RunState st;
 
     // Parameters and flags first: a usage error must not cost a pipeline run.
-    if (opt.resolutionGiven) {
-        checkFlagValue("--resolution", opt.resolutionM, false);
-    }
-    if (opt.doorGiven) {
-        checkFlagValue("--door-width", opt.doorWidthM, true);
-    }
-    if (opt.corridorGiven) {
-        checkFlagValue("--corridor-width", opt.corridorWidthM, true);
-    }
-    st.params = effectiveParams(opt);
+    st.params = paramsFromFlags(opt.flags);
 
     // Input data: the map, then the ground truth (checked before any work is done).
     const auto t0 = std::chrono::steady_clock::now();
-    OccupancyGrid grid = opt.map.empty() ? defaultMap(st.params.map) : loadMap(opt.map, st.params.map, opt.resolutionM);
-    if (opt.resolutionGiven && grid.meta.resolutionM != opt.resolutionM) {
-        logLine("note: --resolution " + fmt(opt.resolutionM, 4) + " ignored, the map YAML gives " +
-                fmt(grid.meta.resolutionM, 4) + " m/cell");
-    }
+    OccupancyGrid grid = loadMapWithFlags(opt.map, opt.flags, st.params);
     std::vector<uint8_t> gt;
     if (!opt.gt.empty()) {
         int gw = 0;
@@ -205,10 +163,7 @@ void runCommand(const RunOptions &opt) {
     });
 
     // Output folder: created (or refused) before the pipeline runs.
-    st.outDir = opt.outDir.empty() ? "out/" + grid.meta.name : opt.outDir;
-    while (st.outDir.size() > 1 && st.outDir.back() == '/') {
-        st.outDir.pop_back();
-    }
+    st.outDir = outputFolder(opt.outDir, grid.meta, "run");
     ensureDir(st.outDir);
 
     st.result = runPipeline(grid, st.params, ctx);
@@ -307,15 +262,7 @@ void registerRun(CLI::App &app) {
                                               "overview.png (and figures, exports, report) into DIR");
     cmd->add_option("MAP", opt->map, "ROS map_server YAML or bare PGM/PNG (default: the embedded office map)");
     cmd->add_option("-o,--out", opt->outDir, "output folder (default: out/<map name>/)");
-    cmd->add_option("--config", opt->config, "YAML configuration mirroring the parameter structs");
-    cmd->add_option("--set", opt->sets,
-                    "override one parameter, KEY=VALUE (e.g. voronoi.clearance_m=0.2); "
-                    "repeatable, applied in order after --config")
-        ->allow_extra_args(false);
-    cmd->add_option("--resolution", opt->resolutionM, "resolution of a bare image [m/cell] (default 0.05)");
-    cmd->add_option("--door-width", opt->doorWidthM, "widest door [m] (sets rooms.door_width_m; default: derived)");
-    cmd->add_option("--corridor-width", opt->corridorWidthM,
-                    "narrowest corridor [m] (sets rooms.corridor_width_m; default: derived)");
+    addMapFlags(cmd, opt->flags, "voronoi.clearance_m=0.2");
     cmd->add_option("--gt", opt->gt, "ground-truth image (scoring format) to score the segmentation against");
     // HOOK-OPTIONS(render)
     // Checked while parsing, so a bad style, layer or format is a usage error before any pipeline work.
@@ -344,12 +291,7 @@ void registerRun(CLI::App &app) {
                     "LAT,LON [deg] of the world-frame origin in areagraph.osm (default 0,0)")
         ->each([](const std::string &v) { parseOsmOrigin(v); });
     // HOOK-OPTIONS(report)
-    cmd->callback([opt, cmd]() {
-        opt->resolutionGiven = cmd->count("--resolution") > 0;
-        opt->doorGiven = cmd->count("--door-width") > 0;
-        opt->corridorGiven = cmd->count("--corridor-width") > 0;
-        runCommand(*opt);
-    });
+    cmd->callback([opt]() { runCommand(*opt); });
 }
 
 } // namespace ag::cli

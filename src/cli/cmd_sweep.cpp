@@ -5,12 +5,15 @@
 #include "ag/report/report.hpp"
 #include "ag/report/sweep.hpp"
 #include "commands.hpp"
+#include "map_flags.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <unistd.h>
 #include <vector>
 
@@ -25,11 +28,12 @@ struct SweepCliOptions {
     std::vector<std::string> params;
     int jobs = 0; ///< 0 = number of cores
     std::string gtDir;
+    std::string gtPattern = report::kDefaultGtPattern;
     std::string outDir = "sweep";
     std::string shard = "1/1";
     bool resume = false;
-    std::string config;
-    std::vector<std::string> sets;
+    bool gtPatternGiven = false;
+    MapFlags flags; ///< passed on to every job's `run`
 };
 
 std::string selfExe() {
@@ -44,11 +48,33 @@ void sweepCommand(const SweepCliOptions &o) {
         params.push_back(report::parseSweepParam(spec));
     }
     report::checkSweepParams(params);
-    for (const std::string &kv : o.sets) {
-        if (kv.find('=') == std::string::npos || kv.front() == '=') {
-            throw UsageError("--set '" + kv + "': expected KEY=VALUE");
+    // The flags every job gets are checked once here (a bad --config or --set is one usage error, not N failed
+    // jobs). A job's swept value is a --set before them, so a flag fixing a swept key would win: refused.
+    paramsFromFlags(o.flags);
+    auto swept = [&](const std::string &key) {
+        return std::any_of(params.begin(), params.end(), [&](const report::SweepParam &p) { return p.key == key; });
+    };
+    for (const auto &[flag, key, on] :
+         {std::tuple<const char *, const char *, bool>{"--door-width", "rooms.door_width_m", o.flags.doorGiven()},
+          {"--corridor-width", "rooms.corridor_width_m", o.flags.corridorGiven()}}) {
+        if (on && swept(key)) {
+            throw UsageError(std::string("sweep: ") + flag + " fixes " + key +
+                             ", which --param sweeps; give one of them (each job would otherwise run with " + flag +
+                             "'s value)");
         }
     }
+    for (const std::string &kv : o.flags.sets) {
+        const std::string key = kv.substr(0, kv.find('='));
+        if (swept(key)) {
+            throw UsageError("sweep: --set '" + kv + "' fixes " + key +
+                             ", which --param sweeps; give one of them (each job would otherwise run with the --set "
+                             "value)");
+        }
+    }
+    if (o.gtPatternGiven && o.gtDir.empty()) {
+        throw UsageError("--gt-pattern '" + o.gtPattern + "': needs --gt DIR (the folder the pattern is looked up in)");
+    }
+    report::checkGtPattern(o.gtPattern);
     if (o.jobs < 0) {
         throw UsageError("-j " + std::to_string(o.jobs) + ": must be >= 1");
     }
@@ -61,12 +87,8 @@ void sweepCommand(const SweepCliOptions &o) {
     opt.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     opt.resume = o.resume;
     opt.shard = report::parseShard(o.shard);
-    if (!o.config.empty()) {
-        opt.extraArgs.insert(opt.extraArgs.end(), {"--config", o.config});
-    }
-    for (const std::string &kv : o.sets) {
-        opt.extraArgs.insert(opt.extraArgs.end(), {"--set", kv});
-    }
+    opt.extraArgs = mapFlagArgs(o.flags);
+    opt.gtPattern = o.gtPattern;
     opt.progressBar = isatty(STDERR_FILENO) != 0;
     // Progress-bar redraws start with \r and carry their own line ends; log lines get one.
     opt.out = [](const std::string &s) { std::cerr << s << (!s.empty() && s[0] == '\r' ? "" : "\n") << std::flush; };
@@ -113,13 +135,22 @@ void registerSweep(CLI::App &app) {
                     "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included); repeatable, one axis each")
         ->allow_extra_args(false); // one value per --param, so MAPs after it stay MAPs
     cmd->add_option("-j,--jobs", o->jobs, "jobs run in parallel (default: number of cores)");
-    cmd->add_option("--gt", o->gtDir, "folder with NAME_gt.png ground truth for map NAME (scores per job)");
+    cmd->add_option("--gt", o->gtDir,
+                    "folder with the ground truth of every MAP (scores per job): NAME_gt.png for map NAME, see "
+                    "--gt-pattern");
+    CLI::Option *gtPattern = cmd->add_option(
+        "--gt-pattern", o->gtPattern,
+        "file name of map NAME's ground truth in the --gt folder, {name} = the map's file stem (default "
+        "{name}_gt.png; the Bormann benchmark: {name}_gt_segmentation.png)");
     cmd->add_option("-o,--out", o->outDir, "output folder (default: sweep); one sub-folder per job");
     cmd->add_option("--shard", o->shard, "run only the K-th of N slices of the job list, K/N (default 1/1)");
     cmd->add_flag("--resume", o->resume, "skip jobs whose folder holds a completed job.json (status ok)");
-    cmd->add_option("--config", o->config, "YAML configuration passed to every job");
-    cmd->add_option("--set", o->sets, "KEY=VALUE passed to every job (not swept); repeatable")->allow_extra_args(false);
-    cmd->callback([o]() { sweepCommand(*o); });
+    // The same map and parameter flags as run, passed to every job (not swept).
+    addMapFlags(cmd, o->flags, "voronoi.clearance_m=0.2");
+    cmd->callback([o, gtPattern]() {
+        o->gtPatternGiven = gtPattern->count() > 0;
+        sweepCommand(*o);
+    });
 
     auto dirs = std::make_shared<std::vector<std::string>>();
     auto out = std::make_shared<std::string>();

@@ -4,6 +4,8 @@
 
 #include <exception>
 #include <iostream>
+#include <string>
+#include <vector>
 
 int main(int argc, char **argv) {
     CLI::App app{"areagraph: occupancy grid map -> Area Graph, Passage Graph, figures and reports"};
@@ -21,6 +23,19 @@ int main(int argc, char **argv) {
         return app.exit(e);
     } catch (const CLI::CallForVersion &e) {
         return app.exit(e);
+    } catch (const CLI::ExtrasError &e) {
+        // CLI11 lists the unexpected arguments last one first; say them in the order they were typed.
+        const std::vector<std::string> extras = app.remaining(true);
+        std::string msg = e.what();
+        if (!extras.empty()) {
+            msg = extras.size() > 1 ? "The following arguments were not expected:"
+                                    : "The following argument was not expected:";
+            for (const std::string &a : extras) {
+                msg += " " + a;
+            }
+        }
+        std::cerr << "error: " << msg << " (see --help)\n";
+        return static_cast<int>(ag::ExitCode::kUsage);
     } catch (const CLI::ParseError &e) {
         std::cerr << "error: " << e.what() << " (see --help)\n";
         return static_cast<int>(ag::ExitCode::kUsage);

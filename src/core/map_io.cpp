@@ -959,12 +959,17 @@ MapYaml parseMapYaml(const std::string &text, const std::string &file) {
         throw InputError(err(file, "key 'resolution': must be > 0, got " + res.Scalar()));
     }
     if (const YAML::Node o = root["origin"]) {
-        if (!o.IsSequence() || o.size() < 2 || o.size() > 3) {
+        if (!o.IsSequence()) {
             throw InputError(err(file, "key 'origin': expected [x, y, yaw], got " + detail::yamlKind(o)));
+        }
+        // nav2's map_server refuses anything but three elements; a missing yaw is not silently taken as 0.
+        if (o.size() != 3) {
+            throw InputError(
+                err(file, "key 'origin' must have 3 elements [x, y, yaw], got " + std::to_string(o.size())));
         }
         y.origin.x = number(o[0], file, "origin[0]");
         y.origin.y = number(o[1], file, "origin[1]");
-        y.yaw = o.size() == 3 ? number(o[2], file, "origin[2]") : 0.0;
+        y.yaw = number(o[2], file, "origin[2]");
     }
     if (const YAML::Node n = root["negate"]) {
         if (!n.IsScalar()) {

@@ -378,8 +378,28 @@ std::string jobId(const std::string &mapName, const std::vector<std::pair<std::s
     return id;
 }
 
+void checkGtPattern(const std::string &pattern) {
+    if (pattern.find("{name}") == std::string::npos) {
+        throw UsageError("--gt-pattern '" + pattern + "': must contain {name} (the map's file stem), e.g. " +
+                         kDefaultGtPattern);
+    }
+    const fs::path p(pattern);
+    if (p.is_absolute() || std::any_of(p.begin(), p.end(), [](const fs::path &part) { return part == ".."; })) {
+        throw UsageError("--gt-pattern '" + pattern + "': must be a file name inside the --gt folder");
+    }
+}
+
+std::string gtFileFor(const std::string &gtDir, const std::string &pattern, const std::string &mapPath) {
+    std::string name = pattern;
+    const std::string stem = mapStem(mapPath);
+    for (size_t at = name.find("{name}"); at != std::string::npos; at = name.find("{name}", at + stem.size())) {
+        name.replace(at, 6, stem);
+    }
+    return (fs::path(gtDir) / name).string();
+}
+
 std::vector<SweepJob> planJobs(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
-                               const std::string &gtDir) {
+                               const std::string &gtDir, const std::string &gtPattern) {
     std::vector<SweepJob> jobs;
     std::map<std::string, int> stemCount;
     size_t combos = 1;
@@ -393,10 +413,10 @@ std::vector<SweepJob> planJobs(const std::vector<std::string> &maps, const std::
         const std::string hash = mapHash(mapPath);
         std::string gt;
         if (!gtDir.empty()) {
-            const fs::path g = fs::path(gtDir) / (stem + "_gt.png");
+            const std::string g = gtFileFor(gtDir, gtPattern, mapPath);
             std::error_code ec;
             if (fs::is_regular_file(g, ec)) {
-                gt = g.string();
+                gt = g;
             }
         }
         for (size_t c = 0; c < combos; ++c) {
@@ -557,8 +577,17 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
         if (!fs::is_directory(gtDir, ec)) {
             throw InputError("sweep: --gt " + gtDir + ": not a directory");
         }
+        checkGtPattern(opt.gtPattern);
+        // Asked for scores: a map without its ground truth is refused before any job runs, naming the file.
+        for (const std::string &m : maps) {
+            const std::string g = gtFileFor(gtDir, opt.gtPattern, m);
+            if (!fs::is_regular_file(g, ec)) {
+                throw InputError("sweep: --gt " + gtDir + ": no ground truth for " + m + " (looked for " + g +
+                                 ", --gt-pattern '" + opt.gtPattern + "')");
+            }
+        }
     }
-    const std::vector<SweepJob> jobs = shardJobs(planJobs(maps, params, gtDir), opt.shard);
+    const std::vector<SweepJob> jobs = shardJobs(planJobs(maps, params, gtDir, opt.gtPattern), opt.shard);
     ensureDir(opt.outDir);
     auto say = [&](const std::string &s) {
         if (opt.out) {

@@ -244,6 +244,14 @@ std::vector<BadCase> catalogue() {
              return runMap(d, d / "origin.yaml");
          },
          kInput, "origin"},
+        {"YamlOriginTwoElements",
+         [](const TempDir &d) {
+             // nav2's map_server refuses it too: a yaw left out is not silently 0.
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "origin2.yaml", "image: m.pgm\nresolution: 0.05\norigin: [1.0, 2.0]\n");
+             return runMap(d, d / "origin2.yaml");
+         },
+         kInput, "origin2.yaml: key 'origin' must have 3 elements [x, y, yaw]"},
         {"YamlSyntaxError",
          [](const TempDir &d) {
              writeAll(d / "syntax.yaml", "image: [m.pgm\nresolution: 0.05\n");
@@ -314,6 +322,31 @@ std::vector<BadCase> catalogue() {
              return std::vector<std::string>{"run", office, "-o", d / "out", "--frobnicate"};
          },
          kUsage, "--frobnicate"},
+        {"UnexpectedArgumentsInTheOrderTyped",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"run", office, "-o", d / "out", "--frobnicate", "1.6"};
+         },
+         kUsage, "not expected: --frobnicate 1.6"},
+        {"PlanWidthFlagChecked",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{"plan",    office, "--from", "400,250", "--to",         "401,250",
+                                             "--units", "px",   "-o",     d / "out", "--door-width", "-1.6"};
+         },
+         kUsage, "--door-width"},
+        {"SweepGroundTruthMissing",
+         [office](const TempDir &d) {
+             fs::create_directories(d / "gt");
+             return std::vector<std::string>{"sweep", office,   "--param",      "voronoi.clearance_m=0.15",
+                                             "--gt",  d / "gt", "--gt-pattern", "{name}_gt_segmentation.png",
+                                             "-o",    d / "out"};
+         },
+         kInput, "office_gt_segmentation.png"},
+        {"SweepFlagFixesASweptKey",
+         [office](const TempDir &d) {
+             return std::vector<std::string>{
+                 "sweep", office, "--param", "rooms.corridor_width_m=2,3", "--corridor-width", "2.5", "-o", d / "out"};
+         },
+         kUsage, "--corridor-width"},
         {"OutputFolderNotWritable",
          [office](const TempDir &d) {
              // As root, permissions do not stop writes; /proc refuses new folders for everyone.

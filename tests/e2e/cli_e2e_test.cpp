@@ -427,3 +427,232 @@ TEST(CliEval, PerfectSegmentationScoresOne) {
 }
 
 } // namespace
+
+// --- map conventions and flags shared by every command (issue 16)
+
+namespace {
+
+const std::string kGood = std::string(AG_SOURCE_DIR) + "/tests/data/good/";
+
+/// World position of pixel `px` on a map with origin (ox, oy, yaw), rotated by hand (ROS map_server: the image
+/// turns about its lower-left corner).
+std::pair<double, double> rotated(double x, double y, double ox, double oy, double yaw, double res, int height) {
+    const double u = x * res;
+    const double v = (height - y) * res;
+    return {ox + u * std::cos(yaw) - v * std::sin(yaw), oy + u * std::sin(yaw) + v * std::cos(yaw)};
+}
+
+std::string xyText(double x, double y) {
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "%.6f,%.6f", x, y);
+    return buf;
+}
+
+/// The "N areas, M passages" of a log line "map NAME: ... cells, N areas, M passages".
+std::string areasAndPassages(const std::string &log) {
+    const auto p = log.find(" passages");
+    const auto c = log.rfind("cells, ", p);
+    return p == std::string::npos || c == std::string::npos ? "" : log.substr(c + 7, p + 9 - c - 7);
+}
+
+} // namespace
+
+TEST(CliRun, OriginYawRotatesEveryWorldCoordinate) {
+    // two_rooms_yaw.yaml: two_rooms.pgm (40 x 20 px, 0.1 m) with origin [2.0, -1.0, 0.785].
+    TempDir tmp;
+    const std::string out = tmp / "yaw";
+    const CliResult r = runCli({"run", kGood + "two_rooms_yaw.yaml", "-o", out, "--export", "geojson"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json doc = readJson(out + "/areagraph.json");
+    EXPECT_DOUBLE_EQ(doc["map"]["origin"][2].get<double>(), 0.785);
+    auto expectRotated = [](const json &px, const json &w) {
+        const auto [x, y] = rotated(px[0].get<double>(), px[1].get<double>(), 2.0, -1.0, 0.785, 0.1, 20);
+        EXPECT_NEAR(w[0].get<double>(), x, 2e-6) << px;
+        EXPECT_NEAR(w[1].get<double>(), y, 2e-6) << px;
+    };
+    ASSERT_FALSE(doc["areas"].empty());
+    size_t points = 0;
+    for (const json &a : doc["areas"]) {
+        expectRotated(a["label_point_px"], a["label_point_world"]);
+        for (size_t k = 0; k < a["polygons_px"].size(); ++k) {
+            const json &pp = a["polygons_px"][k]["outer"];
+            const json &pw = a["polygons_world"][k]["outer"];
+            ASSERT_EQ(pp.size(), pw.size());
+            for (size_t i = 0; i < pp.size(); ++i, ++points) {
+                expectRotated(pp[i], pw[i]);
+            }
+        }
+    }
+    EXPECT_GT(points, 8u);
+    for (const json &p : doc["passages"]) {
+        expectRotated(p["center_px"], p["center_world"]);
+        expectRotated(p["line_px"][0], p["line_world"][0]);
+    }
+    for (const json &v : doc["topology"]["vertices"]) {
+        expectRotated(v["p_px"], v["p_world"]);
+    }
+    // GeoJSON carries the same rotated points: every passage's LineString is its line_world.
+    const json gj = readJson(out + "/areagraph.geojson");
+    size_t lines = 0;
+    for (const json &f : gj["features"]) {
+        if (f["geometry"].is_object() && f["geometry"]["type"] == "LineString") {
+            const int id = f["properties"]["id"].get<int>();
+            const json &lw = doc["passages"][static_cast<size_t>(id)]["line_world"];
+            EXPECT_NEAR(f["geometry"]["coordinates"][0][0].get<double>(), lw[0][0].get<double>(), 2e-6);
+            EXPECT_NEAR(f["geometry"]["coordinates"][0][1].get<double>(), lw[0][1].get<double>(), 2e-6);
+            ++lines;
+        }
+    }
+    EXPECT_EQ(lines, doc["passages"].size());
+}
+
+TEST(CliPlan, UnitsMetresOnAYawedMapTakeAndGiveRotatedCoordinates) {
+    // Two free cells far apart (every cell around them free), given in metres rotated by hand.
+    const ag::OccupancyGrid g = ag::loadMap(kGood + "two_rooms_yaw.yaml", ag::MapParams{});
+    int a = -1;
+    int b = -1;
+    for (int r = 2; r < g.meta.height - 2; ++r) {
+        for (int c = 2; c < g.meta.width - 2; ++c) {
+            bool open = true;
+            for (int dr = -2; dr <= 2 && open; ++dr) {
+                for (int dc = -2; dc <= 2 && open; ++dc) {
+                    open = g.isFree(c + dc, r + dr);
+                }
+            }
+            if (open && (a < 0 || c < a % g.meta.width)) {
+                a = r * g.meta.width + c;
+            }
+            if (open && (b < 0 || c > b % g.meta.width)) {
+                b = r * g.meta.width + c;
+            }
+        }
+    }
+    ASSERT_GE(a, 0);
+    const int w = g.meta.width;
+    const auto [sx, sy] = rotated(a % w + 0.5, a / w + 0.5, 2.0, -1.0, 0.785, 0.1, 20);
+    const auto [gx, gy] = rotated(b % w + 0.5, b / w + 0.5, 2.0, -1.0, 0.785, 0.1, 20);
+    TempDir tmp;
+    const CliResult m = runCli({"plan", kGood + "two_rooms_yaw.yaml", "--from", xyText(sx, sy), "--to", xyText(gx, gy),
+                                "--planner", "grid", "--json", "-o", tmp / "m"});
+    ASSERT_EQ(m.code, 0) << describe(m);
+    const json pm = json::parse(m.out)["planners"][0];
+    ASSERT_TRUE(pm["found"].get<bool>()) << pm;
+    EXPECT_NEAR(pm["path"].front()[0].get<double>(), sx, 1e-5);
+    EXPECT_NEAR(pm["path"].front()[1].get<double>(), sy, 1e-5);
+    EXPECT_NEAR(pm["path"].back()[0].get<double>(), gx, 1e-5);
+    EXPECT_NEAR(pm["path"].back()[1].get<double>(), gy, 1e-5);
+    // The same query in pixels: the same path, each point rotated by hand.
+    const CliResult p =
+        runCli({"plan", kGood + "two_rooms_yaw.yaml", "--units", "px", "--from",
+                std::to_string(a % w) + "," + std::to_string(a / w), "--to",
+                std::to_string(b % w) + "," + std::to_string(b / w), "--planner", "grid", "--json", "-o", tmp / "p"});
+    ASSERT_EQ(p.code, 0) << describe(p);
+    const json pp = json::parse(p.out)["planners"][0];
+    ASSERT_EQ(pp["path"].size(), pm["path"].size());
+    EXPECT_NEAR(pp["length_m"].get<double>(), pm["length_m"].get<double>(), 1e-5);
+    for (size_t i = 0; i < pp["path"].size(); ++i) {
+        const auto [x, y] = rotated(pp["path"][i][0].get<double>() + 0.5, pp["path"][i][1].get<double>() + 0.5, 2.0,
+                                    -1.0, 0.785, 0.1, 20);
+        EXPECT_NEAR(pm["path"][i][0].get<double>(), x, 2e-5) << i;
+        EXPECT_NEAR(pm["path"][i][1].get<double>(), y, 2e-5) << i;
+    }
+}
+
+TEST(CliPlan, TakesTheMapAndParameterFlagsOfRun) {
+    // plan --door-width segments the map as run does with the same flag: the same areas and passages, which differ
+    // from those without the flag on this map.
+    TempDir tmp;
+    const std::string map = mapPath("cluttered.yaml");
+    const CliResult run = runCli({"run", map, "-o", tmp / "run", "--door-width", "1.6", "--export", "none", "--format",
+                                  "png", "--layers", "areas"});
+    ASSERT_EQ(run.code, 0) << describe(run);
+    const json doc = readJson(tmp / "run/areagraph.json");
+    EXPECT_EQ(doc["params"]["alpha"]["source"], "widths");
+    const std::string counts =
+        std::to_string(doc["areas"].size()) + " areas, " + std::to_string(doc["passages"].size()) + " passages";
+    // A query between two neighbouring free cells (pixels), far from any wall.
+    const ag::OccupancyGrid g = ag::loadMap(map, ag::MapParams{});
+    std::string from;
+    std::string to;
+    for (int r = 3; r < g.meta.height - 3 && from.empty(); ++r) {
+        for (int c = 3; c < g.meta.width - 3 && from.empty(); ++c) {
+            bool open = true;
+            for (int dr = -3; dr <= 3 && open; ++dr) {
+                for (int dc = -3; dc <= 3 && open; ++dc) {
+                    open = g.isFree(c + dc, r + dr);
+                }
+            }
+            if (open) {
+                from = std::to_string(c) + "," + std::to_string(r);
+                to = std::to_string(c + 1) + "," + std::to_string(r);
+            }
+        }
+    }
+    ASSERT_FALSE(from.empty());
+    const CliResult plan = runCli({"plan", map, "--from", from, "--to", to, "--units", "px", "--planner", "grid",
+                                   "--door-width", "1.6", "-o", tmp / "plan"});
+    ASSERT_EQ(plan.code, 0) << describe(plan);
+    EXPECT_EQ(areasAndPassages(plan.err), counts) << plan.err;
+    const CliResult plain =
+        runCli({"plan", map, "--from", from, "--to", to, "--units", "px", "--planner", "grid", "-o", tmp / "plain"});
+    ASSERT_EQ(plain.code, 0) << describe(plain);
+    EXPECT_NE(areasAndPassages(plain.err), counts) << "the flag changes nothing on this map; pick another width";
+    // bench-plan and a bad value: the same flags, the same checks.
+    const CliResult bad = runCli({"bench-plan", map, "--corridor-width", "-2", "-o", tmp / "bench"});
+    EXPECT_EQ(bad.code, 2) << describe(bad);
+    EXPECT_NE(bad.err.find("--corridor-width"), std::string::npos) << describe(bad);
+}
+
+TEST(CliRun, UnexpectedArgumentsAreListedInTheOrderTyped) {
+    TempDir tmp;
+    const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", tmp / "x", "--frobnicate", "1.6", "extra"});
+    EXPECT_EQ(r.code, 2) << describe(r);
+    ASSERT_EQ(r.errLines().size(), 1u) << describe(r);
+    EXPECT_NE(r.err.find("not expected: --frobnicate 1.6 extra"), std::string::npos) << describe(r);
+}
+
+TEST(CliRun, GenericMapNamesGetTheirFolderNameInTheDefaultOutput) {
+    // Five of twelve public ROS maps are called map.yaml: each lands in out/<its folder>_map/.
+    TempDir tmp;
+    for (const char *place : {"lab", "depot"}) {
+        std::filesystem::create_directories(tmp / place);
+        ag::test::writeAll(tmp / (std::string(place) + "/map.yaml"),
+                           "image: " + kGood + "two_rooms.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\n");
+        const CliResult r = runCli({"run", std::string(place) + "/map.yaml", "--export", "none"}, tmp.path());
+        ASSERT_EQ(r.code, 0) << describe(r);
+        const json doc = readJson(tmp / ("out/" + std::string(place) + "_map/areagraph.json"));
+        EXPECT_EQ(doc["map"]["source"], std::string(place) + "/map.yaml");
+        EXPECT_EQ(doc["map"]["name"], "map");
+    }
+    EXPECT_FALSE(std::filesystem::exists(tmp / "out/map"));
+}
+
+TEST(CliRun, DefaultOutputFolderOfAnotherMapIsRefused) {
+    TempDir tmp;
+    for (const char *place : {"a", "b"}) {
+        std::filesystem::create_directories(tmp / place);
+        ag::test::writeAll(tmp / (std::string(place) + "/rooms.yaml"),
+                           "image: " + kGood + "two_rooms.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\n");
+    }
+    const CliResult first = runCli({"run", "a/rooms.yaml", "--export", "none"}, tmp.path());
+    ASSERT_EQ(first.code, 0) << describe(first);
+    const std::string before = ag::test::readAll(tmp / "out/rooms/areagraph.json");
+    // b/rooms.yaml would land in out/rooms/ too: refused, nothing touched.
+    const CliResult second = runCli({"run", "b/rooms.yaml", "--export", "none"}, tmp.path());
+    EXPECT_EQ(second.code, 4) << describe(second);
+    ASSERT_EQ(second.errLines().size(), 1u) << describe(second);
+    EXPECT_EQ(second.err.rfind("error: ", 0), 0u) << second.err;
+    EXPECT_NE(second.err.find("a/rooms.yaml"), std::string::npos) << second.err;
+    EXPECT_NE(second.err.find("-o"), std::string::npos) << second.err;
+    EXPECT_EQ(ag::test::readAll(tmp / "out/rooms/areagraph.json"), before);
+    // plan writes into the same default folder: refused the same way.
+    const CliResult plan =
+        runCli({"plan", "b/rooms.yaml", "--from", "5,5", "--to", "6,5", "--units", "px"}, tmp.path());
+    EXPECT_EQ(plan.code, 4) << describe(plan);
+    // The same map again, the same map by another path, or an explicit -o: written.
+    EXPECT_EQ(runCli({"run", "a/rooms.yaml", "--export", "none"}, tmp.path()).code, 0);
+    EXPECT_EQ(runCli({"run", tmp / "a/rooms.yaml", "--export", "none"}, tmp.path()).code, 0);
+    const CliResult chosen = runCli({"run", "b/rooms.yaml", "-o", "out/rooms", "--export", "none"}, tmp.path());
+    EXPECT_EQ(chosen.code, 0) << describe(chosen);
+    EXPECT_EQ(readJson(tmp / "out/rooms/areagraph.json")["map"]["source"], "b/rooms.yaml");
+}

@@ -354,6 +354,7 @@ void checkRosMap(const std::string &dir, const std::string &sourceMap) {
     EXPECT_DOUBLE_EQ(labels.meta.resolutionM, source.meta.resolutionM);
     EXPECT_NEAR(labels.meta.originM.x, source.meta.originM.x, 1e-9);
     EXPECT_NEAR(labels.meta.originM.y, source.meta.originM.y, 1e-9);
+    EXPECT_DOUBLE_EQ(labels.meta.originYawRad, source.meta.originYawRad);
     // ... and the pixel values are labels.png's ids folded into 1..254.
     int w = 0;
     int h = 0;

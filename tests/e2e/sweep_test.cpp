@@ -146,6 +146,21 @@ TEST(SweepPlan, FindsGroundTruthByMapName) {
     EXPECT_EQ(jobs[1].gtPath, "");
 }
 
+TEST(SweepPlan, GroundTruthPatternNamesTheFile) {
+    TempDir t;
+    ag::test::writeAll(t / "office_gt_segmentation.png", "x");
+    const auto jobs =
+        ag::report::planJobs({"maps/office.yaml", "x/lab.png"}, {}, t.path().string(), "{name}_gt_segmentation.png");
+    ASSERT_EQ(jobs.size(), 2u);
+    EXPECT_EQ(jobs[0].gtPath, t / "office_gt_segmentation.png");
+    EXPECT_EQ(jobs[1].gtPath, "");
+    EXPECT_EQ(ag::report::gtFileFor("gt", "{name}/{name}.png", "a/b/lab.yaml"), "gt/lab/lab.png");
+    for (const std::string bad : {"gt.png", "/abs/{name}.png", "../{name}.png"}) {
+        EXPECT_THROW(ag::report::checkGtPattern(bad), ag::UsageError) << bad;
+    }
+    EXPECT_NO_THROW(ag::report::checkGtPattern("{name}_gt.png"));
+}
+
 TEST(SweepPlan, MapHashCoversTheImageAYamlNames) {
     TempDir t;
     ag::test::writeAll(t / "m.yaml", "image: m.pgm\nresolution: 0.05\n");
@@ -640,6 +655,69 @@ TEST_F(SweepCli, BadParamsAreUsageErrorsNamingThem) {
     EXPECT_FALSE(fs::exists(t / "sw/results.json")); // nothing started
     const auto gal = runCli({"gallery", t / "nothing"});
     EXPECT_EQ(gal.code, 3) << describe(gal);
+}
+
+TEST_F(SweepCli, TakesTheMapAndParameterFlagsOfRun) {
+    // --resolution for a bare image and the width flags reach every job: the jobs' maps are at 0.1 m/cell and their
+    // alpha comes from the widths.
+    TempDir t;
+    const auto r = runCli({"sweep", maps + "/office.pgm", "--param", "voronoi.clearance_m=0.15,0.2", "--resolution",
+                           "0.1", "--door-width", "1.6", "--corridor-width", "2.4", "-j", "2", "-o", t / "sw"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json res = readJson(t / "sw/results.json");
+    ASSERT_EQ(res["jobs"].size(), 2u);
+    for (const json &j : res["jobs"]) {
+        EXPECT_EQ(j["status"], "ok") << j.dump();
+        EXPECT_EQ(j["alpha"]["source"], "widths") << j.dump();
+        const json doc = readJson(t / ("sw/" + j["id"].get<std::string>() + "/areagraph.json"));
+        EXPECT_DOUBLE_EQ(doc["map"]["resolution"].get<double>(), 0.1);
+        EXPECT_DOUBLE_EQ(doc["params"]["rooms.door_width_m"].get<double>(), 1.6);
+        EXPECT_DOUBLE_EQ(doc["params"]["rooms.corridor_width_m"].get<double>(), 2.4);
+    }
+}
+
+TEST_F(SweepCli, AFlagFixingASweptKeyIsRefusedSayingWhy) {
+    TempDir t;
+    const auto door =
+        runCli({"sweep", office, "--param", "rooms.door_width_m=1,1.5", "--door-width", "1.2", "-o", t / "sw"});
+    EXPECT_EQ(door.code, 2) << describe(door);
+    EXPECT_NE(door.err.find("--door-width"), std::string::npos) << door.err;
+    EXPECT_NE(door.err.find("rooms.door_width_m"), std::string::npos) << door.err;
+    const auto set = runCli({"sweep", office, "--param", "voronoi.clearance_m=0.1,0.2", "--set",
+                             "voronoi.clearance_m=0.3", "-o", t / "sw"});
+    EXPECT_EQ(set.code, 2) << describe(set);
+    EXPECT_NE(set.err.find("voronoi.clearance_m"), std::string::npos) << set.err;
+    const auto cfg =
+        runCli({"sweep", office, "--param", "voronoi.clearance_m=0.1", "--config", t / "none.yaml", "-o", t / "sw"});
+    EXPECT_EQ(cfg.code, 2) << describe(cfg);
+    EXPECT_NE(cfg.err.find("none.yaml"), std::string::npos) << cfg.err;
+    EXPECT_FALSE(fs::exists(t / "sw/results.json")); // nothing started
+}
+
+TEST_F(SweepCli, GroundTruthPatternAndTheFileLookedFor) {
+    TempDir t;
+    fs::create_directories(t / "gt");
+    fs::copy_file(maps + "/office_gt.png", t / "gt/office_gt_segmentation.png");
+    // The default pattern finds nothing there: refused before any job, naming the file it looked for.
+    const auto missing =
+        runCli({"sweep", office, "--param", "voronoi.clearance_m=0.15", "--gt", t / "gt", "-o", t / "sw"});
+    EXPECT_EQ(missing.code, 3) << describe(missing);
+    EXPECT_NE(missing.err.find(t / "gt/office_gt.png"), std::string::npos) << missing.err;
+    EXPECT_FALSE(fs::exists(t / "sw/results.json"));
+    const auto r = runCli({"sweep", office, "--param", "voronoi.clearance_m=0.15", "--gt", t / "gt", "--gt-pattern",
+                           "{name}_gt_segmentation.png", "-o", t / "sw"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json res = readJson(t / "sw/results.json");
+    ASSERT_EQ(res["jobs"].size(), 1u);
+    EXPECT_TRUE(res["jobs"][0]["scores"].contains("recall_per_room")) << res.dump(1);
+    const auto noName = runCli({"sweep", office, "--param", "voronoi.clearance_m=0.15", "--gt", t / "gt",
+                                "--gt-pattern", "gt.png", "-o", t / "sw2"});
+    EXPECT_EQ(noName.code, 2) << describe(noName);
+    EXPECT_NE(noName.err.find("{name}"), std::string::npos) << noName.err;
+    const auto noDir = runCli({"sweep", office, "--param", "voronoi.clearance_m=0.15", "--gt-pattern",
+                               "{name}_gt_segmentation.png", "-o", t / "sw3"});
+    EXPECT_EQ(noDir.code, 2) << describe(noDir);
+    EXPECT_NE(noDir.err.find("--gt"), std::string::npos) << noDir.err;
 }
 
 TEST_F(SweepCli, RunWritesAReportThatRebuildsFromFiles) {

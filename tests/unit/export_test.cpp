@@ -8,6 +8,7 @@
 #include "ag/export/osmag.hpp"
 #include "ag/export/rosmap.hpp"
 #include "ag/fs_util.hpp"
+#include "ag/map_io.hpp"
 #include "ag/result_json.hpp"
 
 #include <algorithm>
@@ -758,6 +759,38 @@ TEST(ExportRosMap, PgmMatchesLabelsAndYamlMatchesMap) {
     EXPECT_NE(yaml.find("origin: [-1, -0.5, 0]\n"), std::string::npos);
     EXPECT_NE(yaml.find("mode: raw\n"), std::string::npos);
     EXPECT_NE(yaml.find("negate: 0\n"), std::string::npos);
+}
+
+TEST(ExportRosMap, LabelMapLoadsBackWithTheSourceOriginYawAndResolution) {
+    // labels.yaml + labels.pgm read by the same loader as any map_server map: same size, resolution and origin
+    // pose (yaw included), so the labels lie on the source map in the world frame; the pixels are the labels.
+    PipelineResult r = buildResult();
+    r.areaGraph.meta.originM = {12.25, -3.5};
+    r.areaGraph.meta.originYawRad = 0.785;
+    r.areaGraph.meta.resolutionM = 0.025;
+    const std::string dir =
+        std::filesystem::temp_directory_path().string() + "/ag_export_rosmap_" + std::to_string(::getpid());
+    std::filesystem::remove_all(dir);
+    ensureDir(dir);
+    writeFileAtomic(dir + "/labels.pgm", labelsPgm(r.areaGraph));
+    writeFileAtomic(dir + "/labels.yaml", labelsYaml(r.areaGraph.meta, "labels.pgm"));
+    const OccupancyGrid back = loadMap(dir + "/labels.yaml", MapParams{});
+    std::filesystem::remove_all(dir);
+    EXPECT_EQ(back.meta.width, 60);
+    EXPECT_EQ(back.meta.height, 20);
+    EXPECT_DOUBLE_EQ(back.meta.resolutionM, 0.025);
+    EXPECT_DOUBLE_EQ(back.meta.originM.x, 12.25);
+    EXPECT_DOUBLE_EQ(back.meta.originM.y, -3.5);
+    EXPECT_DOUBLE_EQ(back.meta.originYawRad, 0.785);
+    const Point2 a = back.meta.toWorld({30, 10});
+    const Point2 b = r.areaGraph.meta.toWorld({30, 10});
+    EXPECT_DOUBLE_EQ(a.x, b.x);
+    EXPECT_DOUBLE_EQ(a.y, b.y);
+    const std::vector<uint16_t> png = labelsImage(r.areaGraph);
+    ASSERT_EQ(back.grey.size(), png.size());
+    for (size_t i = 0; i < png.size(); ++i) {
+        ASSERT_EQ(back.grey[i], png[i]) << "cell " << i; // ids < 254: the label value itself
+    }
 }
 
 TEST(ExportRosMap, WrongLabelSizeIsInternalError) {

@@ -71,6 +71,57 @@ TEST_F(MapIo, LoadsRosYamlWithRelativeImage) {
     EXPECT_EQ(g.grey, (std::vector<uint8_t>{0, 254, 205, 254, 254, 0}));
 }
 
+TEST_F(MapIo, OriginYawRotatesWorldCoordinatesAboutTheLowerLeftCorner) {
+    // map_server: origin [1.5, -2.0, 0.785] is the pose of the image's lower-left corner; the 3 x 2 image (0.1 m
+    // cells) is turned by 0.785 rad (about 45 degrees) counter-clockwise about that corner. Expected values rotated
+    // by hand: corner + (u cos - v sin, u sin + v cos) with u = x * 0.1, v = (2 - y) * 0.1, cos 0.785 = 0.70738827,
+    // sin 0.785 = 0.70682518.
+    const std::string y =
+        yaml("image: m.pgm\nresolution: 0.1\norigin: [1.5, -2.0, 0.785]\nnegate: 0\noccupied_thresh: 0.65\n"
+             "free_thresh: 0.196\n");
+    const OccupancyGrid g = loadMap(y, p_);
+    EXPECT_DOUBLE_EQ(g.meta.originYawRad, 0.785);
+    struct Case {
+        Point2 px;
+        Point2 world;
+    };
+    for (const Case &c : std::vector<Case>{
+             {{0.0, 2.0}, {1.5, -2.0}},                 // lower-left corner: the origin itself
+             {{3.0, 2.0}, {1.712216481, -1.787952446}}, // lower-right corner: 0.3 m along the rotated x axis
+             {{0.0, 0.0}, {1.358634964, -1.858522346}}, // upper-left corner: 0.2 m along the rotated y axis
+             {{3.0, 0.0}, {1.570851445, -1.646474792}}, // upper-right corner
+             {{0.5, 1.5}, {1.500028154, -1.929289327}}, // centre of cell (0, 1)
+         }) {
+        const Point2 w = g.meta.toWorld(c.px);
+        EXPECT_NEAR(w.x, c.world.x, 1e-8) << c.px.x << "," << c.px.y;
+        EXPECT_NEAR(w.y, c.world.y, 1e-8) << c.px.x << "," << c.px.y;
+        const Point2 back = g.meta.toPixel(c.world);
+        EXPECT_NEAR(back.x, c.px.x, 1e-6) << c.px.x << "," << c.px.y;
+        EXPECT_NEAR(back.y, c.px.y, 1e-6) << c.px.x << "," << c.px.y;
+    }
+    // A quarter turn: the image's x axis points north, its y axis west.
+    MapMeta q = g.meta;
+    q.originYawRad = 1.5707963267948966;
+    EXPECT_NEAR(q.toWorld({3.0, 2.0}).x, 1.5, 1e-12);
+    EXPECT_NEAR(q.toWorld({3.0, 2.0}).y, -1.7, 1e-12);
+    EXPECT_NEAR(q.toWorld({0.0, 0.0}).x, 1.3, 1e-12);
+    EXPECT_NEAR(q.toWorld({0.0, 0.0}).y, -2.0, 1e-12);
+    // Yaw 0 is exactly the unrotated formula.
+    MapMeta z = g.meta;
+    z.originYawRad = 0.0;
+    EXPECT_EQ(z.toWorld({0.5, 1.5}), (Point2{1.5 + 0.5 * 0.1, -2.0 + (2 - 1.5) * 0.1}));
+    EXPECT_EQ(z.toPixel({1.55, -1.95}), (Point2{(1.55 - 1.5) / 0.1, 2 - (-1.95 - -2.0) / 0.1}));
+}
+
+TEST_F(MapIo, OriginMustHaveThreeElements) {
+    // nav2's map_server refuses a 2-element origin; so does this loader, naming the key.
+    for (const std::string origin : {"[1.0, 2.0]", "[1.0]", "[]"}) {
+        const std::string y = yaml("image: m.pgm\nresolution: 0.05\norigin: " + origin + "\n");
+        expectError<InputError>([&] { loadMap(y, p_); },
+                                {"map_io: " + y + ": key 'origin' must have 3 elements [x, y, yaw]"});
+    }
+}
+
 TEST_F(MapIo, NegateInvertsTheProbability) {
     const std::string y = yaml("image: m.pgm\nresolution: 0.05\nnegate: 1\n");
     const OccupancyGrid g = loadMap(y, p_);

@@ -44,7 +44,7 @@ struct SweepJob {
     std::string mapPath;                                     ///< MAP argument as given
     std::string mapName;                                     ///< map file stem
     std::vector<std::pair<std::string, std::string>> values; ///< (key, value) in --param order
-    std::string gtPath;                                      ///< ground truth (GT DIR/NAME_gt.png) or ""
+    std::string gtPath;                                      ///< ground truth (gtFileFor) or ""
     std::string mapHash; ///< FNV-1a 64 of the map file (and the image a YAML names), hex; "" if unreadable
     bool operator==(const SweepJob &) const = default;
 };
@@ -52,11 +52,23 @@ struct SweepJob {
 /// The folder name of a job: `<map>__<key>=<value>__...`, characters outside [A-Za-z0-9._=+-] become '_'.
 std::string jobId(const std::string &mapName, const std::vector<std::pair<std::string, std::string>> &values);
 
+/// The default --gt-pattern: the ground truth of map NAME is GT DIR/NAME_gt.png.
+inline constexpr const char *kDefaultGtPattern = "{name}_gt.png";
+
+/// Checks a --gt-pattern: a relative file name (may contain folders) with at least one `{name}`.
+/// @throws UsageError naming the pattern.
+void checkGtPattern(const std::string &pattern);
+
+/// The ground-truth file of map `mapPath` in `gtDir`: `pattern` with every `{name}` replaced by the map's file stem.
+std::string gtFileFor(const std::string &gtDir, const std::string &pattern, const std::string &mapPath);
+
 /// All jobs, deterministic order: maps in argument order, then the cartesian product with the last --param
 /// varying fastest. Maps with the same stem get a `-2`, `-3`... suffix (argument order).
-/// @param[in] gtDir  folder with NAME_gt.png files, or "" for no ground truth
+/// @param[in] gtDir      folder with the ground-truth files, or "" for no ground truth
+/// @param[in] gtPattern  file name of map NAME's ground truth in gtDir (gtFileFor); a job whose file does not exist
+///                       gets no ground truth (runSweep refuses that before running anything)
 std::vector<SweepJob> planJobs(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
-                               const std::string &gtDir);
+                               const std::string &gtDir, const std::string &gtPattern = kDefaultGtPattern);
 
 /// FNV-1a 64-bit hash (hex) of a map: the file's bytes, plus the image's bytes when it is a YAML naming one.
 /// Recorded per job so a gallery cell says exactly which map it ran on. "" if the file cannot be read.
@@ -78,6 +90,7 @@ struct SweepOptions {
     Shard shard;
     bool progressBar = false; ///< redraw one progress line (a terminal) instead of one log line per job
     std::function<void(const std::string &)> out; ///< where progress goes (stderr in the CLI); may be empty
+    std::string gtPattern = kDefaultGtPattern;    ///< --gt-pattern: ground-truth file name in the --gt folder
 };
 
 /// Counts of a finished sweep.
@@ -95,7 +108,8 @@ struct SweepSummary {
 /// with stdout/stderr captured into the job folder. After every finished job results.json, results.csv and
 /// index.html in `opt.outDir` are rewritten atomically; each job folder gets a job.json marker.
 /// A failing job (non-zero exit, signal, missing areagraph.json) is recorded and never stops the others.
-/// @throws OutputError if the output folder cannot be written; InputError if a MAP does not exist.
+/// @throws OutputError if the output folder cannot be written; InputError if a MAP does not exist or, with a
+///         `gtDir`, a map has no ground-truth file there (the message names the file looked for).
 SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
                       const std::string &gtDir, const SweepOptions &opt);
 

@@ -1,0 +1,3 @@
+image: ../good/two_rooms.pgm
+resolution: 0.1
+origin: [0.0, 0.0]

@@ -1,0 +1,6 @@
+image: two_rooms.pgm
+resolution: 0.1
+origin: [2.0, -1.0, 0.785]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196

@@ -21,7 +21,7 @@ struct AlphaRoom {
 struct RoomSet {
     double radiusPx = 0.0;                ///< R [px]
     double alphaPx2 = 0.0;                ///< alpha = R^2 [px^2]
-    std::string alphaSource;              ///< "per-neck" (auto), "widths", "explicit"
+    std::string alphaSource;              ///< "auto" (per-neck), "widths", "explicit"
     double doorMinPx = 0.0;               ///< rooms.door_min_width_m [px]: narrower gaps are walls, never passages
     double minRoomAreaPx = 0.0;           ///< rooms.min_room_area_m2 [px^2]
     bool perNeck = false;                 ///< rooms split at door necks, each with its own alpha (auto mode)

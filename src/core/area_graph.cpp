@@ -318,6 +318,103 @@ void mergeOpenAreas(const DelaunayMesh &m, const std::vector<int32_t> &label, co
 
 namespace {
 
+/// Every area is one 4-connected piece of free cells (the planners cross an area inside it): a stray piece of
+/// an area (cut off by a wall from the rest of it, where the flood reached it through another area's faces)
+/// joins the area it shares most border with. Faces follow the cell under their centroid.
+void keepAreasConnected(const DelaunayMesh &m, int w, int h, int32_t nAreas, std::vector<int32_t> &cells,
+                        std::vector<int32_t> &faceLabel) {
+    const size_t n = cells.size();
+    std::vector<int32_t> comp(n, -1);
+    std::vector<int32_t> compLabel;
+    std::vector<long> compSize;
+    std::vector<int32_t> queue;
+    for (size_t s0 = 0; s0 < n; ++s0) {
+        if (cells[s0] < 0 || comp[s0] >= 0) {
+            continue;
+        }
+        const auto c = static_cast<int32_t>(compLabel.size());
+        compLabel.push_back(cells[s0]);
+        queue.assign(1, static_cast<int32_t>(s0));
+        comp[s0] = c;
+        for (size_t head = 0; head < queue.size(); ++head) {
+            const int32_t i = queue[head];
+            const int x = i % w;
+            const int y = i / w;
+            const int nx[4] = {x + 1, x - 1, x, x};
+            const int ny[4] = {y, y, y + 1, y - 1};
+            for (int k = 0; k < 4; ++k) {
+                if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w || ny[k] >= h) {
+                    continue;
+                }
+                const int32_t j = ny[k] * w + nx[k];
+                if (comp[j] < 0 && cells[j] == cells[s0]) {
+                    comp[j] = c;
+                    queue.push_back(j);
+                }
+            }
+        }
+        compSize.push_back(static_cast<long>(queue.size()));
+    }
+    std::vector<int32_t> mainComp(static_cast<size_t>(nAreas), -1);
+    for (int32_t c = 0; c < static_cast<int32_t>(compLabel.size()); ++c) {
+        int32_t &best = mainComp[compLabel[c]];
+        if (best < 0 || compSize[c] > compSize[best]) {
+            best = c;
+        }
+    }
+    std::map<std::pair<int32_t, int32_t>, long> contact; // (stray piece, other area) -> 4-adjacent cell pairs
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const int32_t i = y * w + x;
+            if (cells[i] < 0 || mainComp[cells[i]] == comp[i]) {
+                continue;
+            }
+            const int nx[4] = {x + 1, x - 1, x, x};
+            const int ny[4] = {y, y, y + 1, y - 1};
+            for (int k = 0; k < 4; ++k) {
+                if (nx[k] >= 0 && ny[k] >= 0 && nx[k] < w && ny[k] < h) {
+                    const int32_t o = cells[ny[k] * w + nx[k]];
+                    if (o >= 0 && o != cells[i]) {
+                        ++contact[{comp[i], o}];
+                    }
+                }
+            }
+        }
+    }
+    std::vector<int32_t> into(compLabel.size(), -1);
+    std::vector<long> intoN(compLabel.size(), 0);
+    for (const auto &[key, k] : contact) {
+        if (k > intoN[key.first]) {
+            intoN[key.first] = k;
+            into[key.first] = key.second;
+        }
+    }
+    bool changed = false;
+    for (size_t i = 0; i < n; ++i) {
+        if (cells[i] >= 0 && into[comp[i]] >= 0) {
+            cells[i] = into[comp[i]];
+            changed = true;
+        }
+    }
+    if (!changed) {
+        return;
+    }
+    for (size_t fi = 0; fi < m.faces.size(); ++fi) {
+        if (faceLabel[fi] < 0) {
+            continue;
+        }
+        const auto &f = m.faces[fi];
+        const Point2 a = m.sites[f.v[0]];
+        const Point2 b = m.sites[f.v[1]];
+        const Point2 c = m.sites[f.v[2]];
+        const int x = static_cast<int>(std::floor((a.x + b.x + c.x) / 3));
+        const int y = static_cast<int>(std::floor((a.y + b.y + c.y) / 3));
+        if (x >= 0 && y >= 0 && x < w && y < h && cells[static_cast<size_t>(y) * w + x] >= 0) {
+            faceLabel[fi] = cells[static_cast<size_t>(y) * w + x];
+        }
+    }
+}
+
 /// Kinds from each area's shape (after the merge, so they describe the final areas):
 ///  - unknown: most of its cells are the map's unknown grey made free by the map's thresholds;
 ///  - sliver: no empty circle in it is as wide as the narrowest door (laser-ray slivers, gaps along walls);
@@ -628,6 +725,7 @@ AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const
             l = finalId[merge.find(l)];
         }
     }
+    keepAreasConnected(m, w, h, static_cast<int32_t>(ag.areas.size()), cellLabel, label);
     ag.labels = std::move(cellLabel);
     for (int32_t l : ag.labels) {
         if (l >= 0) {

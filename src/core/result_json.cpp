@@ -171,7 +171,8 @@ json paramsJson(const PipelineResult &r) {
     const MapMeta &meta = r.grid.meta;
     out["alpha"] = {{"radius_px", px(r.rooms.radiusPx)}, {"radius_m", m(meta.toMetres(r.rooms.radiusPx))},
                     {"alpha_px2", px(r.rooms.alphaPx2)}, {"source", r.rooms.alphaSource},
-                    {"reason", r.rooms.alphaReason},     {"neck_clearances_px", necks}};
+                    {"reason", r.rooms.alphaReason},     {"per_neck", r.rooms.perNeck},
+                    {"neck_clearances_px", necks}};
     return out;
 }
 

@@ -255,7 +255,7 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
         NeckSplit ns = splitAtNecks(m, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx,
                                     p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps);
         rs.perNeck = true;
-        rs.alphaSource = "per-neck";
+        rs.alphaSource = "auto";
         rs.neckClearancesPx = ns.necks;
         const auto &n = rs.neckClearancesPx;
         // R reported for the figures and the log: just wider than the widest door neck (every door closes).

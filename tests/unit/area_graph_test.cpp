@@ -96,7 +96,7 @@ TEST(AreaGraph, CorridorJunctionsAtWideDoorsStayPartOfTheCorridor) {
     const PipelineResult r2 = run(g, off);
     EXPECT_EQ(corridorPieces(r2, 0.1, 16.0), 1u);
     EXPECT_EQ(r2.rooms.rooms.size(), 9u);
-    EXPECT_EQ(r2.rooms.alphaSource, "per-neck");
+    EXPECT_TRUE(r2.rooms.perNeck);
 }
 
 TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {

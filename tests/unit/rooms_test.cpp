@@ -15,7 +15,8 @@ RoomSet rooms(const OccupancyGrid &g, RoomParams rp = {}) {
 
 TEST(Rooms, AutoAlphaClosesTheDoorBetweenTwoRooms) {
     const RoomSet rs = rooms(test::twoRooms(0.9));
-    EXPECT_EQ(rs.alphaSource, "per-neck");
+    EXPECT_EQ(rs.alphaSource, "auto");
+    EXPECT_TRUE(rs.perNeck);
     EXPECT_EQ(rs.rooms.size(), 2u);
     // R must exceed the door half width (9 px) and stay far below the room half width (40 px).
     EXPECT_GT(rs.radiusPx, 9.0);

@@ -75,6 +75,15 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, std::vector<MeshEdge> edges, doubl
         area[fi] = mesh::faceArea(m, fi);
         maxR[fi] = m.faces[fi].radiusPx;
     }
+    // Joins two regions (roots); the smaller id stays the root, as in UnionFind::unite.
+    auto join = [&](int32_t a, int32_t b) {
+        if (a > b) {
+            std::swap(a, b);
+        }
+        uf.parent[b] = a;
+        area[a] += area[b];
+        maxR[a] = std::max(maxR[a], maxR[b]);
+    };
     NeckSplit out;
     std::vector<MeshEdge> doors;
     for (const MeshEdge &e : edges) {
@@ -91,12 +100,7 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, std::vector<MeshEdge> edges, doubl
             doors.push_back({e.f, e.g, c});
             continue;
         }
-        if (a > b) {
-            std::swap(a, b);
-        }
-        uf.parent[b] = a;
-        area[a] += area[b];
-        maxR[a] = std::max(maxR[a], maxR[b]);
+        join(a, b);
     }
     // A partition with porousGaps or more door-wide gaps onto the same region is porous (racking, a
     // colonnade, screens): a room has one or two doors onto one neighbour. Such regions are one space.
@@ -111,12 +115,10 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, std::vector<MeshEdge> edges, doubl
             }
         }
         for (const auto &[pr, k] : count) {
-            if (k >= porousGaps && uf.find(pr.first) != uf.find(pr.second)) {
-                const int32_t a = uf.find(pr.first);
-                const int32_t b = uf.find(pr.second);
-                uf.parent[std::max(a, b)] = std::min(a, b);
-                area[std::min(a, b)] += area[std::max(a, b)];
-                maxR[std::min(a, b)] = std::max(maxR[a], maxR[b]);
+            const int32_t a = uf.find(pr.first);
+            const int32_t b = uf.find(pr.second);
+            if (k >= porousGaps && a != b) {
+                join(a, b);
                 changed = true;
             }
         }
@@ -276,9 +278,7 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
             rs.rooms.push_back(room);
         }
         faceRoom = std::move(ns.faceRegion);
-        rs.alphaPx2 = rs.radiusPx * rs.radiusPx;
     } else {
-        rs.alphaPx2 = rs.radiusPx * rs.radiusPx;
         // Exterior of the alpha complex: faces wider than R joined through edges wider than R.
         const double R = rs.radiusPx;
         UnionFind uf(m.faces.size());
@@ -315,6 +315,7 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
             rs.rooms[id].maxClearancePx = std::max(rs.rooms[id].maxClearancePx, m.faces[fi].radiusPx);
         }
     }
+    rs.alphaPx2 = rs.radiusPx * rs.radiusPx;
     auto rings = mesh::traceLabelRings(m, faceRoom, static_cast<int32_t>(rs.rooms.size()));
     for (size_t r = 0; r < rs.rooms.size(); ++r) {
         rs.rooms[r].outlines = std::move(rings[r]);

@@ -74,6 +74,15 @@ ag_add_test(report_e2e_tests e2e
   e2e/sweep_test.cpp
   LIBS ag_report)
 add_dependencies(report_e2e_tests areagraph)
+
+# --- sweeps on Slurm (issue 17): the generated batch scripts; a real single-node cluster (skips without one) ---
+ag_add_test(slurm_unit_tests unit
+  unit/slurm_script_test.cpp
+  LIBS ag_report)
+ag_add_test(slurm_e2e_tests e2e
+  e2e/slurm_test.cpp
+  LIBS ag_report)
+add_dependencies(slurm_e2e_tests areagraph)
 add_subdirectory(browser)
 add_subdirectory(gen)
 

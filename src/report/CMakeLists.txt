@@ -3,6 +3,7 @@ add_library(ag_report STATIC
   html_util.cpp
   report_html.cpp
   sweep.cpp
+  slurm.cpp
   gallery.cpp
   thumbnail.cpp)
 target_include_directories(ag_report PUBLIC ${AG_SOURCE_DIR}/include)

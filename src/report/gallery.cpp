@@ -3,6 +3,7 @@
 
 #include "ag/errors.hpp"
 #include "ag/fs_util.hpp"
+#include "ag/report/slurm.hpp"
 #include "html_util.hpp"
 
 #include <algorithm>
@@ -786,7 +787,31 @@ json mergeSweeps(const std::vector<std::string> &dirs, const std::string &outDir
         for (const json &s : field(doc, "shards")) {
             merged["shards"].push_back(s);
         }
-        for (json row : doc["jobs"]) {
+        // A `sweep --slurm` folder: its plan lists every job, so those of a task that never ran are not lost.
+        json rowsIn = doc["jobs"];
+        const std::string planPath = dirs[d] + "/slurm/plan.json";
+        std::error_code pec;
+        if (fs::is_regular_file(planPath, pec)) {
+            json plan;
+            try {
+                plan = json::parse(readFile(planPath));
+            } catch (const json::exception &e) {
+                throw InputError("gallery: " + planPath + ": not valid JSON (" + e.what() + ")");
+            }
+            std::vector<std::string> pkeys;
+            for (const json &p : field(plan, "params")) {
+                pkeys.push_back(text(field(p, "key")));
+            }
+            if (pkeys == dkeys && field(plan, "jobs").is_array()) {
+                for (const json &row : plan["jobs"]) {
+                    rowsIn.push_back(row);
+                }
+                if (field(plan, "slurm").is_object() && dirs.size() == 1) {
+                    merged["slurm"] = plan["slurm"];
+                }
+            }
+        }
+        for (json row : rowsIn) {
             const std::string jobDir = dirs[d] + "/" + text(field(row, "dir"));
             if (rank(row) < 2) {
                 // The marker is written before results.json; it may be newer (a shard still running).
@@ -851,6 +876,37 @@ json mergeSweeps(const std::vector<std::string> &dirs, const std::string &outDir
     });
     merged["jobs"] = json(rows);
     return merged;
+}
+
+int markUnfinishedFailed(json &results) {
+    const json &slurm = field(results, "slurm");
+    const int tasks = field(slurm, "tasks").is_number_integer() ? slurm["tasks"].get<int>() : 0;
+    const std::string array = text(field(slurm, "array_job"));
+    int marked = 0;
+    if (!field(results, "jobs").is_array()) {
+        return 0;
+    }
+    for (json &row : results["jobs"]) {
+        const std::string status = text(field(row, "status"));
+        if (status != "pending" && status != "running") {
+            continue;
+        }
+        std::string why = "not finished when the sweep ended";
+        if (tasks > 0 && field(row, "index").is_number_integer()) {
+            const int task = slurmTaskOf(row["index"].get<int>(), tasks);
+            why = "not finished: Slurm array task " + std::to_string(task) + " (shard " + std::to_string(task + 1) +
+                  "/" + std::to_string(tasks) +
+                  ") ended before this job did (cancelled, out of time or memory, or "
+                  "its node failed)";
+            if (!array.empty()) {
+                why += "; its log: slurm/sweep_" + array + "_" + std::to_string(task) + ".out";
+            }
+        }
+        row["status"] = "failed";
+        row["error"] = why + "; submit the same sweep again to run it";
+        ++marked;
+    }
+    return marked;
 }
 
 } // namespace ag::report

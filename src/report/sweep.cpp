@@ -5,10 +5,13 @@
 #include "ag/fs_util.hpp"
 #include "ag/params.hpp"
 #include "ag/report/gallery.hpp"
+#include "ag/report/report.hpp"
+#include "ag/report/slurm.hpp"
 #include "thumbnail.hpp"
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -139,16 +142,7 @@ struct Outcome {
 
 /// Runs one job as a child process; never throws for a job's own failure.
 Outcome runProcess(const SweepJob &job, const std::string &jobDir, const SweepOptions &opt) {
-    std::vector<std::string> args = {opt.exe, "run", job.mapPath, "-o", jobDir};
-    for (const auto &[k, v] : job.values) {
-        args.push_back("--set");
-        args.push_back(k + "=" + v);
-    }
-    if (!job.gtPath.empty()) {
-        args.push_back("--gt");
-        args.push_back(job.gtPath);
-    }
-    args.insert(args.end(), opt.extraArgs.begin(), opt.extraArgs.end());
+    std::vector<std::string> args = jobCommand(job, jobDir, opt, false);
     std::vector<char *> argv;
     for (std::string &a : args) {
         argv.push_back(a.data());
@@ -170,9 +164,7 @@ Outcome runProcess(const SweepJob &job, const std::string &jobDir, const SweepOp
     // in every job, and N jobs would fight over the same cores (and spin waiting for each other).
     std::vector<std::string> envStore;
     const int threads =
-        opt.threadsPerJob > 0
-            ? opt.threadsPerJob
-            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / std::max(1, opt.jobs));
+        opt.threadsPerJob > 0 ? opt.threadsPerJob : std::max(1, availableCores() / std::max(1, opt.jobs));
     for (const char *var : {"OPENCV_FOR_THREADS_NUM", "OMP_NUM_THREADS"}) {
         if (std::getenv(var) == nullptr) {
             envStore.push_back(std::string(var) + "=" + std::to_string(threads));
@@ -236,6 +228,30 @@ json readJsonFile(const std::string &path) {
     }
 }
 
+const std::vector<std::string> kKeepItems = {"thumb",    "areagraph.json", "labels.png", "log",
+                                             "report",   "figure",         "svg",        "pdf",
+                                             "overview", "layers",         "exports",    "all"};
+
+bool keeps(const std::vector<std::string> &keep, const std::string &item) {
+    return std::find(keep.begin(), keep.end(), "all") != keep.end() ||
+           std::find(keep.begin(), keep.end(), item) != keep.end();
+}
+
+/// Deletes what a finished job does not keep; areagraph.json stays until the caller has read it.
+void pruneJob(const std::string &jobDir, const std::vector<std::string> &keep) {
+    std::error_code ec;
+    std::vector<fs::path> drop;
+    for (const auto &e : fs::directory_iterator(jobDir, ec)) {
+        const std::string item = keepItemOf(e.path().filename().string());
+        if (!item.empty() && item != "areagraph.json" && !keeps(keep, item)) {
+            drop.push_back(e.path());
+        }
+    }
+    for (const fs::path &p : drop) {
+        fs::remove_all(p, ec);
+    }
+}
+
 std::string progressLine(int done, int total, int failed, double elapsed, int ranNow) {
     const int width = 28;
     const double frac = total > 0 ? static_cast<double>(done) / total : 1.0;
@@ -252,6 +268,120 @@ std::string progressLine(int done, int total, int failed, double elapsed, int ra
 }
 
 } // namespace
+
+std::vector<std::string> parseKeepList(const std::string &list) {
+    std::vector<std::string> items;
+    for (const std::string &item : split(list, ',')) {
+        if (std::find(kKeepItems.begin(), kKeepItems.end(), item) == kKeepItems.end()) {
+            std::string known;
+            for (const std::string &k : kKeepItems) {
+                known += (known.empty() ? "" : ", ") + k;
+            }
+            throw UsageError("--keep '" + list + "': unknown item '" + item + "' (known: " + known + ")");
+        }
+        if (std::find(items.begin(), items.end(), item) == items.end()) {
+            items.push_back(item);
+        }
+    }
+    return items;
+}
+
+std::string keepItemOf(const std::string &name) {
+    static const std::map<std::string, std::string> kItems = {{"job.json", ""},
+                                                              {"thumb.png", "thumb"},
+                                                              {"areagraph.json", "areagraph.json"},
+                                                              {"labels.png", "labels.png"},
+                                                              {"stdout.log", "log"},
+                                                              {"stderr.log", "log"},
+                                                              {"report.html", "report"},
+                                                              {"figure.png", "figure"},
+                                                              {"figure.svg", "svg"},
+                                                              {"figure.pdf", "pdf"},
+                                                              {"overview.png", "overview"},
+                                                              {"layers", "layers"}};
+    const auto it = kItems.find(name);
+    if (it != kItems.end()) {
+        return it->second;
+    }
+    // The export formats of `run` (GeoJSON, osmAG, GraphML, dot, the ROS label map); a file of any other kind is
+    // not the run's to drop and stays.
+    const std::string ext = fs::path(name).extension().string();
+    for (const char *e : {".geojson", ".osm", ".graphml", ".dot", ".pgm", ".yaml", ".json"}) {
+        if (ext == e) {
+            return "exports";
+        }
+    }
+    return "";
+}
+
+int availableCores() {
+    auto count = [](const char *var) {
+        const char *v = std::getenv(var);
+        char *end = nullptr;
+        const long n = v != nullptr ? std::strtol(v, &end, 10) : 0;
+        return v != nullptr && end != v && *end == '\0' && n >= 1 && n <= 100000 ? static_cast<int>(n) : 0;
+    };
+    // In a Slurm job the node's cores are not ours: the job was given SLURM_CPUS_PER_TASK (--cpus-per-task), or
+    // else the CPUs it holds on this node (one per task by default).
+    if (const int n = count("SLURM_CPUS_PER_TASK")) {
+        return n;
+    }
+    if (std::getenv("SLURM_JOB_ID") != nullptr) {
+        const int n = count("SLURM_CPUS_ON_NODE");
+        return n > 0 ? n : 1;
+    }
+    return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+std::vector<std::string> jobCommand(const SweepJob &job, const std::string &jobDir, const SweepOptions &opt,
+                                    bool full) {
+    std::vector<std::string> args = {opt.exe, "run", job.mapPath, "-o", jobDir};
+    for (const auto &[k, v] : job.values) {
+        args.push_back("--set");
+        args.push_back(k + "=" + v);
+    }
+    if (!job.gtPath.empty()) {
+        args.push_back("--gt");
+        args.push_back(job.gtPath);
+    }
+    args.insert(args.end(), opt.extraArgs.begin(), opt.extraArgs.end());
+    if (!full) {
+        // Outputs --keep drops are not written at all where run can skip them; the PNG figure stays (thumbnail).
+        if (!keeps(opt.keep, "exports")) {
+            args.insert(args.end(), {"--export", "none"});
+        }
+        std::string formats = "png";
+        for (const char *f : {"svg", "pdf"}) {
+            formats += keeps(opt.keep, f) ? std::string(",") + f : "";
+        }
+        if (formats != "png,svg,pdf") {
+            args.insert(args.end(), {"--format", formats});
+        }
+    }
+    return args;
+}
+
+json sweepDocument(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
+                   const std::vector<SweepJob> &jobs, const std::vector<std::string> &shards) {
+    json doc = {{"format", "areagraph-sweep"}, {"version", 1}};
+    json jp = json::array();
+    for (const SweepParam &p : params) {
+        jp.push_back({{"key", p.key}, {"values", p.values}});
+    }
+    doc["params"] = jp;
+    json jm = json::array();
+    for (const SweepJob &j : planJobs(maps, {}, "")) {
+        jm.push_back(j.mapName);
+    }
+    doc["maps"] = jm;
+    doc["shards"] = shards;
+    json rows = json::array();
+    for (const SweepJob &j : jobs) {
+        rows.push_back(pendingRow(j));
+    }
+    doc["jobs"] = rows;
+    return doc;
+}
 
 std::string lastLine(const std::string &textIn) {
     size_t end = textIn.size();
@@ -564,8 +694,7 @@ json jobRow(const SweepJob &job, const std::string &jobDir, int exitCode, const 
     return row;
 }
 
-SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
-                      const std::string &gtDir, const SweepOptions &opt) {
+void checkSweepInputs(const std::vector<std::string> &maps, const std::string &gtDir, const std::string &gtPattern) {
     for (const std::string &m : maps) {
         std::error_code ec;
         if (!fs::is_regular_file(m, ec)) {
@@ -577,16 +706,21 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
         if (!fs::is_directory(gtDir, ec)) {
             throw InputError("sweep: --gt " + gtDir + ": not a directory");
         }
-        checkGtPattern(opt.gtPattern);
+        checkGtPattern(gtPattern);
         // Asked for scores: a map without its ground truth is refused before any job runs, naming the file.
         for (const std::string &m : maps) {
-            const std::string g = gtFileFor(gtDir, opt.gtPattern, m);
+            const std::string g = gtFileFor(gtDir, gtPattern, m);
             if (!fs::is_regular_file(g, ec)) {
                 throw InputError("sweep: --gt " + gtDir + ": no ground truth for " + m + " (looked for " + g +
-                                 ", --gt-pattern '" + opt.gtPattern + "')");
+                                 ", --gt-pattern '" + gtPattern + "')");
             }
         }
     }
+}
+
+SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
+                      const std::string &gtDir, const SweepOptions &opt) {
+    checkSweepInputs(maps, gtDir, opt.gtPattern);
     const std::vector<SweepJob> jobs = shardJobs(planJobs(maps, params, gtDir, opt.gtPattern), opt.shard);
     ensureDir(opt.outDir);
     auto say = [&](const std::string &s) {
@@ -595,19 +729,8 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
         }
     };
 
-    json doc = {{"format", "areagraph-sweep"}, {"version", 1}};
-    json jp = json::array();
-    for (const SweepParam &p : params) {
-        jp.push_back({{"key", p.key}, {"values", p.values}});
-    }
-    doc["params"] = jp;
-    json jm = json::array();
-    for (const SweepJob &j : planJobs(maps, {}, "")) {
-        jm.push_back(j.mapName);
-    }
-    doc["maps"] = jm;
-    doc["shards"] = json::array({std::to_string(opt.shard.index) + "/" + std::to_string(opt.shard.count)});
-    doc["jobs"] = json::array();
+    json doc =
+        sweepDocument(maps, params, {}, {std::to_string(opt.shard.index) + "/" + std::to_string(opt.shard.count)});
 
     SweepSummary sum;
     sum.total = static_cast<int>(jobs.size());
@@ -680,6 +803,19 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
                         src = (fs::path(jobDir) / "overview.png").string();
                     }
                     detail::makeThumbnail(src, jobDir + "/thumb.png", kThumbW, kThumbH);
+                    pruneJob(jobDir, opt.keep);
+                    const bool figuresGone = std::any_of(
+                        kKeepItems.begin() + 5, kKeepItems.begin() + 10, // figure, svg, pdf, overview, layers
+                        [&](const std::string &item) { return !keeps(opt.keep, item); });
+                    if (keeps(opt.keep, "report") && figuresGone && fs::is_regular_file(jobDir + "/areagraph.json")) {
+                        // The report shows the figures that are left, else the thumbnail.
+                        FigureFiles figs = scanFigures(jobDir);
+                        if (figs.figurePng.empty() && figs.overviewPng.empty() &&
+                            fs::is_regular_file(jobDir + "/thumb.png", ec)) {
+                            figs.figurePng = "thumb.png";
+                        }
+                        writeFileAtomic(jobDir + "/report.html", runReportHtml(loadRunDocument(jobDir), figs));
+                    }
                 }
             } catch (const Error &e) {
                 res.exitCode = static_cast<int>(e.code());
@@ -689,6 +825,22 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
                 res.error = std::string("sweep: internal: ") + e.what();
             }
             json row = jobRow(job, jobDir, res.exitCode, res.error, res.elapsedS);
+            std::string command;
+            SweepJob absJob = job; // absolute paths, so the command works from any folder
+            absJob.mapPath = fs::absolute(job.mapPath).lexically_normal().string();
+            absJob.gtPath = job.gtPath.empty() ? "" : fs::absolute(job.gtPath).lexically_normal().string();
+            for (const std::string &a :
+                 jobCommand(absJob, fs::absolute(jobDir).lexically_normal().string(), opt, true)) {
+                const bool plain = !a.empty() && std::all_of(a.begin(), a.end(), [](char c) {
+                    return std::isalnum(static_cast<unsigned char>(c)) || std::strchr("_./=:,+-", c) != nullptr;
+                });
+                command += (command.empty() ? "" : " ") + (plain ? a : shellQuote(a));
+            }
+            row["command"] = command; // remakes every output of the job, whatever --keep dropped
+            if (res.exitCode == 0 && !keeps(opt.keep, "areagraph.json")) {
+                std::error_code ec;
+                fs::remove(fs::path(jobDir) / "areagraph.json", ec);
+            }
             try {
                 writeFileAtomic(jobDir + "/job.json", row.dump(1, ' ', false, json::error_handler_t::replace) + "\n");
             } catch (const Error &) {

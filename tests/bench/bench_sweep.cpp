@@ -69,8 +69,8 @@ void BM_Sweep3x3(benchmark::State &state) {
     const fs::path out = workDir() / name;
     std::ostringstream cmdText;
     cmdText << AG_CLI << " sweep '" << map
-            << "' --param voronoi.clearance_m=0.1,0.15,0.2 --param areas.min_area_m2=0.3,0.5,1.0 -j " << jobs << " -o '"
-            << out.string() << "' >/dev/null 2>'" << out.string() << ".log'";
+            << "' --param voronoi.clearance_m=0.1,0.15,0.2 --param areas.min_area_m2=0.3,0.5,1.0 --keep all -j " << jobs
+            << " -o '" << out.string() << "' >/dev/null 2>'" << out.string() << ".log'";
     const std::string cmd = cmdText.str();
     double childCpuS = 0.0;
     for (auto _ : state) {

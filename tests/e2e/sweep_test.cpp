@@ -735,4 +735,77 @@ TEST_F(SweepCli, RunWritesAReportThatRebuildsFromFiles) {
     EXPECT_EQ(readAll(t / "run/report.html"), html);
 }
 
+TEST_F(SweepCli, KeepLeavesWhatTheGalleryNeedsAndJobJsonRemakesTheRest) {
+    TempDir t;
+    const auto r =
+        runCli({"sweep", office, "--param", "voronoi.clearance_m=0.1,0.2", "-j", "2", "--gt", maps, "-o", t / "sw"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json res = readJson(t / "sw/results.json");
+    ASSERT_EQ(res["jobs"].size(), 2u);
+    const fs::path job = t.path() / "sw" / res["jobs"][0]["dir"].get<std::string>();
+    std::set<std::string> files;
+    uintmax_t kept = 0;
+    for (const auto &e : fs::recursive_directory_iterator(job)) {
+        files.insert(fs::relative(e.path(), job).string());
+        kept += e.is_regular_file() ? e.file_size() : 0;
+    }
+    EXPECT_EQ(files, (std::set<std::string>{"thumb.png", "areagraph.json", "labels.png", "stdout.log", "stderr.log",
+                                            "report.html", "job.json"}));
+    // The gallery and the rebuilt report link only files that are there.
+    for (const auto &[page, base] :
+         {std::pair<fs::path, fs::path>{t.path() / "sw/index.html", t.path() / "sw"}, {job / "report.html", job}}) {
+        const std::string html = readAll(page);
+        for (const std::string attr : {"src=\"", "href=\""}) {
+            for (size_t p = html.find(attr); p != std::string::npos; p = html.find(attr, p + 1)) {
+                const size_t b = p + attr.size();
+                std::string link = html.substr(b, html.find('"', b) - b);
+                if (link.empty() || link[0] == '#' || link.find("://") != std::string::npos ||
+                    link.rfind("data:", 0) == 0) {
+                    continue;
+                }
+                for (size_t q = link.find("%3D"); q != std::string::npos; q = link.find("%3D")) {
+                    link.replace(q, 3, "=");
+                }
+                EXPECT_TRUE(fs::exists(base / link)) << page << " links " << link;
+            }
+        }
+    }
+    // job.json records the command that remakes every output, from any folder.
+    const json marker = readJson((job / "job.json").string());
+    const std::string command = marker.value("command", "");
+    ASSERT_NE(command.find(" run "), std::string::npos) << marker;
+    EXPECT_EQ(command.find("--export none"), std::string::npos) << command;
+    ASSERT_EQ(std::system(("cd / && " + command + " >/dev/null 2>&1").c_str()), 0) << command;
+    for (const char *f : {"figure.png", "figure.svg", "figure.pdf", "overview.png", "areagraph.geojson", "layers"}) {
+        EXPECT_TRUE(fs::exists(job / f)) << f;
+    }
+    EXPECT_EQ(readJson((job / "areagraph.json").string())["counts"], res["jobs"][0]["counts"]);
+
+    // --keep all keeps everything run writes; a narrower list keeps less.
+    const auto all = runCli({"sweep", office, "--param", "voronoi.clearance_m=0.1", "--keep", "all", "-o", t / "all"});
+    ASSERT_EQ(all.code, 0) << describe(all);
+    const fs::path allJob = t.path() / "all" / readJson(t / "all/results.json")["jobs"][0]["dir"].get<std::string>();
+    uintmax_t full = 0;
+    for (const auto &e : fs::recursive_directory_iterator(allJob)) {
+        full += e.is_regular_file() ? e.file_size() : 0;
+    }
+    EXPECT_TRUE(fs::exists(allJob / "figure.svg"));
+    EXPECT_TRUE(fs::exists(allJob / "layers"));
+    EXPECT_LT(kept * 2, full) << kept << " bytes kept by default, " << full << " with --keep all";
+    std::cout << "one office job: " << kept << " bytes with the default --keep, " << full << " with --keep all\n";
+    const auto few =
+        runCli({"sweep", office, "--param", "voronoi.clearance_m=0.1", "--keep", "thumb,log", "-o", t / "few"});
+    ASSERT_EQ(few.code, 0) << describe(few);
+    const json fr = readJson(t / "few/results.json");
+    EXPECT_EQ(fr["jobs"][0]["status"], "ok") << fr; // its row was read before areagraph.json went
+    EXPECT_TRUE(fr["jobs"][0].contains("counts"));
+    const fs::path fewJob = t.path() / "few" / fr["jobs"][0]["dir"].get<std::string>();
+    EXPECT_FALSE(fs::exists(fewJob / "areagraph.json"));
+    EXPECT_TRUE(fs::exists(fewJob / "thumb.png"));
+    const auto bad =
+        runCli({"sweep", office, "--param", "voronoi.clearance_m=0.1", "--keep", "thumbs", "-o", t / "bad"});
+    EXPECT_EQ(bad.code, 2) << describe(bad);
+    EXPECT_NE(bad.err.find("--keep 'thumbs': unknown item 'thumbs'"), std::string::npos) << bad.err;
+}
+
 } // namespace

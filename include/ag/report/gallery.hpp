@@ -46,8 +46,15 @@ void writeSweepOutputs(const nlohmann::json &results, const std::string &dir);
 
 /// Merges the results.json of several sweep (shard) folders into one document for `outDir`: jobs are
 /// united by id (a finished row wins over a pending one; job.json markers in the folders are read too),
-/// `dir` paths are rewritten relative to `outDir`, jobs are ordered by index.
+/// `dir` paths are rewritten relative to `outDir`, jobs are ordered by index. A folder written by
+/// `sweep --slurm` also contributes every job of its slurm/plan.json (pending until a marker says otherwise) and
+/// its "slurm" block (tasks, job ids) to the merged document.
 /// @throws InputError naming a folder without results.json or with an unreadable one.
 nlohmann::json mergeSweeps(const std::vector<std::string> &dirs, const std::string &outDir);
+
+/// `gallery --ended`: the sweep has ended (the Slurm gallery job runs after every array task), so a job still
+/// pending or running never finished: it is marked failed, the error naming its array task and that task's log
+/// when the document has a "slurm" block. @return how many jobs were marked.
+int markUnfinishedFailed(nlohmann::json &results);
 
 } // namespace ag::report

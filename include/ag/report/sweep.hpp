@@ -77,6 +77,24 @@ std::string mapHash(const std::string &mapPath);
 /// The jobs of one shard: every job whose index % N == K - 1 (round robin, so slices are balanced).
 std::vector<SweepJob> shardJobs(const std::vector<SweepJob> &jobs, const Shard &shard);
 
+/// The default of `sweep --keep`: what the gallery and results.csv/json need.
+inline constexpr const char *kDefaultKeep = "thumb,areagraph.json,labels.png,log,report";
+
+/// Parses `--keep LIST`, comma-separated items: thumb (thumb.png), areagraph.json, labels.png, log (stdout.log,
+/// stderr.log), report (report.html, rebuilt to show only what is kept), figure (figure.png), svg (figure.svg),
+/// pdf (figure.pdf), overview (overview.png), layers (layers/), exports (every export file), or all.
+/// @throws UsageError naming an unknown item (and listing the known ones).
+std::vector<std::string> parseKeepList(const std::string &list);
+
+/// The --keep item a file or folder of a job folder belongs to: a known name's item, "exports" for the export
+/// formats of `run` (.geojson, .osm, .graphml, .dot, .pgm, .yaml, other .json), "" for the sweep's own job.json and
+/// any other file (always kept).
+std::string keepItemOf(const std::string &fileName);
+
+/// The cores a sweep may use: in a Slurm job SLURM_CPUS_PER_TASK, else SLURM_CPUS_ON_NODE (else 1); outside one
+/// the machine's cores.
+int availableCores();
+
 /// Options of runSweep.
 struct SweepOptions {
     std::string exe;                    ///< the `areagraph` binary to run jobs with (the CLI passes /proc/self/exe)
@@ -91,7 +109,19 @@ struct SweepOptions {
     bool progressBar = false; ///< redraw one progress line (a terminal) instead of one log line per job
     std::function<void(const std::string &)> out; ///< where progress goes (stderr in the CLI); may be empty
     std::string gtPattern = kDefaultGtPattern;    ///< --gt-pattern: ground-truth file name in the --gt folder
+    /// --keep: what each finished job keeps (parseKeepList); outputs not kept are not written where `run` can
+    /// skip them (--export none, --format png) and deleted otherwise. job.json records the full command.
+    std::vector<std::string> keep = {"thumb", "areagraph.json", "labels.png", "log", "report"};
 };
+
+/// The `run` command line (argv) of a job: `exe run MAP -o DIR --set K=V... [--gt GT] extraArgs...`; unless
+/// `full`, followed by the flags that skip outputs --keep drops. The full one remakes every output of the job.
+std::vector<std::string> jobCommand(const SweepJob &job, const std::string &jobDir, const SweepOptions &opt, bool full);
+
+/// The results.json document of `jobs` before any ran: format, params, maps (of all `maps`), shards, and a pending
+/// row per job.
+nlohmann::json sweepDocument(const std::vector<std::string> &maps, const std::vector<SweepParam> &params,
+                             const std::vector<SweepJob> &jobs, const std::vector<std::string> &shards);
 
 /// Counts of a finished sweep.
 struct SweepSummary {
@@ -103,6 +133,10 @@ struct SweepSummary {
     int firstFailedExit = 0;  ///< exit code of the first failed job in job order (0 = none)
     std::string firstFailure; ///< "<job id>: <error>" of that job
 };
+
+/// The checks runSweep makes before running anything: every MAP is a file and, with a `gtDir`, has its
+/// ground-truth file there. @throws InputError naming the file (or the file looked for).
+void checkSweepInputs(const std::vector<std::string> &maps, const std::string &gtDir, const std::string &gtPattern);
 
 /// Runs the jobs of the shard, `opt.jobs` at a time, each as `exe run MAP -o DIR/<id> --set K=V... [--gt GT]`
 /// with stdout/stderr captured into the job folder. After every finished job results.json, results.csv and

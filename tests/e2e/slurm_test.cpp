@@ -134,22 +134,22 @@ class Cluster {
         while (dPort == ctldPort) {
             dPort = freePort();
         }
-        writeAll(dir_ / "slurm.conf",
-                 "ClusterName=agtest\nSlurmctldHost=" + shortHost + "\nSlurmctldPort=" + std::to_string(ctldPort) +
-                     "\nSlurmdPort=" + std::to_string(dPort) +
-                     "\nAuthType=auth/munge\nCredType=cred/munge\nAuthInfo=socket=" + m +
-                     "/munge.socket\nSlurmUser=root\nSlurmdUser=root\nStateSaveLocation=" + d +
-                     "/state\nSlurmdSpoolDir=" + d + "/spool\nSlurmctldPidFile=" + d +
-                     "/slurmctld.pid\nSlurmdPidFile=" + d + "/slurmd.pid\nSlurmctldLogFile=" + d +
-                     "/log/slurmctld.log\nSlurmdLogFile=" + d +
-                     "/log/slurmd.log\n"
-                     "ProctrackType=proctrack/linuxproc\nTaskPlugin=task/none\nSelectType=select/cons_tres\n"
-                     "SelectTypeParameters=CR_CPU\nSchedulerType=sched/builtin\nJobAcctGatherType=jobacct_gather/none\n"
-                     "AccountingStorageType=accounting_storage/none\nMpiDefault=none\nReturnToService=2\n"
-                     "MinJobAge=600\nKillWait=2\nNodeName=" +
-                     shortHost +
-                     " CPUs=2 State=UNKNOWN\nPartitionName=debug Nodes=ALL Default=YES "
-                     "MaxTime=INFINITE State=UP\n");
+        writeAll(
+            dir_ / "slurm.conf",
+            "ClusterName=agtest\nSlurmctldHost=" + shortHost +
+                "(127.0.0.1)\nSlurmctldPort=" + std::to_string(ctldPort) + "\nSlurmdPort=" + std::to_string(dPort) +
+                "\nAuthType=auth/munge\nCredType=cred/munge\nAuthInfo=socket=" + m +
+                "/munge.socket\nSlurmUser=root\nSlurmdUser=root\nStateSaveLocation=" + d +
+                "/state\nSlurmdSpoolDir=" + d + "/spool\nSlurmctldPidFile=" + d + "/slurmctld.pid\nSlurmdPidFile=" + d +
+                "/slurmd.pid\nSlurmctldLogFile=" + d + "/log/slurmctld.log\nSlurmdLogFile=" + d +
+                "/log/slurmd.log\n"
+                "ProctrackType=proctrack/linuxproc\nTaskPlugin=task/none\nSelectType=select/cons_tres\n"
+                "SelectTypeParameters=CR_CPU\nSchedulerType=sched/builtin\nJobAcctGatherType=jobacct_gather/none\n"
+                "AccountingStorageType=accounting_storage/none\nMpiDefault=none\nReturnToService=2\n"
+                "MinJobAge=600\nKillWait=2\nNodeName=" +
+                shortHost +
+                " NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN\nPartitionName=debug Nodes=ALL Default=YES "
+                "MaxTime=INFINITE State=UP\n");
         const std::string conf = (dir_ / "slurm.conf").string();
         setenv("SLURM_CONF", conf.c_str(), 1); // sbatch, squeue, scontrol (and areagraph's sbatch) read it
         for (const char *daemon : {"slurmctld", "slurmd"}) {

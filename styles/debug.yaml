@@ -1,7 +1,7 @@
 # debug: every layer, ids on everything (v = Topology Graph vertex, e = edge, R = alpha room, p = passage,
 # n = Passage Graph vertex, plain numbers = areas). Translucent fills so lower layers stay visible.
 extends: paper
-layers: [map, voronoi, topology, boundary, alpha-rooms, areas-unmerged, areas, passages, passage-graph, paths,
+layers: [map, voronoi, topology, boundary, alpha-rooms, areas-unmerged, areas, errors, passages, passage-graph, paths,
          labels, legend, scalebar]
 ids: true
 scale: 1.5

@@ -1,54 +1,68 @@
 # paper: print-ready figures. Vector output (figure.svg / figure.pdf) is the one to put in a paper.
-# Areas use Paul Tol's colour-blind-safe "light" scheme without its pale grey (grey reads as "no area");
-# lines use Okabe-Ito hues. Outside the mapped region a white veil lightens the occupied space.
-scale: 1.0            # figure units (1/96 in) per map cell
+# Sizes (line widths, dashes, radii, fonts) are in points at the figure's final size: with --width 3.5in the
+# labels are 8 pt, the legend 7.5 pt and no line is thinner than 0.45 pt. Without --width the figure is
+# 1 unit (1/96 in) per map cell.
+# Areas use Paul Tol's colour-blind-safe "light" scheme without its pale grey (grey reads as "no area"), chosen
+# per area so that neighbours differ under deuteranopia, protanopia and tritanopia too (render_unit_tests);
+# lines use Okabe-Ito hues, solid lines that share a figure all differ under the three simulations.
+units: pt
+scale: 1.0            # figure units (1/96 in) per map cell, unless --width / --height
 dpi: 96               # PNG density; --dpi 300 for print rasters
-size: [0, 0]          # [0, 0] = size from the map and scale
+size: [0, 0]          # [0, 0] = size from the map and scale (or --width / --height)
+crop: true            # crop to the mapped region plus crop_margin_m (--no-crop: the whole image)
 crop_margin_m: 1.0
 background: "#ffffff"
-font: {family: DejaVu Sans, size: 11}
+font: {family: DejaVu Sans, size: 8}
 layers: [map, areas, passages, paths, labels, legend, scalebar]
 ids: false
 palette: ["#77AADD", "#EE8866", "#EEDD88", "#FFAABB", "#99DDFF", "#44BB99", "#BBCC33", "#AAAA00"]
-path_palette: ["#000000", "#0072B2", "#D55E00", "#009E73", "#CC79A7"]
-map: {free: "#ffffff", occupied: "#333333", unknown: "#d4d4d4", outside: "#ffffffb8"}
-voronoi: {color: "#9a9a9a", width: 0.6}
+path_palette: ["#000000", "#E69F00", "#0072B2", "#56B4E9"]
+# occupied: walls and obstacles; unknown: never observed (inside or outside the building); outside: a veil over
+# everything beyond the mapped region, so the building's own walls stand out.
+map: {free: "#ffffff", occupied: "#333333", unknown: "#c8c8c8", outside: "#ffffffb8"}
+voronoi: {color: "#9a9a9a", width: 0.45}
 topology:
-  junction: {color: "#0072B2", width: 1.6}
-  dead_end: {color: "#D55E00", width: 1.2, dash: [3, 2]}
-  vertex_radius: 2.2
+  junction: {color: "#332288", width: 1.2}
+  dead_end: {color: "#D55E00", width: 0.9, dash: [2.25, 1.5]}
+  vertex_radius: 1.65
   vertex_color: "#000000"
-boundary: {color: "#000000", width: 1.4, dash: [6, 3]}
+boundary: {color: "#000000", width: 1.05, dash: [4.5, 2.25]}
 alpha_rooms:
-  outline: {color: "#009E73", width: 1.4}
+  outline: {color: "#009E73", width: 1.05}
   fill: "#009E7333"
 areas_unmerged:
-  outline: {color: "#4d4d4d", width: 0.7, dash: [2, 2]}
+  outline: {color: "#4d4d4d", width: 0.5, dash: [1.5, 1.5]}
   fill_opacity: 0.45
 areas:
-  outline: {color: "#4d4d4d", width: 0.6}
+  outline: {color: "#4d4d4d", width: 0.45}
   fill_opacity: 0.9
+errors:                # with --gt: where the segmentation is wrong, over the areas
+  merged: "#EE7733d2"  # GT rooms merged into one area
+  split: "#0077BBd2"   # GT rooms split over several areas
+  outside: "#AA3377d2" # area cells in no GT room
+  correct: "#ffffffaa" # a veil over rooms segmented right, so the errors stand out
+  outline: {color: "#000000", width: 0.75}
 passages:
-  line: {color: "#CC3311", width: 2.4}
-  casing: {color: "#ffffff", width: 4.4}
+  line: {color: "#CC3311", width: 1.8}
+  casing: {color: "#ffffff", width: 3.3}
   end_radius: 0
 passage_graph:
-  edge: {color: "#332288", width: 1.2, dash: [4, 2]}   # dashed: never mistaken for a (solid) path
-  vertex_radius: 3.0
-  vertex_color: "#332288"
+  edge: {color: "#882255", width: 0.9, dash: [3, 1.5]}   # dashed: never mistaken for a (solid) path
+  vertex_radius: 2.25
+  vertex_color: "#882255"
 paths:
-  line: {color: "#000000", width: 2.4}
-  casing: {color: "#ffffff", width: 4.4}
-  end_radius: 4.0
-labels: {size: 11, bold: true, color: "#000000", halo: "#ffffffdd", halo_width: 2.5}
+  line: {color: "#000000", width: 1.8}
+  casing: {color: "#ffffff", width: 3.3}
+  end_radius: 3.0
+labels: {size: 8, bold: true, color: "#000000", halo: "#ffffffdd", halo_width: 1.9}
 legend:
-  text: {size: 10, color: "#000000"}
+  text: {size: 7.5, color: "#000000"}
   box: "#ffffffe6"
-  frame: {color: "#808080", width: 0.75}
+  frame: {color: "#808080", width: 0.55}
   position: below      # a strip under the map: never hides map content
 scalebar:
-  line: {color: "#000000", width: 2.0}
-  text: {size: 10, color: "#000000", halo: "#ffffffdd", halo_width: 2.5}
+  line: {color: "#000000", width: 1.5}
+  text: {size: 7.5, color: "#000000", halo: "#ffffffdd", halo_width: 1.9}
   fraction: 0.2
   position: below
-id_text: {size: 8, color: "#333333", halo: "#ffffffcc", halo_width: 2.0}
+id_text: {size: 6, color: "#333333", halo: "#ffffffcc", halo_width: 1.5}

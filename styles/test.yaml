@@ -3,6 +3,7 @@
 extends: paper
 size: [640, 400]
 dpi: 96
+crop: false          # goldens keep the whole image (office_areas_crop crops on its own)
 layers: [map, voronoi, topology, boundary, alpha-rooms, areas-unmerged, areas, passages, passage-graph, paths]
 ids: false
 areas:

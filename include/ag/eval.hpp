@@ -3,6 +3,8 @@
 /// Scoring a segmentation against a ground truth (Bormann et al. benchmark, see README): recall and precision
 /// per room and pixel-weighted, room F1 from a one-to-one matching, the recall cap of a furnished map, and a
 /// score of the room/corridor kinds.
+#include "ag/types.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -59,6 +61,50 @@ struct SegmentationDetail {
 /// dropped; a segment's size counts all its labelled pixels, also those in no GT room.
 /// @throws InputError if sizes differ.
 SegmentationDetail scoreRooms(const GroundTruthRooms &gt, const std::vector<uint16_t> &labels, int minPixels = 100);
+
+/// What is wrong with a labelled pixel (the `errors` figure layer).
+enum class SegmentationError : uint8_t {
+    kNone = 0,    ///< unlabelled (or in a GT room too small to be scored)
+    kMerged = 1,  ///< in a GT room whose best segment is also the best segment of another GT room
+    kSplit = 2,   ///< in a GT room spread over several segments, and not in its merged segment
+    kOutside = 3, ///< labelled, but in no GT room
+    kCorrect = 4, ///< labelled, in a GT room that is neither merged nor split
+};
+
+/// One kept GT room of the per-room error table.
+struct RoomErrorRow {
+    int room = 0;                    ///< GT room id (1 ..)
+    long pixels = 0;                 ///< size of the GT room
+    uint16_t best = 0;               ///< label of the kept segment overlapping it most (0 = none)
+    long bestPixels = 0;             ///< size of that segment (all its labelled pixels)
+    double recall = 0.0;             ///< overlap / room pixels
+    double precision = 0.0;          ///< overlap / segment pixels
+    double iou = 0.0;                ///< overlap / union
+    std::vector<int> mergedWith;     ///< other kept GT rooms whose best segment is `best`
+    std::vector<uint16_t> splitInto; ///< kept segments holding a share of the room (>= splitShare), if 2 or more
+    Point2 labelPoint;               ///< a pixel centre inside the room [px]
+};
+
+/// Where a segmentation is wrong, per pixel and per GT room: the data of the `errors` layer and the report's
+/// per-room table.
+struct SegmentationErrors {
+    int width = 0;
+    int height = 0;
+    std::vector<uint8_t> pixels;     ///< SegmentationError per pixel, row-major; empty = no ground truth
+    std::vector<RoomErrorRow> rooms; ///< kept GT rooms, by id
+    std::vector<std::vector<Ring>>
+        outlines;           ///< per kept GT room (same order as rooms): outer rings along pixel edges [px]
+    int mergedRooms = 0;    ///< rooms with a non-empty mergedWith
+    int splitRooms = 0;     ///< rooms with a non-empty splitInto
+    long outsidePixels = 0; ///< labelled pixels in no GT room
+    [[nodiscard]] bool empty() const { return pixels.empty(); }
+};
+
+/// Classifies the errors of `labels` against GT rooms, with the same dropping of rooms and segments of
+/// <= minPixels pixels as scoreRooms (the same best segments). A room is split when two or more kept segments
+/// each hold more than `splitShare` of it. @throws InputError if sizes differ.
+SegmentationErrors classifyErrors(const GroundTruthRooms &gt, const std::vector<uint16_t> &labels, int minPixels = 100,
+                                  double splitShare = 0.1);
 
 /// gt: grey image (thresholded at 250, white = room space); labels: 0 = none, else segment id.
 /// Rooms/segments of <= minPixels pixels are dropped. @throws InputError if sizes differ.

@@ -34,6 +34,11 @@ nlohmann::json areaGraphJson(const PipelineResult &r, const SegmentationScore *s
 /// segments, room_f1, matched_rooms}.
 nlohmann::json scoreJson(const SegmentationScore &s);
 
+/// The per-room errors as areagraph.json's "room_errors" object (only with ground truth): {merged_rooms,
+/// split_rooms, outside_cells, rooms[{room, cells, best_area (area id, -1 = none), recall, precision, iou,
+/// merged_with[GT room ids], split_into[area ids], label_point_px}]}.
+nlohmann::json roomErrorsJson(const SegmentationErrors &e);
+
 /// The scores as text, one `name value` line each (as printed by `areagraph eval`): the six lines of the
 /// per-room and pixel-weighted scores, then room_f1 and matched_rooms.
 std::string scoreText(const SegmentationScore &s);

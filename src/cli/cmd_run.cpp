@@ -56,6 +56,9 @@ struct RunOptions {
     double figScale = 0.0;                  ///< --scale: figure px per map cell; 0 = the style's
     double figDpi = 0.0;                    ///< --dpi: PNG density; 0 = the style's
     bool figCrop = false;                   ///< --crop: crop figures to the mapped region plus a margin
+    bool figNoCrop = false;                 ///< --no-crop: the whole image (the paper style crops by default)
+    std::string figWidth;                   ///< --width LENGTH (3.5in, 89mm, 600px); empty = from the scale
+    std::string figHeight;                  ///< --height LENGTH
     // HOOK-FIELDS(plan)
     // HOOK-FIELDS(export)
     std::string exportList = "all"; ///< --export: formats written next to areagraph.json
@@ -152,8 +155,18 @@ void runCommand(const RunOptions &opt) {
     const double loadMs = msSince(t0);
 
     // Figure and export choices, so the planning stage is built only when an output reads it.
-    const render::FigureOptions fo =
-        render::makeFigureOptions(opt.figStyle, opt.figLayers, opt.figFormats, opt.figScale, opt.figDpi, opt.figCrop);
+    render::FigureOptions fo =
+        render::makeFigureOptions(opt.figStyle, opt.figLayers, opt.figFormats, opt.figScale, opt.figDpi,
+                                  opt.figCrop     ? std::optional<bool>(true)
+                                  : opt.figNoCrop ? std::optional<bool>(false)
+                                                  : std::nullopt);
+    fo.width = opt.figWidth.empty() ? 0.0 : render::parseLength(opt.figWidth, "--width");
+    fo.height = opt.figHeight.empty() ? 0.0 : render::parseLength(opt.figHeight, "--height");
+    if (!opt.gt.empty() && opt.figLayers.empty()) {
+        // With a ground truth the figure shows where the segmentation is wrong, over the style's layers.
+        fo.layers = fo.style.layers;
+        fo.layers.push_back("errors");
+    }
     const std::vector<ExportFormat> exportFormats = parseExportFormats(opt.exportList);
     const std::vector<std::string> layers = render::effectiveLayers(fo);
     const bool figureNeedsPlanning =
@@ -178,10 +191,14 @@ void runCommand(const RunOptions &opt) {
     };
 
     std::vector<uint16_t> labels;
+    SegmentationErrors errors;
     timed("labels", [&] {
         labels = labelsImage(st.result.areaGraph);
         if (!opt.gt.empty()) {
-            st.score = scoreSegmentation(gt, labels, grid.meta.width, grid.meta.height);
+            const GroundTruthRooms gtRooms = groundTruthFromGrey(gt, grid.meta.width, grid.meta.height);
+            st.score = scoreRooms(gtRooms, labels).score;
+            // Where it is wrong: the `errors` layer and the report's per-room table (same best segments).
+            errors = classifyErrors(gtRooms, labels);
         }
     });
     logSummary(st);
@@ -197,6 +214,7 @@ void runCommand(const RunOptions &opt) {
         timings.insert(timings.end(), ctx.timings.begin() + static_cast<std::ptrdiff_t>(before), ctx.timings.end());
         planOverlay = passageGraphOverlay(planning.voronoi);
     }
+    planOverlay.errors = std::move(errors);
 
     // The core outputs; each file is written to a temporary name and renamed (fs_util.hpp).
     timed("write", [&] { st.writeFile("labels.png", encodeLabelPng(labels, grid.meta.width, grid.meta.height)); });
@@ -234,6 +252,9 @@ void runCommand(const RunOptions &opt) {
     // areagraph.json after the outputs, so its timings hold them; its own writing goes to the log line.
     timed("write", [&] {
         st.doc = areaGraphJson(st.result, st.score ? &*st.score : nullptr);
+        if (!planOverlay.errors.empty()) {
+            st.doc["room_errors"] = roomErrorsJson(planOverlay.errors);
+        }
         st.doc["timings"] = timingsObject(timings);
         st.writeFile("areagraph.json", dumpJson(st.doc));
     });
@@ -280,6 +301,15 @@ void registerRun(CLI::App &app) {
     cmd->add_option("--dpi", opt->figDpi, "PNG resolution; 96 = one pixel per figure pixel (default: the style's)")
         ->check(CLI::PositiveNumber);
     cmd->add_flag("--crop", opt->figCrop, "crop figures to the mapped region plus the style's margin");
+    cmd->add_flag("--no-crop", opt->figNoCrop, "show the whole map image (the paper style crops by default)")
+        ->excludes("--crop");
+    cmd->add_option("--width", opt->figWidth,
+                    "figure width: 3.5in, 89mm, 8.9cm, 252pt or 600px (1 px = 1/96 in); the style's sizes are "
+                    "points at this size (default: from --scale)")
+        ->each([](const std::string &v) { render::parseLength(v, "--width"); });
+    cmd->add_option("--height", opt->figHeight,
+                    "figure height, as --width; with both the map is fitted inside and centred")
+        ->each([](const std::string &v) { render::parseLength(v, "--height"); });
     // HOOK-OPTIONS(plan)
     // HOOK-OPTIONS(export)
     // The checks run while parsing, so a bad value is a usage error before any pipeline work.

@@ -2,6 +2,7 @@
 
 #include "ag/errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -271,6 +272,143 @@ SegmentationDetail scoreRooms(const GroundTruthRooms &gt, const std::vector<uint
         score.roomF1 = 2.0 * score.matchedRooms / static_cast<double>(score.gtRooms + score.segments);
     }
     return detail;
+}
+
+SegmentationErrors classifyErrors(const GroundTruthRooms &gt, const std::vector<uint16_t> &labels, int minPixels,
+                                  double splitShare) {
+    const SegmentationDetail detail = scoreRooms(gt, labels, minPixels); // checks the sizes
+    const size_t n = pixelCount(gt.width, gt.height);
+    SegmentationErrors out;
+    out.width = gt.width;
+    out.height = gt.height;
+    out.pixels.assign(n, static_cast<uint8_t>(SegmentationError::kNone));
+    if (n == 0) {
+        return out;
+    }
+    const size_t roomCount = detail.rooms.size();
+    std::vector<long> segSize(65536, 0);
+    for (size_t i = 0; i < n; ++i) {
+        ++segSize[labels[i]];
+    }
+    // Overlap of every kept (room, segment) pair, as scoreRooms counts it; room boxes for the outlines.
+    std::unordered_map<uint64_t, long> overlap;
+    std::vector<cv::Rect> box(roomCount);
+    const int w = gt.width;
+    for (size_t i = 0; i < n; ++i) {
+        const int32_t r = gt.roomOf[i];
+        const uint16_t s = labels[i];
+        if (r <= 0) {
+            continue;
+        }
+        const int x = static_cast<int>(i % static_cast<size_t>(w));
+        const int y = static_cast<int>(i / static_cast<size_t>(w));
+        box[static_cast<size_t>(r)] |= cv::Rect(x, y, 1, 1);
+        if (s != 0 && detail.rooms[static_cast<size_t>(r)].kept && segSize[s] > minPixels) {
+            ++overlap[(static_cast<uint64_t>(r) << 16) | s];
+        }
+    }
+    // Rooms per best segment (merges) and segments holding a share of each room (splits).
+    std::vector<std::vector<int>> roomsOfBest(65536);
+    for (size_t r = 1; r < roomCount; ++r) {
+        if (detail.rooms[r].kept && detail.rooms[r].best != 0) {
+            roomsOfBest[detail.rooms[r].best].push_back(static_cast<int>(r));
+        }
+    }
+    std::vector<std::vector<uint16_t>> splitOf(roomCount);
+    for (const auto &[key, count] : overlap) {
+        const auto r = static_cast<size_t>(key >> 16);
+        const auto s = static_cast<uint16_t>(key & 0xFFFFU);
+        if (static_cast<double>(count) > splitShare * static_cast<double>(detail.rooms[r].pixels)) {
+            splitOf[r].push_back(s);
+        }
+    }
+    std::vector<int32_t> rowOf(roomCount, -1);
+    for (size_t r = 1; r < roomCount; ++r) {
+        const RoomMatch &m = detail.rooms[r];
+        if (!m.kept) {
+            continue;
+        }
+        RoomErrorRow row;
+        row.room = static_cast<int>(r);
+        row.pixels = m.pixels;
+        row.best = m.best;
+        if (m.best != 0) {
+            const auto it = overlap.find((static_cast<uint64_t>(r) << 16) | m.best);
+            const long ov = it == overlap.end() ? 0 : it->second;
+            row.bestPixels = segSize[m.best];
+            row.recall = static_cast<double>(ov) / static_cast<double>(m.pixels);
+            row.precision = static_cast<double>(ov) / static_cast<double>(segSize[m.best]);
+            row.iou = static_cast<double>(ov) / static_cast<double>(m.pixels + segSize[m.best] - ov);
+            for (int other : roomsOfBest[m.best]) {
+                if (other != row.room) {
+                    row.mergedWith.push_back(other);
+                }
+            }
+        }
+        std::vector<uint16_t> &split = splitOf[r];
+        if (split.size() >= 2) {
+            std::sort(split.begin(), split.end());
+            row.splitInto = split;
+        }
+        out.mergedRooms += row.mergedWith.empty() ? 0 : 1;
+        out.splitRooms += row.splitInto.empty() ? 0 : 1;
+        rowOf[r] = static_cast<int32_t>(out.rooms.size());
+        out.rooms.push_back(std::move(row));
+    }
+    for (size_t i = 0; i < n; ++i) {
+        const int32_t r = gt.roomOf[i];
+        const uint16_t s = labels[i];
+        if (s == 0) {
+            continue;
+        }
+        if (r == 0) {
+            out.pixels[i] = static_cast<uint8_t>(SegmentationError::kOutside);
+            ++out.outsidePixels;
+            continue;
+        }
+        const int32_t k = rowOf[static_cast<size_t>(r)];
+        if (k < 0) {
+            continue;
+        }
+        const RoomErrorRow &row = out.rooms[static_cast<size_t>(k)];
+        if (!row.mergedWith.empty() && s == row.best) {
+            out.pixels[i] = static_cast<uint8_t>(SegmentationError::kMerged);
+        } else if (!row.splitInto.empty()) {
+            out.pixels[i] = static_cast<uint8_t>(SegmentationError::kSplit);
+        } else {
+            out.pixels[i] = static_cast<uint8_t>(SegmentationError::kCorrect);
+        }
+    }
+    // Outlines and label points, one room at a time inside its box.
+    out.outlines.resize(out.rooms.size());
+    for (size_t k = 0; k < out.rooms.size(); ++k) {
+        RoomErrorRow &row = out.rooms[k];
+        const cv::Rect b = box[static_cast<size_t>(row.room)];
+        cv::Mat mask = cv::Mat::zeros(b.height + 2, b.width + 2, CV_8UC1);
+        for (int y = 0; y < b.height; ++y) {
+            const int32_t *src = gt.roomOf.data() + static_cast<size_t>(b.y + y) * static_cast<size_t>(w) + b.x;
+            auto *dst = mask.ptr<uint8_t>(y + 1) + 1;
+            for (int x = 0; x < b.width; ++x) {
+                dst[x] = src[x] == row.room ? 255 : 0;
+            }
+        }
+        std::vector<std::vector<cv::Point>> contours;
+        cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+        for (const auto &c : contours) {
+            Ring ring;
+            ring.reserve(c.size());
+            for (const cv::Point &p : c) {
+                ring.push_back({b.x + p.x - 1 + 0.5, b.y + p.y - 1 + 0.5});
+            }
+            out.outlines[k].push_back(std::move(ring));
+        }
+        cv::Mat dist;
+        cv::distanceTransform(mask, dist, cv::DIST_L2, 3);
+        cv::Point at;
+        cv::minMaxLoc(dist, nullptr, nullptr, nullptr, &at);
+        row.labelPoint = {b.x + at.x - 1 + 0.5, b.y + at.y - 1 + 0.5};
+    }
+    return out;
 }
 
 SegmentationScore scoreSegmentation(const std::vector<uint8_t> &gt, const std::vector<uint16_t> &labels, int width,

@@ -233,6 +233,30 @@ nlohmann::json scoreJson(const SegmentationScore &s) {
             {"matched_rooms", s.matchedRooms}};
 }
 
+nlohmann::json roomErrorsJson(const SegmentationErrors &e) {
+    auto round4 = [](double v) { return std::round(v * 1e4) / 1e4; };
+    json rooms = json::array();
+    for (const RoomErrorRow &r : e.rooms) {
+        json split = json::array();
+        for (uint16_t s : r.splitInto) {
+            split.push_back(static_cast<int>(s) - 1);
+        }
+        rooms.push_back({{"room", r.room},
+                         {"cells", r.pixels},
+                         {"best_area", static_cast<int>(r.best) - 1},
+                         {"recall", round4(r.recall)},
+                         {"precision", round4(r.precision)},
+                         {"iou", round4(r.iou)},
+                         {"merged_with", r.mergedWith},
+                         {"split_into", split},
+                         {"label_point_px", {r.labelPoint.x, r.labelPoint.y}}});
+    }
+    return {{"merged_rooms", e.mergedRooms},
+            {"split_rooms", e.splitRooms},
+            {"outside_cells", e.outsidePixels},
+            {"rooms", rooms}};
+}
+
 std::string scoreText(const SegmentationScore &s) {
     char buf[512];
     std::snprintf(buf, sizeof buf,

@@ -23,6 +23,7 @@ add_library(ag_render STATIC
   svg_canvas.cpp
   style_yaml.cpp
   layers.cpp
+  colour_vision.cpp
   figure.cpp
   ${_styles_cpp})
 target_include_directories(ag_render PUBLIC ${AG_SOURCE_DIR}/include)

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace ag::render {
 
@@ -124,6 +125,9 @@ void validateFigureOptions(const FigureOptions &opt) {
     if (opt.scale < 0.0 || !std::isfinite(opt.scale)) {
         msg += std::string(msg.empty() ? "" : "; ") + "--scale: must be > 0";
     }
+    if (opt.width < 0.0 || !std::isfinite(opt.width) || opt.height < 0.0 || !std::isfinite(opt.height)) {
+        msg += std::string(msg.empty() ? "" : "; ") + "--width/--height: must be > 0";
+    }
     if (opt.dpi < 0.0 || !std::isfinite(opt.dpi)) {
         msg += std::string(msg.empty() ? "" : "; ") + "--dpi: must be > 0";
     }
@@ -132,8 +136,30 @@ void validateFigureOptions(const FigureOptions &opt) {
     }
 }
 
+double parseLength(const std::string &text, const std::string &option) {
+    static const std::vector<std::pair<std::string, double>> kUnits = {
+        {"in", 96.0}, {"mm", 96.0 / 25.4}, {"cm", 96.0 / 2.54}, {"pt", 96.0 / 72.0}, {"px", 1.0}};
+    for (const auto &[unit, factor] : kUnits) {
+        if (text.size() > unit.size() && text.compare(text.size() - unit.size(), unit.size(), unit) == 0) {
+            const std::string number = text.substr(0, text.size() - unit.size());
+            double v = 0.0;
+            size_t used = 0;
+            try {
+                v = std::stod(number, &used);
+            } catch (const std::exception &) {
+                used = 0;
+            }
+            if (used != number.size() || !std::isfinite(v) || v <= 0.0 || v * factor > kMaxSide) {
+                break;
+            }
+            return v * factor;
+        }
+    }
+    throw UsageError(option + ": '" + text + "' is not a length > 0 with a unit (e.g. 3.5in, 89mm, 600px)");
+}
+
 FigureOptions makeFigureOptions(const std::string &style, const std::string &layers, const std::string &formats,
-                                double scale, double dpi, bool crop) {
+                                double scale, double dpi, std::optional<bool> crop) {
     FigureOptions o;
     o.layers = splitList(layers);
     o.formats = splitList(formats);
@@ -160,7 +186,7 @@ View figureView(const PipelineResult &r, const FigureOptions &opt, const PlanOve
     const MapMeta &m = metaOf(r);
     const Style &s = opt.style;
     Region reg{0.0, 0.0, double(std::max(1, m.width)), double(std::max(1, m.height))};
-    if (opt.crop) {
+    if (opt.crop.value_or(s.crop)) {
         const Region mr = mappedRegion(r, m);
         const double margin = m.resolutionM > 0.0 ? s.cropMarginM / m.resolutionM : 0.0;
         reg = {std::max(0.0, std::floor(mr.x0 - margin)), std::max(0.0, std::floor(mr.y0 - margin)),
@@ -175,22 +201,43 @@ View figureView(const PipelineResult &r, const FigureOptions &opt, const PlanOve
     View v;
     v.pixelRatio = (opt.dpi > 0.0 ? opt.dpi : s.dpi) / 96.0;
     const std::vector<std::string> layers = effectiveLayers(opt);
-    if (opt.scale <= 0.0 && s.fitWidth > 0 && s.fitHeight > 0) {
-        // The strip under the map (legend, scalebar) comes out of the fixed height.
-        const double strip = belowStripHeight(r, plan, layers, s, s.fitWidth);
-        const double mapH = std::max(1.0, s.fitHeight - strip);
-        v.scale = std::min(s.fitWidth / rw, mapH / rh);
-        v.width = s.fitWidth;
-        v.height = s.fitHeight;
-        v.mapBottom = static_cast<int>(std::lround(mapH));
-        v.originPx = {reg.x0 - (s.fitWidth / v.scale - rw) / 2.0, reg.y0 - (mapH / v.scale - rh) / 2.0};
-    } else {
-        v.scale = opt.scale > 0.0 ? opt.scale : s.scale;
-        v.width = std::max(1, static_cast<int>(std::ceil(rw * v.scale - 1e-9)));
+    double fixW = opt.width;
+    double fixH = opt.height;
+    if (fixW <= 0.0 && fixH <= 0.0 && opt.scale <= 0.0 && s.fitWidth > 0 && s.fitHeight > 0) {
+        fixW = s.fitWidth;
+        fixH = s.fitHeight;
+    }
+    auto ceilUnits = [](double x) { return std::max(1, static_cast<int>(std::ceil(x - 1e-9))); };
+    if (fixW > 0.0 && fixH > 0.0) {
+        // Fixed size: the strip under the map (legend, scalebar) comes out of the height; the map is centred.
+        v.width = ceilUnits(fixW);
+        v.height = ceilUnits(fixH);
         const double strip = belowStripHeight(r, plan, layers, s, v.width);
-        v.mapBottom = std::max(1, static_cast<int>(std::ceil(rh * v.scale - 1e-9)));
-        v.height = std::max(1, static_cast<int>(std::ceil(rh * v.scale + strip - 1e-9)));
-        v.originPx = {reg.x0, reg.y0};
+        const double mapH = std::max(1.0, v.height - strip);
+        v.scale = std::min(v.width / rw, mapH / rh);
+        v.mapBottom = static_cast<int>(std::lround(mapH));
+        v.originPx = {reg.x0 - (v.width / v.scale - rw) / 2.0, reg.y0 - (mapH / v.scale - rh) / 2.0};
+    } else {
+        if (fixW > 0.0) {
+            v.scale = fixW / rw;
+        } else if (fixH > 0.0) {
+            // The strip's height depends on the width (the legend wraps): settle it in a few rounds.
+            v.scale = fixH / rh;
+            for (int k = 0; k < 3; ++k) {
+                const double strip = belowStripHeight(r, plan, layers, s, ceilUnits(rw * v.scale));
+                v.scale = std::max(1e-6, (fixH - strip) / rh);
+            }
+        } else {
+            v.scale = opt.scale > 0.0 ? opt.scale : s.scale;
+        }
+        const double mapW = rw * v.scale;
+        // Never narrower than the legend: a small map gets a wider frame with the map centred in it.
+        v.width = fixW > 0.0 ? ceilUnits(fixW) : ceilUnits(std::max(mapW, legendMinWidth(r, plan, layers, s)));
+        const double strip = belowStripHeight(r, plan, layers, s, v.width);
+        v.mapBottom = ceilUnits(rh * v.scale);
+        v.height = fixH > 0.0 ? ceilUnits(fixH) : ceilUnits(rh * v.scale + strip);
+        const double extra = std::max(0.0, v.width - std::ceil(mapW - 1e-9));
+        v.originPx = {reg.x0 - extra / 2.0 / v.scale, reg.y0};
     }
     const double rwPx = v.width * v.pixelRatio;
     const double rhPx = v.height * v.pixelRatio;
@@ -236,11 +283,19 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
         }
     }
     if (opt.layerPngs && has(opt.formats, "png")) {
+        // Only layers that draw something: the report offers every layers/NAME.png as a toggle.
         ensureDir(outDir + "/layers");
-        for (const std::string &l : effectiveLayers(opt)) {
+        const std::vector<std::string> layers = effectiveLayers(opt);
+        for (const std::string &l : layerNames()) {
             const std::string name = "layers/" + l + ".png";
-            writeFileAtomic(outDir + "/" + name, renderLayerPng(l, r, plan, opt));
-            written.push_back(name);
+            if (has(layers, l) && layerHasContent(l, r, plan)) {
+                writeFileAtomic(outDir + "/" + name, renderLayerPng(l, r, plan, opt));
+                written.push_back(name);
+            } else {
+                // A layer PNG of an earlier run in this folder would describe other data.
+                std::error_code ec;
+                std::filesystem::remove(outDir + "/" + name, ec);
+            }
         }
     }
     return written;

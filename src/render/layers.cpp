@@ -3,6 +3,7 @@
 
 #include "ag/errors.hpp"
 #include "ag/pipeline.hpp"
+#include "ag/render/colour_vision.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -145,18 +146,9 @@ Stroke leaderStroke(const TextStyle &ts) {
 
 namespace {
 
-/// Redmean distance above which two fills read as different colours (the closest pairs of Tol's light scheme,
-/// pear/olive and light blue/light cyan, are about 105-130).
-constexpr double kClearlyDifferent = 170.0;
-
-/// "Redmean" colour distance: a cheap approximation of perceived difference.
-double colourDistance(Color a, Color b) {
-    const double rm = (a.r + b.r) / 2.0;
-    const double dr = a.r - b.r;
-    const double dg = a.g - b.g;
-    const double db = a.b - b.b;
-    return std::sqrt((2.0 + rm / 256.0) * dr * dr + 4.0 * dg * dg + (2.0 + (255.0 - rm) / 256.0) * db * db);
-}
+/// ΔE (CIE76, the worst of normal vision, deuteranopia, protanopia and tritanopia) above which two fills read as
+/// different colours to every reader.
+constexpr double kClearlyDifferent = 20.0;
 
 /// Areas that face each other across a thin wall (labels within `gap` cells along a row or a column) without a
 /// passage. They may share a colour, but should not look alike.
@@ -225,6 +217,12 @@ std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &p
         return adj[a].size() + facing[a].size() > adj[b].size() + facing[b].size();
     });
     const int paletteSize = static_cast<int>(palette.size());
+    std::vector<std::vector<double>> distance(palette.size(), std::vector<double>(palette.size(), 0.0));
+    for (size_t a = 0; a < palette.size(); ++a) {
+        for (size_t b = 0; b < palette.size(); ++b) {
+            distance[a][b] = worstDeltaE(palette[a], palette[b]);
+        }
+    }
     std::vector<int> colour(n, -1);
     std::vector<int> used(palette.size(), 0);
     for (size_t i : order) {
@@ -247,8 +245,7 @@ std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &p
                 for (int j : *set) {
                     const int cj = colour[static_cast<size_t>(j)];
                     if (cj >= 0 && cj < paletteSize) {
-                        score = std::min(
-                            score, colourDistance(palette[static_cast<size_t>(c)], palette[static_cast<size_t>(cj)]));
+                        score = std::min(score, distance[static_cast<size_t>(c)][static_cast<size_t>(cj)]);
                     }
                 }
             }
@@ -423,12 +420,46 @@ void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &t
     }
 }
 
+std::vector<Color> shownFills(const Style &s) {
+    std::vector<Color> out;
+    for (const Color &c : s.palette) {
+        out.push_back(over(withOpacity(c, s.areaFillOpacity), s.mapFree));
+    }
+    return out;
+}
+
 void drawAreas(Canvas &c, const AreaGraph &graph, const Style &s) {
-    const std::vector<int> colour = colourAreas(graph, s.palette);
+    // Colours are chosen as they look: each fill over free space at the style's opacity.
+    const std::vector<int> colour = colourAreas(graph, shownFills(s));
     for (size_t i = 0; i < graph.areas.size(); ++i) {
         const Fill fill{withOpacity(paletteColor(s, colour[i]), s.areaFillOpacity)};
         for (const Polygon &p : graph.areas[i].polygons) {
             c.polygon(p, fill, s.areaOutline);
+        }
+    }
+}
+
+void drawErrors(Canvas &c, const SegmentationErrors &errors, const Style &s) {
+    if (errors.empty() || errors.pixels.size() != static_cast<size_t>(errors.width) * errors.height) {
+        return;
+    }
+    RasterImage img;
+    img.width = errors.width;
+    img.height = errors.height;
+    img.rgba.assign(errors.pixels.size() * 4, 0);
+    const Color none{0, 0, 0, 0};
+    const Color lut[5] = {none, s.errorMerged, s.errorSplit, s.errorOutside, s.errorCorrect};
+    for (size_t i = 0; i < errors.pixels.size(); ++i) {
+        const Color col = lut[std::min<size_t>(4, errors.pixels[i])];
+        img.rgba[4 * i] = col.r;
+        img.rgba[4 * i + 1] = col.g;
+        img.rgba[4 * i + 2] = col.b;
+        img.rgba[4 * i + 3] = col.a;
+    }
+    c.image(img, {0.0, 0.0}, 1.0);
+    for (const std::vector<Ring> &room : errors.outlines) {
+        for (const Ring &r : room) {
+            c.polyline(r, s.gtOutline, true);
         }
     }
 }
@@ -586,6 +617,28 @@ std::vector<LegendEntry> legendEntries(const PipelineResult &r, const PlanOverla
         }
         entries.push_back(e);
     }
+    if (on("errors")) {
+        const SegmentationErrors &er = plan.errors;
+        entries.push_back({Sym::kSwatch,
+                           "ground-truth rooms (" + std::to_string(er.rooms.size()) + ")",
+                           s.gtOutline,
+                           {},
+                           Fill{},
+                           {}});
+        entries.push_back({Sym::kSwatch,
+                           "merged rooms (" + std::to_string(er.mergedRooms) + ")",
+                           Stroke{},
+                           {},
+                           Fill{s.errorMerged},
+                           {}});
+        entries.push_back({Sym::kSwatch,
+                           "split rooms (" + std::to_string(er.splitRooms) + ")",
+                           Stroke{},
+                           {},
+                           Fill{s.errorSplit},
+                           {}});
+        entries.push_back({Sym::kSwatch, "segment outside rooms", Stroke{}, {}, Fill{s.errorOutside}, {}});
+    }
     if (on("passages")) {
         entries.push_back({Sym::kCasedLine,
                            "passages (" + std::to_string(g.passages.size()) + ")",
@@ -652,10 +705,18 @@ Layout layout(const std::vector<LegendEntry> &entries, bool legendShown, bool sc
         x0 = L.scalebarX + scalebarBlockWidth(s, figureWidth);
     }
     if (legendBelow) {
-        double x = x0;
         double y = m.pad;
+        std::vector<double> widths;
         for (const LegendEntry &e : entries) {
-            const double w = m.symW + m.pad + measureText(e.text, s.legendText).width + m.pad * 2.5;
+            widths.push_back(m.symW + m.pad + measureText(e.text, s.legendText).width + m.pad * 2.5);
+        }
+        if (barBelow && x0 + *std::max_element(widths.begin(), widths.end()) > figureWidth) {
+            // An entry does not fit beside the scale bar: the entries go in rows under it, full width.
+            x0 = m.pad;
+            y = scalebarBlockHeight(s) + 2.0 * m.pad;
+        }
+        double x = x0;
+        for (const double w : widths) {
             if (x > x0 && x + w > figureWidth) {
                 x = x0;
                 y += m.rowH;
@@ -735,6 +796,22 @@ void drawLegendEntry(Canvas &c, const LegendEntry &e, Point2 o, const Style &s) 
 }
 
 } // namespace
+
+double legendMinWidth(const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
+                      const Style &s) {
+    const LegendMetrics m = legendMetrics(s);
+    double w = 0.0;
+    if (isShown(shown, "legend")) {
+        for (const LegendEntry &e : legendEntries(r, plan, shown, s)) {
+            w = std::max(w, m.pad + m.symW + m.pad + measureText(e.text, s.legendText).width + m.pad * 2.5);
+        }
+    }
+    if (isShown(shown, "scalebar") && layerHasContent("scalebar", r, plan)) {
+        // Room for a bar and its "50 cm" label.
+        w = std::max(w, m.pad * 3.0 + measureText("500 cm", s.scalebarText).width * 1.5);
+    }
+    return w;
+}
 
 double belowStripHeight(const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
                         const Style &s, double figureWidth) {
@@ -850,6 +927,9 @@ bool layerHasContent(const std::string &name, const PipelineResult &r, const Pla
     if (name == "passages") {
         return !g.passages.empty();
     }
+    if (name == "errors") {
+        return !plan.errors.empty();
+    }
     if (name == "passage-graph") {
         return !plan.passageVertices.empty() || !plan.passageEdges.empty();
     }
@@ -860,8 +940,8 @@ bool layerHasContent(const std::string &name, const PipelineResult &r, const Pla
         return r.grid.meta.resolutionM > 0.0;
     }
     if (name == "legend") {
-        for (const char *n : {"voronoi", "topology", "boundary", "alpha-rooms", "areas-unmerged", "areas", "passages",
-                              "passage-graph", "paths"}) {
+        for (const char *n : {"voronoi", "topology", "boundary", "alpha-rooms", "areas-unmerged", "areas", "errors",
+                              "passages", "passage-graph", "paths"}) {
             if (layerHasContent(n, r, plan)) {
                 return true;
             }
@@ -892,6 +972,8 @@ void drawLayer(Canvas &c, const std::string &name, const PipelineResult &r, cons
         drawAreasUnmerged(c, g, r.voronoi.graph, s);
     } else if (name == "areas") {
         drawAreas(c, g, s);
+    } else if (name == "errors") {
+        drawErrors(c, plan.errors, s);
     } else if (name == "passages") {
         drawPassages(c, g, s);
     } else if (name == "passage-graph") {

@@ -24,8 +24,8 @@ extern const int kStyleCount;
 
 const std::vector<std::string> &layerNames() {
     static const std::vector<std::string> kNames = {
-        "map",      "voronoi",       "topology", "boundary", "alpha-rooms", "areas-unmerged", "areas",
-        "passages", "passage-graph", "paths",    "labels",   "legend",      "scalebar"};
+        "map",    "voronoi",  "topology",      "boundary", "alpha-rooms", "areas-unmerged", "areas",
+        "errors", "passages", "passage-graph", "paths",    "labels",      "legend",         "scalebar"};
     return kNames;
 }
 
@@ -85,13 +85,17 @@ class Parser {
         if (const YAML::Node ext = root["extends"]) {
             s = loadParent(scalar(ext, "extends"));
         }
+        // `units` before any size: the sizes of this file (widths, dashes, radii, fonts) are in px or pt.
+        if (const YAML::Node u = root["units"]) {
+            unit_ = choice(u, "units", {"px", "pt"}) == "pt" ? 96.0 / 72.0 : 1.0;
+        }
         // `font` first: it sets every text's family and size, which the sections below may refine.
         if (const YAML::Node f = root["font"]) {
             applyFont(s, f);
         }
         for (const auto &kv : root) {
             const std::string key = kv.first.as<std::string>();
-            if (key == "extends" || key == "font") {
+            if (key == "extends" || key == "font" || key == "units") {
                 continue;
             }
             applyTop(s, normalise(key), kv.second);
@@ -114,6 +118,11 @@ class Parser {
             fail(key, "expected a single value");
         }
         return n.Scalar();
+    }
+
+    /// A size in this file's units, as figure units.
+    double size(const YAML::Node &n, const std::string &key, double lo, double hi, bool loExclusive) const {
+        return number(n, key, lo, hi, loExclusive) * unit_;
     }
 
     double number(const YAML::Node &n, const std::string &key, double lo, double hi, bool loExclusive) const {
@@ -213,14 +222,14 @@ class Parser {
                     if (k == "color") {
                         st.color = color(v, full);
                     } else if (k == "width") {
-                        st.width = number(v, full, 0.0, 100.0, false);
+                        st.width = size(v, full, 0.0, 100.0, false);
                     } else {
                         if (!v.IsSequence()) {
                             fail(full, "expected a list of on/off lengths, e.g. [4, 2]");
                         }
                         st.dash.clear();
                         for (size_t i = 0; i < v.size(); ++i) {
-                            st.dash.push_back(number(v[i], full + "[" + std::to_string(i) + "]", 0.0, 1000.0, true));
+                            st.dash.push_back(size(v[i], full + "[" + std::to_string(i) + "]", 0.0, 1000.0, true));
                         }
                     }
                 });
@@ -232,7 +241,7 @@ class Parser {
                     if (k == "family") {
                         t.family = scalar(v, full);
                     } else if (k == "size") {
-                        t.size = number(v, full, 1.0, 500.0, false);
+                        t.size = size(v, full, 1.0, 500.0, false);
                     } else if (k == "bold") {
                         t.bold = boolean(v, full);
                     } else if (k == "color") {
@@ -240,7 +249,7 @@ class Parser {
                     } else if (k == "halo") {
                         t.halo = color(v, full);
                     } else {
-                        t.haloWidth = number(v, full, 0.0, 100.0, false);
+                        t.haloWidth = size(v, full, 0.0, 100.0, false);
                     }
                 });
     }
@@ -253,7 +262,7 @@ class Parser {
                     t->family = s.fontFamily;
                 }
             } else {
-                s.fontSize = number(v, full, 1.0, 500.0, false);
+                s.fontSize = size(v, full, 1.0, 500.0, false);
                 s.label.size = s.fontSize;
                 s.legendText.size = s.fontSize;
                 s.scalebarText.size = s.fontSize;
@@ -276,6 +285,8 @@ class Parser {
             if ((s.fitWidth == 0) != (s.fitHeight == 0)) {
                 fail(key, "give both width and height, or [0, 0]");
             }
+        } else if (key == "crop") {
+            s.crop = boolean(v, key);
         } else if (key == "crop_margin_m") {
             s.cropMarginM = number(v, key, 0.0, 1000.0, false);
         } else if (key == "background") {
@@ -323,7 +334,7 @@ class Parser {
                         } else if (k == "dead_end") {
                             stroke(s.topoDeadEnd, x, full);
                         } else if (k == "vertex_radius") {
-                            s.topoVertexRadius = number(x, full, 0.0, 100.0, false);
+                            s.topoVertexRadius = size(x, full, 0.0, 100.0, false);
                         } else {
                             s.topoVertexColor = color(x, full);
                         }
@@ -357,6 +368,19 @@ class Parser {
                             s.areaFillOpacity = number(x, full, 0.0, 1.0, false);
                         }
                     });
+        } else if (key == "errors") {
+            section(v, key, {"merged", "split", "outside", "correct", "outline"},
+                    [&](const std::string &k, const YAML::Node &x, const std::string &full) {
+                        if (k == "outline") {
+                            stroke(s.gtOutline, x, full);
+                        } else {
+                            Color &target = k == "merged"    ? s.errorMerged
+                                            : k == "split"   ? s.errorSplit
+                                            : k == "outside" ? s.errorOutside
+                                                             : s.errorCorrect;
+                            target = color(x, full);
+                        }
+                    });
         } else if (key == "passages" || key == "paths") {
             CasedStroke &cs = key == "passages" ? s.passage : s.path;
             double &endRadius = key == "passages" ? s.passageEndRadius : s.pathEndRadius;
@@ -367,7 +391,7 @@ class Parser {
                         } else if (k == "casing") {
                             stroke(cs.casing, x, full);
                         } else {
-                            endRadius = number(x, full, 0.0, 100.0, false);
+                            endRadius = size(x, full, 0.0, 100.0, false);
                         }
                     });
         } else if (key == "passage_graph") {
@@ -376,7 +400,7 @@ class Parser {
                         if (k == "edge") {
                             stroke(s.passageGraphEdge, x, full);
                         } else if (k == "vertex_radius") {
-                            s.passageGraphVertexRadius = number(x, full, 0.0, 100.0, false);
+                            s.passageGraphVertexRadius = size(x, full, 0.0, 100.0, false);
                         } else {
                             s.passageGraphVertexColor = color(x, full);
                         }
@@ -414,9 +438,11 @@ class Parser {
                         }
                     });
         } else {
-            fail(key, "unknown key (known: extends, scale, dpi, size, crop_margin_m, background, font, palette, "
-                      "path_palette, layers, ids, map, voronoi, topology, boundary, alpha_rooms, areas_unmerged, "
-                      "areas, passages, passage_graph, paths, labels, legend, scalebar, id_text)");
+            fail(
+                key,
+                "unknown key (known: extends, units, scale, dpi, size, crop, crop_margin_m, background, font, palette, "
+                "path_palette, layers, ids, map, voronoi, topology, boundary, alpha_rooms, areas_unmerged, "
+                "areas, errors, passages, passage_graph, paths, labels, legend, scalebar, id_text)");
         }
     }
 
@@ -479,6 +505,7 @@ class Parser {
 
     std::string source_;
     std::string dir_;
+    double unit_ = 1.0; ///< figure units per size unit of this file (px: 1, pt: 96/72)
     std::set<std::string> &visiting_;
 };
 

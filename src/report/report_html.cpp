@@ -30,8 +30,8 @@ double numOr(const json &v, double fallback) {
 
 // Layers shown when the page opens; the rest are one click away. Chosen so the first view reads like the
 // paper's figure (map, areas, passages) instead of every debug layer at once.
-const std::set<std::string> kDefaultOn = {"map",   "topology", "areas",  "passages", "passage-graph",
-                                          "paths", "labels",   "legend", "scalebar"};
+const std::set<std::string> kDefaultOn = {"map",           "topology", "areas",  "errors", "passages",
+                                          "passage-graph", "paths",    "labels", "legend", "scalebar"};
 
 // Stage order of the pipeline (timings are stored as an object, which sorts keys alphabetically).
 int stageRank(const std::string &stage) {
@@ -40,6 +40,16 @@ int stageRank(const std::string &stage) {
                                                     "labels",   "plan",  "render",     "figures", "export"};
     const auto it = std::find(kOrder.begin(), kOrder.end(), stage);
     return it == kOrder.end() ? static_cast<int>(kOrder.size()) : static_cast<int>(it - kOrder.begin());
+}
+
+std::string idList(const json &arr) {
+    std::string s;
+    if (arr.is_array()) {
+        for (size_t i = 0; i < arr.size(); ++i) {
+            s += (i ? ", " : "") + text(arr[i]);
+        }
+    }
+    return s;
 }
 
 void row(std::ostringstream &o, const std::string &k, const std::string &v, bool numeric = false) {
@@ -236,6 +246,40 @@ void scoresSection(std::ostringstream &o, const json &doc) {
     o << ".</p></div>\n";
 }
 
+// Where the segmentation is wrong (areagraph.json "room_errors", written by `run --gt`): one row per kept GT room,
+// sortable by any column (the page's script); merged and split rooms are marked in the colours of the errors layer.
+void roomErrorsSection(std::ostringstream &o, const json &doc) {
+    const json &e = field(doc, "room_errors");
+    const json &rooms = field(e, "rooms");
+    if (!rooms.is_array()) {
+        return;
+    }
+    o << "<h2 id=\"room-errors\">Ground-truth rooms (" << rooms.size() << ")</h2>\n<p>"
+      << "<span class=\"key merged\"></span> " << text(field(e, "merged_rooms")) << " of " << rooms.size()
+      << " rooms are merged with another room into one area, <span class=\"key split\"></span> "
+      << text(field(e, "split_rooms")) << " are split over several areas, <span class=\"key outside\"></span> "
+      << text(field(e, "outside_cells"))
+      << " labelled cells lie in no ground-truth room (layer <code>errors</code>). Best area: the area "
+         "overlapping the room most; recall, precision and IoU are of that pair. Click a column to sort.</p>\n";
+    o << "<table class=\"t sortable\" id=\"room-error-table\">\n<thead><tr><th data-type=\"n\">room</th>"
+         "<th data-type=\"n\">cells</th><th data-type=\"n\">best area</th><th data-type=\"n\">recall</th>"
+         "<th data-type=\"n\">precision</th><th data-type=\"n\">IoU</th><th data-type=\"s\">merged with (rooms)"
+         "</th><th data-type=\"s\">split into (areas)</th></tr></thead>\n<tbody>\n";
+    for (const json &r : rooms) {
+        const bool merged = field(r, "merged_with").is_array() && !field(r, "merged_with").empty();
+        const bool split = field(r, "split_into").is_array() && !field(r, "split_into").empty();
+        const double best = numOr(field(r, "best_area"), -1.0);
+        o << "<tr class=\"" << (merged ? "merged" : "") << (merged && split ? " " : "") << (split ? "split" : "")
+          << "\"><td class=\"n\">" << text(field(r, "room")) << "</td><td class=\"n\">" << text(field(r, "cells"))
+          << "</td><td class=\"n\">" << (best >= 0 ? num(best, 0) : "") << "</td><td class=\"n\">"
+          << num(numOr(field(r, "recall"), NAN), 3) << "</td><td class=\"n\">"
+          << num(numOr(field(r, "precision"), NAN), 3) << "</td><td class=\"n\">" << num(numOr(field(r, "iou"), NAN), 3)
+          << "</td><td>" << esc(idList(field(r, "merged_with"))) << "</td><td>" << esc(idList(field(r, "split_into")))
+          << "</td></tr>\n";
+    }
+    o << "</tbody></table>\n";
+}
+
 // Plans are added to the document by the planning step; their exact shape belongs to that step, so they are
 // shown generically: an array of objects becomes a table of its scalar fields.
 void objectTable(std::ostringstream &o, const json &arr) {
@@ -343,16 +387,6 @@ void plansSection(std::ostringstream &o, const json &doc, const FigureFiles &fig
     }
 }
 
-std::string idList(const json &arr) {
-    std::string s;
-    if (arr.is_array()) {
-        for (size_t i = 0; i < arr.size(); ++i) {
-            s += (i ? ", " : "") + text(arr[i]);
-        }
-    }
-    return s;
-}
-
 void areasSection(std::ostringstream &o, const json &doc) {
     const json &areas = field(doc, "areas");
     const json &passages = field(doc, "passages");
@@ -439,6 +473,12 @@ tr.changed td { font-weight: 700; }
 .cols table.t td { max-width: 560px; }
 .bar { display: inline-block; height: 10px; background: var(--accent); vertical-align: middle; border-radius: 2px; }
 nav a { margin-right: 12px; }
+table.sortable th { cursor: pointer; user-select: none; }
+table.sortable th.asc::after { content: " \\25B2"; } table.sortable th.desc::after { content: " \\25BC"; }
+.key { display: inline-block; width: 12px; height: 12px; border: 1px solid #555; vertical-align: -1px; }
+.key.merged, tr.merged td:first-child { background: #EE7733; }
+.key.split, tr.split td:nth-child(8) { background: #0077BB; color: #fff; }
+.key.outside { background: #AA3377; }
 )CSS";
 
 const char *kReportJs = R"JS(
@@ -458,14 +498,42 @@ const char *kReportJs = R"JS(
   document.getElementById('layers-none').addEventListener('click', function () { setAll(false); });
   apply();
 })();
+(function () {
+  // Sortable tables: click a header to sort by it, again to reverse.
+  document.querySelectorAll('table.sortable').forEach(function (table) {
+    var heads = table.querySelectorAll('thead th');
+    heads.forEach(function (th, col) {
+      th.addEventListener('click', function () {
+        var asc = !th.classList.contains('asc');
+        heads.forEach(function (h) { h.classList.remove('asc', 'desc'); });
+        th.classList.add(asc ? 'asc' : 'desc');
+        var numeric = th.getAttribute('data-type') === 'n';
+        var body = table.tBodies[0];
+        var rows = Array.prototype.slice.call(body.rows);
+        rows.sort(function (a, b) {
+          var x = a.cells[col].textContent, y = b.cells[col].textContent;
+          var c;
+          if (numeric) {
+            var fx = x === '' ? -Infinity : parseFloat(x), fy = y === '' ? -Infinity : parseFloat(y);
+            c = fx - fy;
+          } else {
+            c = x.localeCompare(y);
+          }
+          return asc ? c : -c;
+        });
+        rows.forEach(function (r) { body.appendChild(r); });
+      });
+    });
+  });
+})();
 )JS";
 
 } // namespace
 
 const std::vector<std::string> &layerOrder() {
     static const std::vector<std::string> kLayers = {
-        "map",      "voronoi",       "topology", "boundary", "alpha-rooms", "areas-unmerged", "areas",
-        "passages", "passage-graph", "paths",    "labels",   "legend",      "scalebar"};
+        "map",    "voronoi",  "topology",      "boundary", "alpha-rooms", "areas-unmerged", "areas",
+        "errors", "passages", "passage-graph", "paths",    "labels",      "legend",         "scalebar"};
     return kLayers;
 }
 
@@ -508,6 +576,7 @@ std::string runReportHtml(const json &doc, const FigureFiles &figs) {
       << " passages, α chosen by " << esc(text(field(field(field(doc, "params"), "alpha"), "source")))
       << ". Generated from <a href=\"areagraph.json\">areagraph.json</a>.</p>\n";
     o << "<nav><a href=\"#figures\">figures</a><a href=\"#summary\">summary</a>"
+      << (field(doc, "room_errors").is_null() ? "" : "<a href=\"#room-errors\">ground-truth rooms</a>")
       << (field(doc, "plans").is_null() && field(doc, "bench_plan").is_null() && figs.planPng.empty()
               ? ""
               : "<a href=\"#plans\">plans</a>")
@@ -520,6 +589,7 @@ std::string runReportHtml(const json &doc, const FigureFiles &figs) {
     timingSection(o, doc);
     scoresSection(o, doc);
     o << "</div>\n";
+    roomErrorsSection(o, doc);
     plansSection(o, doc, figs);
     areasSection(o, doc);
     paramsSection(o, doc);

@@ -65,13 +65,15 @@ TEST(RunFigures, DebugStyleWritesEveryLayerInEveryFormat) {
     const RasterImage fig = readPng(out + "/figure.png");
     for (const std::string &l : layerNames()) {
         const std::string p = out + "/layers/" + l + ".png";
+        if (l == "paths" || l == "errors") { // need a plan / a ground truth: empty, so not written
+            EXPECT_FALSE(test::fs::exists(p)) << p;
+            continue;
+        }
         ASSERT_TRUE(test::fs::is_regular_file(p)) << p;
         const RasterImage img = readPng(p);
         EXPECT_EQ(img.width, fig.width) << l;
         EXPECT_EQ(img.height, fig.height) << l;
-        if (l != "paths" && l != "passage-graph") { // those need a plan
-            EXPECT_GT(opaquePixels(img), 0) << l << " is empty";
-        }
+        EXPECT_GT(opaquePixels(img), 0) << l << " is empty";
     }
     EXPECT_LT(opaquePixels(readPng(out + "/layers/passages.png")), long(fig.width) * fig.height / 5)
         << "a single layer has a transparent background";
@@ -95,7 +97,8 @@ TEST(RunFigures, OptionsPickLayersFormatsScaleAndCrop) {
     EXPECT_LE(scaled.width, 2 * 800);
     EXPECT_GT(scaled.width, 2 * 700) << "office's mapped region fills most of the map";
 
-    r = runCli({"run", mapPath("office.yaml"), "-o", d / "b", "--layers", "map", "--format", "png", "--dpi", "192"});
+    r = runCli({"run", mapPath("office.yaml"), "-o", d / "b", "--layers", "map", "--format", "png", "--dpi", "192",
+                "--no-crop"});
     ASSERT_EQ(r.code, 0) << describe(r);
     const RasterImage dense = readPng(d / "b/figure.png");
     EXPECT_EQ(dense.width, 2 * 800);

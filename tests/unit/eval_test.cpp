@@ -469,3 +469,83 @@ TEST(Eval, BormannGroundTruthAgainstItself) {
 
 } // namespace
 } // namespace ag
+
+namespace ag {
+namespace {
+
+// Three rooms in a row, 20 x 10 each, separated by one-pixel walls (columns 20 and 41): rooms 1 and 2 are one
+// segment (a merge), room 3 is cut into two segments (a split), and the second of them also covers the wall
+// column before room 3 (segment cells outside every room).
+TEST(EvalErrors, MergedSplitAndOutsideAreClassified) {
+    const int w = 62;
+    const int h = 10;
+    std::vector<uint8_t> gt(static_cast<size_t>(w * h), 255);
+    std::vector<uint16_t> labels(static_cast<size_t>(w * h), 0);
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            const size_t i = static_cast<size_t>(r * w + c);
+            if (c == 20 || c == 41) {
+                gt[i] = 0;
+            }
+            if (c < 41 && c != 20) {
+                labels[i] = 1;
+            } else if (c >= 41) {
+                labels[i] = c < 52 ? 3 : 2; // wall column 41 and room 3's first ten columns: segment 3
+            }
+        }
+    }
+    const GroundTruthRooms rooms = groundTruthFromGrey(gt, w, h);
+    ASSERT_EQ(rooms.count, 4);
+    const SegmentationErrors e = classifyErrors(rooms, labels, 50);
+    ASSERT_EQ(e.rooms.size(), 3U);
+    EXPECT_EQ(e.mergedRooms, 2);
+    EXPECT_EQ(e.splitRooms, 1);
+    EXPECT_EQ(e.outsidePixels, 10); // the wall column under segment 3
+    EXPECT_EQ(e.rooms[0].mergedWith, std::vector<int>{2});
+    EXPECT_EQ(e.rooms[1].mergedWith, std::vector<int>{1});
+    EXPECT_TRUE(e.rooms[0].splitInto.empty());
+    EXPECT_EQ(e.rooms[2].splitInto, (std::vector<uint16_t>{2, 3}));
+    EXPECT_TRUE(e.rooms[2].mergedWith.empty());
+    EXPECT_DOUBLE_EQ(e.rooms[0].recall, 1.0);
+    EXPECT_DOUBLE_EQ(e.rooms[0].precision, 0.5);
+    EXPECT_DOUBLE_EQ(e.rooms[0].iou, 0.5);
+    // Room 3's best segment: 10 of its columns each; the lower label wins the tie.
+    EXPECT_EQ(e.rooms[2].best, 2);
+    auto at = [&](int c, int r) { return static_cast<SegmentationError>(e.pixels[static_cast<size_t>(r * w + c)]); };
+    EXPECT_EQ(at(5, 3), SegmentationError::kMerged);
+    EXPECT_EQ(at(30, 3), SegmentationError::kMerged);
+    EXPECT_EQ(at(20, 3), SegmentationError::kNone); // wall, unlabelled
+    EXPECT_EQ(at(41, 3), SegmentationError::kOutside);
+    EXPECT_EQ(at(45, 3), SegmentationError::kSplit);
+    EXPECT_EQ(at(55, 3), SegmentationError::kSplit);
+    // One outline per room, around its pixels; label points inside their rooms.
+    ASSERT_EQ(e.outlines.size(), 3U);
+    for (size_t k = 0; k < 3; ++k) {
+        ASSERT_EQ(e.outlines[k].size(), 1U);
+        const Point2 p = e.rooms[k].labelPoint;
+        EXPECT_EQ(rooms.roomOf[static_cast<size_t>(p.y) * w + static_cast<size_t>(p.x)], e.rooms[k].room);
+        for (const Point2 &q : e.outlines[k][0]) {
+            EXPECT_EQ(rooms.roomOf[static_cast<size_t>(q.y) * w + static_cast<size_t>(q.x)], e.rooms[k].room);
+        }
+    }
+}
+
+TEST(EvalErrors, PerfectSegmentationHasNoErrors) {
+    const TwoRooms t{20, 30, 10};
+    std::vector<uint16_t> labels = t.split(20, 1, 2);
+    for (int r = 0; r < t.h; ++r) {
+        labels[static_cast<size_t>(r * t.width() + 20)] = 0;
+    }
+    const SegmentationErrors e = classifyErrors(groundTruthFromGrey(t.gt(), t.width(), t.h), labels);
+    EXPECT_EQ(e.mergedRooms, 0);
+    EXPECT_EQ(e.splitRooms, 0);
+    EXPECT_EQ(e.outsidePixels, 0);
+    for (size_t i = 0; i < e.pixels.size(); ++i) {
+        EXPECT_EQ(e.pixels[i],
+                  static_cast<uint8_t>(labels[i] != 0 ? SegmentationError::kCorrect : SegmentationError::kNone));
+    }
+    EXPECT_THROW(classifyErrors(groundTruthFromGrey(t.gt(), t.width(), t.h), std::vector<uint16_t>(3, 0)), InputError);
+}
+
+} // namespace
+} // namespace ag

@@ -88,6 +88,20 @@ PlanOverlay somePlan() {
     p.names = {"voronoi"};
     p.passageVertices = {{30, 20}, {10, 30}};
     p.passageEdges = {{{30, 20}, {10, 30}}};
+    // Errors against a ground truth of the 60 x 40 map: the left room merged, one cell outside every room.
+    p.errors.width = 60;
+    p.errors.height = 40;
+    p.errors.pixels.assign(60 * 40, 0);
+    for (int y = 2; y < 38; ++y) {
+        for (int x = 2; x < 29; ++x) {
+            p.errors.pixels[static_cast<size_t>(y * 60 + x)] = static_cast<uint8_t>(SegmentationError::kMerged);
+        }
+    }
+    p.errors.pixels[60 * 20 + 30] = static_cast<uint8_t>(SegmentationError::kOutside);
+    p.errors.rooms.resize(1);
+    p.errors.rooms[0].room = 1;
+    p.errors.mergedRooms = 1;
+    p.errors.outlines = {{{{2, 2}, {29, 2}, {29, 38}, {2, 38}}}};
     return p;
 }
 
@@ -446,10 +460,15 @@ TEST(RenderFigure, FrameFollowsScaleDpiCropAndFixedSize) {
     // Legend and scalebar go into a strip under the map: taller figure, same map frame.
     o.layers = {"map", "areas", "legend", "scalebar"};
     const View withStrip = figureView(r, o);
-    EXPECT_EQ(withStrip.width, 60);
     EXPECT_GT(withStrip.height, 40 + 10);
-    EXPECT_EQ(withStrip.originPx, v.originPx);
+    EXPECT_EQ(withStrip.mapFrameBottom(), 40);
     EXPECT_DOUBLE_EQ(withStrip.scale, v.scale);
+    // The legend is never cut: a 60-unit map gets a frame as wide as its widest entry, the map centred in it.
+    const double need = legendMinWidth(r, PlanOverlay{}, o.layers, o.style);
+    EXPECT_GT(need, 60.0);
+    EXPECT_EQ(withStrip.width, static_cast<int>(std::ceil(need)));
+    EXPECT_NEAR(withStrip.toFigure({30, 20}).x, withStrip.width / 2.0, 0.5);
+    EXPECT_EQ(withStrip.originPx.y, v.originPx.y);
     o.layers = {"map", "areas"};
     o.scale = 2.5;
     o.dpi = 192;
@@ -503,14 +522,16 @@ TEST(RenderFigure, SvgHasEveryLayerAsAnInkscapeLayer) {
         found.emplace_back(g.attribute("id").value());
     }
     EXPECT_EQ(found, layerNames());
-    // Only the map is a raster; everything else is vector.
+    // Only the map and the per-cell error classes are rasters; everything else is vector.
     int images = 0;
     for (pugi::xpath_node n : doc.select_nodes("//image")) {
         ++images;
-        EXPECT_STREQ(n.node().parent().attribute("id").value(), "map");
+        const std::string parent = n.node().parent().attribute("id").value();
+        EXPECT_TRUE(parent == "map" || parent == "errors") << parent;
         EXPECT_EQ(std::string(n.node().attribute("xlink:href").value()).rfind("data:image/png;base64,", 0), 0U);
     }
-    EXPECT_EQ(images, 1);
+    EXPECT_EQ(images, 2);
+    EXPECT_EQ(doc.select_nodes("//g[@id='errors']/path").size(), 1U) << "the ground-truth room outline";
     EXPECT_GE(doc.select_nodes("//g[@id='areas']/path").size(), 2U);
     EXPECT_GE(doc.select_nodes("//g[@id='labels']/text").size(), 2U);
     EXPECT_GE(doc.select_nodes("//g[@id='topology']/path").size(), 4U);
@@ -562,11 +583,14 @@ TEST(RenderFigure, WriteFiguresWritesEveryFileAtomically) {
         EXPECT_NE(std::find(written.begin(), written.end(), f), written.end());
     }
     for (const std::string &l : layerNames()) {
+        // A layer PNG is written exactly when the layer draws something (the report offers no empty toggle).
         const fs::path p = d.path / "layers" / (l + ".png");
-        ASSERT_TRUE(fs::is_regular_file(p)) << p;
-        const RasterImage img = decodePng(readFile(p.string()), p.string());
         const bool content = layerHasContent(l, r, PlanOverlay{});
-        EXPECT_EQ(opaquePixels(img) > 0, content) << l;
+        ASSERT_EQ(fs::is_regular_file(p), content) << p;
+        if (content) {
+            const RasterImage img = decodePng(readFile(p.string()), p.string());
+            EXPECT_GT(opaquePixels(img), 0) << l;
+        }
     }
     for (const auto &e : fs::recursive_directory_iterator(d.path)) {
         EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();

@@ -5,6 +5,7 @@
 #include "ag/render/layers.hpp"
 #include "ag/render/style.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,8 +21,10 @@ struct FigureOptions {
     std::vector<std::string> formats = {"png", "svg", "pdf"}; ///< any of png, svg, pdf
     double scale = 0.0;                                       ///< figure units per map cell; 0 = the style's
     double dpi = 0.0;                                         ///< PNG pixels per inch; 0 = the style's
-    bool crop = false;                                        ///< crop to the mapped region plus style.cropMarginM
-    bool layerPngs = true;                                    ///< also write layers/NAME.png (when png is a format)
+    std::optional<bool> crop; ///< crop to the mapped region plus style.cropMarginM; unset = the style's `crop`
+    double width = 0.0;       ///< figure width [figure units] (--width); 0 = from the scale
+    double height = 0.0;      ///< figure height [figure units] (--height); 0 = from the scale
+    bool layerPngs = true;    ///< also write layers/NAME.png (when png is a format)
 };
 
 /// Parses a comma-separated list ("a,b,c"); empty items are dropped.
@@ -30,11 +33,15 @@ std::vector<std::string> splitList(const std::string &text);
 /// Checks layer and format names. @throws UsageError naming every unknown one.
 void validateFigureOptions(const FigureOptions &opt);
 
+/// A length as figure units (1/96 in): "3.5in", "89mm", "8.9cm", "252pt", "600px" (a CSS pixel, one PNG pixel at
+/// 96 dpi). `option` names the flag in the message. @throws UsageError on anything else or a length <= 0.
+double parseLength(const std::string &text, const std::string &option);
+
 /// Figure options from command-line values (`--style`, `--layers`, `--format`, `--scale`, `--dpi`, `--crop`):
 /// loads the style and checks every name. Empty `layers` = the style's layers.
 /// @throws UsageError naming the bad style key, layer(s) or format(s).
 FigureOptions makeFigureOptions(const std::string &style, const std::string &layers, const std::string &formats,
-                                double scale, double dpi, bool crop);
+                                double scale, double dpi, std::optional<bool> crop);
 
 /// The layers that will be drawn, in drawing order.
 std::vector<std::string> effectiveLayers(const FigureOptions &opt);

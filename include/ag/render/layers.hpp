@@ -3,6 +3,7 @@
 /// One free function per figure layer. Each takes const stage data and a Style and draws into a Canvas; none
 /// computes geometry (label placement and colour choice only).
 #include "ag/area_graph.hpp"
+#include "ag/eval.hpp"
 #include "ag/render/canvas.hpp"
 #include "ag/render/style.hpp"
 #include "ag/rooms.hpp"
@@ -18,20 +19,26 @@ struct PipelineResult;
 
 namespace ag::render {
 
-/// Data of the `paths` and `passage-graph` layers, filled by the planner. Empty -> the layers are empty.
+/// Data of the layers that are not in a PipelineResult: `paths` and `passage-graph` (filled by the planner) and
+/// `errors` (filled from a ground truth by eval's classifyErrors). Empty -> those layers are empty.
 struct PlanOverlay {
     std::vector<std::vector<Point2>> paths; ///< planned paths [map px]
     std::vector<std::string> names;         ///< one name per path (legend), may be shorter than paths
     std::vector<Point2> passageVertices;    ///< Passage Graph vertices [map px]
     std::vector<Segment> passageEdges;      ///< Passage Graph edges as straight segments [map px]
+    SegmentationErrors errors;              ///< the `errors` layer; empty = no ground truth
 };
 
 /// Greedy colouring of the Area Graph: colour index per area such that areas that are neighbours (by
 /// Area::neighbours or a passage between them) never share an index. Among the allowed palette colours each area
-/// takes the one farthest from its neighbours' colours, counting areas that face it across a thin wall in the
-/// label grid, so neighbouring areas never look alike. Colour choice only: no geometry.
+/// takes the one farthest from its neighbours' colours (worstDeltaE: normal and colour-blind vision), counting
+/// areas that face it across a thin wall in the label grid, so neighbouring areas never look alike. `palette` is
+/// compared as given: pass the colours as they are shown (shownFills). Colour choice only: no geometry.
 /// @return one index per area; indices past the palette (when neighbours use it up) map to paletteColor shades.
 std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &palette);
+
+/// The style's area palette as it is shown: each colour at the area fill opacity over the map's free colour.
+std::vector<Color> shownFills(const Style &s);
 
 /// The occupancy grid as a raster (free / occupied / unknown colours); outside the `boundary` rings (the mapped
 /// region) a veil of style colour `map.outside` lightens the map.
@@ -42,6 +49,8 @@ void drawBoundary(Canvas &c, const std::vector<Ring> &boundary, const Style &s);
 void drawAlphaRooms(Canvas &c, const RoomSet &rooms, const AreaGraph &graph, const Style &s);
 void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &topo, const Style &s);
 void drawAreas(Canvas &c, const AreaGraph &graph, const Style &s);
+/// Error classes as a raster (merged, split, outside in their style colours) and the GT room outlines.
+void drawErrors(Canvas &c, const SegmentationErrors &errors, const Style &s);
 void drawPassages(Canvas &c, const AreaGraph &graph, const Style &s);
 void drawPassageGraph(Canvas &c, const PlanOverlay &plan, const Style &s);
 void drawPaths(Canvas &c, const PlanOverlay &plan, const Style &s);
@@ -56,6 +65,10 @@ void drawScalebar(Canvas &c, const MapMeta &meta, const PipelineResult &r, const
 /// Height of the strip under the map that holds a legend / scalebar placed "below" [figure units]; 0 if none.
 double belowStripHeight(const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
                         const Style &s, double figureWidth);
+
+/// The narrowest figure whose legend and scalebar are not cut: the widest legend entry [figure units].
+double legendMinWidth(const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
+                      const Style &s);
 
 /// True if layer `name` draws anything for this data (legend: if any other shown layer has content).
 bool layerHasContent(const std::string &name, const PipelineResult &r, const PlanOverlay &plan);

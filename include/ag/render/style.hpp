@@ -29,6 +29,7 @@ struct Style {
     int fitWidth = 0;   ///< > 0: fixed figure size; the map is scaled to fit and centred [px]
     int fitHeight = 0;
     double cropMarginM = 1.0; ///< margin kept around the mapped region by --crop [m] [>= 0]
+    bool crop = false;        ///< crop to the mapped region unless --crop / --no-crop says otherwise
     Color background{255, 255, 255, 255};
     std::string fontFamily = "DejaVu Sans";
     double fontSize = 11.0;          ///< base font size [figure units] [> 0]
@@ -60,6 +61,12 @@ struct Style {
     // areas
     double areaFillOpacity = 0.85; ///< [0..1]
     Stroke areaOutline{{60, 60, 60, 255}, 0.75, {}};
+    // errors (with ground truth): merged / split rooms, segment cells outside every room, GT room outlines
+    Color errorMerged{238, 119, 51, 210};
+    Color errorSplit{0, 119, 187, 210};
+    Color errorOutside{170, 51, 119, 210};
+    Color errorCorrect{255, 255, 255, 170}; ///< veil over correctly segmented rooms, so the errors stand out
+    Stroke gtOutline{{0, 0, 0, 255}, 1.0, {}};
     // passages
     CasedStroke passage{{{204, 51, 17, 255}, 2.5, {}}, {{255, 255, 255, 255}, 4.5, {}}};
     double passageEndRadius = 0.0; ///< dots at the passage ends [figure units]

@@ -7,9 +7,10 @@
 //   HOOK(x)          add your step in runCommand; available there:
 //                      const RunOptions &opt      parsed options
 //                      RunState &st               st.result (PipelineResult), st.params (effective Params),
-//                                                 st.outDir, st.score (optional GT scores), st.doc (the JSON
-//                                                 document; written after HOOK(plan), so plan may add to it),
-//                                                 st.writeFile(name, bytes) atomic write into st.outDir
+//                                                 st.outDir (the staging folder, renamed onto the output
+//                                                 folder at the end; fs_util.hpp StagedDir), st.score (optional GT
+//                                                 scores), st.doc (the JSON document; written after HOOK(plan), so plan
+//                                                 may add to it), st.writeFile(name, bytes) atomic write into st.outDir
 //                      BuildContext &ctx          ctx.info(...) logs a line to stderr
 //   Throw ag::Error subclasses (errors.hpp) on failure; main maps them to exit codes.
 #include "ag/errors.hpp"
@@ -175,18 +176,23 @@ void runCommand(const RunOptions &opt) {
         return f == ExportFormat::kGraphMl || f == ExportFormat::kDot;
     });
 
-    // Output folder: created (or refused) before the pipeline runs.
-    st.outDir = outputFolder(opt.outDir, grid.meta, "run");
-    ensureDir(st.outDir);
+    // Output folder: checked (or refused) before the pipeline runs. Everything is written into a staging folder
+    // beside it that replaces it at the end, so a failed run leaves no new folder and an old one as it was.
+    StagedDir staged(outputFolder(opt.outDir, grid.meta, "run"));
+    st.outDir = staged.path();
 
     st.result = runPipeline(grid, st.params, ctx);
     st.result.timings.insert(st.result.timings.begin(), StageTiming{"load_map", loadMs});
     const size_t pipelineStages = st.result.timings.size();
     // Every later part of the command is timed too, so the logged timings add up to its wall time.
     std::vector<StageTiming> &timings = st.result.timings;
-    auto timed = [&timings](const char *stage, const auto &work) {
+    auto timed = [&timings, &staged](const char *stage, const auto &work) {
         const auto ts = std::chrono::steady_clock::now();
-        work();
+        try {
+            work();
+        } catch (const OutputError &e) {
+            throw OutputError(staged.inTarget(e.what())); // name the folder the user asked for
+        }
         timings.push_back({stage, msSince(ts)});
     };
 
@@ -264,6 +270,11 @@ void runCommand(const RunOptions &opt) {
     timed("report",
           [&] { st.writeFile("report.html", report::runReportHtml(st.doc, report::scanFigures(st.outDir))); });
 
+    try {
+        staged.commit();
+    } catch (const OutputError &e) {
+        throw OutputError("run: " + std::string(e.what()));
+    }
     logTimings(timings, pipelineStages);
     if (st.score) {
         std::cout << scoreText(*st.score);
@@ -272,7 +283,7 @@ void runCommand(const RunOptions &opt) {
     for (const std::string &f : st.written) {
         files += (files.empty() ? "" : ", ") + f;
     }
-    logLine("wrote " + st.outDir + "/: " + files);
+    logLine("wrote " + staged.target() + "/: " + files);
 }
 
 } // namespace

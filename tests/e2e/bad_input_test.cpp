@@ -4,10 +4,13 @@
 #include "ag/map_io.hpp"
 #include "e2e/cli_runner.hpp"
 
+#include <cstdlib>
 #include <functional>
 #include <gtest/gtest.h>
+#include <map>
 #include <random>
 #include <string>
+#include <sys/statvfs.h>
 #include <unistd.h>
 #include <vector>
 
@@ -17,6 +20,7 @@ using ag::test::CliResult;
 using ag::test::describe;
 using ag::test::mapPath;
 using ag::test::readAll;
+using ag::test::readJson;
 using ag::test::runCli;
 using ag::test::TempDir;
 using ag::test::writeAll;
@@ -489,9 +493,15 @@ TEST_P(BadInput, ExitsWithItsCodeAndOneLineNamingTheCulprit) {
     EXPECT_EQ(lines[0].rfind("error: ", 0), 0U) << lines[0];
     EXPECT_NE(lines[0].find(c.mustName), std::string::npos) << "stderr does not name '" << c.mustName << "'\n"
                                                             << describe(r);
-    // A failed run leaves no outputs behind.
+    // A failed run leaves no outputs behind: for `run`, not even its folder or a staging folder beside it.
     EXPECT_FALSE(fs::exists(dir / "out/areagraph.json")) << describe(r);
     EXPECT_FALSE(fs::exists(dir / "out/labels.png")) << describe(r);
+    if (args.front() == "run") {
+        EXPECT_FALSE(fs::exists(dir / "out")) << describe(r);
+        for (const auto &e : fs::directory_iterator(dir.path())) {
+            EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+        }
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(catalogue()),
@@ -607,29 +617,135 @@ std::vector<std::string> leftovers(const fs::path &dir) {
     return out;
 }
 
-TEST(AtomicOutput, FailedWriteKeepsThePreviousGoodFilesAndLeavesNoTemporaries) {
-    TempDir dir;
-    const std::string out = dir / "out";
-    ASSERT_EQ(runCli({"run", mapPath("office.yaml"), "-o", out}).code, kOk);
-    const std::string jsonBefore = readAll(out + "/areagraph.json");
-    // labels.png replaced by a folder: the rename of the new labels.png fails.
-    fs::remove(out + "/labels.png");
-    fs::create_directories(out + "/labels.png/keep");
-    const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", out, "--set", "voronoi.clearance_m=0.2"});
-    EXPECT_EQ(r.code, kOutput) << describe(r);
-    EXPECT_NE(r.err.find("labels.png"), std::string::npos) << describe(r);
-    EXPECT_EQ(readAll(out + "/areagraph.json"), jsonBefore) << "a failed run changed areagraph.json";
-    EXPECT_TRUE(leftovers(out).empty()) << "temporary file left: " << leftovers(out).front();
+/// Every file under `dir` (relative path -> bytes).
+std::map<std::string, std::string> snapshot(const fs::path &dir) {
+    std::map<std::string, std::string> files;
+    for (const auto &e : fs::recursive_directory_iterator(dir)) {
+        if (e.is_regular_file()) {
+            files[fs::relative(e.path(), dir).string()] = readAll(e.path());
+        }
+    }
+    return files;
 }
 
-TEST(AtomicOutput, JsonIsCompleteOrAbsent) {
+/// Exactly one stderr line starting with "error: ".
+int errorLines(const CliResult &r) {
+    int n = 0;
+    for (const std::string &l : r.errLines()) {
+        n += l.rfind("error: ", 0) == 0 ? 1 : 0;
+    }
+    return n;
+}
+
+TEST(AtomicOutput, RerunReplacesTheFolderKeepsOtherFilesAndLeavesNoTemporaries) {
     TempDir dir;
     const std::string out = dir / "out";
-    fs::create_directories(out + "/areagraph.json/keep");
-    const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", out});
-    EXPECT_EQ(r.code, kOutput) << describe(r);
-    EXPECT_NE(r.err.find("areagraph.json"), std::string::npos) << describe(r);
+    ASSERT_EQ(runCli({"run", mapPath("office.yaml"), "-o", out, "--export", "none"}).code, kOk);
+    writeAll(out + "/notes.txt", "mine");
+    // An output name taken by a folder in the old results does not stop the new run: it writes a new folder.
+    fs::remove(out + "/labels.png");
+    fs::create_directories(out + "/labels.png/keep");
+    const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", out, "--set", "voronoi.clearance_m=0.25"});
+    ASSERT_EQ(r.code, kOk) << describe(r);
+    EXPECT_EQ(readAll(out + "/notes.txt"), "mine") << "a file the run did not write was lost";
+    EXPECT_TRUE(fs::is_regular_file(out + "/labels.png"));
+    EXPECT_TRUE(fs::exists(out + "/areagraph.geojson")) << "the new run's exports are in the folder";
+    EXPECT_EQ(readJson(out + "/areagraph.json")["params"]["voronoi.clearance_m"], 0.25);
     EXPECT_TRUE(leftovers(out).empty()) << "temporary file left: " << leftovers(out).front();
+    EXPECT_TRUE(leftovers(dir.path()).empty()) << "temporary folder left: " << leftovers(dir.path()).front();
+    EXPECT_NE(r.err.find("wrote " + out + "/"), std::string::npos) << describe(r);
+}
+
+TEST(AtomicOutput, RunIntoTheWorkingFolderWritesEachFileInPlace) {
+    TempDir dir;
+    fs::create_directories(dir / "here");
+    writeAll(dir / "here/notes.txt", "mine");
+    const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", ".", "--export", "none"}, dir / "here");
+    ASSERT_EQ(r.code, kOk) << describe(r);
+    EXPECT_TRUE(fs::exists(dir / "here/areagraph.json"));
+    EXPECT_TRUE(fs::exists(dir / "here/layers"));
+    EXPECT_EQ(readAll(dir / "here/notes.txt"), "mine");
+    EXPECT_TRUE(leftovers(dir / "here").empty()) << "temporary left: " << leftovers(dir / "here").front();
+}
+
+/// A tmpfs of `size` mounted on a fresh folder for the test (CI runs as root); unmounted at the end.
+class SmallTmpfs {
+  public:
+    explicit SmallTmpfs(const fs::path &at, const std::string &size) : at_(at) {
+        fs::create_directories(at_);
+        const std::string cmd =
+            "mount -t tmpfs -o size=" + size + " areagraph-test " + ag::test::shellQuote(at_.string()) + " 2>/dev/null";
+        mounted_ = std::system(cmd.c_str()) == 0;
+    }
+    ~SmallTmpfs() {
+        if (mounted_) {
+            const std::string cmd = "umount " + ag::test::shellQuote(at_.string());
+            [[maybe_unused]] const int rc = std::system(cmd.c_str());
+        }
+    }
+    SmallTmpfs(const SmallTmpfs &) = delete;
+    SmallTmpfs &operator=(const SmallTmpfs &) = delete;
+    [[nodiscard]] bool mounted() const { return mounted_; }
+    /// Fills the file system up to `leaveBytes` free.
+    void fill(size_t leaveBytes) const {
+        struct statvfs v {};
+        ASSERT_EQ(::statvfs(at_.c_str(), &v), 0);
+        const size_t avail = static_cast<size_t>(v.f_bavail) * v.f_frsize;
+        ASSERT_GT(avail, leaveBytes);
+        writeAll(at_ / "filler", std::string(avail - leaveBytes, 'x'));
+    }
+
+  private:
+    fs::path at_;
+    bool mounted_ = false;
+};
+
+TEST(AtomicOutput, FullDiskLeavesNoNewFolderAndTheOldOneAsItWas) {
+    TempDir dir;
+    const fs::path mnt = dir.path() / "mnt";
+    SmallTmpfs tmpfs(mnt, "64m");
+    if (!tmpfs.mounted()) {
+        if (std::getenv("CI") != nullptr) {
+            FAIL() << "mount -t tmpfs failed, but CI is set (CI runs as root)";
+        }
+        GTEST_SKIP() << "mount -t tmpfs is not permitted here (needs root); the full-disk test is skipped";
+    }
+    const std::string out = (mnt / "out").string();
+    ASSERT_EQ(runCli({"run", mapPath("office.yaml"), "-o", out}).code, kOk);
+    const auto before = snapshot(out);
+    ASSERT_TRUE(before.count("areagraph.json") == 1 && before.count("report.html") == 1);
+    tmpfs.fill(48 * 1024);
+
+    // An old folder stays exactly as it was; nothing is left beside it.
+    const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", out, "--set", "voronoi.clearance_m=0.25"});
+    EXPECT_EQ(r.code, kOutput) << describe(r);
+    EXPECT_EQ(errorLines(r), 1) << describe(r);
+    EXPECT_NE(r.err.find("error: "), std::string::npos);
+    EXPECT_NE(r.err.find(out + "/"), std::string::npos) << "the error names the output folder\n" << describe(r);
+    EXPECT_EQ(r.err.find(".tmp."), std::string::npos) << "the error names the staging folder\n" << describe(r);
+    EXPECT_TRUE(snapshot(out) == before) << "a failed run changed the old results";
+    EXPECT_TRUE(leftovers(mnt).empty()) << "temporary folder left: " << leftovers(mnt).front();
+
+    // A new folder, and the parents made for it, are not created at all.
+    const CliResult r2 = runCli({"run", mapPath("office.yaml"), "-o", (mnt / "new/deep/out").string()});
+    EXPECT_EQ(r2.code, kOutput) << describe(r2);
+    EXPECT_EQ(errorLines(r2), 1) << describe(r2);
+    EXPECT_FALSE(fs::exists(mnt / "new")) << "a failed run left a new folder";
+    EXPECT_TRUE(leftovers(mnt).empty()) << "temporary folder left: " << leftovers(mnt).front();
+
+    // Into the mount point itself (it cannot be renamed: each entry is staged inside it).
+    const CliResult r3 = runCli({"run", mapPath("office.yaml"), "-o", mnt.string()});
+    EXPECT_EQ(r3.code, kOutput) << describe(r3);
+    EXPECT_EQ(errorLines(r3), 1) << describe(r3);
+    EXPECT_FALSE(fs::exists(mnt / "areagraph.json"));
+    EXPECT_TRUE(leftovers(mnt).empty()) << "temporary folder left: " << leftovers(mnt).front();
+
+    // With room again the same run replaces the old folder.
+    fs::remove(mnt / "filler");
+    const CliResult r4 = runCli({"run", mapPath("office.yaml"), "-o", out, "--set", "voronoi.clearance_m=0.25"});
+    ASSERT_EQ(r4.code, kOk) << describe(r4);
+    EXPECT_EQ(readJson(out + "/areagraph.json")["params"]["voronoi.clearance_m"], 0.25);
+    EXPECT_TRUE(leftovers(mnt).empty()) << "temporary folder left: " << leftovers(mnt).front();
 }
 
 // --- determinism

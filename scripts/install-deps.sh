@@ -9,8 +9,9 @@ pkgs=(build-essential cmake pkg-config clang clang-format libclang-rt-14-dev
       libcgal-dev libgmp-dev libmpfr-dev libboost-dev
       libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
       libcairo2-dev libpango1.0-dev libpng-dev fonts-dejavu-core
-      libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpugixml-dev libtbb-dev
+      libgeos-dev libspng-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpugixml-dev libtbb-dev
       libgtest-dev libgmock-dev libbenchmark-dev
+      gdal-bin                    # the export e2e test checks the GeoJSON's extent with ogrinfo
       graphviz python3-networkx)  # the export e2e test reads the .dot / .graphml exports with them
 for arg in "$@"; do
   case "$arg" in

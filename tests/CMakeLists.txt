@@ -89,3 +89,12 @@ add_subdirectory(gen)
 if(AG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# --- valid GIS polygons (issue 16): the repair step on hand-made outlines, and every writer's polygons on maps ---
+ag_add_test(geometry_unit_tests unit
+  unit/polygon_valid_test.cpp
+  LIBS GEOS::geos_c)
+target_include_directories(geometry_unit_tests PRIVATE ${AG_SOURCE_DIR}/src)
+ag_add_test(gis_e2e_tests e2e
+  e2e/gis_valid_test.cpp
+  LIBS ag_export pugixml::pugixml GEOS::geos_c)

@@ -18,6 +18,7 @@ add_library(ag_core STATIC
   voronoi.cpp
   rooms.cpp
   area_graph.cpp
+  polygon_valid.cpp
   pipeline.cpp
   eval.cpp
   result_json.cpp
@@ -25,5 +26,5 @@ add_library(ag_core STATIC
 target_include_directories(ag_core PUBLIC ${AG_SOURCE_DIR}/include)
 target_link_libraries(ag_core
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE ag_warnings CGAL::CGAL ag_opencv yaml-cpp TBB::tbb)
+  PRIVATE ag_warnings CGAL::CGAL ag_opencv yaml-cpp TBB::tbb GEOS::geos_c)
 target_compile_definitions(ag_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)

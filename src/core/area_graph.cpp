@@ -10,6 +10,7 @@
 #include "ag/area_graph.hpp"
 
 #include "mesh_util.hpp"
+#include "polygon_valid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -206,6 +207,7 @@ void contoursOf(const std::vector<int32_t> &labels, int w, int h, std::vector<Ar
                 areas[l].polygons.push_back(std::move(poly));
             }
         }
+        areas[l].polygons = validPolygons(std::move(areas[l].polygons)); // issue 16: valid OGC simple features
     }
 }
 

@@ -97,7 +97,13 @@ nlohmann::json areaGraphGeoJson(const AreaGraph &g) {
                             {"geometry", geom},
                             {"properties", props}});
     }
-    return {{"type", "FeatureCollection"}, {"name", meta.name}, {"features", features}};
+    return {{"type", "FeatureCollection"}, {"name", meta.name}, {"crs", geoJsonCrs()}, {"features", features}};
+}
+
+nlohmann::json geoJsonCrs() {
+    // The 2008 GeoJSON "crs" member (a named CRS, here as WKT2), which GDAL, and so QGIS, honour: the map frame is
+    // a local Cartesian frame in metres, not WGS 84 longitude and latitude.
+    return {{"type", "name"}, {"properties", {{"name", kGeoJsonCrsWkt}}}};
 }
 
 std::string geoJsonText(const AreaGraph &g) {

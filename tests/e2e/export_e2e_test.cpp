@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <map>
 #include <pugixml.hpp>
@@ -510,3 +511,76 @@ TEST(ExportE2e, ExternalToolsReadTheGraphs) {
 }
 
 } // namespace
+
+/// GDAL (Debian's gdal-bin) opens areagraph.geojson in the declared map frame: the extent it reports is the one of
+/// the map metres in areagraph.json (not a place near longitude/latitude 0), and every area is valid to it.
+TEST(ExportE2e, GdalReportsTheMapFrameAndTheIntendedExtent) {
+    if (std::system("command -v ogrinfo >/dev/null 2>&1") != 0) {
+        if (std::getenv("CI") != nullptr) {
+            FAIL() << "ogrinfo (gdal-bin) is not installed, but CI is set (scripts/install-deps.sh installs it)";
+        }
+        GTEST_SKIP() << "ogrinfo (Debian package gdal-bin) is not installed: skipped";
+    }
+    TempDir tmp;
+    // A map with a yawed origin, so the extent depends on the conversion being applied.
+    const std::string yaw = tmp / "office_yaw.yaml";
+    ag::test::writeAll(yaw, "image: " + mapPath("office.pgm") +
+                                "\nresolution: 0.05\norigin: [12.5, -3.0, 0.5]\nnegate: 0\noccupied_thresh: "
+                                "0.65\nfree_thresh: 0.196\n");
+    const auto r = runCli({"run", yaw, "-o", tmp / "out", "--export", "geojson", "--format", "png"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json doc = readJson(tmp / "out/areagraph.json");
+    double x0 = 1e300;
+    double y0 = 1e300;
+    double x1 = -1e300;
+    double y1 = -1e300;
+    auto grow = [&](const json &p) {
+        x0 = std::min(x0, p[0].get<double>());
+        y0 = std::min(y0, p[1].get<double>());
+        x1 = std::max(x1, p[0].get<double>());
+        y1 = std::max(y1, p[1].get<double>());
+    };
+    for (const json &a : doc["areas"]) {
+        for (const json &poly : a["polygons_world"]) {
+            for (const json &p : poly["outer"]) {
+                grow(p);
+            }
+        }
+    }
+    for (const json &p : doc["passages"]) {
+        grow(p["line_world"][0]);
+        grow(p["line_world"][1]);
+    }
+    const std::string info = tmp / "ogrinfo.txt";
+    const std::string cmd = "ogrinfo -so -al " + ag::test::shellQuote(tmp / "out/areagraph.geojson") + " >" +
+                            ag::test::shellQuote(info) + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << readAll(info);
+    const std::string text = readAll(info);
+    EXPECT_NE(text.find("ENGCRS[\"areagraph map frame\""), std::string::npos) << "GDAL did not take the map frame\n"
+                                                                              << text;
+    EXPECT_EQ(text.find("WGS 84"), std::string::npos) << text;
+    std::smatch m;
+    const std::regex ext(R"(Extent: \(([-0-9.e]+), ([-0-9.e]+)\) - \(([-0-9.e]+), ([-0-9.e]+)\))");
+    ASSERT_TRUE(std::regex_search(text, m, ext)) << text;
+    EXPECT_NEAR(std::stod(m[1]), x0, 1e-5) << text;
+    EXPECT_NEAR(std::stod(m[2]), y0, 1e-5) << text;
+    EXPECT_NEAR(std::stod(m[3]), x1, 1e-5) << text;
+    EXPECT_NEAR(std::stod(m[4]), y1, 1e-5) << text;
+    EXPECT_GT(x0, 12.5 - 0.05 * 500) << "the extent lies in the map frame around its origin";
+
+    // GDAL's own validity check (the SQLite dialect's ST_IsValid, as GIS users run it).
+    const std::string sql = tmp / "ogrsql.txt";
+    const std::string q = "ogrinfo -ro -q -dialect SQLite -sql \"SELECT COUNT(*) AS n, SUM(ST_IsValid(geometry)) AS "
+                          "valid FROM \\\"" +
+                          doc["map"]["name"].get<std::string>() + "\\\" WHERE feature = 'area'\" " +
+                          ag::test::shellQuote(tmp / "out/areagraph.geojson") + " >" + ag::test::shellQuote(sql) +
+                          " 2>&1";
+    ASSERT_EQ(std::system(q.c_str()), 0) << readAll(sql);
+    const std::string counts = readAll(sql);
+    std::smatch n;
+    std::smatch v;
+    ASSERT_TRUE(std::regex_search(counts, n, std::regex(R"(n \(Integer\) = (\d+))"))) << counts;
+    ASSERT_TRUE(std::regex_search(counts, v, std::regex(R"(valid \(Integer\) = (\d+))"))) << counts;
+    EXPECT_EQ(n[1], std::to_string(doc["areas"].size())) << counts;
+    EXPECT_EQ(v[1], n[1]) << "GDAL finds invalid area polygons\n" << counts;
+}

@@ -29,6 +29,39 @@ using nlohmann::json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Above this many cells thumbnails load lazily; small galleries load everything at once (and can be checked).
 constexpr size_t kLazyThreshold = 60;
+// Above this many jobs the gallery is paged (issue 17: a 10,000-job sweep must open in seconds): each map's grid
+// is an inert <template> until its page is shown (about kCellsPerPage thumbnails at a time), the jobs table shows
+// kRowsPerPage rows at a time, and the failed list names the first kFailedListed.
+constexpr size_t kPagedThreshold = 500;
+constexpr size_t kCellsPerPage = 200;
+constexpr size_t kRowsPerPage = 100;
+constexpr size_t kFailedListed = 100;
+
+/// The best ok job of every map by `metric` (as bestJob), in one pass over the jobs.
+std::map<std::string, int> bestJobs(const json &results, const std::string &metric) {
+    std::map<std::string, int> best;
+    if (metric.empty()) {
+        return best;
+    }
+    const auto &ms = galleryMetrics();
+    const auto it = std::find_if(ms.begin(), ms.end(), [&](const Metric &m) { return m.key == metric; });
+    const bool higher = it == ms.end() || it->higherIsBetter;
+    std::map<std::string, double> bestV;
+    const json &jobs = field(results, "jobs");
+    for (size_t i = 0; i < jobs.size(); ++i) {
+        if (text(field(jobs[i], "status")) != "ok") {
+            continue;
+        }
+        const double v = metricValue(jobs[i], metric);
+        const std::string map = text(field(jobs[i], "map"));
+        const auto b = bestV.find(map);
+        if (std::isfinite(v) && (b == bestV.end() || (higher ? v > b->second : v < b->second))) {
+            best[map] = static_cast<int>(i);
+            bestV[map] = v;
+        }
+    }
+    return best;
+}
 
 double numField(const json &j, const std::string &key) {
     const json &v = field(j, key);
@@ -214,21 +247,18 @@ void cellHtml(std::ostringstream &o, const json &row, int index, const std::vect
     o << "</div></div></td>";
 }
 
-void mapGrid(std::ostringstream &o, const json &results, const std::string &map, const std::vector<std::string> &keys,
-             const std::vector<std::vector<std::string>> &vals, const std::string &metric, bool lazy) {
+void mapGrid(std::ostringstream &o, const json &results, const std::string &map, const std::vector<size_t> &mapJobs,
+             const std::vector<std::string> &keys, const std::vector<std::vector<std::string>> &vals,
+             const std::string &metric, int best, bool lazy) {
     const json &jobs = field(results, "jobs");
     std::map<std::string, int> byValues; // "v1\x1fv2..." -> job index
-    for (size_t i = 0; i < jobs.size(); ++i) {
-        if (text(field(jobs[i], "map")) != map) {
-            continue;
-        }
+    for (const size_t i : mapJobs) {
         std::string k;
         for (const std::string &key : keys) {
             k += text(field(field(jobs[i], "params"), key)) + '\x1f';
         }
         byValues.emplace(k, static_cast<int>(i));
     }
-    const int best = metric.empty() ? -1 : bestJob(results, map, metric);
     // Rows: values of the first parameter; columns: combinations of the others (one row when there is one).
     const size_t nRowKeys = keys.size() >= 2 ? 1 : 0;
     std::vector<std::vector<std::string>> rowCombos = {{}};
@@ -301,7 +331,7 @@ void mapGrid(std::ostringstream &o, const json &results, const std::string &map,
 }
 
 void jobsTable(std::ostringstream &o, const json &results, const std::vector<std::string> &keys,
-               const std::string &metric) {
+               const std::map<std::string, int> &best, bool paged) {
     const json &jobs = field(results, "jobs");
     const std::vector<std::pair<std::string, std::string>> cols = {{"f1_per_room", "F1 room"},
                                                                    {"recall_per_room", "R room"},
@@ -314,14 +344,12 @@ void jobsTable(std::ostringstream &o, const json &results, const std::vector<std
                                                                    {"alpha_radius_m", "α m"},
                                                                    {"time_total_ms", "pipeline ms"},
                                                                    {"elapsed_s", "job s"}};
-    std::map<std::string, int> best;
-    if (!metric.empty()) {
-        for (const std::string &m : mapsOf(results)) {
-            best[m] = bestJob(results, m, metric);
-        }
-    }
     o << "<h2 id=\"all-jobs\">All jobs (" << jobs.size() << ")</h2>\n<p class=\"muted\">Click a column header to "
-      << "sort.</p>\n<div class=\"gridwrap\"><table class=\"t sortable\" "
+      << "sort.";
+    if (paged) {
+        o << " " << kRowsPerPage << " rows per page.";
+    }
+    o << "</p>\n<div class=\"pager\" id=\"rows-pager\"></div>\n<div class=\"gridwrap\"><table class=\"t sortable\" "
          "id=\"jobs\">\n<thead><tr><th>#</th><th>map</th>";
     for (const std::string &k : keys) {
         o << "<th>" << esc(shortKey(k)) << "</th>";
@@ -331,10 +359,14 @@ void jobsTable(std::ostringstream &o, const json &results, const std::vector<std
         o << "<th>" << esc(c.second) << "</th>";
     }
     o << "<th>links</th><th>error</th></tr></thead>\n<tbody>\n";
+    if (paged) {
+        o << "</tbody></table></div>\n<template id=\"job-rows\">\n"; // rows enter the table a page at a time
+    }
     for (size_t i = 0; i < jobs.size(); ++i) {
         const json &r = jobs[i];
         const std::string map = text(field(r, "map"));
-        const bool isBest = best.count(map) && best[map] == static_cast<int>(i);
+        const auto bi = best.find(map);
+        const bool isBest = bi != best.end() && bi->second == static_cast<int>(i);
         o << "<tr data-job=\"" << i << "\"" << (isBest ? " class=\"best\"" : "") << "><td class=\"n\" data-v=\""
           << text(field(r, "index")) << "\">" << text(field(r, "index")) << "</td><td>" << esc(map) << "</td>";
         for (const std::string &k : keys) {
@@ -358,7 +390,7 @@ void jobsTable(std::ostringstream &o, const json &results, const std::vector<std
         const std::string err = text(field(r, "error"));
         o << "</td><td class=\"err\" title=\"" << esc(err) << "\">" << esc(err) << "</td></tr>\n";
     }
-    o << "</tbody></table></div>\n";
+    o << (paged ? "</template>\n" : "</tbody></table></div>\n");
 }
 
 void failedList(std::ostringstream &o, const json &results, const std::vector<std::string> &keys) {
@@ -376,8 +408,9 @@ void failedList(std::ostringstream &o, const json &results, const std::vector<st
     }
     o << "<table class=\"t\" id=\"failed-jobs\">\n<tr><th>job</th><th>map</th><th>values</th><th>exit</th><th>error"
          "</th><th>log</th></tr>\n";
-    for (const size_t i : failed) {
-        const json &r = jobs[i];
+    const size_t listed = jobs.size() > kPagedThreshold ? std::min(failed.size(), kFailedListed) : failed.size();
+    for (size_t n = 0; n < listed; ++n) {
+        const json &r = jobs[failed[n]];
         const std::string log = jobPath(r, "log");
         o << "<tr><td><code>" << esc(text(field(r, "id"))) << "</code></td><td>" << esc(text(field(r, "map")))
           << "</td><td>" << esc(valuesCaption(r, keys)) << "</td><td class=\"n\">" << esc(text(field(r, "exit_code")))
@@ -385,6 +418,10 @@ void failedList(std::ostringstream &o, const json &results, const std::vector<st
           << (log.empty() ? "" : "<a href=\"" + urlPath(log) + "\">stderr</a>") << "</td></tr>\n";
     }
     o << "</table>\n";
+    if (listed < failed.size()) {
+        o << "<p class=\"muted\">… and " << failed.size() - listed
+          << " more: sort the table below by status, or see results.csv.</p>\n";
+    }
 }
 
 const char *kGalleryCss = R"CSS(
@@ -421,15 +458,23 @@ table.sortable td.err { max-width: 240px; font-size: 12px; white-space: nowrap; 
                        text-overflow: ellipsis; }
 #failed-jobs td.err { max-width: 520px; font-size: 12px; }
 table.sortable th.asc::after { content: " ▲"; }
+.pager:empty { display: none; }
+.pager { display: flex; gap: 10px; align-items: center; margin: 8px 0; font-size: 14px; }
+.pager button { font: inherit; padding: 2px 10px; }
 table.sortable th.desc::after { content: " ▼"; }
 )CSS";
 
 const char *kGalleryJs = R"JS(
 (function () {
   var data = JSON.parse(document.getElementById('ag-data').textContent);
-  var metrics = data.metrics, jobs = data.jobs;
+  var metrics = data.metrics, jobs = data.jobs, paged = !!data.paged;
   var sel = document.getElementById('metric'), thr = document.getElementById('threshold');
   var hide = document.getElementById('hidefail');
+  var table = document.getElementById('jobs'), body = table.tBodies[0];
+  // Every row of the jobs table; a paged gallery keeps them in a <template> and shows one page at a time.
+  var rowTpl = document.getElementById('job-rows');
+  var rows = Array.prototype.slice.call((rowTpl ? rowTpl.content : body).querySelectorAll('tr'));
+  var rowPage = 0, mapPage = 0, pass = [];
   function def(k) { for (var i = 0; i < metrics.length; i++) { if (metrics[i].key === k) { return metrics[i]; } } return null; }
   function fmt(v) {
     if (typeof v !== 'number' || !isFinite(v)) { return '\u2013'; }
@@ -437,28 +482,71 @@ const char *kGalleryJs = R"JS(
     if (Number.isInteger(v)) { return String(v); }
     return v.toFixed(a >= 100 ? 0 : a >= 10 ? 1 : 3);
   }
+  function pager(id, page, pages, label, go) {
+    var el = document.getElementById(id);
+    if (!el) { return; }
+    el.textContent = '';
+    if (pages <= 1) { return; }
+    function button(text, to, off) {
+      var b = document.createElement('button');
+      b.type = 'button'; b.textContent = text; b.disabled = off;
+      b.addEventListener('click', function () { go(to); });
+      el.appendChild(b);
+    }
+    button('\u2039 previous', page - 1, page === 0);
+    var span = document.createElement('span');
+    span.textContent = label + ' (page ' + (page + 1) + ' of ' + pages + ')';
+    el.appendChild(span);
+    button('next \u203a', page + 1, page >= pages - 1);
+  }
+  function renderRows() {
+    if (!paged) { rows.forEach(function (r) { r.style.display = pass[+r.getAttribute('data-job')] ? '' : 'none'; }); return; }
+    var shown = rows.filter(function (r) { return pass[+r.getAttribute('data-job')]; });
+    var per = data.rowsPerPage, pages = Math.max(1, Math.ceil(shown.length / per));
+    rowPage = Math.min(rowPage, pages - 1);
+    var part = shown.slice(rowPage * per, (rowPage + 1) * per);
+    body.textContent = '';
+    part.forEach(function (r) { body.appendChild(r); });
+    pager('rows-pager', rowPage, pages, 'rows ' + (shown.length ? rowPage * per + 1 : 0) + '\u2013' +
+          (rowPage * per + part.length) + ' of ' + shown.length, function (p) { rowPage = p; renderRows(); });
+  }
+  function renderGrids() {
+    var host = document.getElementById('grids');
+    var tpls = document.querySelectorAll('template.mapgrid'), per = data.mapsPerPage;
+    var pages = Math.max(1, Math.ceil(tpls.length / per));
+    mapPage = Math.max(0, Math.min(mapPage, pages - 1));
+    host.textContent = '';
+    for (var i = mapPage * per; i < Math.min(tpls.length, (mapPage + 1) * per); i++) {
+      host.appendChild(document.importNode(tpls[i].content, true));
+    }
+    pager('maps-pager', mapPage, pages, 'maps ' + (mapPage * per + 1) + '\u2013' +
+          Math.min(tpls.length, (mapPage + 1) * per) + ' of ' + tpls.length, function (p) { mapPage = p; renderGrids(); });
+    update();
+  }
   function update() {
     var k = sel.value, md = def(k), higher = !md || md.higher, t = parseFloat(thr.value);
     document.getElementById('thr-label').textContent = higher ? 'at least' : 'at most';
-    var best = {};
+    var best = {}, shown = 0;
     jobs.forEach(function (j, i) {
-      var v = k ? j.m[k] : undefined;
+      var v = k ? j.m[k] : undefined, ok = true;
+      if (k && isFinite(t)) { ok = typeof v === 'number' && (higher ? v >= t : v <= t); }
+      if (hide.checked && j.status !== 'ok') { ok = false; }
+      pass[i] = ok;
+      if (ok) { shown++; }
       if (j.status !== 'ok' || typeof v !== 'number') { return; }
       var b = best[j.map];
       if (b === undefined || (higher ? v > jobs[b].m[k] : v < jobs[b].m[k])) { best[j.map] = i; }
     });
-    var shown = 0;
-    document.querySelectorAll('[data-job]').forEach(function (el) {
+    function mark(el) {
       var i = +el.getAttribute('data-job'), j = jobs[i], v = k ? j.m[k] : undefined;
-      var pass = true;
-      if (k && isFinite(t)) { pass = typeof v === 'number' && (higher ? v >= t : v <= t); }
-      if (hide.checked && j.status !== 'ok') { pass = false; }
       el.classList.toggle('best', best[j.map] === i);
-      if (el.tagName === 'TR') { el.style.display = pass ? '' : 'none'; if (pass) { shown++; } }
-      else { el.classList.toggle('dim', !pass); }
+      if (el.tagName !== 'TR') { el.classList.toggle('dim', !pass[i]); }
       var mv = el.querySelector('.mv');
       if (mv) { mv.textContent = k && j.status === 'ok' ? md.label + ': ' + fmt(v) : ''; }
-    });
+    }
+    document.querySelectorAll('td.cell[data-job]').forEach(mark);
+    rows.forEach(mark);
+    renderRows();
     document.getElementById('shown').textContent = shown + ' of ' + jobs.length + ' jobs shown';
     document.querySelectorAll('[data-best-map]').forEach(function (el) {
       var b = best[el.getAttribute('data-best-map')];
@@ -466,14 +554,15 @@ const char *kGalleryJs = R"JS(
         : 'best by ' + md.label + ': ' + jobs[b].label + ' (' + fmt(jobs[b].m[k]) + ')';
     });
   }
-  [sel, thr, hide].forEach(function (el) { el.addEventListener('input', update); el.addEventListener('change', update); });
-  var table = document.getElementById('jobs');
+  [sel, thr, hide].forEach(function (el) {
+    el.addEventListener('input', function () { rowPage = 0; update(); });
+    el.addEventListener('change', function () { rowPage = 0; update(); });
+  });
   table.querySelectorAll('thead th').forEach(function (th, col) {
     th.addEventListener('click', function () {
       var asc = !th.classList.contains('asc');
       table.querySelectorAll('thead th').forEach(function (h) { h.classList.remove('asc', 'desc'); });
       th.classList.add(asc ? 'asc' : 'desc');
-      var body = table.tBodies[0], rows = Array.prototype.slice.call(body.rows);
       function key(r) {
         var c = r.cells[col], v = c.getAttribute('data-v');
         if (v !== null) { return v === '' ? null : (isNaN(+v) ? v : +v); }
@@ -487,10 +576,21 @@ const char *kGalleryJs = R"JS(
         var r = (typeof x === 'number' && typeof y === 'number') ? x - y : String(x).localeCompare(String(y));
         return asc ? r : -r;
       });
-      rows.forEach(function (r) { body.appendChild(r); });
+      if (paged) { rowPage = 0; renderRows(); } else { rows.forEach(function (r) { body.appendChild(r); }); }
     });
   });
-  update();
+  var jump = document.getElementById('mapjump');
+  if (jump) {
+    jump.addEventListener('change', function () {
+      var i = data.maps.indexOf(jump.value);
+      if (i < 0) { return; }
+      mapPage = Math.floor(i / data.mapsPerPage);
+      renderGrids();
+      var h = document.getElementById('map-' + jump.value);
+      if (h) { h.scrollIntoView(); }
+    });
+  }
+  if (paged) { renderGrids(); } else { update(); }
 })();
 )JS";
 
@@ -645,6 +745,17 @@ std::string galleryHtml(const json &results) {
     const json &jobs = field(results, "jobs");
     const std::string metric = defaultMetric(results);
     const bool lazy = jobs.size() > kLazyThreshold;
+    const bool paged = jobs.size() > kPagedThreshold;
+    const std::map<std::string, int> best = bestJobs(results, metric);
+    std::map<std::string, std::vector<size_t>> byMap;
+    for (size_t i = 0; i < jobs.size(); ++i) {
+        byMap[text(field(jobs[i], "map"))].push_back(i);
+    }
+    size_t widest = 1; // cells of the largest map grid
+    for (const auto &[m, js] : byMap) {
+        widest = std::max(widest, js.size());
+    }
+    const size_t mapsPerPage = std::max<size_t>(1, kCellsPerPage / widest);
     std::map<std::string, int> byStatus;
     for (const json &r : jobs) {
         ++byStatus[text(field(r, "status"))];
@@ -696,18 +807,45 @@ std::string galleryHtml(const json &results) {
          "step=\"any\" placeholder=\"any\"></label><label><input type=\"checkbox\" id=\"hidefail\"> hide failed / "
          "pending</label><span class=\"muted\" id=\"shown\"></span>"
       << "<span><a href=\"#all-jobs\">all jobs</a> · <a href=\"#failed\">failed</a>";
-    for (const std::string &m : maps) {
-        o << " · <a href=\"#map-" << esc(m) << "\">" << esc(m) << "</a>";
+    if (paged) {
+        o << " · <label>map <select id=\"mapjump\">";
+        for (const std::string &m : maps) {
+            o << "<option>" << esc(m) << "</option>";
+        }
+        o << "</select></label>";
+    } else {
+        for (const std::string &m : maps) {
+            o << " · <a href=\"#map-" << esc(m) << "\">" << esc(m) << "</a>";
+        }
     }
     o << "</span></div>\n";
 
+    if (paged) {
+        o << "<p class=\"muted\">" << maps.size() << " maps, " << mapsPerPage << " per page: the thumbnails of one "
+          << "page load at a time.</p>\n<div class=\"pager\" id=\"maps-pager\"></div>\n<div id=\"grids\"></div>\n";
+    }
+    static const std::vector<size_t> kNone;
     for (const std::string &m : maps) {
-        mapGrid(o, results, m, keys, vals, metric, lazy);
+        const auto js = byMap.find(m);
+        const auto b = best.find(m);
+        if (paged) {
+            o << "<template class=\"mapgrid\" data-map=\"" << esc(m) << "\">\n";
+        }
+        mapGrid(o, results, m, js == byMap.end() ? kNone : js->second, keys, vals, metric,
+                b == best.end() ? -1 : b->second, lazy);
+        if (paged) {
+            o << "</template>\n";
+        }
     }
     failedList(o, results, keys);
-    jobsTable(o, results, keys, metric);
+    jobsTable(o, results, keys, best, paged);
 
-    json data = {{"metrics", json::array()}, {"jobs", json::array()}};
+    json data = {{"metrics", json::array()}, {"jobs", json::array()}, {"paged", paged}};
+    if (paged) {
+        data["mapsPerPage"] = mapsPerPage;
+        data["rowsPerPage"] = kRowsPerPage;
+        data["maps"] = maps;
+    }
     for (const Metric &m : galleryMetrics()) {
         data["metrics"].push_back({{"key", m.key}, {"label", m.label}, {"higher", m.higherIsBetter}});
     }

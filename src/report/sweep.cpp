@@ -759,9 +759,19 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
     int running = 0;
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-    auto publish = [&]() { // caller holds mu
+    double lastPublish = 0.0; // elapsed() when results were last written
+    double publishCost = 0.0; // seconds the last write took
+    auto publish = [&]() {    // caller holds mu
+        const double start = elapsed();
         doc["jobs"] = json(rows);
         writeSweepOutputs(doc, opt.outDir);
+        lastPublish = elapsed();
+        publishCost = lastPublish - start;
+    };
+    // A large sweep's gallery takes long to write (10,000 jobs: 12 MB of HTML), so between jobs the results are
+    // rewritten at most every second and never for more than a tenth of the time; always after the last job.
+    auto publishDue = [&]() {
+        return finished == sum.total || elapsed() - lastPublish >= std::max(1.0, 10 * publishCost);
     };
     {
         std::lock_guard<std::mutex> lock(mu);
@@ -854,7 +864,9 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
             const bool ok = row["status"] == "ok";
             ok ? ++sum.ok : ++sum.failed;
             try {
-                publish();
+                if (publishDue()) {
+                    publish();
+                }
             } catch (const Error &e) {
                 if (outputError.empty()) {
                     outputError = e.what();

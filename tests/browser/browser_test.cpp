@@ -9,7 +9,10 @@
 #pragma GCC diagnostic ignored "-Wrestrict"
 #endif
 #include "../e2e/cli_runner.hpp"
+#include "ag/report/gallery.hpp"
 
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <gtest/gtest.h>
@@ -42,13 +45,19 @@ const char *kChecker = R"JS(<script>
                                  return orig.apply(console, arguments); };
   window.addEventListener('load', function () {
     setTimeout(function () {
-      var broken = [], imgs = document.images;
+      // A lazy image far below the window is not loaded yet (waiting), which is not a broken one.
+      var broken = [], imgs = document.images, loaded = 0, waiting = 0;
       for (var i = 0; i < imgs.length; i++) {
-        if (!imgs[i].complete || imgs[i].naturalWidth === 0) { broken.push(imgs[i].getAttribute('src')); }
+        if (imgs[i].complete && imgs[i].naturalWidth > 0) { loaded++; }
+        else if (!imgs[i].complete && imgs[i].loading === 'lazy') { waiting++; }
+        else { broken.push(imgs[i].getAttribute('src')); }
       }
+      var extra = null;
+      try { extra = window.agExtra ? window.agExtra() : null; } catch (e) { errors.push('agExtra: ' + e); }
       var pre = document.createElement('pre');
       pre.id = 'ag-check';
-      pre.textContent = JSON.stringify({errors: errors, images: imgs.length, broken: broken});
+      pre.textContent = JSON.stringify({errors: errors, images: imgs.length, broken: broken, loaded: loaded,
+                                        waiting: waiting, extra: extra});
       document.body.appendChild(pre);
     }, 300);
   });
@@ -81,7 +90,8 @@ struct PageCheck {
 };
 
 /// Loads `page` in headless Chromium via an instrumented copy next to it and returns the status it wrote.
-PageCheck checkPage(const fs::path &page) {
+/// `extra` may define `window.agExtra = function () { return {...}; }`, whose value lands in status["extra"].
+PageCheck checkPage(const fs::path &page, const std::string &extra = "") {
     PageCheck pc;
     std::string html = readAll(page);
     const auto head = html.find("<head>");
@@ -89,7 +99,7 @@ PageCheck checkPage(const fs::path &page) {
         pc.log = "no <head> in " + page.string();
         return pc;
     }
-    html.insert(head + 6, kChecker);
+    html.insert(head + 6, std::string(kChecker) + (extra.empty() ? "" : "<script>" + extra + "</script>"));
     const fs::path copy = page.parent_path() / (page.stem().string() + ".agcheck.html");
     writeAll(copy, html);
     const std::string out = copy.string() + ".dom";
@@ -198,6 +208,96 @@ TEST_F(Browser, GalleryAndReportLoadCleanly) {
     EXPECT_TRUE(screenshot(sw / "index.html", art_ / "gallery.png", 1400, 1800));
     EXPECT_TRUE(screenshot(report, art_ / "report.png", 1400, 2400));
     std::cout << "screenshots: " << (art_ / "gallery.png").string() << ", " << (art_ / "report.png").string() << "\n";
+}
+
+// A 10,000-job sweep (500 maps x 20 values, every 97th job failed), written from a results document: the gallery
+// opens with one page of map grids (10 maps, 200 cells) and 100 table rows in the page; the other grids are inert
+// templates, so their thumbnails are not requested. The pagers move to the next page.
+TEST_F(Browser, GalleryOf10000JobsOpensAPageAtATime) {
+    const fs::path sw = art_ / "sweep10k";
+    fs::remove_all(sw);
+    fs::create_directories(sw);
+    const std::string png = readAll(fs::path(AG_SOURCE_DIR) / "tests/data/good/two_rooms.png");
+    ASSERT_FALSE(png.empty());
+    constexpr int kFolders = 50; // 10,000 rows share 50 job folders, each with a thumbnail
+    for (int d = 0; d < kFolders; ++d) {
+        fs::create_directories(sw / ("d" + std::to_string(d)));
+        writeAll(sw / ("d" + std::to_string(d)) / "thumb.png", png);
+    }
+    json values = json::array();
+    for (int v = 0; v < 20; ++v) {
+        values.push_back(std::to_string(100 + v * 5));
+    }
+    json doc = {{"format", "areagraph-sweep"},
+                {"version", 1},
+                {"params", json::array({{{"key", "voronoi.clearance_m"}, {"values", values}}})},
+                {"maps", json::array()},
+                {"shards", json::array({"1/1"})},
+                {"jobs", json::array()}};
+    for (int m = 0; m < 500; ++m) {
+        char name[16];
+        std::snprintf(name, sizeof name, "map%03d", m);
+        doc["maps"].push_back(name);
+        for (int v = 0; v < 20; ++v) {
+            const int i = m * 20 + v;
+            const bool failed = i % 97 == 5;
+            json row = {{"id", std::string(name) + "__c=" + values[v].get<std::string>()},
+                        {"index", i},
+                        {"map", name},
+                        {"dir", "d" + std::to_string(i % kFolders)},
+                        {"params", {{"voronoi.clearance_m", values[v]}}},
+                        {"status", failed ? "failed" : "ok"},
+                        {"exit_code", failed ? 3 : 0},
+                        {"error", failed ? "error: map_io: broken" : ""},
+                        {"elapsed_s", 0.3},
+                        {"files", failed ? json::object() : json{{"thumb", "thumb.png"}}}};
+            if (!failed) {
+                row["counts"] = {{"areas", 5 + (i * 7) % 11}, {"passages", 4 + (i * 3) % 9}};
+                row["scores"] = {{"recall_per_room", 0.5 + (i % 50) / 100.0}, {"precision_per_room", 0.9}};
+            }
+            doc["jobs"].push_back(row);
+        }
+    }
+    const auto g0 = std::chrono::steady_clock::now();
+    ag::report::writeSweepOutputs(doc, sw.string());
+    const double genS = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+    const std::string extra = R"JS(
+window.agExtra = function () {
+  var out = {cells: document.querySelectorAll('#grids td.cell').length,
+             rows: document.querySelectorAll('#jobs tbody tr').length,
+             templates: document.querySelectorAll('template.mapgrid').length,
+             firstMap: (document.querySelector('#grids h2') || {}).textContent,
+             requested: performance.getEntriesByType('resource').length};
+  var next = document.querySelectorAll('#maps-pager button')[1];
+  if (next) { next.click(); }
+  out.afterNext = (document.querySelector('#grids h2') || {}).textContent;
+  var rnext = document.querySelectorAll('#rows-pager button')[1];
+  if (rnext) { rnext.click(); }
+  out.firstRowAfterNext = (document.querySelector('#jobs tbody tr td') || {}).textContent;
+  return out;
+};
+)JS";
+    const auto t0 = std::chrono::steady_clock::now();
+    const PageCheck pc = checkPage(sw / "index.html", extra);
+    const double loadS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_TRUE(pc.ran) << pc.log;
+    EXPECT_EQ(pc.status["errors"].size(), 0u) << pc.status;
+    EXPECT_EQ(pc.status["broken"].size(), 0u) << pc.status;
+    const json &x = pc.status["extra"];
+    EXPECT_EQ(x["templates"], 500) << x;
+    EXPECT_EQ(x["cells"], 200) << x; // 10 maps of 20 cells on the first page
+    EXPECT_EQ(x["rows"], 100) << x;
+    EXPECT_EQ(x["firstMap"], "map000") << x;
+    EXPECT_EQ(x["afterNext"], "map010") << x;
+    EXPECT_EQ(x["firstRowAfterNext"], "100") << x;
+    // At most one page of thumbnails is in the document, and fewer still were fetched (lazy below the window).
+    EXPECT_LE(pc.status["images"].get<int>(), 200) << pc.status;
+    EXPECT_LE(x["requested"].get<int>(), 201) << x;
+    const auto html = fs::file_size(sw / "index.html");
+    std::cout << "10,000-job gallery: index.html " << html / 1024 << " KiB written in " << genS
+              << " s; headless Chromium opened it (process start included) in " << loadS << " s, " << x["requested"]
+              << " resources requested\n";
+    EXPECT_TRUE(screenshot(sw / "index.html", art_ / "gallery10k.png", 1400, 1400));
 }
 
 } // namespace

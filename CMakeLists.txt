@@ -45,6 +45,7 @@ if(AG_SANITIZE)
 endif()
 
 set(AG_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+include(GNUInstallDirs)
 
 # libFuzzer: coverage instrumentation for every first-party target (tests/fuzz links the fuzzer runtime).
 if(AG_BUILD_FUZZ)
@@ -60,6 +61,51 @@ add_subdirectory(src/render)
 add_subdirectory(src/export)
 add_subdirectory(src/report)
 add_subdirectory(src/cli)
+
+# --- install (issue 16): the tool, its styles, the public headers and a CMake package for C++ users ---
+# find_package(areagraph) gives areagraph::core (maps, pipeline, results JSON), areagraph::plan (Passage Graph and
+# planning), areagraph::export (GeoJSON, osmAG, GraphML, dot, ROS label maps), areagraph::render (figures) and
+# areagraph::report (report.html, sweeps). The libraries are static, so their private dependencies are found again
+# by areagraphConfig.cmake (find_dependency) for the link.
+set_target_properties(ag_core PROPERTIES EXPORT_NAME core)
+set_target_properties(ag_plan PROPERTIES EXPORT_NAME plan)
+set_target_properties(ag_render PROPERTIES EXPORT_NAME render)
+set_target_properties(ag_export PROPERTIES EXPORT_NAME export)
+set_target_properties(ag_report PROPERTIES EXPORT_NAME report)
+set_target_properties(ag_opencv PROPERTIES EXPORT_NAME opencv)
+set_target_properties(ag_warnings PROPERTIES EXPORT_NAME warnings)
+install(TARGETS areagraph RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS ag_core ag_plan ag_render ag_export ag_report ag_opencv ag_warnings
+        EXPORT areagraphTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/ag DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+install(DIRECTORY styles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/areagraph/styles COMPONENT runtime)
+set(AG_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/areagraph)
+install(EXPORT areagraphTargets NAMESPACE areagraph:: DESTINATION ${AG_CMAKE_DIR} COMPONENT dev)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(src/areagraphConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/areagraphConfig.cmake
+                              INSTALL_DESTINATION ${AG_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/areagraphConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/areagraphConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/areagraphConfigVersion.cmake
+        DESTINATION ${AG_CMAKE_DIR} COMPONENT dev)
+
+# CPack: `cpack -G DEB` in the build folder gives areagraph_<version>_<arch>.deb (the tool, styles, headers,
+# libraries and the CMake package; the -dev packages the package config finds are its dependencies).
+set(CPACK_PACKAGE_NAME areagraph)
+set(CPACK_PACKAGE_VENDOR "areagraph")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Area Graph of 2D occupancy-grid maps: areas, passages, planning, figures, exports")
+set(CPACK_PACKAGE_CONTACT "areagraph maintainers <areagraph@localhost>")
+set(CPACK_GENERATOR DEB)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libcgal-dev, libgmp-dev, libmpfr-dev, libopencv-core-dev, libopencv-imgproc-dev, libopencv-imgcodecs-dev, \
+libcairo2-dev, libpango1.0-dev, libpng-dev, libyaml-cpp-dev, nlohmann-json3-dev, libpugixml-dev, libtbb-dev, \
+libgeos-dev, fonts-dejavu-core")
+include(CPack)
 
 if(AG_BUILD_TESTS)
   enable_testing()

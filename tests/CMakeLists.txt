@@ -98,3 +98,20 @@ target_include_directories(geometry_unit_tests PRIVATE ${AG_SOURCE_DIR}/src)
 ag_add_test(gis_e2e_tests e2e
   e2e/gis_valid_test.cpp
   LIBS ag_export pugixml::pugixml GEOS::geos_c)
+
+# --- install (issue 16): cmake --install into a temporary prefix, the README example built against it and run ---
+# A sanitized or fuzzing build's libraries need the same runtime at the example's link.
+set(_example_link "")
+if(AG_SANITIZE)
+  string(REPLACE ";" "," _san "${AG_SANITIZE}")
+  set(_example_link "-fsanitize=${_san}")
+endif()
+if(AG_BUILD_FUZZ)
+  set(_example_link "${_example_link} -fsanitize=fuzzer-no-link")
+endif()
+add_test(NAME install_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${AG_SOURCE_DIR}
+                 "-DLINK_FLAGS=${_example_link}"
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCXX=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(install_package PROPERTIES LABELS e2e TIMEOUT 900)

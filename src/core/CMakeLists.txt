@@ -23,7 +23,7 @@ add_library(ag_core STATIC
   eval.cpp
   result_json.cpp
   ${_embed})
-target_include_directories(ag_core PUBLIC ${AG_SOURCE_DIR}/include)
+target_include_directories(ag_core PUBLIC $<BUILD_INTERFACE:${AG_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ag_core
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE ag_warnings CGAL::CGAL ag_opencv yaml-cpp TBB::tbb GEOS::geos_c)

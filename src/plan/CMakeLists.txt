@@ -4,5 +4,5 @@ add_library(ag_plan STATIC
   passage_graph.cpp
   plan.cpp
   planning.cpp)
-target_include_directories(ag_plan PUBLIC ${AG_SOURCE_DIR}/include)
+target_include_directories(ag_plan PUBLIC $<BUILD_INTERFACE:${AG_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ag_plan PUBLIC ag_core PRIVATE ag_warnings)

@@ -26,7 +26,7 @@ add_library(ag_render STATIC
   colour_vision.cpp
   figure.cpp
   ${_styles_cpp})
-target_include_directories(ag_render PUBLIC ${AG_SOURCE_DIR}/include)
+target_include_directories(ag_render PUBLIC $<BUILD_INTERFACE:${AG_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ag_render
   PUBLIC ag_core
   PRIVATE ag_warnings PkgConfig::CAIRO PkgConfig::PANGOCAIRO PkgConfig::LIBPNG yaml-cpp)

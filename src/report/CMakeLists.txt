@@ -6,7 +6,7 @@ add_library(ag_report STATIC
   slurm.cpp
   gallery.cpp
   thumbnail.cpp)
-target_include_directories(ag_report PUBLIC ${AG_SOURCE_DIR}/include)
+target_include_directories(ag_report PUBLIC $<BUILD_INTERFACE:${AG_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
 target_link_libraries(ag_report
   PUBLIC ag_core nlohmann_json::nlohmann_json

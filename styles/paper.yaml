@@ -28,7 +28,7 @@ topology:
   vertex_color: "#000000"
 boundary: {color: "#000000", width: 1.05, dash: [4.5, 2.25]}
 alpha_rooms:
-  outline: {color: "#009E73", width: 1.05}
+  outline: {color: "#009E73", width: 1.05, dash: [3, 1.5]}   # dashed: told from the grey Voronoi diagram
   fill: "#009E7333"
 areas_unmerged:
   outline: {color: "#4d4d4d", width: 0.5, dash: [1.5, 1.5]}
@@ -39,7 +39,7 @@ areas:
 errors:                # with --gt: where the segmentation is wrong, over the areas
   merged: "#EE7733d2"  # GT rooms merged into one area
   split: "#0077BBd2"   # GT rooms split over several areas
-  outside: "#AA3377d2" # area cells in no GT room
+  outside: "#882255d2" # area cells in no GT room
   correct: "#ffffffaa" # a veil over rooms segmented right, so the errors stand out
   outline: {color: "#000000", width: 0.75}
 passages:

@@ -207,6 +207,23 @@ void contoursOf(const std::vector<int32_t> &labels, int w, int h, std::vector<Ar
                 areas[l].polygons.push_back(std::move(poly));
             }
         }
+        if (areas[l].polygons.empty()) {
+            // A line of single cells has a zero-area outline through its cell centres: outline it at half-cell
+            // resolution instead, so every labelled area has a polygon (figures, GeoJSON, osmAG).
+            cv::Mat fine;
+            cv::resize(mask, fine, cv::Size(), 2.0, 2.0, cv::INTER_NEAREST);
+            std::vector<std::vector<cv::Point>> pieces;
+            cv::findContours(fine, pieces, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+            for (const auto &ct : pieces) {
+                Polygon poly;
+                for (const cv::Point &pt : ct) {
+                    poly.outer.push_back({(pt.x + 0.5) / 2.0 + x0, (pt.y + 0.5) / 2.0 + y0});
+                }
+                if (poly.outer.size() >= 3) {
+                    areas[l].polygons.push_back(std::move(poly));
+                }
+            }
+        }
         areas[l].polygons = validPolygons(std::move(areas[l].polygons)); // issue 16: valid OGC simple features
     }
 }

@@ -433,8 +433,10 @@ void drawAreas(Canvas &c, const AreaGraph &graph, const Style &s) {
     const std::vector<int> colour = colourAreas(graph, shownFills(s));
     for (size_t i = 0; i < graph.areas.size(); ++i) {
         const Fill fill{withOpacity(paletteColor(s, colour[i]), s.areaFillOpacity)};
-        for (const Polygon &p : graph.areas[i].polygons) {
-            c.polygon(p, fill, s.areaOutline);
+        const std::string id = "area-" + std::to_string(graph.areas[i].id);
+        for (size_t k = 0; k < graph.areas[i].polygons.size(); ++k) {
+            c.nameNext(k == 0 ? id : id + "-" + std::to_string(k + 1));
+            c.polygon(graph.areas[i].polygons[k], fill, s.areaOutline);
         }
     }
 }

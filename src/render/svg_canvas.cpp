@@ -125,10 +125,11 @@ class SvgCanvas final : public OutputCanvas {
     }
 
     void polygon(const Polygon &poly, const Fill &fill, const Stroke &stroke) override {
+        const std::string id = takeId();
         if (poly.outer.size() < 3 || (!fill.visible() && !stroke.visible())) {
             return;
         }
-        out_ += "<path d=\"";
+        out_ += "<path" + id + " d=\"";
         appendRing(poly.outer, true);
         for (const Ring &h : poly.holes) {
             if (h.size() >= 3) {
@@ -204,7 +205,19 @@ class SvgCanvas final : public OutputCanvas {
         return std::move(out_);
     }
 
+    void nameNext(const std::string &id) override { nextId_ = id; }
+
   private:
+    /// ` id="..."` for the element being written, if one was named.
+    std::string takeId() {
+        if (nextId_.empty()) {
+            return "";
+        }
+        std::string a = " id=\"" + escapeXml(nextId_) + "\"";
+        nextId_.clear();
+        return a;
+    }
+
     void appendRing(const std::vector<Point2> &pts, bool closed) {
         const View &v = view();
         for (size_t i = 0; i < pts.size(); ++i) {
@@ -243,6 +256,7 @@ class SvgCanvas final : public OutputCanvas {
     }
 
     std::string out_;
+    std::string nextId_;
     bool open_ = false;
 };
 

@@ -478,7 +478,7 @@ table.sortable th.asc::after { content: " \\25B2"; } table.sortable th.desc::aft
 .key { display: inline-block; width: 12px; height: 12px; border: 1px solid #555; vertical-align: -1px; }
 .key.merged, tr.merged td:first-child { background: #EE7733; }
 .key.split, tr.split td:nth-child(8) { background: #0077BB; color: #fff; }
-.key.outside { background: #AA3377; }
+.key.outside { background: #882255; }
 )CSS";
 
 const char *kReportJs = R"JS(

@@ -6,7 +6,9 @@
 #include "e2e/cli_runner.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <pugixml.hpp>
+#include <set>
 
 namespace ag::render {
 namespace {
@@ -145,6 +147,41 @@ TEST(RunFigures, BadFigureOptionsAreUsageErrorsNamingTheValue) {
             EXPECT_NE(r.err.find(n), std::string::npos) << n << " not in: " << r.err;
         }
         EXPECT_FALSE(test::fs::exists(d / "out/areagraph.json")) << "no pipeline run on a usage error";
+    }
+}
+
+// Every area of a real map, slivers and pockets included, has a polygon in areagraph.json, a path `area-N` in the
+// SVG's areas layer and a non-null geometry in GeoJSON; only rooms and corridors carry a number.
+TEST(RunFigures, EveryAreaHasAPolygonInEveryOutput) {
+    const std::string map = "/work/shared/maps/bormann/lab_ipa.png";
+    if (!test::fs::is_regular_file(map)) {
+        GTEST_SKIP() << map << " is absent (the shared maps are not on this machine)";
+    }
+    TempDir d;
+    const auto r = runCli({"run", map, "-o", d / "ipa", "--format", "svg", "--export", "geojson"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const auto doc = nlohmann::json::parse(readFile(d / "ipa/areagraph.json"));
+    pugi::xml_document svg;
+    ASSERT_TRUE(svg.load_string(readFile(d / "ipa/figure.svg").c_str()));
+    const auto geo = nlohmann::json::parse(readFile(d / "ipa/areagraph.geojson"));
+    std::set<std::string> labels;
+    for (pugi::xpath_node t : svg.select_nodes("//g[@id='labels']/text")) {
+        labels.insert(t.node().child_value());
+    }
+    int unnumbered = 0;
+    for (const auto &a : doc["areas"]) {
+        const std::string id = std::to_string(a["id"].get<int>());
+        ASSERT_GT(a["cells"].get<int>(), 0);
+        EXPECT_FALSE(a["polygons_px"].empty()) << "area " << id;
+        EXPECT_TRUE(svg.select_node(("//g[@id='areas']/path[@id='area-" + id + "']").c_str())) << "area " << id;
+        const std::string kind = a["kind"].get<std::string>();
+        const bool numbered = kind == "room" || kind == "corridor";
+        unnumbered += numbered ? 0 : 1;
+        EXPECT_EQ(labels.count(id), numbered ? 1U : 0U) << "area " << id << " (" << kind << ")";
+    }
+    EXPECT_GT(unnumbered, 0) << "lab_ipa has slivers";
+    for (const auto &f : geo["features"]) {
+        EXPECT_FALSE(f["geometry"].is_null()) << f.dump().substr(0, 200);
     }
 }
 

@@ -2,6 +2,7 @@
 #include "ag/errors.hpp"
 #include "ag/fs_util.hpp"
 #include "ag/pipeline.hpp"
+#include "ag/render/colour_vision.hpp"
 #include "ag/render/figure.hpp"
 #include "ag/render/layers.hpp"
 #include "ag/render/style.hpp"
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <gtest/gtest.h>
+#include <iostream>
 #include <pugixml.hpp>
 #include <set>
 #include <unistd.h>
@@ -624,6 +626,177 @@ TEST(RenderFigure, EmptyResultRendersWithoutCrashing) {
     r.grid.cells = {Cell::kOccupied};
     for (Format f : {Format::kPng, Format::kSvg, Format::kPdf}) {
         EXPECT_FALSE(renderFigure(f, r, PlanOverlay{}, optionsFor("debug")).empty());
+    }
+}
+
+} // namespace
+} // namespace ag::render
+
+namespace ag::render {
+namespace {
+
+// ---- colour vision (issue 15) ----
+
+namespace cvd {
+
+constexpr double kMinLineDeltaE = 20.0; ///< CIE76, worst of normal / deuteranopia / protanopia / tritanopia
+constexpr double kMinFillDeltaE = 15.0;
+
+struct LineRole {
+    std::string name;
+    Stroke stroke;
+};
+
+bool on(const std::vector<std::string> &layers, const std::string &l) {
+    return std::find(layers.begin(), layers.end(), l) != layers.end();
+}
+
+/// The coloured lines that can be seen together in one figure of `layers`.
+std::vector<LineRole> lineRoles(const Style &s, const std::vector<std::string> &layers) {
+    std::vector<LineRole> out;
+    if (on(layers, "voronoi")) {
+        out.push_back({"voronoi", s.voronoi});
+    }
+    if (on(layers, "topology")) {
+        out.push_back({"topology junction", s.topoJunction});
+        out.push_back({"topology dead end", s.topoDeadEnd});
+    }
+    if (on(layers, "boundary")) {
+        out.push_back({"boundary", s.boundary});
+    }
+    if (on(layers, "alpha-rooms")) {
+        out.push_back({"alpha-room outline", s.roomOutline});
+    }
+    if (on(layers, "errors")) {
+        out.push_back({"ground-truth outline", s.gtOutline});
+    }
+    if (on(layers, "passages")) {
+        out.push_back({"passages", s.passage.line});
+    }
+    if (on(layers, "passage-graph")) {
+        out.push_back({"passage graph", s.passageGraphEdge});
+    }
+    if (on(layers, "paths")) {
+        for (size_t i = 0; i < s.pathPalette.size(); ++i) {
+            Stroke st = s.path.line;
+            st.color = s.pathPalette[i];
+            out.push_back({"path " + std::to_string(i + 1), st});
+        }
+    }
+    return out;
+}
+
+/// A 6 x 6 grid of areas, each joined to its 4-neighbours by a passage, for the colouring to fill.
+AreaGraph gridGraph() {
+    AreaGraph g;
+    const int n = 6;
+    g.areas.resize(static_cast<size_t>(n * n));
+    for (int i = 0; i < n * n; ++i) {
+        g.areas[static_cast<size_t>(i)].id = i;
+    }
+    for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+            const int i = y * n + x;
+            if (x + 1 < n) {
+                g.passages.push_back({static_cast<int32_t>(g.passages.size()), {}, i, i + 1, {}, 1.0});
+            }
+            if (y + 1 < n) {
+                g.passages.push_back({static_cast<int32_t>(g.passages.size()), {}, i, i + n, {}, 1.0});
+            }
+        }
+    }
+    return g;
+}
+
+} // namespace cvd
+
+TEST(RenderColourVision, SimulationKeepsGreysAndMovesRedAndGreenTogether) {
+    for (Vision v : allVisions()) {
+        for (uint8_t k : {0, 128, 255}) {
+            const Color grey = simulateVision(Color{k, k, k, 255}, v);
+            EXPECT_NEAR(grey.r, k, 2) << visionName(v);
+            EXPECT_NEAR(grey.g, k, 2) << visionName(v);
+            EXPECT_NEAR(grey.b, k, 2) << visionName(v);
+        }
+    }
+    const Color red{204, 51, 17, 255};
+    const Color green{17, 136, 51, 255};
+    EXPECT_GT(deltaE(red, green), 60.0);
+    // Red and green move towards each other for red-green deficiencies, not for tritanopia.
+    for (Vision v : {Vision::kDeuteranopia, Vision::kProtanopia}) {
+        EXPECT_LT(deltaE(simulateVision(red, v), simulateVision(green, v)), deltaE(red, green) * 0.6) << visionName(v);
+    }
+    EXPECT_GT(deltaE(simulateVision(red, Vision::kTritanopia), simulateVision(green, Vision::kTritanopia)), 40.0);
+    EXPECT_NEAR(deltaE(Color{0, 0, 0, 255}, Color{255, 255, 255, 255}), 100.0, 0.1);
+}
+
+// Every shipped style, as `run` (its layers + errors, no paths) and `plan` (its layers + paths + passage graph, no
+// errors) draw it:
+// lines that share a figure and the same kind of pattern (both solid or both dashed) differ by ΔE >= 20 under
+// normal vision, deuteranopia, protanopia and tritanopia; the fills the colouring gives to neighbouring areas
+// differ by ΔE >= 15; the three error classes differ by ΔE >= 20.
+TEST(RenderColourVision, ShippedStylesStayDistinctUnderColourBlindness) {
+    for (const std::string &name : builtinStyleNames()) {
+        const Style s = loadStyle(name);
+        // `run` draws no paths, `plan` no errors.
+        std::vector<std::string> runLayers;
+        std::vector<std::string> planLayers;
+        for (const std::string &l : s.layers) {
+            if (l != "paths") {
+                runLayers.push_back(l);
+            }
+            if (l != "errors") {
+                planLayers.push_back(l);
+            }
+        }
+        runLayers.push_back("errors");
+        planLayers.push_back("paths");
+        planLayers.push_back("passage-graph");
+        for (const auto &layers : {runLayers, planLayers}) {
+            const std::vector<cvd::LineRole> roles = cvd::lineRoles(s, layers);
+            for (size_t i = 0; i < roles.size(); ++i) {
+                for (size_t j = i + 1; j < roles.size(); ++j) {
+                    const cvd::LineRole &a = roles[i];
+                    const cvd::LineRole &b = roles[j];
+                    if (!a.stroke.visible() || !b.stroke.visible() || a.stroke.dash.empty() != b.stroke.dash.empty()) {
+                        continue;
+                    }
+                    for (Vision v : allVisions()) {
+                        const double d = deltaE(simulateVision(over(a.stroke.color, s.mapFree), v),
+                                                simulateVision(over(b.stroke.color, s.mapFree), v));
+                        EXPECT_GE(d, cvd::kMinLineDeltaE)
+                            << name << ": " << a.name << " " << toHex(a.stroke.color) << " vs " << b.name << " "
+                            << toHex(b.stroke.color) << " under " << visionName(v);
+                    }
+                }
+            }
+        }
+        const std::vector<Color> fills = shownFills(s);
+        const AreaGraph g = cvd::gridGraph();
+        const std::vector<int> col = colourAreas(g, fills);
+        auto fill = [&](int area) {
+            const int c = col[static_cast<size_t>(area)];
+            return c < static_cast<int>(fills.size()) ? fills[static_cast<size_t>(c)]
+                                                      : over(paletteColor(s, c), s.mapFree);
+        };
+        double weakest = 1e9;
+        for (const Passage &p : g.passages) {
+            for (Vision v : allVisions()) {
+                const double d = deltaE(simulateVision(fill(p.areaA), v), simulateVision(fill(p.areaB), v));
+                weakest = std::min(weakest, d);
+                EXPECT_GE(d, cvd::kMinFillDeltaE)
+                    << name << ": areas " << p.areaA << " and " << p.areaB << " under " << visionName(v);
+            }
+        }
+        const Color white{255, 255, 255, 255};
+        const std::vector<Color> errors = {over(s.errorMerged, white), over(s.errorSplit, white),
+                                           over(s.errorOutside, white)};
+        for (size_t i = 0; i < errors.size(); ++i) {
+            for (size_t j = i + 1; j < errors.size(); ++j) {
+                EXPECT_GE(worstDeltaE(errors[i], errors[j]), cvd::kMinLineDeltaE) << name << ": error classes";
+            }
+        }
+        std::cout << name << ": weakest neighbouring fills dE " << weakest << "\n";
     }
 }
 

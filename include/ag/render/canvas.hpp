@@ -104,6 +104,9 @@ class Canvas {
     /// Starts a named layer (an Inkscape layer in SVG); layers do not nest.
     virtual void beginLayer(const std::string &name) = 0;
     virtual void endLayer() = 0;
+    /// Names the next element drawn (an SVG id, e.g. "area-12", so Inkscape can select it); other backends
+    /// ignore it.
+    virtual void nameNext(const std::string &id) { (void)id; }
     /// An open (or, with `closed`, closed) polyline [map px].
     virtual void polyline(const std::vector<Point2> &pts, const Stroke &stroke, bool closed = false) = 0;
     /// Many independent line segments in one style [map px].

@@ -64,7 +64,7 @@ struct Style {
     // errors (with ground truth): merged / split rooms, segment cells outside every room, GT room outlines
     Color errorMerged{238, 119, 51, 210};
     Color errorSplit{0, 119, 187, 210};
-    Color errorOutside{170, 51, 119, 210};
+    Color errorOutside{136, 34, 85, 210};
     Color errorCorrect{255, 255, 255, 170}; ///< veil over correctly segmented rooms, so the errors stand out
     Stroke gtOutline{{0, 0, 0, 255}, 1.0, {}};
     // passages

@@ -576,6 +576,24 @@ std::vector<LegendEntry> legendEntries(const PipelineResult &r, const PlanOverla
     using Sym = LegendEntry::Symbol;
     std::vector<LegendEntry> entries;
     const AreaGraph &g = r.areaGraph;
+    if (on("map")) {
+        // One swatch per cell class the map has, and the veil outside the mapped region.
+        bool has[3] = {false, false, false};
+        for (Cell cell : r.grid.cells) {
+            has[std::min<size_t>(2, static_cast<size_t>(cell))] = true;
+        }
+        Stroke frame = s.legendFrame;
+        if (has[1]) {
+            entries.push_back({Sym::kSwatch, "occupied", frame, {}, Fill{s.mapOccupied}, {}});
+        }
+        if (has[2]) {
+            entries.push_back({Sym::kSwatch, "unknown", frame, {}, Fill{s.mapUnknown}, {}});
+        }
+        if (s.mapOutside.visible() && !r.voronoi.boundary.empty()) {
+            entries.push_back(
+                {Sym::kSwatch, "outside the mapped region", frame, {}, Fill{over(s.mapOutside, s.mapUnknown)}, {}});
+        }
+    }
     if (on("voronoi")) {
         entries.push_back({Sym::kLine, "Voronoi diagram", s.voronoi, {}, {}, {}});
     }
@@ -942,8 +960,8 @@ bool layerHasContent(const std::string &name, const PipelineResult &r, const Pla
         return r.grid.meta.resolutionM > 0.0;
     }
     if (name == "legend") {
-        for (const char *n : {"voronoi", "topology", "boundary", "alpha-rooms", "areas-unmerged", "areas", "errors",
-                              "passages", "passage-graph", "paths"}) {
+        for (const char *n : {"map", "voronoi", "topology", "boundary", "alpha-rooms", "areas-unmerged", "areas",
+                              "errors", "passages", "passage-graph", "paths"}) {
             if (layerHasContent(n, r, plan)) {
                 return true;
             }

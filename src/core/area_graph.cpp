@@ -207,6 +207,7 @@ void contoursOf(const std::vector<int32_t> &labels, int w, int h, std::vector<Ar
                 areas[l].polygons.push_back(std::move(poly));
             }
         }
+        areas[l].polygons = validPolygons(std::move(areas[l].polygons)); // issue 16: valid OGC simple features
         if (areas[l].polygons.empty()) {
             // A line of single cells has a zero-area outline through its cell centres: outline it at half-cell
             // resolution instead, so every labelled area has a polygon (figures, GeoJSON, osmAG).
@@ -223,8 +224,8 @@ void contoursOf(const std::vector<int32_t> &labels, int w, int h, std::vector<Ar
                     areas[l].polygons.push_back(std::move(poly));
                 }
             }
+            areas[l].polygons = validPolygons(std::move(areas[l].polygons));
         }
-        areas[l].polygons = validPolygons(std::move(areas[l].polygons)); // issue 16: valid OGC simple features
     }
 }
 

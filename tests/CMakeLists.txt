@@ -93,6 +93,7 @@ endif()
 # --- valid GIS polygons (issue 16): the repair step on hand-made outlines, and every writer's polygons on maps ---
 ag_add_test(geometry_unit_tests unit
   unit/polygon_valid_test.cpp
+  unit/grid_ops_test.cpp
   LIBS GEOS::geos_c)
 target_include_directories(geometry_unit_tests PRIVATE ${AG_SOURCE_DIR}/src)
 ag_add_test(gis_e2e_tests e2e

@@ -19,6 +19,7 @@ add_library(ag_core STATIC
   rooms.cpp
   area_graph.cpp
   polygon_valid.cpp
+  grid_ops.cpp
   pipeline.cpp
   eval.cpp
   result_json.cpp

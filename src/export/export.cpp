@@ -5,6 +5,7 @@
 #include "ag/export/graph_export.hpp"
 #include "ag/export/rosmap.hpp"
 #include "ag/fs_util.hpp"
+#include "ag/parse_number.hpp"
 #include "ag/passage_graph.hpp"
 #include "ag/planning.hpp"
 
@@ -17,18 +18,6 @@ namespace ag {
 namespace {
 
 constexpr const char *kKnown = "geojson, osmag, graphml, dot, rosmap, all, none";
-
-std::string trim(const std::string &s) {
-    size_t b = 0;
-    size_t e = s.size();
-    while (b < e && std::isspace(static_cast<unsigned char>(s[b])) != 0) {
-        ++b;
-    }
-    while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1])) != 0) {
-        --e;
-    }
-    return s.substr(b, e - b);
-}
 
 std::string lower(std::string s) {
     for (char &c : s) {

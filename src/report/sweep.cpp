@@ -4,6 +4,7 @@
 #include "ag/errors.hpp"
 #include "ag/fs_util.hpp"
 #include "ag/params.hpp"
+#include "ag/parse_number.hpp"
 #include "ag/report/gallery.hpp"
 #include "ag/report/report.hpp"
 #include "ag/report/slurm.hpp"
@@ -44,38 +45,6 @@ using nlohmann::json;
 constexpr size_t kMaxValues = 10000;
 constexpr int kThumbW = 360;
 constexpr int kThumbH = 270;
-
-std::string trim(const std::string &s) {
-    const auto b = s.find_first_not_of(" \t");
-    if (b == std::string::npos) {
-        return "";
-    }
-    const auto e = s.find_last_not_of(" \t");
-    return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string &s, char sep) {
-    std::vector<std::string> out;
-    size_t start = 0;
-    while (true) {
-        const size_t p = s.find(sep, start);
-        out.push_back(trim(s.substr(start, p == std::string::npos ? std::string::npos : p - start)));
-        if (p == std::string::npos) {
-            return out;
-        }
-        start = p + 1;
-    }
-}
-
-bool parseNumber(const std::string &s, double &v) {
-    if (s.empty()) {
-        return false;
-    }
-    char *end = nullptr;
-    errno = 0;
-    v = std::strtod(s.c_str(), &end);
-    return errno == 0 && end == s.c_str() + s.size() && std::isfinite(v);
-}
 
 /// Decimals written in a number's text ("0.25" -> 2, "3" -> 0); -1 when it uses an exponent.
 int decimalsOf(const std::string &s) {

@@ -256,6 +256,28 @@ std::vector<BadCase> catalogue() {
              return runMap(d, d / "origin2.yaml");
          },
          kInput, "origin2.yaml: key 'origin' must have 3 elements [x, y, yaw]"},
+        {"YamlOriginFourElements",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "origin4.yaml", "image: m.pgm\nresolution: 0.05\norigin: [1.0, 2.0, 0.0, 0.0]\n");
+             return runMap(d, d / "origin4.yaml");
+         },
+         kInput, "origin4.yaml: key 'origin' must have 3 elements [x, y, yaw], got 4"},
+        {"YamlOriginYawNotFinite",
+         [](const TempDir &d) {
+             // The yaw is applied to every world coordinate, so it must be a finite number like x and y.
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "yawnan.yaml", "image: m.pgm\nresolution: 0.05\norigin: [1.0, 2.0, .nan]\n");
+             return runMap(d, d / "yawnan.yaml");
+         },
+         kInput, "yawnan.yaml: key 'origin[2]'"},
+        {"YamlOriginYawNotANumber",
+         [](const TempDir &d) {
+             writeAll(d / "m.pgm", pgm(206, 86, twoRooms));
+             writeAll(d / "yawtext.yaml", "image: m.pgm\nresolution: 0.05\norigin: [1.0, 2.0, north]\n");
+             return runMap(d, d / "yawtext.yaml");
+         },
+         kInput, "yawtext.yaml: key 'origin[2]': expected a number"},
         {"YamlSyntaxError",
          [](const TempDir &d) {
              writeAll(d / "syntax.yaml", "image: [m.pgm\nresolution: 0.05\n");
@@ -369,6 +391,13 @@ std::vector<BadCase> catalogue() {
              return std::vector<std::string>{"run", office, "-o", d / "afile"};
          },
          kOutput, "afile"},
+        {"OutputParentIsAFile",
+         [office](const TempDir &d) {
+             // The staging folder goes beside the output folder: a file in the path is refused before any work.
+             writeAll(d / "afile", "x");
+             return std::vector<std::string>{"run", office, "-o", d / "afile/deeper/out"};
+         },
+         kOutput, "afile is not a directory"},
         {"GroundTruthMissing",
          [office](const TempDir &d) {
              return std::vector<std::string>{"run", office, "-o", d / "out", "--gt", d / "nogt.png"};

@@ -14,6 +14,7 @@ add_library(ag_core STATIC
   params_yaml.cpp
   fs_util.cpp
   map_io.cpp
+  netpbm.cpp
   preprocess.cpp
   voronoi.cpp
   rooms.cpp

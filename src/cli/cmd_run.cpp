@@ -229,15 +229,21 @@ void runCommand(const RunOptions &opt) {
     timed("figures", [&] {
         st.written.push_back(render::writeOverview(st.result, fo, st.outDir));
         size_t layerPngs = 0;
+        size_t legendPngs = 0;
         for (const std::string &name : render::writeFigures(st.result, planOverlay, fo, st.outDir)) {
             if (name.rfind("layers/", 0) == 0) {
                 ++layerPngs;
+            } else if (name.rfind("legend/", 0) == 0) {
+                ++legendPngs;
             } else {
                 st.written.push_back(name);
             }
         }
         if (layerPngs > 0) {
             st.written.push_back("layers/*.png (" + std::to_string(layerPngs) + ")");
+        }
+        if (legendPngs > 0) {
+            st.written.push_back("legend/*.png (" + std::to_string(legendPngs) + ")");
         }
     });
 

@@ -270,6 +270,28 @@ std::string renderLayerPng(const std::string &layer, const PipelineResult &r, co
     return canvas->finish();
 }
 
+std::string renderLayerLegendPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &plan,
+                                 const FigureOptions &opt) {
+    validateFigureOptions(opt);
+    Style s = opt.style;
+    s.legendPosition = "below";
+    const std::vector<std::string> shown = {layer, "legend"};
+    const double width = legendRowWidth(r, plan, layer, s);
+    View v = figureView(r, opt, plan);
+    v.width = static_cast<int>(std::ceil(width));
+    const double strip = belowStripHeight(r, plan, shown, s, v.width);
+    if (strip <= 0.0 || !layerHasContent(layer, r, plan)) {
+        return "";
+    }
+    v.height = static_cast<int>(std::ceil(strip));
+    v.mapBottom = 0;
+    auto canvas = makeCanvas(Format::kPng, v, Color{0, 0, 0, 0});
+    canvas->beginLayer("legend");
+    drawLegend(*canvas, r, plan, shown, s);
+    canvas->endLayer();
+    return canvas->finish();
+}
+
 std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt,
                                       const std::string &outDir) {
     validateFigureOptions(opt);
@@ -295,6 +317,18 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
                 // A layer PNG of an earlier run in this folder would describe other data.
                 std::error_code ec;
                 std::filesystem::remove(outDir + "/" + name, ec);
+            }
+            const std::string legendName = "legend/" + l + ".png";
+            const std::string legend = has(layers, l) && has(layers, "legend") && l != "legend" && l != "scalebar"
+                                           ? renderLayerLegendPng(l, r, plan, opt)
+                                           : std::string();
+            if (!legend.empty()) {
+                ensureDir(outDir + "/legend");
+                writeFileAtomic(outDir + "/" + legendName, legend);
+                written.push_back(legendName);
+            } else {
+                std::error_code ec;
+                std::filesystem::remove(outDir + "/" + legendName, ec);
             }
         }
     }

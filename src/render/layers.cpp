@@ -833,6 +833,15 @@ double legendMinWidth(const PipelineResult &r, const PlanOverlay &plan, const st
     return w;
 }
 
+double legendRowWidth(const PipelineResult &r, const PlanOverlay &plan, const std::string &layer, const Style &s) {
+    const LegendMetrics m = legendMetrics(s);
+    double w = m.pad;
+    for (const LegendEntry &e : legendEntries(r, plan, {layer}, s)) {
+        w += m.symW + m.pad + measureText(e.text, s.legendText).width + m.pad * 2.5;
+    }
+    return w;
+}
+
 double belowStripHeight(const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
                         const Style &s, double figureWidth) {
     return layout(legendEntries(r, plan, shown, s), isShown(shown, "legend"), isShown(shown, "scalebar"), s,

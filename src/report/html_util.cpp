@@ -83,6 +83,32 @@ const nlohmann::json &field(const nlohmann::json &j, const std::string &key) {
     return it == j.end() ? kNull : *it;
 }
 
+std::string dataUri(const std::string &mime, const std::string &bytes) {
+    static const char *kTable = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out = "data:" + mime + ";base64,";
+    out.reserve(out.size() + (bytes.size() + 2) / 3 * 4);
+    size_t i = 0;
+    for (; i + 2 < bytes.size(); i += 3) {
+        const uint32_t n = (static_cast<uint32_t>(static_cast<uint8_t>(bytes[i])) << 16) |
+                           (static_cast<uint32_t>(static_cast<uint8_t>(bytes[i + 1])) << 8) |
+                           static_cast<uint8_t>(bytes[i + 2]);
+        for (int shift : {18, 12, 6, 0}) {
+            out += kTable[(n >> shift) & 63U];
+        }
+    }
+    if (i < bytes.size()) {
+        uint32_t n = static_cast<uint32_t>(static_cast<uint8_t>(bytes[i])) << 16;
+        if (i + 1 < bytes.size()) {
+            n |= static_cast<uint32_t>(static_cast<uint8_t>(bytes[i + 1])) << 8;
+        }
+        out += kTable[(n >> 18) & 63U];
+        out += kTable[(n >> 12) & 63U];
+        out += i + 1 < bytes.size() ? kTable[(n >> 6) & 63U] : '=';
+        out += '=';
+    }
+    return out;
+}
+
 const char *baseCss() {
     return R"CSS(
 :root { --fg:#1d2433; --muted:#5b6577; --line:#d5dae3; --bg:#ffffff; --panel:#f4f6f9; --accent:#1f6feb;

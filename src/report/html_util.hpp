@@ -23,6 +23,9 @@ std::string text(const nlohmann::json &v);
 /// j[key] when j is an object holding it, else a static null.
 const nlohmann::json &field(const nlohmann::json &j, const std::string &key);
 
+/// `bytes` as a data: URI of type `mime` (base64).
+std::string dataUri(const std::string &mime, const std::string &bytes);
+
 /// The shared stylesheet of report and gallery pages.
 const char *baseCss();
 

@@ -60,6 +60,19 @@ std::string metres(const json &v, int decimals, const std::string &unit) {
     return v.is_number() ? num(v.get<double>(), decimals) + " " + unit : "";
 }
 
+/// An <img> src: the file embedded as a data: URI when the run folder is known (and the file readable), else its
+/// relative path.
+std::string imageSrc(const FigureFiles &figs, const std::string &rel) {
+    if (!figs.dir.empty()) {
+        try {
+            return detail::dataUri("image/png", readFile(figs.dir + "/" + rel));
+        } catch (const Error &) {
+            // Listed but gone: fall back to the link (the browser shows it missing).
+        }
+    }
+    return urlPath(rel);
+}
+
 void figuresSection(std::ostringstream &o, const FigureFiles &figs) {
     o << "<h2 id=\"figures\">Figures</h2>\n";
     std::vector<std::pair<std::string, std::string>> links; // (label, file)
@@ -80,22 +93,41 @@ void figuresSection(std::ostringstream &o, const FigureFiles &figs) {
         o << "</p>\n";
     }
     if (!figs.layers.empty()) {
+        // Per-layer legends (legend/NAME.png) replace the legend layer's single image, so switching a layer off
+        // also drops its legend entries; the `legend` box shows or hides them all.
+        const bool perLayerLegend = !figs.legends.empty();
+        auto shown = [&](const std::string &l) { return !(perLayerLegend && l == "legend"); };
         o << "<div class=\"layerbar\" id=\"layer-controls\"><b>Layers:</b>\n";
         for (const std::string &l : figs.layers) {
             o << "<label><input type=\"checkbox\" value=\"" << esc(l) << "\"" << (kDefaultOn.count(l) ? " checked" : "")
               << "> " << esc(l) << "</label>\n";
         }
         o << "<button type=\"button\" id=\"layers-all\">all</button><button type=\"button\" id=\"layers-none\">none"
-             "</button></div>\n<div class=\"stack\" id=\"layer-stack\">\n";
+             "</button><span class=\"zoom\"><b>Zoom:</b><button type=\"button\" id=\"zoom-in\" title=\"zoom in\">+"
+             "</button><button type=\"button\" id=\"zoom-out\" title=\"zoom out\">&minus;</button><button "
+             "type=\"button\" id=\"zoom-fit\">fit</button> <span class=\"muted\">wheel to zoom, drag to pan</span>"
+             "</span></div>\n<div class=\"viewport\" id=\"viewport\"><div class=\"stack\" id=\"layer-stack\">\n";
         for (const std::string &l : figs.layers) {
-            o << "<img id=\"L-" << esc(l) << "\" src=\"" << urlPath("layers/" + l + ".png") << "\" alt=\"layer "
-              << esc(l) << "\"" << (kDefaultOn.count(l) ? "" : " style=\"visibility:hidden\"") << ">\n";
+            if (!shown(l)) {
+                continue;
+            }
+            o << "<img id=\"L-" << esc(l) << "\" src=\"" << imageSrc(figs, "layers/" + l + ".png") << "\" alt=\"layer "
+              << esc(l) << "\" draggable=\"false\"" << (kDefaultOn.count(l) ? "" : " style=\"visibility:hidden\"")
+              << ">\n";
         }
-        o << "</div>\n";
+        o << "</div></div>\n";
+        if (perLayerLegend) {
+            o << "<div class=\"legend\" id=\"legend\">\n";
+            for (const std::string &l : figs.legends) {
+                o << "<img id=\"G-" << esc(l) << "\" src=\"" << imageSrc(figs, "legend/" + l + ".png")
+                  << "\" alt=\"legend of " << esc(l) << "\">\n";
+            }
+            o << "</div>\n";
+        }
     } else if (!figs.figurePng.empty() || !figs.overviewPng.empty()) {
         const std::string f = figs.figurePng.empty() ? figs.overviewPng : figs.figurePng;
         o << "<p class=\"muted\">No per-layer images (layers/NAME.png) in this folder.</p>\n<a href=\"" << urlPath(f)
-          << "\"><img class=\"fig\" src=\"" << urlPath(f) << "\" alt=\"figure\"></a>\n";
+          << "\"><img class=\"fig\" src=\"" << imageSrc(figs, f) << "\" alt=\"figure\"></a>\n";
     } else {
         o << "<p class=\"muted\">No figures were written for this run.</p>\n";
     }
@@ -375,8 +407,8 @@ void plansSection(std::ostringstream &o, const json &doc, const FigureFiles &fig
     }
     o << "<h2 id=\"plans\">Plans</h2>\n";
     if (!figs.planPng.empty()) {
-        o << "<a href=\"" << urlPath(figs.planPng) << "\"><img class=\"fig plan\" src=\"" << urlPath(figs.planPng)
-          << "\" alt=\"planned paths\"></a>\n";
+        o << "<a href=\"" << urlPath(figs.planPng) << "\"><img class=\"fig plan\" src=\""
+          << imageSrc(figs, figs.planPng) << "\" alt=\"planned paths\"></a>\n";
     }
     if (!plans.is_null()) {
         planDocument(o, plans);
@@ -466,8 +498,14 @@ const char *kReportCss = R"CSS(
             padding: 6px 10px; background: var(--panel); border: 1px solid var(--line); border-radius: 6px; }
 .layerbar label { white-space: nowrap; cursor: pointer; }
 .layerbar button { font: inherit; padding: 0 8px; }
-.stack { display: inline-grid; max-width: 100%; border: 1px solid var(--line); background: #fff; }
-.stack img { grid-area: 1 / 1; max-width: 100%; height: auto; display: block; }
+.viewport { overflow: hidden; border: 1px solid var(--line); background: #fff; max-width: 100%; width: fit-content;
+            max-height: 85vh; cursor: grab; touch-action: none; }
+.viewport.dragging { cursor: grabbing; }
+.stack { display: inline-grid; max-width: 100%; transform-origin: 0 0; }
+.stack img { grid-area: 1 / 1; max-width: 100%; height: auto; display: block; user-select: none; }
+.legend { display: flex; flex-wrap: wrap; gap: 2px 10px; margin: 4px 0 8px; }
+.legend img { display: block; }
+.zoom { margin-left: 12px; }
 img.fig { max-width: 100%; border: 1px solid var(--line); }
 tr.changed td { font-weight: 700; }
 .cols table.t td { max-width: 560px; }
@@ -486,10 +524,14 @@ const char *kReportJs = R"JS(
   var bar = document.getElementById('layer-controls');
   if (!bar) { return; }
   var boxes = bar.querySelectorAll('input[type=checkbox]');
+  var legendBox = bar.querySelector('input[value=legend]');
   function apply() {
+    var legendOn = !legendBox || legendBox.checked;
     boxes.forEach(function (cb) {
       var img = document.getElementById('L-' + cb.value);
       if (img) { img.style.visibility = cb.checked ? 'visible' : 'hidden'; }
+      var key = document.getElementById('G-' + cb.value);
+      if (key) { key.style.display = cb.checked && legendOn ? '' : 'none'; }
     });
   }
   boxes.forEach(function (cb) { cb.addEventListener('change', apply); });
@@ -497,6 +539,58 @@ const char *kReportJs = R"JS(
   document.getElementById('layers-all').addEventListener('click', function () { setAll(true); });
   document.getElementById('layers-none').addEventListener('click', function () { setAll(false); });
   apply();
+})();
+(function () {
+  // Zoom (wheel, buttons) and pan (drag) of the layer stack; the state is on window.agZoom for tests.
+  var vp = document.getElementById('viewport');
+  var stack = document.getElementById('layer-stack');
+  if (!vp || !stack) { return; }
+  var z = {scale: 1, x: 0, y: 0};
+  window.agZoom = z;
+  function clampPan() {
+    var w = vp.clientWidth, h = vp.clientHeight;
+    var sw = stack.offsetWidth * z.scale, sh = stack.offsetHeight * z.scale;
+    z.x = Math.min(0, Math.max(w - sw, z.x));
+    z.y = Math.min(0, Math.max(h - sh, z.y));
+  }
+  function show() {
+    clampPan();
+    stack.style.transform = 'translate(' + z.x + 'px,' + z.y + 'px) scale(' + z.scale + ')';
+  }
+  function zoomAt(factor, cx, cy) {
+    var s = Math.min(32, Math.max(1, z.scale * factor));
+    z.x = cx - (cx - z.x) * s / z.scale;
+    z.y = cy - (cy - z.y) * s / z.scale;
+    z.scale = s;
+    show();
+  }
+  vp.addEventListener('wheel', function (e) {
+    e.preventDefault();
+    var r = vp.getBoundingClientRect();
+    zoomAt(e.deltaY < 0 ? 1.25 : 0.8, e.clientX - r.left, e.clientY - r.top);
+  }, {passive: false});
+  var drag = null;
+  vp.addEventListener('mousedown', function (e) {
+    drag = {x: e.clientX, y: e.clientY, ox: z.x, oy: z.y};
+    vp.classList.add('dragging');
+    e.preventDefault();
+  });
+  window.addEventListener('mousemove', function (e) {
+    if (!drag) { return; }
+    z.x = drag.ox + e.clientX - drag.x;
+    z.y = drag.oy + e.clientY - drag.y;
+    show();
+  });
+  window.addEventListener('mouseup', function () { drag = null; vp.classList.remove('dragging'); });
+  document.getElementById('zoom-in').addEventListener('click', function () {
+    zoomAt(1.5, vp.clientWidth / 2, vp.clientHeight / 2);
+  });
+  document.getElementById('zoom-out').addEventListener('click', function () {
+    zoomAt(1 / 1.5, vp.clientWidth / 2, vp.clientHeight / 2);
+  });
+  document.getElementById('zoom-fit').addEventListener('click', function () {
+    z.scale = 1; z.x = 0; z.y = 0; show();
+  });
 })();
 (function () {
   // Sortable tables: click a header to sort by it, again to reverse.
@@ -561,6 +655,13 @@ FigureFiles scanFigures(const std::string &runDir) {
         }
     }
     f.layers.insert(f.layers.end(), found.begin(), found.end());
+    const fs::path legend = fs::path(runDir) / "legend";
+    for (const std::string &l : f.layers) {
+        if (fs::is_regular_file(legend / (l + ".png"), ec)) {
+            f.legends.push_back(l);
+        }
+    }
+    f.dir = runDir;
     return f;
 }
 

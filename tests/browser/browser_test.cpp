@@ -11,6 +11,7 @@
 #include "../e2e/cli_runner.hpp"
 #include "ag/report/gallery.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -301,3 +302,101 @@ window.agExtra = function () {
 }
 
 } // namespace
+
+namespace {
+
+// The report of `run --gt` (issue 15): the per-room error table sorts by a column, a layer toggle hides the
+// layer and its legend entries, the wheel zooms and a drag pans the layer stack; empty layers are not offered;
+// the page copied alone into another folder still shows every image (they are embedded).
+const char *kReportProbe = R"JS(
+window.agExtra = function () {
+  var out = {};
+  var t = document.getElementById('room-error-table');
+  out.rows = t ? t.tBodies[0].rows.length : -1;
+  if (t) {
+    var th = t.tHead.rows[0].cells[5];
+    var col = function () {
+      return Array.prototype.map.call(t.tBodies[0].rows, function (r) { return parseFloat(r.cells[5].textContent); });
+    };
+    th.click();
+    var asc = col();
+    th.click();
+    var desc = col();
+    out.ascSorted = asc.every(function (v, i) { return i === 0 || asc[i - 1] <= v; });
+    out.descSorted = desc.every(function (v, i) { return i === 0 || desc[i - 1] >= v; });
+    out.changed = asc.length > 1 && asc[0] !== desc[0];
+    out.splitRows = t.querySelectorAll('tr.split').length;
+  }
+  out.toggles = Array.prototype.map.call(document.querySelectorAll('#layer-controls input'),
+                                         function (x) { return x.value; });
+  var cb = document.querySelector('#layer-controls input[value=areas]');
+  cb.click();
+  out.areasHidden = document.getElementById('L-areas').style.visibility === 'hidden';
+  out.areasLegendHidden = document.getElementById('G-areas').style.display === 'none';
+  out.errorsLegendShown = document.getElementById('G-errors').style.display !== 'none';
+  cb.click();
+  out.areasBack = document.getElementById('L-areas').style.visibility === 'visible' &&
+                  document.getElementById('G-areas').style.display !== 'none';
+  var vp = document.getElementById('viewport');
+  var r = vp.getBoundingClientRect();
+  vp.dispatchEvent(new WheelEvent('wheel', {deltaY: -100, clientX: r.left + r.width / 2,
+                                            clientY: r.top + r.height / 2, bubbles: true, cancelable: true}));
+  out.scaleAfterWheel = window.agZoom.scale;
+  var x0 = window.agZoom.x;
+  vp.dispatchEvent(new MouseEvent('mousedown', {clientX: r.left + 50, clientY: r.top + 50, bubbles: true}));
+  window.dispatchEvent(new MouseEvent('mousemove', {clientX: r.left + 90, clientY: r.top + 60}));
+  window.dispatchEvent(new MouseEvent('mouseup', {}));
+  out.panDx = window.agZoom.x - x0;
+  out.transform = document.getElementById('layer-stack').style.transform;
+  document.getElementById('zoom-fit').click();
+  out.scaleAfterFit = window.agZoom.scale;
+  return out;
+};
+)JS";
+
+} // namespace
+
+TEST_F(Browser, ReportErrorTableZoomAndLayerToggles) {
+    const fs::path dir = art_ / "report-gt";
+    fs::remove_all(dir);
+    const std::string maps = std::string(AG_SOURCE_DIR) + "/maps";
+    const auto r = runCli(
+        {"run", maps + "/cluttered.yaml", "--gt", maps + "/cluttered_gt.png", "-o", dir.string(), "--export", "none"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const PageCheck pc = checkPage(dir / "report.html", kReportProbe);
+    ASSERT_TRUE(pc.ran) << pc.log;
+    EXPECT_EQ(pc.status["errors"].size(), 0u) << pc.status;
+    EXPECT_EQ(pc.status["broken"].size(), 0u) << pc.status;
+    const json &x = pc.status["extra"];
+    ASSERT_TRUE(x.is_object()) << pc.status;
+    const json doc = json::parse(readAll(dir / "areagraph.json"));
+    EXPECT_EQ(x["rows"], doc["room_errors"]["rooms"].size()) << x;
+    EXPECT_TRUE(x["ascSorted"].get<bool>()) << x;
+    EXPECT_TRUE(x["descSorted"].get<bool>()) << x;
+    EXPECT_TRUE(x["changed"].get<bool>()) << x;
+    EXPECT_EQ(x["splitRows"], doc["room_errors"]["split_rooms"]) << x;
+    // Only layers with content are offered: no `paths` after `run`; the errors layer is there.
+    const std::vector<std::string> toggles = x["toggles"];
+    EXPECT_EQ(std::count(toggles.begin(), toggles.end(), "paths"), 0) << x;
+    EXPECT_EQ(std::count(toggles.begin(), toggles.end(), "errors"), 1) << x;
+    EXPECT_TRUE(x["areasHidden"].get<bool>()) << x;
+    EXPECT_TRUE(x["areasLegendHidden"].get<bool>()) << x;
+    EXPECT_TRUE(x["errorsLegendShown"].get<bool>()) << x;
+    EXPECT_TRUE(x["areasBack"].get<bool>()) << x;
+    EXPECT_GT(x["scaleAfterWheel"].get<double>(), 1.0) << x;
+    EXPECT_NEAR(x["panDx"].get<double>(), 40.0, 1.0) << x;
+    EXPECT_NE(x["transform"].get<std::string>().find("scale("), std::string::npos) << x;
+    EXPECT_EQ(x["scaleAfterFit"].get<double>(), 1.0) << x;
+
+    // Self-contained: copied alone, every image still loads.
+    const fs::path alone = art_ / "report-alone";
+    fs::remove_all(alone);
+    fs::create_directories(alone);
+    fs::copy_file(dir / "report.html", alone / "report.html");
+    const PageCheck a = checkPage(alone / "report.html");
+    ASSERT_TRUE(a.ran) << a.log;
+    EXPECT_EQ(a.status["broken"].size(), 0u) << a.status;
+    EXPECT_GE(a.status["loaded"].get<int>(), 6) << a.status;
+    EXPECT_TRUE(screenshot(alone / "report.html", art_ / "report-gt.png", 1400, 2600));
+    std::cout << "screenshot: " << (art_ / "report-gt.png").string() << "\n";
+}

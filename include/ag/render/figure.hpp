@@ -57,7 +57,13 @@ std::string renderFigure(Format format, const PipelineResult &r, const PlanOverl
 std::string renderLayerPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &plan,
                            const FigureOptions &opt);
 
-/// Writes figure.{png,svg,pdf} (the chosen formats) and layers/NAME.png into outDir, atomically.
+/// The legend entries of one layer alone, in one row on a transparent background (the report shows the entries
+/// of the layers switched on); "" if the layer has no legend entry.
+std::string renderLayerLegendPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &plan,
+                                 const FigureOptions &opt);
+
+/// Writes figure.{png,svg,pdf} (the chosen formats), layers/NAME.png and legend/NAME.png (the layer's legend
+/// entries, for layers that have some) into outDir, atomically.
 /// @return the file names written, relative to outDir. @throws UsageError, OutputError.
 std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt,
                                       const std::string &outDir);

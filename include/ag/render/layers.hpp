@@ -70,6 +70,9 @@ double belowStripHeight(const PipelineResult &r, const PlanOverlay &plan, const 
 double legendMinWidth(const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
                       const Style &s);
 
+/// Width of one row holding the legend entries of `layer` alone [figure units]; 0 entries -> the padding only.
+double legendRowWidth(const PipelineResult &r, const PlanOverlay &plan, const std::string &layer, const Style &s);
+
 /// True if layer `name` draws anything for this data (legend: if any other shown layer has content).
 bool layerHasContent(const std::string &name, const PipelineResult &r, const PlanOverlay &plan);
 

@@ -267,7 +267,8 @@ std::string keepItemOf(const std::string &name) {
                                                               {"figure.svg", "svg"},
                                                               {"figure.pdf", "pdf"},
                                                               {"overview.png", "overview"},
-                                                              {"layers", "layers"}};
+                                                              {"layers", "layers"},
+                                                              {"legend", "layers"}}; // per-layer legends
     const auto it = kItems.find(name);
     if (it != kItems.end()) {
         return it->second;

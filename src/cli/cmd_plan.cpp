@@ -13,6 +13,7 @@
 #include "ag/render/style.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "figure_flags.hpp"
 #include "map_flags.hpp"
 
 #include <algorithm>
@@ -49,6 +50,7 @@ struct PlanOptions {
     std::string units = "m";
     std::string planner = "all";
     bool json = false;
+    FigureFlags fig; ///< as run's; figure.* gets the style's layers plus paths
 };
 
 struct BenchOptions {
@@ -150,14 +152,32 @@ nlohmann::json resultJson(const PlanResult &r, const MapMeta &m, const Units &u)
     return j;
 }
 
-render::PlanOverlay overlayFor(const Session &s, const std::vector<PlanResult> &results) {
+/// The planner as the paper names it (Table I).
+const char *paperName(PlannerKind k) {
+    switch (k) {
+    case PlannerKind::kAStar:
+        return "A*-P";
+    case PlannerKind::kVoronoi:
+        return "Voro-P";
+    case PlannerKind::kGrid:
+        break;
+    }
+    return "grid A*";
+}
+
+render::PlanOverlay overlayFor(const Session &s, const std::vector<PlanResult> &results, Point2 start, Point2 goal) {
     render::PlanOverlay ov;
     for (const PlanResult &r : results) {
         if (r.found) {
             ov.paths.push_back(r.path);
-            ov.names.emplace_back(plannerName(r.planner));
+            // "Voro-P (voronoi): 23.41 m, 1.2 ms": the paper's name, the --planner name, length and query time.
+            ov.names.push_back(std::string(paperName(r.planner)) + " (" + plannerName(r.planner) +
+                               "): " + fmt(r.lengthM, 2) + " m, " + fmt(r.timeMs, r.timeMs < 10.0 ? 2 : 0) + " ms");
         }
     }
+    ov.hasEnds = true;
+    ov.start = start;
+    ov.goal = goal;
     const Planning &pl = s.planning;
     const render::PlanOverlay graph = passageGraphOverlay(pl.hasVoronoi || !pl.hasAStar ? pl.voronoi : pl.astar);
     ov.passageVertices = graph.passageVertices;
@@ -165,18 +185,25 @@ render::PlanOverlay overlayFor(const Session &s, const std::vector<PlanResult> &
     return ov;
 }
 
-/// Writes layers/paths.png (the `paths` layer alone, same frame as run's figure.png) and plan.png (the map with
-/// areas, passages, the Passage Graph and the paths).
-std::vector<std::string> writePlanFigures(const Session &s, const render::PlanOverlay &ov) {
-    render::FigureOptions fo;
-    fo.style = render::loadStyle("paper");
-    fo.formats = {"png"};
+/// Writes figure.{png,svg,pdf} (the --format list; the style's or --layers' layers, plus paths), plan.png (the
+/// PNG figure) and layers/paths.png (the `paths` layer alone, in the figure's frame). The other layers/NAME.png
+/// of a run in the same folder are left as they are.
+std::vector<std::string> writePlanFigures(const Session &s, const render::PlanOverlay &ov, const FigureFlags &flags) {
+    render::FigureOptions fo = figureOptionsFrom(flags, "png,svg,pdf");
+    if (flags.layers.empty()) {
+        fo.layers = fo.style.layers;
+        fo.layers.push_back("paths");
+    }
     fo.layerPngs = false;
+    std::vector<std::string> written = render::writeFigures(s.result, ov, fo, s.outDir);
+    render::FigureOptions png = fo;
+    png.formats = {"png"};
+    writeFileAtomic(s.outDir + "/plan.png", render::renderFigure(render::Format::kPng, s.result, ov, png));
+    written.emplace_back("plan.png");
     ensureDir(s.outDir + "/layers");
-    writeFileAtomic(s.outDir + "/layers/paths.png", render::renderLayerPng("paths", s.result, ov, fo));
-    fo.layers = {"map", "areas", "passages", "passage-graph", "paths", "legend", "scalebar"};
-    writeFileAtomic(s.outDir + "/plan.png", render::renderFigure(render::Format::kPng, s.result, ov, fo));
-    return {"layers/paths.png", "plan.png"};
+    writeFileAtomic(s.outDir + "/layers/paths.png", render::renderLayerPng("paths", s.result, ov, png));
+    written.emplace_back("layers/paths.png");
+    return written;
 }
 
 void planCommand(const PlanOptions &opt) {
@@ -226,7 +253,7 @@ void planCommand(const PlanOptions &opt) {
     for (const PlanResult &r : results) {
         doc["planners"].push_back(resultJson(r, meta, units));
     }
-    const std::vector<std::string> figs = writePlanFigures(s, overlayFor(s, results));
+    const std::vector<std::string> figs = writePlanFigures(s, overlayFor(s, results, startPx, goalPx), opt.fig);
     writeFileAtomic(s.outDir + "/plan.json", doc.dump(2) + "\n");
     if (opt.json) {
         std::cout << doc.dump() << std::endl;
@@ -238,7 +265,11 @@ void planCommand(const PlanOptions &opt) {
         }
         std::fflush(stdout);
     }
-    logLine("wrote " + s.outDir + "/: plan.json, " + figs[0] + ", " + figs[1]);
+    std::string files;
+    for (const std::string &f : figs) {
+        files += ", " + f;
+    }
+    logLine("wrote " + s.outDir + "/: plan.json" + files);
     for (const PlanResult &r : results) {
         if (!r.found) {
             throw Error(ExitCode::kNoPath, std::string("plan: ") + plannerName(r.planner) + ": " + r.note);
@@ -464,7 +495,8 @@ void registerPlan(CLI::App &app) {
     auto opt = std::make_shared<PlanOptions>();
     CLI::App *cmd = app.add_subcommand(
         "plan", "Plan a path from --from to --to with the grid, astar and/or voronoi planner (runs the pipeline "
-                "first); writes plan.json, plan.png and layers/paths.png into DIR");
+                "first); writes plan.json, figure.{png,svg,pdf} (layers plus paths), plan.png and layers/paths.png "
+                "into DIR");
     CLI::Option *radius = addMapOptions(cmd, opt->m);
     cmd->add_option("--from", opt->from, "start X,Y (metres in the map's world frame, or column,row with --units px)")
         ->required();
@@ -472,6 +504,7 @@ void registerPlan(CLI::App &app) {
     cmd->add_option("--units", opt->units, "units of --from/--to and of the printed path: m (default) or px");
     cmd->add_option("--planner", opt->planner, "grid, astar, voronoi or all (default)");
     cmd->add_flag("--json", opt->json, "print one JSON object {\"planners\":[...]} on stdout");
+    addFigureFlags(cmd, opt->fig, "png,svg,pdf");
     cmd->callback([opt, radius]() {
         opt->m.robotRadiusGiven = radius->count() > 0;
         planCommand(*opt);

@@ -22,6 +22,7 @@
 #include "ag/result_json.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "figure_flags.hpp"
 #include "map_flags.hpp"
 // HOOK-INCLUDES: other parts add their headers below this line.
 #include "ag/export/export.hpp"
@@ -51,15 +52,7 @@ struct RunOptions {
     MapFlags flags;     ///< --config, --set, --resolution, --door-width, --corridor-width
     std::string gt;     ///< ground-truth image
     // HOOK-FIELDS(render)
-    std::string figStyle = "paper";         ///< --style NAME|FILE
-    std::string figLayers;                  ///< --layers a,b,c; empty = the style's layers
-    std::string figFormats = "png,svg,pdf"; ///< --format
-    double figScale = 0.0;                  ///< --scale: figure px per map cell; 0 = the style's
-    double figDpi = 0.0;                    ///< --dpi: PNG density; 0 = the style's
-    bool figCrop = false;                   ///< --crop: crop figures to the mapped region plus a margin
-    bool figNoCrop = false;                 ///< --no-crop: the whole image (the paper style crops by default)
-    std::string figWidth;                   ///< --width LENGTH (3.5in, 89mm, 600px); empty = from the scale
-    std::string figHeight;                  ///< --height LENGTH
+    FigureFlags fig; ///< --style, --layers, --format, --scale, --dpi, --crop/--no-crop, --width, --height
     // HOOK-FIELDS(plan)
     // HOOK-FIELDS(export)
     std::string exportList = "all"; ///< --export: formats written next to areagraph.json
@@ -156,14 +149,8 @@ void runCommand(const RunOptions &opt) {
     const double loadMs = msSince(t0);
 
     // Figure and export choices, so the planning stage is built only when an output reads it.
-    render::FigureOptions fo =
-        render::makeFigureOptions(opt.figStyle, opt.figLayers, opt.figFormats, opt.figScale, opt.figDpi,
-                                  opt.figCrop     ? std::optional<bool>(true)
-                                  : opt.figNoCrop ? std::optional<bool>(false)
-                                                  : std::nullopt);
-    fo.width = opt.figWidth.empty() ? 0.0 : render::parseLength(opt.figWidth, "--width");
-    fo.height = opt.figHeight.empty() ? 0.0 : render::parseLength(opt.figHeight, "--height");
-    if (!opt.gt.empty() && opt.figLayers.empty()) {
+    render::FigureOptions fo = figureOptionsFrom(opt.fig, "png,svg,pdf");
+    if (!opt.gt.empty() && opt.fig.layers.empty()) {
         // With a ground truth the figure shows where the segmentation is wrong, over the style's layers.
         fo.layers = fo.style.layers;
         fo.layers.push_back("errors");
@@ -304,29 +291,7 @@ void registerRun(CLI::App &app) {
     cmd->add_option("--gt", opt->gt, "ground-truth image (scoring format) to score the segmentation against");
     // HOOK-OPTIONS(render)
     // Checked while parsing, so a bad style, layer or format is a usage error before any pipeline work.
-    cmd->add_option("--style", opt->figStyle,
-                    "figure style: paper (default), debug, slides, test, or a style YAML file")
-        ->each([](const std::string &v) { render::loadStyle(v); });
-    cmd->add_option("--layers", opt->figLayers,
-                    "figure layers, comma-separated (default: the style's): map,voronoi,topology,boundary,"
-                    "alpha-rooms,areas-unmerged,areas,passages,passage-graph,paths,labels,legend,scalebar")
-        ->each([](const std::string &v) { render::makeFigureOptions("paper", v, "png", 0.0, 0.0, false); });
-    cmd->add_option("--format", opt->figFormats, "figure formats, comma-separated: png,svg,pdf (default all)")
-        ->each([](const std::string &v) { render::makeFigureOptions("paper", "", v, 0.0, 0.0, false); });
-    cmd->add_option("--scale", opt->figScale, "figure pixels per map cell (default: the style's, 1 for paper)")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--dpi", opt->figDpi, "PNG resolution; 96 = one pixel per figure pixel (default: the style's)")
-        ->check(CLI::PositiveNumber);
-    cmd->add_flag("--crop", opt->figCrop, "crop figures to the mapped region plus the style's margin");
-    cmd->add_flag("--no-crop", opt->figNoCrop, "show the whole map image (the paper style crops by default)")
-        ->excludes("--crop");
-    cmd->add_option("--width", opt->figWidth,
-                    "figure width: 3.5in, 89mm, 8.9cm, 252pt or 600px (1 px = 1/96 in); the style's sizes are "
-                    "points at this size (default: from --scale)")
-        ->each([](const std::string &v) { render::parseLength(v, "--width"); });
-    cmd->add_option("--height", opt->figHeight,
-                    "figure height, as --width; with both the map is fitted inside and centred")
-        ->each([](const std::string &v) { render::parseLength(v, "--height"); });
+    addFigureFlags(cmd, opt->fig, "png,svg,pdf");
     // HOOK-OPTIONS(plan)
     // HOOK-OPTIONS(export)
     // The checks run while parsing, so a bad value is a usage error before any pipeline work.

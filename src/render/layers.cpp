@@ -509,28 +509,67 @@ void drawPassageGraph(Canvas &c, const PlanOverlay &plan, const Style &s) {
     }
 }
 
+namespace {
+
+/// Path `i`'s line: its palette colour, and from the second path on a dash pattern and a thinner line, so paths
+/// lying on top of each other stay told apart (the first, solid and widest, shows beneath the others).
+Stroke pathStroke(const Style &s, size_t i) {
+    Stroke line = s.path.line;
+    if (!s.pathPalette.empty()) {
+        line.color = s.pathPalette[i % s.pathPalette.size()];
+    }
+    const double w = line.width;
+    switch (i % 3) {
+    case 1:
+        line.width = w * 0.8;
+        line.dash = {w * 2.5, w * 1.2};
+        break;
+    case 2:
+        line.width = w * 0.65;
+        line.dash = {w * 0.9, w * 1.1};
+        break;
+    default:
+        break;
+    }
+    return line;
+}
+
+/// A square of half side `r` [figure units] around `at` [map px].
+Polygon squareAt(const View &v, Point2 at, double r) {
+    const Point2 f = v.toFigure(at);
+    Polygon p;
+    p.outer = {v.fromFigure({f.x - r, f.y - r}), v.fromFigure({f.x + r, f.y - r}), v.fromFigure({f.x + r, f.y + r}),
+               v.fromFigure({f.x - r, f.y + r})};
+    return p;
+}
+
+Stroke endOutline(const Style &s) {
+    Stroke ring;
+    ring.color = s.path.casing.visible() ? s.path.casing.color : Color{255, 255, 255, 255};
+    ring.width = std::max(0.75, s.path.line.width * 0.5);
+    return ring;
+}
+
+} // namespace
+
 void drawPaths(Canvas &c, const PlanOverlay &plan, const Style &s) {
     for (const auto &path : plan.paths) {
         c.polyline(path, s.path.casing);
     }
     for (size_t i = 0; i < plan.paths.size(); ++i) {
-        const auto &path = plan.paths[i];
-        if (path.empty()) {
-            continue;
-        }
-        Stroke line = s.path.line;
-        if (!s.pathPalette.empty()) {
-            line.color = s.pathPalette[i % s.pathPalette.size()];
-        }
-        c.polyline(path, line);
-        if (s.pathEndRadius > 0.0) {
-            Stroke ring;
-            ring.color = line.color;
-            ring.width = std::max(1.0, line.width * 0.6);
-            c.circle(path.front(), s.pathEndRadius, Fill{line.color}, s.path.casing.visible() ? s.path.casing : ring);
-            c.circle(path.back(), s.pathEndRadius, Fill{Color{255, 255, 255, 255}}, ring);
+        if (!plan.paths[i].empty()) {
+            c.polyline(plan.paths[i], pathStroke(s, i));
         }
     }
+    if (s.pathEndRadius <= 0.0 || plan.paths.empty() || plan.paths.front().empty()) {
+        return;
+    }
+    // One start (a disc) and one goal (a square), in black, whatever the number of paths.
+    const Point2 start = plan.hasEnds ? plan.start : plan.paths.front().front();
+    const Point2 goal = plan.hasEnds ? plan.goal : plan.paths.front().back();
+    const Fill mark{s.label.color.visible() ? s.label.color : Color{0, 0, 0, 255}};
+    c.circle(start, s.pathEndRadius, mark, endOutline(s));
+    c.polygon(squareAt(c.view(), goal, s.pathEndRadius * 0.9), mark, endOutline(s));
 }
 
 void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
@@ -552,7 +591,7 @@ void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
 namespace {
 
 struct LegendEntry {
-    enum class Symbol { kLine, kCasedLine, kSwatch, kSwatches, kDots } symbol = Symbol::kLine;
+    enum class Symbol { kLine, kCasedLine, kSwatch, kSwatches, kDots, kDisc, kSquare } symbol = Symbol::kLine;
     std::string text;
     Stroke stroke;
     Stroke casing;
@@ -672,13 +711,14 @@ std::vector<LegendEntry> legendEntries(const PipelineResult &r, const PlanOverla
     }
     if (on("paths")) {
         for (size_t i = 0; i < plan.paths.size(); ++i) {
-            Stroke line = s.path.line;
-            if (!s.pathPalette.empty()) {
-                line.color = s.pathPalette[i % s.pathPalette.size()];
-            }
             const std::string name =
                 i < plan.names.size() && !plan.names[i].empty() ? plan.names[i] : "path " + std::to_string(i + 1);
-            entries.push_back({Sym::kCasedLine, name, line, s.path.casing, {}, {}});
+            entries.push_back({Sym::kCasedLine, name, pathStroke(s, i), s.path.casing, {}, {}});
+        }
+        if (s.pathEndRadius > 0.0 && !plan.paths.empty()) {
+            const Fill mark{s.label.color.visible() ? s.label.color : Color{0, 0, 0, 255}};
+            entries.push_back({Sym::kDisc, "start", endOutline(s), {}, mark, {}});
+            entries.push_back({Sym::kSquare, "goal", endOutline(s), {}, mark, {}});
         }
     }
     return entries;
@@ -804,6 +844,13 @@ void drawLegendEntry(Canvas &c, const LegendEntry &e, Point2 o, const Style &s) 
         }
         break;
     }
+    case Sym::kDisc:
+        c.circle(v.fromFigure({(x0 + x1) / 2, cy}), std::min(hh * 1.3, s.pathEndRadius), e.fill, e.stroke);
+        break;
+    case Sym::kSquare:
+        c.polygon(squareAt(v, v.fromFigure({(x0 + x1) / 2, cy}), std::min(hh * 1.2, s.pathEndRadius * 0.9)), e.fill,
+                  e.stroke);
+        break;
     case Sym::kDots:
         c.polyline({v.fromFigure({x0 + 3, cy}), v.fromFigure({x1 - 3, cy})}, capped(e.stroke));
         c.circle(v.fromFigure({x0 + 3, cy}), std::min(hh, s.passageGraphVertexRadius), e.fill, Stroke{});

@@ -185,5 +185,40 @@ TEST(RunFigures, EveryAreaHasAPolygonInEveryOutput) {
     }
 }
 
+// `plan` writes a paper figure like `run`: figure.* with the style's layers plus paths (no Passage Graph in the
+// paper style), the planners under the paper's names with length and time, one start and one goal marker,
+// overlapping paths told apart by dash patterns; --width sizes it.
+TEST(PlanFigures, FigureHasPathsNamedAsInThePaper) {
+    TempDir d;
+    const auto r = runCli({"plan", mapPath("office.yaml"), "-o", d / "p", "--units", "px", "--from", "60,60", "--to",
+                           "740,440", "--format", "svg,png", "--width", "3.5in"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    for (const char *f : {"figure.svg", "figure.png", "plan.png", "layers/paths.png", "plan.json"}) {
+        EXPECT_TRUE(test::fs::is_regular_file(d / (std::string("p/") + f))) << f;
+    }
+    EXPECT_FALSE(test::fs::exists(d / "p/figure.pdf")) << "only the formats asked for";
+    EXPECT_EQ(readPng(d / "p/figure.png").width, 336);
+    pugi::xml_document svg;
+    ASSERT_TRUE(svg.load_string(readFile(d / "p/figure.svg").c_str()));
+    EXPECT_FALSE(svg.select_node("//g[@id='passage-graph']")) << "off by default in the paper style";
+    const auto paths = svg.select_nodes("//g[@id='paths']/path[@fill='none']");
+    ASSERT_GE(paths.size(), 6U) << "a casing and a line per planner";
+    std::set<std::string> dashes;
+    for (pugi::xpath_node p : paths) {
+        dashes.insert(p.node().attribute("stroke-dasharray").value());
+    }
+    EXPECT_GE(dashes.size(), 3U) << "solid, dashed, dotted";
+    EXPECT_EQ(svg.select_nodes("//g[@id='paths']/circle").size(), 1U) << "one start";
+    EXPECT_EQ(svg.select_nodes("//g[@id='paths']/path[not(@fill='none')]").size(), 1U) << "one goal";
+    std::string legend;
+    for (pugi::xpath_node t : svg.select_nodes("//g[@id='legend']/text")) {
+        legend += std::string(t.node().child_value()) + "|";
+    }
+    for (const char *want :
+         {"grid A* (grid): ", "A*-P (astar): ", "Voro-P (voronoi): ", " m, ", " ms", "start|", "goal|"}) {
+        EXPECT_NE(legend.find(want), std::string::npos) << want << " in " << legend;
+    }
+}
+
 } // namespace
 } // namespace ag::render

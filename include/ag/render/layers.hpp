@@ -23,7 +23,10 @@ namespace ag::render {
 /// `errors` (filled from a ground truth by eval's classifyErrors). Empty -> those layers are empty.
 struct PlanOverlay {
     std::vector<std::vector<Point2>> paths; ///< planned paths [map px]
-    std::vector<std::string> names;         ///< one name per path (legend), may be shorter than paths
+    std::vector<std::string> names;         ///< one legend text per path, may be shorter than paths
+    bool hasEnds = false;                   ///< start / goal below are the query's (one marker each)
+    Point2 start;                           ///< [map px]
+    Point2 goal;                            ///< [map px]
     std::vector<Point2> passageVertices;    ///< Passage Graph vertices [map px]
     std::vector<Segment> passageEdges;      ///< Passage Graph edges as straight segments [map px]
     SegmentationErrors errors;              ///< the `errors` layer; empty = no ground truth

@@ -5,7 +5,7 @@ target_compile_definitions(ag_bench PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}")
 
 # Rendering (issue 3): all layers of a ~4 MP map; ratio vs PNG-encoding the bare map, same run.
 add_executable(ag_bench_render bench_render.cpp)
-target_link_libraries(ag_bench_render PRIVATE ag_warnings ag_render benchmark::benchmark)
+target_link_libraries(ag_bench_render PRIVATE ag_warnings ag_render ag_report benchmark::benchmark)
 target_compile_definitions(ag_bench_render PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}")
 
 # Sweeps (issue 5): 3 x 3 sweep on a ~1 MP map, -j 2 vs -j 1 in the same run (spawns the areagraph binary).

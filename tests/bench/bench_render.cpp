@@ -6,6 +6,8 @@
 #include "ag/map_io.hpp"
 #include "ag/pipeline.hpp"
 #include "ag/render/figure.hpp"
+#include "ag/report/report.hpp"
+#include "ag/result_json.hpp"
 
 #include <benchmark/benchmark.h>
 #include <cstdio>
@@ -111,6 +113,123 @@ void BM_WriteFiguresAndOverview(benchmark::State &state) {
     std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_WriteFiguresAndOverview)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// ---- fixed costs of a small run (issue 15): where `run` spends its time on a small plan ----
+// Map: Freiburg52_scan_furnitures (643 x 354) from ../shared, else maps/office.yaml (800 x 500). Each item is
+// one part of what the default `run` writes: style loading, text layout, each format, the layer PNGs with their
+// legends, the overview and the report; the pipeline itself for comparison.
+
+const OccupancyGrid &smallGrid() {
+    static const OccupancyGrid g = [] {
+        Params p;
+        const std::string shared = AG_SOURCE_DIR "/../shared/maps/bormann/Freiburg52_scan_furnitures.png";
+        return loadMap(std::filesystem::exists(shared) ? shared : AG_SOURCE_DIR "/maps/office.yaml", p.map);
+    }();
+    return g;
+}
+
+const PipelineResult &smallMap() {
+    static const PipelineResult r = [] {
+        BuildContext ctx;
+        return runPipeline(smallGrid(), Params{}, ctx);
+    }();
+    return r;
+}
+
+FigureOptions paperDefault() {
+    FigureOptions o;
+    o.style = loadStyle("paper");
+    return o;
+}
+
+void BM_Small_Pipeline(benchmark::State &state) {
+    for (auto _ : state) {
+        BuildContext ctx;
+        benchmark::DoNotOptimize(runPipeline(smallGrid(), Params{}, ctx));
+    }
+}
+BENCHMARK(BM_Small_Pipeline)->Unit(benchmark::kMillisecond);
+
+void BM_Small_LoadStyle(benchmark::State &state) {
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(loadStyle("paper"));
+    }
+}
+BENCHMARK(BM_Small_LoadStyle)->Unit(benchmark::kMillisecond);
+
+void BM_Small_MeasureText(benchmark::State &state) {
+    const Style s = loadStyle("paper");
+    int k = 0;
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(measureText("areas (" + std::to_string(k++) + " rooms)", s.legendText));
+    }
+}
+BENCHMARK(BM_Small_MeasureText)->Unit(benchmark::kMicrosecond);
+
+void BM_Small_Figure(benchmark::State &state, Format f) {
+    const PipelineResult &r = smallMap();
+    const FigureOptions o = paperDefault();
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(renderFigure(f, r, PlanOverlay{}, o));
+    }
+}
+BENCHMARK_CAPTURE(BM_Small_Figure, png, Format::kPng)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Small_Figure, svg, Format::kSvg)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Small_Figure, pdf, Format::kPdf)->Unit(benchmark::kMillisecond);
+
+void BM_Small_LayerAndLegendPngs(benchmark::State &state) {
+    const PipelineResult &r = smallMap();
+    const FigureOptions o = paperDefault();
+    for (auto _ : state) {
+        for (const std::string &l : effectiveLayers(o)) {
+            if (layerHasContent(l, r, PlanOverlay{})) {
+                benchmark::DoNotOptimize(renderLayerPng(l, r, PlanOverlay{}, o));
+                benchmark::DoNotOptimize(renderLayerLegendPng(l, r, PlanOverlay{}, o));
+            }
+        }
+    }
+}
+BENCHMARK(BM_Small_LayerAndLegendPngs)->Unit(benchmark::kMillisecond);
+
+void BM_Small_Overview(benchmark::State &state) {
+    const PipelineResult &r = smallMap();
+    const FigureOptions o = paperDefault();
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(renderOverviewPng(r, o));
+    }
+}
+BENCHMARK(BM_Small_Overview)->Unit(benchmark::kMillisecond);
+
+/// The default run's figures written to disk (figure.png/svg/pdf, layer and legend PNGs, overview).
+void BM_Small_WriteAllFigures(benchmark::State &state) {
+    const PipelineResult &r = smallMap();
+    const FigureOptions o = paperDefault();
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / ("ag_bench_small_" + std::to_string(::getpid()))).string();
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(writeFigures(r, PlanOverlay{}, o, dir));
+        benchmark::DoNotOptimize(writeOverview(r, o, dir));
+    }
+    std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_Small_WriteAllFigures)->Unit(benchmark::kMillisecond);
+
+/// areagraph.json and report.html (images embedded) of the written run folder.
+void BM_Small_JsonAndReport(benchmark::State &state) {
+    const PipelineResult &r = smallMap();
+    const FigureOptions o = paperDefault();
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / ("ag_bench_report_" + std::to_string(::getpid()))).string();
+    writeFigures(r, PlanOverlay{}, o, dir);
+    writeOverview(r, o, dir);
+    for (auto _ : state) {
+        const nlohmann::json doc = areaGraphJson(r, nullptr);
+        benchmark::DoNotOptimize(dumpJson(doc));
+        benchmark::DoNotOptimize(report::runReportHtml(doc, report::scanFigures(dir)));
+    }
+    std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_Small_JsonAndReport)->Unit(benchmark::kMillisecond);
 
 /// Console output plus, at the end, each benchmark's time as a ratio of the baseline from the same run.
 class RatioReporter : public benchmark::ConsoleReporter {

@@ -742,6 +742,7 @@ struct Layout {
     double legendWidth = 0.0;        ///< inside corner boxes
     double legendHeight = 0.0;
     double scalebarX = 0.0; ///< strip: left end of the bar
+    bool barOnTop = false;  ///< strip: the entries are in rows under the bar (they do not fit beside it)
 };
 
 double scalebarBlockWidth(const Style &s, double figureWidth) {
@@ -774,6 +775,7 @@ Layout layout(const std::vector<LegendEntry> &entries, bool legendShown, bool sc
             // An entry does not fit beside the scale bar: the entries go in rows under it, full width.
             x0 = m.pad;
             y = scalebarBlockHeight(s) + 2.0 * m.pad;
+            L.barOnTop = true;
         }
         double x = x0;
         for (const double w : widths) {
@@ -949,7 +951,7 @@ void drawScalebar(Canvas &c, const MapMeta &meta, const PipelineResult &r, const
     if (s.scalebarPosition == "below") {
         const Layout L = layout(legendEntries(r, plan, shown, s), isShown(shown, "legend"), true, s, v.width);
         const double mapBottom = v.height - L.stripHeight;
-        o = {L.scalebarX, mapBottom + (L.stripHeight - h) / 2.0};
+        o = {L.scalebarX, L.barOnTop ? mapBottom + legendMetrics(s).pad : mapBottom + (L.stripHeight - h) / 2.0};
     } else {
         const TextExtent te = measureText(buf, ts);
         const double margin = std::max(8.0, ts.size);

@@ -355,8 +355,19 @@ void drawBoundary(Canvas &c, const std::vector<Ring> &boundary, const Style &s) 
 }
 
 void drawAlphaRooms(Canvas &c, const RoomSet &rooms, const AreaGraph &graph, const Style &s) {
+    // Each room in the colour of the area made from it (touching rooms make neighbouring areas, so they differ),
+    // at the style's room-fill opacity; a room without an area keeps the style's fill.
+    const std::vector<int> colour = colourAreas(graph, shownFills(s));
     for (const AlphaRoom &room : rooms.rooms) {
-        c.polygon(ringsAsPolygon(room.outlines), s.roomFill, s.roomOutline);
+        Fill fill = s.roomFill;
+        for (size_t i = 0; i < graph.areas.size(); ++i) {
+            if (graph.areas[i].roomId == room.id && fill.visible()) {
+                const Color p = paletteColor(s, colour[i]);
+                fill.color = Color{p.r, p.g, p.b, std::max<uint8_t>(s.roomFill.color.a, 110)};
+                break;
+            }
+        }
+        c.polygon(ringsAsPolygon(room.outlines), fill, s.roomOutline);
     }
     if (s.ids) {
         std::vector<std::pair<Point2, std::string>> items;
@@ -644,12 +655,17 @@ std::vector<LegendEntry> legendEntries(const PipelineResult &r, const PlanOverla
         entries.push_back({Sym::kLine, "mapped region", s.boundary, {}, {}, {}});
     }
     if (on("alpha-rooms")) {
-        entries.push_back({Sym::kSwatch,
-                           "alpha-shape rooms (" + std::to_string(r.rooms.rooms.size()) + ")",
-                           s.roomOutline,
-                           {},
-                           s.roomFill,
-                           {}});
+        LegendEntry e{Sym::kSwatch,  "alpha-shape rooms (" + std::to_string(r.rooms.rooms.size()) + ")",
+                      s.roomOutline, {},
+                      s.roomFill,    {}};
+        if (s.roomFill.visible()) {
+            e.symbol = Sym::kSwatches;
+            for (int i = 0; i < 3; ++i) {
+                const Color p = paletteColor(s, i);
+                e.colors.push_back(Color{p.r, p.g, p.b, std::max<uint8_t>(s.roomFill.color.a, 110)});
+            }
+        }
+        entries.push_back(e);
     }
     if (on("areas-unmerged")) {
         entries.push_back({Sym::kSwatch,

@@ -41,11 +41,11 @@ Box textBoxAt(Point2 centerFig, const TextExtent &e, double pad) {
 }
 
 /// Places centred texts without overlaps: each tries its own point, then nearby offsets (widening rings); a text
-/// moved far from its point gets a thin leader line. Earlier items have priority.
+/// moved far from its point gets a thin leader line. Earlier items have priority; `placed` holds the boxes taken
+/// so far (by earlier calls too) and gets the new ones.
 void placeTexts(Canvas &c, const std::vector<std::pair<Point2, std::string>> &items, const TextStyle &ts,
-                const Stroke &leader) {
+                const Stroke &leader, std::vector<Box> &placed) {
     const View &v = c.view();
-    std::vector<Box> placed;
     // Labels stay on the map, never in the legend strip below it.
     const Box frame{0.0, 0.0, static_cast<double>(v.width), static_cast<double>(v.mapFrameBottom())};
     for (const auto &[at, text] : items) {
@@ -86,6 +86,12 @@ void placeTexts(Canvas &c, const std::vector<std::pair<Point2, std::string>> &it
             c.text(at, text, centred);
         }
     }
+}
+
+void placeTexts(Canvas &c, const std::vector<std::pair<Point2, std::string>> &items, const TextStyle &ts,
+                const Stroke &leader) {
+    std::vector<Box> placed;
+    placeTexts(c, items, ts, leader, placed);
 }
 
 /// "v12" etc. (built by appending: GCC 12 warns falsely on `"v" + std::to_string(i)`).
@@ -334,18 +340,6 @@ void drawTopology(Canvas &c, const TopologyGraph &graph, const Style &s) {
             c.circle(graph.vertices[i].p, s.topoVertexRadius, solid, Stroke{});
         }
     }
-    if (s.ids) {
-        std::vector<std::pair<Point2, std::string>> items;
-        for (size_t i = 0; i < graph.vertices.size(); ++i) {
-            items.emplace_back(graph.vertices[i].p, prefixed('v', i));
-        }
-        for (size_t i = 0; i < graph.edges.size(); ++i) {
-            if (!graph.edges[i].polyline.empty()) {
-                items.emplace_back(midPoint(graph.edges[i].polyline), prefixed('e', i));
-            }
-        }
-        placeTexts(c, items, s.idText, leaderStroke(s.idText));
-    }
 }
 
 void drawBoundary(Canvas &c, const std::vector<Ring> &boundary, const Style &s) {
@@ -368,21 +362,6 @@ void drawAlphaRooms(Canvas &c, const RoomSet &rooms, const AreaGraph &graph, con
             }
         }
         c.polygon(ringsAsPolygon(room.outlines), fill, s.roomOutline);
-    }
-    if (s.ids) {
-        std::vector<std::pair<Point2, std::string>> items;
-        for (const AlphaRoom &room : rooms.rooms) {
-            // The room's id goes at the label point of the area made from it (no centroid computed here).
-            for (const Area &a : graph.areas) {
-                if (a.roomId == room.id) {
-                    items.emplace_back(Point2{a.labelPoint.x, a.labelPoint.y}, prefixed('R', room.id));
-                    break;
-                }
-            }
-        }
-        TextStyle ts = s.idText;
-        ts.color = s.roomOutline.color;
-        placeTexts(c, items, ts, leaderStroke(ts));
     }
 }
 
@@ -417,17 +396,6 @@ void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &t
         for (const Polygon &p : graph.unmerged[i].polygons) {
             c.polygon(p, fill, s.unmergedOutline);
         }
-    }
-    if (s.ids) {
-        std::vector<std::pair<Point2, std::string>> items;
-        for (const EdgePolygon &ep : graph.unmerged) {
-            if (ep.topoEdge >= 0 && static_cast<size_t>(ep.topoEdge) < topo.edges.size() &&
-                !topo.edges[static_cast<size_t>(ep.topoEdge)].polyline.empty()) {
-                items.emplace_back(midPoint(topo.edges[static_cast<size_t>(ep.topoEdge)].polyline),
-                                   prefixed('e', ep.topoEdge));
-            }
-        }
-        placeTexts(c, items, s.idText, leaderStroke(s.idText));
     }
 }
 
@@ -492,15 +460,6 @@ void drawPassages(Canvas &c, const AreaGraph &graph, const Style &s) {
             c.circle(g.b, s.passageEndRadius, Fill{s.passage.line.color}, Stroke{});
         }
     }
-    if (s.ids) {
-        std::vector<std::pair<Point2, std::string>> items;
-        for (const Passage &p : graph.passages) {
-            items.emplace_back(p.center, prefixed('p', p.id));
-        }
-        TextStyle ts = s.idText;
-        ts.color = s.passage.line.color;
-        placeTexts(c, items, ts, leaderStroke(ts));
-    }
 }
 
 void drawPassageGraph(Canvas &c, const PlanOverlay &plan, const Style &s) {
@@ -510,13 +469,6 @@ void drawPassageGraph(Canvas &c, const PlanOverlay &plan, const Style &s) {
     outline.width = std::max(0.5, s.passageGraphVertexRadius / 3.0);
     for (const Point2 &p : plan.passageVertices) {
         c.circle(p, s.passageGraphVertexRadius, Fill{s.passageGraphVertexColor}, outline);
-    }
-    if (s.ids) {
-        std::vector<std::pair<Point2, std::string>> items;
-        for (size_t i = 0; i < plan.passageVertices.size(); ++i) {
-            items.emplace_back(plan.passageVertices[i], prefixed('n', i));
-        }
-        placeTexts(c, items, s.idText, leaderStroke(s.idText));
     }
 }
 
@@ -581,6 +533,68 @@ void drawPaths(Canvas &c, const PlanOverlay &plan, const Style &s) {
     const Fill mark{s.label.color.visible() ? s.label.color : Color{0, 0, 0, 255}};
     c.circle(start, s.pathEndRadius, mark, endOutline(s));
     c.polygon(squareAt(c.view(), goal, s.pathEndRadius * 0.9), mark, endOutline(s));
+}
+
+void drawIds(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
+             const Style &s) {
+    // The ids of every shown layer that has them, placed together so they never overlap one another; each kind in
+    // its layer's colour. Order: passages, rooms, Passage Graph, Topology Graph vertices, then edges.
+    struct Item {
+        Point2 at;
+        std::string text;
+        TextStyle style;
+    };
+    std::vector<Item> items;
+    auto on = [&](const char *l) { return std::find(shown.begin(), shown.end(), l) != shown.end(); };
+    const AreaGraph &graph = r.areaGraph;
+    const TopologyGraph &topo = r.voronoi.graph;
+    if (on("passages")) {
+        TextStyle ts = s.idText;
+        ts.color = s.passage.line.color;
+        for (const Passage &p : graph.passages) {
+            items.push_back({p.center, prefixed('p', p.id), ts});
+        }
+    }
+    if (on("alpha-rooms")) {
+        TextStyle ts = s.idText;
+        ts.color = s.roomOutline.color;
+        for (const AlphaRoom &room : r.rooms.rooms) {
+            // The room's id goes at the label point of the area made from it (no centroid computed here).
+            for (const Area &a : graph.areas) {
+                if (a.roomId == room.id) {
+                    items.push_back({a.labelPoint, prefixed('R', room.id), ts});
+                    break;
+                }
+            }
+        }
+    }
+    if (on("passage-graph")) {
+        for (size_t i = 0; i < plan.passageVertices.size(); ++i) {
+            items.push_back({plan.passageVertices[i], prefixed('n', static_cast<long long>(i)), s.idText});
+        }
+    }
+    if (on("topology")) {
+        for (size_t i = 0; i < topo.vertices.size(); ++i) {
+            items.push_back({topo.vertices[i].p, prefixed('v', static_cast<long long>(i)), s.idText});
+        }
+    }
+    if (on("topology") || on("areas-unmerged")) {
+        for (size_t i = 0; i < topo.edges.size(); ++i) {
+            if (!topo.edges[i].polyline.empty()) {
+                items.push_back({midPoint(topo.edges[i].polyline), prefixed('e', static_cast<long long>(i)), s.idText});
+            }
+        }
+    }
+    // One placement per text style keeps each kind's colour; the boxes taken are shared by all.
+    std::vector<std::pair<Point2, std::string>> batch;
+    std::vector<Box> placed;
+    for (size_t i = 0; i < items.size(); ++i) {
+        batch.emplace_back(items[i].at, items[i].text);
+        if (i + 1 == items.size() || !(items[i + 1].style == items[i].style)) {
+            placeTexts(c, batch, items[i].style, leaderStroke(items[i].style), placed);
+            batch.clear();
+        }
+    }
 }
 
 void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
@@ -1018,6 +1032,10 @@ bool layerHasContent(const std::string &name, const PipelineResult &r, const Pla
     if (name == "areas" || name == "labels") {
         return !g.areas.empty();
     }
+    if (name == "ids") {
+        return !g.passages.empty() || !r.rooms.rooms.empty() || !r.voronoi.graph.vertices.empty() ||
+               !plan.passageVertices.empty();
+    }
     if (name == "passages") {
         return !g.passages.empty();
     }
@@ -1076,6 +1094,8 @@ void drawLayer(Canvas &c, const std::string &name, const PipelineResult &r, cons
         drawPaths(c, plan, s);
     } else if (name == "labels") {
         drawLabels(c, g, s);
+    } else if (name == "ids") {
+        drawIds(c, r, plan, shown, s);
     } else if (name == "legend") {
         drawLegend(c, r, plan, shown, s);
     } else if (name == "scalebar") {

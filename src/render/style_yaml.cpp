@@ -24,8 +24,8 @@ extern const int kStyleCount;
 
 const std::vector<std::string> &layerNames() {
     static const std::vector<std::string> kNames = {
-        "map",    "voronoi",  "topology",      "boundary", "alpha-rooms", "areas-unmerged", "areas",
-        "errors", "passages", "passage-graph", "paths",    "labels",      "legend",         "scalebar"};
+        "map",      "voronoi",       "topology", "boundary", "alpha-rooms", "areas-unmerged", "areas",   "errors",
+        "passages", "passage-graph", "paths",    "labels",   "ids",         "legend",         "scalebar"};
     return kNames;
 }
 
@@ -99,6 +99,16 @@ class Parser {
                 continue;
             }
             applyTop(s, normalise(key), kv.second);
+        }
+        // `ids: true` shows the ids layer (the ids sit in a layer of their own, above the geometry).
+        if (s.ids && std::find(s.layers.begin(), s.layers.end(), "ids") == s.layers.end()) {
+            std::vector<std::string> on;
+            for (const std::string &name : layerNames()) {
+                if (name == "ids" || std::find(s.layers.begin(), s.layers.end(), name) != s.layers.end()) {
+                    on.push_back(name);
+                }
+            }
+            s.layers = on;
         }
         return s;
     }

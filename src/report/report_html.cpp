@@ -626,8 +626,8 @@ const char *kReportJs = R"JS(
 
 const std::vector<std::string> &layerOrder() {
     static const std::vector<std::string> kLayers = {
-        "map",    "voronoi",  "topology",      "boundary", "alpha-rooms", "areas-unmerged", "areas",
-        "errors", "passages", "passage-graph", "paths",    "labels",      "legend",         "scalebar"};
+        "map",      "voronoi",       "topology", "boundary", "alpha-rooms", "areas-unmerged", "areas",   "errors",
+        "passages", "passage-graph", "paths",    "labels",   "ids",         "legend",         "scalebar"};
     return kLayers;
 }
 

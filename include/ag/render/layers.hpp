@@ -58,6 +58,10 @@ void drawPassages(Canvas &c, const AreaGraph &graph, const Style &s);
 void drawPassageGraph(Canvas &c, const PlanOverlay &plan, const Style &s);
 void drawPaths(Canvas &c, const PlanOverlay &plan, const Style &s);
 void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s);
+/// Debug ids (v = Topology Graph vertex, e = edge, R = alpha room, p = passage, n = Passage Graph vertex) of the
+/// `shown` layers, in a layer of their own above the geometry, placed so that none overlaps another.
+void drawIds(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
+             const Style &s);
 /// Legend for the `shown` layers that have content in `r` / `plan`.
 void drawLegend(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,
                 const Style &s);

@@ -94,6 +94,13 @@ void placeTexts(Canvas &c, const std::vector<std::pair<Point2, std::string>> &it
     placeTexts(c, items, ts, leader, placed);
 }
 
+/// The map rows drawn: those above the bottom of the map frame (a legend strip under a cropped map must not
+/// show the map rows below the crop).
+int visibleRows(const View &v, int height) {
+    const double bottom = v.fromFigure({0.0, static_cast<double>(v.mapFrameBottom())}).y;
+    return std::clamp(static_cast<int>(std::ceil(bottom - 1e-9)), 0, height);
+}
+
 /// "v12" etc. (built by appending: GCC 12 warns falsely on `"v" + std::to_string(i)`).
 std::string prefixed(char prefix, long long id) {
     std::string s(1, prefix);
@@ -296,7 +303,8 @@ void drawMap(Canvas &c, const OccupancyGrid &grid, const std::vector<Ring> &boun
     img.height = m.height;
     img.rgba.resize(grid.cells.size() * 4);
     const Color lut[3] = {s.mapFree, s.mapOccupied, s.mapUnknown};
-    for (size_t i = 0; i < grid.cells.size(); ++i) {
+    const size_t shown = static_cast<size_t>(visibleRows(c.view(), m.height)) * static_cast<size_t>(m.width);
+    for (size_t i = 0; i < shown; ++i) {
         const Color col = lut[std::min<size_t>(2, static_cast<size_t>(grid.cells[i]))];
         img.rgba[4 * i] = col.r;
         img.rgba[4 * i + 1] = col.g;
@@ -308,7 +316,8 @@ void drawMap(Canvas &c, const OccupancyGrid &grid, const std::vector<Ring> &boun
         // Veil everything outside the mapped region (the boundary rings are holes in a frame-sized rectangle), so
         // the walls of the building stand out from the occupied space around it.
         Polygon veil;
-        veil.outer = {{0.0, 0.0}, {double(m.width), 0.0}, {double(m.width), double(m.height)}, {0.0, double(m.height)}};
+        const double rows = visibleRows(c.view(), m.height);
+        veil.outer = {{0.0, 0.0}, {double(m.width), 0.0}, {double(m.width), rows}, {0.0, rows}};
         veil.holes = boundary;
         c.polygon(veil, Fill{s.mapOutside}, Stroke{});
     }
@@ -430,7 +439,8 @@ void drawErrors(Canvas &c, const SegmentationErrors &errors, const Style &s) {
     img.rgba.assign(errors.pixels.size() * 4, 0);
     const Color none{0, 0, 0, 0};
     const Color lut[5] = {none, s.errorMerged, s.errorSplit, s.errorOutside, s.errorCorrect};
-    for (size_t i = 0; i < errors.pixels.size(); ++i) {
+    const size_t shown = static_cast<size_t>(visibleRows(c.view(), errors.height)) * static_cast<size_t>(errors.width);
+    for (size_t i = 0; i < shown; ++i) {
         const Color col = lut[std::min<size_t>(4, errors.pixels[i])];
         img.rgba[4 * i] = col.r;
         img.rgba[4 * i + 1] = col.g;

@@ -79,6 +79,10 @@ add_dependencies(report_e2e_tests areagraph)
 ag_add_test(slurm_unit_tests unit
   unit/slurm_script_test.cpp
   LIBS ag_report)
+# --- the comparing gallery (issue 15, item 9): areas matched to a reference run ---
+ag_add_test(compare_unit_tests unit
+  unit/compare_test.cpp
+  LIBS ag_report)
 ag_add_test(slurm_e2e_tests e2e
   e2e/slurm_test.cpp
   LIBS ag_report)

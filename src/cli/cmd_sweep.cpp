@@ -1,6 +1,7 @@
 // areagraph sweep / gallery / report (issue 5): argument parsing only; the work is in ag_report.
 #include "ag/errors.hpp"
 #include "ag/fs_util.hpp"
+#include "ag/report/compare.hpp"
 #include "ag/report/gallery.hpp"
 #include "ag/report/report.hpp"
 #include "ag/report/slurm.hpp"
@@ -326,6 +327,7 @@ void registerSweep(CLI::App &app) {
         if (*ended) {
             report::markUnfinishedFailed(merged);
         }
+        report::addComparisonImages(merged, target);
         report::writeSweepOutputs(merged, target);
         int ok = 0;
         int failed = 0;

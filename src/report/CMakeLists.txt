@@ -4,6 +4,7 @@ add_library(ag_report STATIC
   report_html.cpp
   sweep.cpp
   slurm.cpp
+  compare.cpp
   gallery.cpp
   thumbnail.cpp)
 target_include_directories(ag_report PUBLIC $<BUILD_INTERFACE:${AG_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

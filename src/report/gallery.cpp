@@ -204,7 +204,13 @@ void cellHtml(std::ostringstream &o, const json &row, int index, const std::vect
     const std::string status = text(field(row, "status"));
     o << "<td class=\"cell " << esc(status) << (best ? " best" : "") << "\" data-job=\"" << index << "\">";
     o << "<div class=\"bestmark\">★ best</div>";
-    if (status == "ok") {
+    const std::string cmp = jobPath(row, "cmp");
+    if (status == "ok" && !cmp.empty()) {
+        // Stable colours (compare.hpp): the same room has the same colour in every cell of a map. A click zooms.
+        o << "<a class=\"zoom\" href=\"" << urlPath(cmp) << "\" title=\"zoom (areas in the colours of "
+          << esc(text(field(row, "cmp_ref"))) << ")\"><img class=\"cmp\" src=\"" << urlPath(cmp) << "\" alt=\""
+          << esc(text(field(row, "id"))) << "\"" << (lazy ? " loading=\"lazy\"" : "") << "></a>";
+    } else if (status == "ok") {
         std::string thumb = jobPath(row, "thumb");
         const std::string fig = jobPath(row, "figure");
         if (thumb.empty()) {
@@ -235,6 +241,10 @@ void cellHtml(std::ostringstream &o, const json &row, int index, const std::vect
           << " passages · α " << esc(fmtMetric(metricValue(row, "alpha_radius_m"))) << " m</div>";
     }
     o << "<div class=\"mv\"></div><div class=\"links\">";
+    if (!cmp.empty() && status == "ok") {
+        o << "<label class=\"pick\"><input type=\"checkbox\" class=\"cmp-pick\" value=\"" << index
+          << "\"> compare</label> · ";
+    }
     bool first = true;
     for (const auto &[key, label] : std::vector<std::pair<std::string, std::string>>{
              {"figure", "figure"}, {"svg", "svg"}, {"report", "report"}, {"log", "log"}}) {
@@ -459,6 +469,24 @@ table.sortable td.err { max-width: 240px; font-size: 12px; white-space: nowrap; 
 #failed-jobs td.err { max-width: 520px; font-size: 12px; }
 table.sortable th.asc::after { content: " ▲"; }
 .pager:empty { display: none; }
+td.cell img.cmp { image-rendering: pixelated; }
+td.cell label.pick { white-space: nowrap; }
+#mean-row td.best { background: #fff7d6; font-weight: 700; }
+#compare { position: fixed; left: 12px; right: 12px; bottom: 12px; z-index: 20; max-height: 70vh; overflow: auto;
+           background: #fff; border: 2px solid var(--line); border-radius: 8px; padding: 8px 12px;
+           box-shadow: 0 4px 24px rgba(0, 0, 0, 0.25); }
+#compare .cmphead { display: flex; gap: 14px; align-items: center; flex-wrap: wrap; margin-bottom: 6px; }
+#cmp-body { display: flex; gap: 12px; align-items: flex-start; }
+#cmp-body figure { margin: 0; min-width: 0; max-width: 49%; }
+#cmp-body figcaption { font-size: 12px; font-weight: 600; }
+#cmp-body img { max-width: 100%; max-height: 52vh; width: auto; height: auto; display: block;
+                image-rendering: pixelated; }
+#cmp-body .stack { position: relative; display: inline-block; }
+#cmp-body .stack img + img { position: absolute; left: 0; top: 0; mix-blend-mode: difference; }
+#zoom { position: fixed; inset: 0; z-index: 30; background: rgba(0, 0, 0, 0.8); display: flex;
+        align-items: center; justify-content: center; cursor: zoom-out; }
+#zoom[hidden] { display: none; }
+#zoom img { max-width: 96vw; max-height: 96vh; image-rendering: pixelated; background: #fff; }
 .pager { display: flex; gap: 10px; align-items: center; margin: 8px 0; font-size: 14px; }
 .pager button { font: inherit; padding: 2px 10px; }
 table.sortable th.desc::after { content: " ▼"; }
@@ -590,6 +618,90 @@ const char *kGalleryJs = R"JS(
       if (h) { h.scrollIntoView(); }
     });
   }
+  // Mean over all maps, per parameter value (the labels of the first map's jobs, in job order).
+  function renderMeans(k, md) {
+    var tbl = document.getElementById('mean-row');
+    if (!tbl) { return; }
+    var order = [], sum = {}, cnt = {};
+    jobs.forEach(function (j) {
+      if (!(j.label in sum)) { order.push(j.label); sum[j.label] = 0; cnt[j.label] = 0; }
+      var v = k ? j.m[k] : undefined;
+      if (j.status === 'ok' && typeof v === 'number') { sum[j.label] += v; cnt[j.label]++; }
+    });
+    var best = -1, higher = !md || md.higher;
+    order.forEach(function (l, i) {
+      if (!cnt[l]) { return; }
+      var m = sum[l] / cnt[l], b = best >= 0 ? sum[order[best]] / cnt[order[best]] : 0;
+      if (best < 0 || (higher ? m > b : m < b)) { best = i; }
+    });
+    var h = '<tr><th>' + (md ? md.label : 'pick a metric') + '</th>';
+    order.forEach(function (l) { h += '<th>' + l.replace(/&/g, '&amp;').replace(/</g, '&lt;') + '</th>'; });
+    h += '</tr><tr><th>mean over all maps</th>';
+    order.forEach(function (l, i) {
+      h += '<td class="n' + (i === best ? ' best' : '') + '" data-label="' + l.replace(/"/g, '&quot;') + '">' +
+           (cnt[l] ? fmt(sum[l] / cnt[l]) + ' <span class="muted">(' + cnt[l] + ')</span>' : '\u2013') + '</td>';
+    });
+    tbl.innerHTML = h + '</tr>';
+  }
+  var baseUpdate = update;
+  update = function () { baseUpdate(); var k = sel.value; renderMeans(k, def(k)); };
+  // Compare two cells: tick "compare" on two; side by side, or their difference (equal pixels turn black).
+  var picked = [];
+  function renderCompare() {
+    var box = document.getElementById('compare'), bodyEl = document.getElementById('cmp-body');
+    if (picked.length < 2) { box.hidden = true; return; }
+    var a = jobs[picked[0]], b = jobs[picked[1]];
+    var mode = document.querySelector('input[name=cmpmode]:checked').value;
+    var name = function (j) { return j.map + ': ' + j.label; };
+    document.getElementById('cmp-names').textContent = name(a) + '  vs  ' + name(b);
+    bodyEl.textContent = '';
+    function fig(cap, srcs) {
+      var f = document.createElement('figure'), c = document.createElement('figcaption'),
+          s = document.createElement('div');
+      c.textContent = cap; s.className = 'stack';
+      srcs.forEach(function (src) { var im = document.createElement('img'); im.src = src; s.appendChild(im); });
+      f.appendChild(c); f.appendChild(s); bodyEl.appendChild(f);
+    }
+    if (mode === 'diff') {
+      fig('difference of ' + name(a) + ' and ' + name(b), [a.cmp, b.cmp]);
+    } else {
+      fig(name(a), [a.cmp]);
+      fig(name(b), [b.cmp]);
+    }
+    document.getElementById('cmp-note').textContent = a.map !== b.map
+      ? 'Different maps: their colours are matched to different reference runs.'
+      : (mode === 'diff' ? 'Black where both cells agree; coloured where an area differs.' : '');
+    box.hidden = false;
+  }
+  document.addEventListener('change', function (e) {
+    var t = e.target;
+    if (t.classList && t.classList.contains('cmp-pick')) {
+      var i = +t.value, at = picked.indexOf(i);
+      if (t.checked && at < 0) { picked.push(i); }
+      if (!t.checked && at >= 0) { picked.splice(at, 1); }
+      while (picked.length > 2) {
+        var old = picked.shift();
+        document.querySelectorAll('.cmp-pick[value="' + old + '"]').forEach(function (c) { c.checked = false; });
+      }
+      renderCompare();
+    } else if (t.name === 'cmpmode') { renderCompare(); }
+  });
+  document.getElementById('cmp-close').addEventListener('click', function () {
+    picked = [];
+    document.querySelectorAll('.cmp-pick').forEach(function (c) { c.checked = false; });
+    renderCompare();
+  });
+  var zoom = document.getElementById('zoom');
+  document.addEventListener('click', function (e) {
+    var a = e.target.closest ? e.target.closest('a.zoom') : null;
+    if (!a) { return; }
+    e.preventDefault();
+    var img = zoom.querySelector('img') || zoom.appendChild(document.createElement('img'));
+    img.alt = 'zoomed cell';
+    img.src = a.getAttribute('href');
+    zoom.hidden = false;
+  });
+  zoom.addEventListener('click', function () { zoom.hidden = true; });
   if (paged) { renderGrids(); } else { update(); }
 })();
 )JS";
@@ -791,7 +903,10 @@ std::string galleryHtml(const json &results) {
         }
     }
     o << ".</p>\n<p class=\"muted\">Data: <a href=\"results.csv\">results.csv</a> · <a href=\"results.json\">"
-      << "results.json</a>. Click a thumbnail for the full figure; each caption links the run's report.";
+      << "results.json</a>. Click a picture to zoom (or, without comparison pictures, for the full figure); each "
+         "caption links the run's report. Within a map the areas keep the colours of its first run, so the same "
+         "room has the same colour in every cell; tick <i>compare</i> on two cells to see them side by side or as "
+         "a difference.";
     if (metric.empty()) {
         o << " No ground truth was given, so no cell is marked best until you pick a metric.";
     }
@@ -820,6 +935,14 @@ std::string galleryHtml(const json &results) {
     }
     o << "</span></div>\n";
 
+    o << "<h2 id=\"means\">Mean over all maps</h2>\n<p class=\"muted\">The metric above, averaged per parameter "
+         "value over the maps where the job succeeded; the best mean is marked.</p>\n<div class=\"gridwrap\">"
+         "<table class=\"t\" id=\"mean-row\"></table></div>\n"
+      << "<div id=\"compare\" hidden><div class=\"cmphead\"><b>Compare</b> <span id=\"cmp-names\"></span> "
+         "<label><input type=\"radio\" name=\"cmpmode\" value=\"side\" checked> side by side</label> <label>"
+         "<input type=\"radio\" name=\"cmpmode\" value=\"diff\"> difference</label> <button type=\"button\" "
+         "id=\"cmp-close\">close</button></div><div id=\"cmp-body\"></div><p class=\"muted\" id=\"cmp-note\"></p>"
+         "</div>\n<div id=\"zoom\" hidden></div>\n";
     if (paged) {
         o << "<p class=\"muted\">" << maps.size() << " maps, " << mapsPerPage << " per page: the thumbnails of one "
           << "page load at a time.</p>\n<div class=\"pager\" id=\"maps-pager\"></div>\n<div id=\"grids\"></div>\n";
@@ -857,10 +980,15 @@ std::string galleryHtml(const json &results) {
                 mv[m.key] = v;
             }
         }
-        data["jobs"].push_back({{"map", text(field(r, "map"))},
-                                {"status", text(field(r, "status"))},
-                                {"label", valuesCaption(r, keys)},
-                                {"m", mv}});
+        json dj = {{"map", text(field(r, "map"))},
+                   {"status", text(field(r, "status"))},
+                   {"label", valuesCaption(r, keys)},
+                   {"m", mv}};
+        const std::string cmp = jobPath(r, "cmp");
+        if (!cmp.empty() && text(field(r, "status")) == "ok") {
+            dj["cmp"] = urlPath(cmp);
+        }
+        data["jobs"].push_back(dj);
     }
     o << "<script type=\"application/json\" id=\"ag-data\">" << detail::scriptJson(data) << "</script>\n<script>"
       << kGalleryJs << "</script>\n</body>\n</html>\n";

@@ -5,6 +5,7 @@
 #include "ag/fs_util.hpp"
 #include "ag/params.hpp"
 #include "ag/parse_number.hpp"
+#include "ag/report/compare.hpp"
 #include "ag/report/gallery.hpp"
 #include "ag/report/report.hpp"
 #include "ag/report/slurm.hpp"
@@ -875,6 +876,17 @@ SweepSummary runSweep(const std::vector<std::string> &maps, const std::vector<Sw
     }
     for (std::thread &t : threads) {
         t.join();
+    }
+    if (outputError.empty() && !todo.empty()) {
+        // The comparing gallery: every map's jobs in the colours of its reference run (compare.hpp).
+        try {
+            doc["jobs"] = json(rows);
+            addComparisonImages(doc, opt.outDir);
+            rows = doc["jobs"].get<std::vector<json>>();
+            writeSweepOutputs(doc, opt.outDir);
+        } catch (const Error &e) {
+            outputError = e.what();
+        }
     }
     if (!outputError.empty()) {
         throw OutputError(outputError);

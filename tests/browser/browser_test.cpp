@@ -92,7 +92,7 @@ struct PageCheck {
 
 /// Loads `page` in headless Chromium via an instrumented copy next to it and returns the status it wrote.
 /// `extra` may define `window.agExtra = function () { return {...}; }`, whose value lands in status["extra"].
-PageCheck checkPage(const fs::path &page, const std::string &extra = "") {
+PageCheck checkPage(const fs::path &page, const std::string &extra = "", const std::string &flags = "") {
     PageCheck pc;
     std::string html = readAll(page);
     const auto head = html.find("<head>");
@@ -105,7 +105,7 @@ PageCheck checkPage(const fs::path &page, const std::string &extra = "") {
     writeAll(copy, html);
     const std::string out = copy.string() + ".dom";
     const std::string err = copy.string() + ".log";
-    chromium("--virtual-time-budget=15000 --dump-dom " + shellQuote("file://" + copy.string()), out, err);
+    chromium("--virtual-time-budget=15000 " + flags + " --dump-dom " + shellQuote("file://" + copy.string()), out, err);
     const std::string dom = readAll(out);
     pc.log = readAll(err);
     std::error_code ec;
@@ -299,6 +299,92 @@ window.agExtra = function () {
               << " s; headless Chromium opened it (process start included) in " << loadS << " s, " << x["requested"]
               << " resources requested\n";
     EXPECT_TRUE(screenshot(sw / "index.html", art_ / "gallery10k.png", 1400, 1400));
+}
+
+// The comparing gallery (issue 15, item 9) on a real sweep: every cell's picture is its map's cmp.png in the
+// colours of the reference run, so the same room has the same colour in two cells whose runs numbered it
+// differently; two ticked cells open side by side, and as a difference (equal pixels black).
+TEST_F(Browser, GalleryKeepsAreaColoursAcrossCellsAndShowsADifference) {
+    const fs::path sw = art_ / "compare";
+    fs::remove_all(sw);
+    const std::string maps = std::string(AG_SOURCE_DIR) + "/maps";
+    const auto r = runCli({"sweep", maps + "/office.yaml", maps + "/cluttered.yaml", "--param",
+                           "rooms.neck_ratio=0.5,0.6,0.7", "--gt", maps, "-j", "2", "-o", sw.string()});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json res = json::parse(readAll(sw / "results.json"));
+    for (const json &j : res["jobs"]) {
+        ASSERT_TRUE(j["files"].contains("cmp")) << j;
+    }
+    // cluttered at 0.5 and 0.7: 11 and 14 areas, so the runs' area ids differ; most pixels keep their colour.
+    ASSERT_NE(res["jobs"][3]["counts"]["areas"], res["jobs"][5]["counts"]["areas"]);
+    const std::string extra = R"JS(
+window.agExtra = function () {
+  function px(img) {
+    var c = document.createElement('canvas');
+    c.width = img.naturalWidth; c.height = img.naturalHeight;
+    var g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    return g.getImageData(0, 0, c.width, c.height).data;
+  }
+  function same(a, b) {
+    var A = px(a), B = px(b), n = 0, eq = 0;
+    if (A.length !== B.length) { return -1; }
+    for (var i = 0; i < A.length; i += 4) {
+      n++;
+      if (A[i] === B[i] && A[i + 1] === B[i + 1] && A[i + 2] === B[i + 2]) { eq++; }
+    }
+    return eq / n;
+  }
+  var imgs = document.querySelectorAll('td.cell img.cmp');
+  var out = {cells: imgs.length, officeSame: same(imgs[0], imgs[1]), clutteredSame: same(imgs[3], imgs[5]),
+             means: document.querySelectorAll('#mean-row td').length,
+             bestMean: (document.querySelector('#mean-row td.best') || {}).getAttribute
+                       ? document.querySelector('#mean-row td.best').getAttribute('data-label') : null};
+  var picks = document.querySelectorAll('.cmp-pick');
+  picks[3].click();
+  picks[5].click();
+  out.sideBySide = document.querySelectorAll('#cmp-body figure').length;
+  document.querySelector('input[name=cmpmode][value=diff]').click();
+  var stack = document.querySelectorAll('#cmp-body .stack img');
+  out.diffImages = stack.length;
+  out.blend = stack.length === 2 ? getComputedStyle(stack[1]).mixBlendMode : '';
+  out.compareShown = !document.getElementById('compare').hidden;
+  document.querySelector('td.cell a.zoom').click();
+  out.zoomShown = !document.getElementById('zoom').hidden;
+  document.getElementById('zoom').click();
+  return out;
+};
+)JS";
+    // Canvas reads of file:// images need file access from files.
+    const PageCheck pc = checkPage(sw / "index.html", extra, "--allow-file-access-from-files");
+    ASSERT_TRUE(pc.ran) << pc.log;
+    EXPECT_EQ(pc.status["errors"].size(), 0u) << pc.status;
+    EXPECT_EQ(pc.status["broken"].size(), 0u) << pc.status;
+    const json &x = pc.status["extra"];
+    EXPECT_EQ(x["cells"], 6) << x;
+    EXPECT_EQ(x["officeSame"], 1.0) << x; // the same segmentation draws the same picture
+    EXPECT_GT(x["clutteredSame"].get<double>(), 0.8) << x;
+    EXPECT_LT(x["clutteredSame"].get<double>(), 1.0) << x; // the split rooms differ
+    EXPECT_EQ(x["means"], 3) << x;                         // one mean per neck_ratio value
+    EXPECT_EQ(x["sideBySide"], 2) << x;
+    EXPECT_EQ(x["diffImages"], 2) << x;
+    EXPECT_EQ(x["blend"], "difference") << x;
+    EXPECT_EQ(x["compareShown"], true) << x;
+    EXPECT_EQ(x["zoomShown"], true) << x;
+    // Screenshots of the comparison, side by side and as a difference.
+    std::string html = readAll(sw / "index.html");
+    for (const auto &[mode, png] :
+         {std::pair<std::string, std::string>{"side", "gallery_compare.png"}, {"diff", "gallery_difference.png"}}) {
+        std::string page = html;
+        page.insert(page.rfind("</body>"),
+                    "<script>window.addEventListener('load', function () { var c = document.querySelectorAll("
+                    "'.cmp-pick'); c[3].click(); c[5].click(); document.querySelector('input[name=cmpmode][value=" +
+                        mode + "]').click(); });</script>");
+        writeAll(sw / "shot.html", page);
+        EXPECT_TRUE(screenshot(sw / "shot.html", art_ / png, 1400, 1700));
+    }
+    std::cout << "cluttered 0.5 vs 0.7: " << x["clutteredSame"] << " of the pixels keep their colour; screenshots "
+              << (art_ / "gallery_compare.png").string() << ", " << (art_ / "gallery_difference.png").string() << "\n";
 }
 
 } // namespace

@@ -749,8 +749,9 @@ TEST_F(SweepCli, KeepLeavesWhatTheGalleryNeedsAndJobJsonRemakesTheRest) {
         files.insert(fs::relative(e.path(), job).string());
         kept += e.is_regular_file() ? e.file_size() : 0;
     }
+    // What --keep keeps, the sweep's job.json, and the comparing gallery's picture (cmp.png, cmp.ref).
     EXPECT_EQ(files, (std::set<std::string>{"thumb.png", "areagraph.json", "labels.png", "stdout.log", "stderr.log",
-                                            "report.html", "job.json"}));
+                                            "report.html", "job.json", "cmp.png", "cmp.ref"}));
     // The gallery and the rebuilt report link only files that are there.
     for (const auto &[page, base] :
          {std::pair<fs::path, fs::path>{t.path() / "sw/index.html", t.path() / "sw"}, {job / "report.html", job}}) {

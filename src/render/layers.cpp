@@ -399,9 +399,20 @@ void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &t
             }
         }
     }
-    const std::vector<int> colour = greedyColour(adj);
+    // Each edge polygon takes the hue of the area it is merged into (as the areas layer colours it), so the merge
+    // can be read; pieces meeting at a Topology Graph vertex alternate between that hue and a lighter tint, so the
+    // pieces stay apart. An edge polygon of no area keeps a palette colour of its own.
+    const std::vector<int> shade = greedyColour(adj);
+    const std::vector<int> areaColour = colourAreas(graph, shownFills(s));
     for (size_t i = 0; i < n; ++i) {
-        const Fill fill{withOpacity(paletteColor(s, colour[i]), s.unmergedFillOpacity)};
+        const int32_t a = graph.unmerged[i].area;
+        Color base = a >= 0 && static_cast<size_t>(a) < areaColour.size()
+                         ? paletteColor(s, areaColour[static_cast<size_t>(a)])
+                         : paletteColor(s, shade[i]);
+        if (shade[i] % 2 == 1) {
+            base = over(Color{base.r, base.g, base.b, 150}, Color{255, 255, 255, 255});
+        }
+        const Fill fill{withOpacity(base, s.unmergedFillOpacity)};
         for (const Polygon &p : graph.unmerged[i].polygons) {
             c.polygon(p, fill, s.unmergedOutline);
         }

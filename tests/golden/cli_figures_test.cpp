@@ -136,6 +136,10 @@ TEST(RunFigures, BadFigureOptionsAreUsageErrorsNamingTheValue) {
         {{"--style", d / "badcolour.yaml"}, {"badcolour.yaml", "background", "ff00zz"}},
         {{"--scale", "-1"}, {"--scale"}},
         {{"--dpi", "0"}, {"--dpi"}},
+        {{"--width", "3.5"}, {"--width", "'3.5'", "3.5in"}},
+        {{"--width", "-2in"}, {"--width", "'-2in'"}},
+        {{"--height", "tallmm"}, {"--height", "'tallmm'"}},
+        {{"--crop", "--no-crop"}, {"--crop", "--no-crop"}},
     };
     for (const auto &[args, needles] : cases) {
         std::vector<std::string> argv = {"run", mapPath("office.yaml"), "-o", d / "out"};

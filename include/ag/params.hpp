@@ -45,9 +45,12 @@ struct RoomParams {
     double doorMaxWidthM = 4.0;     ///< auto mode: necks wider than this are not doors [m] [> 0]
     double neckRatio = 0.6;         ///< auto mode: a neck is a door if at most this times the wider side's widest empty
                                     ///< circle (radius) [0..1]
-    double neckRatioNarrowSide = 0.9; ///< auto mode: ... and at most this times the narrower side's [0..1]
-    int porousMinGaps = 3; ///< auto mode: two regions apart at this many door necks or more are one (a porous
-                           ///< partition: racking, screens); 0 = never [>= 0]
+    double neckRatioNarrowSide = 0.7; ///< auto mode: ... and at most this times the narrower side's [0..1]
+    double wallGapReachM = 0.25; ///< auto mode: a neck whose jambs are wall ends, the wall running on along its line
+                                 ///< at least this far beyond both, is a door whatever the ratios; 0 = off [m] [>= 0]
+    double wallGapFaceM = 0.4;   ///< auto mode: thickest wall for that test (both faces free within this) [m] [> 0]
+    int porousMinGaps = 3;       ///< auto mode: two regions apart at this many door necks or more are one (a porous
+                                 ///< partition: racking, screens); 0 = never [>= 0]
 };
 
 /// Step 5: areas and passages.

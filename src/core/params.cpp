@@ -98,6 +98,10 @@ std::vector<ParamInfo> paramTable(Params &p) {
         dbl("rooms.neck_ratio", &p.rooms.neckRatio, 0, 1, false, "auto: door neck / wider side's width"),
         dbl("rooms.neck_ratio_narrow_side", &p.rooms.neckRatioNarrowSide, 0, 1, false,
             "auto: door neck / narrower side's width"),
+        dbl("rooms.wall_gap_reach_m", &p.rooms.wallGapReachM, 0, kInf, false,
+            "auto: a gap whose wall runs on this far along its line beyond both jambs is a door, 0 = off [m]"),
+        dbl("rooms.wall_gap_face_m", &p.rooms.wallGapFaceM, 0, kInf, true,
+            "auto: thickest wall for the wall-gap test [m]"),
         integer("rooms.porous_min_gaps", &p.rooms.porousMinGaps, 0, 1000000,
                 "auto: this many doors between two "
                 "regions make them one (porous partition), 0 = never"),

@@ -23,6 +23,7 @@ struct MeshEdge {
     int32_t f = -1;
     int32_t g = -1;
     double clearance = 0.0;
+    int i = 0; ///< the edge is opposite vertex i of face f
 };
 
 /// Delaunay edges between two faces inside the mapped region, with their alpha-complex clearance.
@@ -37,11 +38,101 @@ std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
         for (int i = 0; i < 3; ++i) {
             const int32_t g = f.nb[i];
             if (g > fi && m.faces[g].inFree) {
-                edges.push_back({fi, g, mesh::edgeClearance(m, fi, i)});
+                edges.push_back({fi, g, mesh::edgeClearance(m, fi, i), i});
             }
         }
     }
     return edges;
+}
+
+/// Whether the cross-section s0-s1 is a gap in a wall, jamb to jamb (a door, or an opening with wall stubs),
+/// however wide the spaces on either side are. Each end must be a jamb:
+/// - just inside the gap the line has open space on both sides (not a room's corner, not a wall met at a slant);
+/// - beyond the end the wall runs on along the line as a thin strip: for at least `minFraction` of the first
+///   `reachPx` steps there is an occupied cell within `bandPx` of the line and a cell that is not occupied within
+///   `faceReachPx` on either side of it (both faces of the wall).
+/// And the space on one side of the line reaches past both jambs (the room or corridor along the wall). A cut
+/// across a corridor is not a wall gap: past its ends the line runs into the walls, which go on beside it on
+/// both sides; nor is a cut along a door's edge to the opposite wall (the wall runs on beside the line). Unknown
+/// cells are not wall.
+bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, double bandPx, double faceReachPx,
+               double minFraction) {
+    const double len = dist(s0, s1);
+    if (len <= 0) {
+        return false;
+    }
+    const int w = g.meta.width;
+    const int h = g.meta.height;
+    auto occupied = [&](double x, double y) {
+        const int c = static_cast<int>(std::floor(x));
+        const int r = static_cast<int>(std::floor(y));
+        return c >= 0 && r >= 0 && c < w && r < h && g.at(c, r) == Cell::kOccupied;
+    };
+    const int steps = std::max(1, static_cast<int>(std::lround(reachPx)));
+    const int band = static_cast<int>(std::lround(bandPx));
+    const int face = std::max(band + 1, static_cast<int>(std::lround(faceReachPx)));
+    const int mouthPx = std::max(2, static_cast<int>(std::lround(faceReachPx / 2)));
+    // Per side of the line (-n, +n): does the space on that side reach past both jambs (a room or corridor
+    // along the wall)? Walks from just inside the gap, off the line by `face`, on past the jamb's position.
+    std::array<bool, 2> sideReaches{true, true};
+    const int lateral = std::max(2, static_cast<int>(std::lround(faceReachPx * 0.75)));
+    for (int end = 0; end < 2; ++end) {
+        const Point2 s = end == 0 ? s0 : s1;
+        const Point2 o = end == 0 ? s1 : s0;
+        const double ux = (s.x - o.x) / len;
+        const double uy = (s.y - o.y) / len;
+        const double nx = -uy;
+        const double ny = ux;
+        // The end is a jamb: just inside the gap the line has open space on both sides (not the corner of
+        // a room, nor a wall the line meets at a slant).
+        for (int d = 1; d <= 2; ++d) {
+            const double x = s.x - d * ux;
+            const double y = s.y - d * uy;
+            for (int side : {-1, 1}) {
+                for (int k = 1; k <= mouthPx; ++k) {
+                    if (occupied(x + side * k * nx, y + side * k * ny)) {
+                        return false;
+                    }
+                }
+            }
+        }
+        for (int side : {-1, 1}) {
+            bool &reach = sideReaches[side < 0 ? 0 : 1];
+            const double x = s.x - 2 * ux;
+            const double y = s.y - 2 * uy;
+            for (int k = 1; k <= face && reach; ++k) {
+                reach = !occupied(x + side * k * nx, y + side * k * ny);
+            }
+            for (int t = 1; t <= lateral + 2 && reach; ++t) {
+                reach = !occupied(x + side * face * nx + t * ux, y + side * face * ny + t * uy);
+            }
+        }
+        int hits = 0;
+        for (int t = 1; t <= steps; ++t) {
+            const double x = s.x + t * ux;
+            const double y = s.y + t * uy;
+            bool wall = false;
+            for (int k = -band; k <= band && !wall; ++k) {
+                wall = occupied(x + k * nx, y + k * ny);
+            }
+            if (!wall) {
+                continue;
+            }
+            bool faces = true;
+            for (int side : {-1, 1}) {
+                bool open = false;
+                for (int d = 1; d <= face && !open; ++d) {
+                    open = !occupied(x + side * d * nx, y + side * d * ny);
+                }
+                faces = faces && open;
+            }
+            hits += faces ? 1 : 0;
+        }
+        if (hits < minFraction * steps) {
+            return false;
+        }
+    }
+    return sideReaches[0] || sideReaches[1];
 }
 
 /// Per-neck alpha (the alpha filtration read as a merge tree). Faces enter in the order of their empty-circle
@@ -61,8 +152,9 @@ struct NeckSplit {
     std::vector<double> necks;       ///< clearance of every door neck [px], sorted
 };
 
-NeckSplit splitAtNecks(const DelaunayMesh &m, std::vector<MeshEdge> edges, double doorMinPx, double doorMaxPx,
-                       double minAreaPx, double wideRatio, double narrowRatio, int porousGaps) {
+NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, std::vector<MeshEdge> edges,
+                       double doorMinPx, double doorMaxPx, double minAreaPx, double wideRatio, double narrowRatio,
+                       int porousGaps, double gapReachPx, double gapBandPx, double gapFacePx) {
     std::erase_if(edges, [&](const MeshEdge &e) { return e.clearance < doorMinPx; });
     std::sort(edges.begin(), edges.end(), [](const MeshEdge &a, const MeshEdge &b) {
         return a.clearance != b.clearance ? a.clearance > b.clearance : (a.f != b.f ? a.f < b.f : a.g < b.g);
@@ -95,12 +187,28 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, std::vector<MeshEdge> edges, doubl
         const int32_t wide = maxR[a] >= maxR[b] ? a : b;
         const int32_t narrow = wide == a ? b : a;
         const double c = e.clearance;
-        if (c <= doorMaxPx && c <= wideRatio * maxR[wide] && c <= narrowRatio * maxR[narrow] &&
-            area[wide] >= minAreaPx && area[narrow] >= minAreaPx) {
-            doors.push_back({e.f, e.g, c});
+        if (c <= doorMaxPx && ((c <= wideRatio * maxR[wide] && c <= narrowRatio * maxR[narrow] &&
+                                area[wide] >= minAreaPx && area[narrow] >= minAreaPx) ||
+                               (gapReachPx > 0 && isWallGap(structure, m.sites[m.faces[e.f].v[(e.i + 1) % 3]],
+                                                            m.sites[m.faces[e.f].v[(e.i + 2) % 3]], gapReachPx,
+                                                            gapBandPx, gapFacePx, 0.8)))) {
+            doors.push_back({e.f, e.g, c, e.i});
             continue;
         }
         join(a, b);
+    }
+    // A wall gap is a door whatever the size of the spaces beside it when the filtration reaches it; a side that
+    // stays smaller than a room (the faces inside the gap itself, a niche) is part of the space it opens onto.
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (const MeshEdge &d : doors) {
+            const int32_t a = uf.find(d.f);
+            const int32_t b = uf.find(d.g);
+            if (a != b && (area[a] < minAreaPx || area[b] < minAreaPx)) {
+                join(a, b);
+                changed = true;
+            }
+        }
     }
     // A partition with porousGaps or more door-wide gaps onto the same region is porous (racking, a
     // colonnade, screens): a room has one or two doors onto one neighbour. Such regions are one space.
@@ -254,8 +362,10 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     std::vector<int32_t> faceRoom;
     if (rs.alphaSource.empty()) {
         const double doorMinPx = rs.doorMinPx / 2; // a clearance: half the width
-        NeckSplit ns = splitAtNecks(m, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx,
-                                    p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps);
+        NeckSplit ns = splitAtNecks(m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx,
+                                    p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps,
+                                    p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
+                                    std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM);
         rs.perNeck = true;
         rs.alphaSource = "auto";
         rs.neckClearancesPx = ns.necks;

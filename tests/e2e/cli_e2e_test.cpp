@@ -563,7 +563,7 @@ TEST(CliPlan, TakesTheMapAndParameterFlagsOfRun) {
     // from those without the flag on this map.
     TempDir tmp;
     const std::string map = mapPath("cluttered.yaml");
-    const CliResult run = runCli({"run", map, "-o", tmp / "run", "--door-width", "1.6", "--export", "none", "--format",
+    const CliResult run = runCli({"run", map, "-o", tmp / "run", "--door-width", "1.2", "--export", "none", "--format",
                                   "png", "--layers", "areas"});
     ASSERT_EQ(run.code, 0) << describe(run);
     const json doc = readJson(tmp / "run/areagraph.json");
@@ -590,7 +590,7 @@ TEST(CliPlan, TakesTheMapAndParameterFlagsOfRun) {
     }
     ASSERT_FALSE(from.empty());
     const CliResult plan = runCli({"plan", map, "--from", from, "--to", to, "--units", "px", "--planner", "grid",
-                                   "--door-width", "1.6", "-o", tmp / "plan"});
+                                   "--door-width", "1.2", "-o", tmp / "plan"});
     ASSERT_EQ(plan.code, 0) << describe(plan);
     EXPECT_EQ(areasAndPassages(plan.err), counts) << plan.err;
     const CliResult plain =

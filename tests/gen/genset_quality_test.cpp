@@ -52,9 +52,10 @@ TEST(GeneratedSet, EightFamiliesSegmentWithDefaultParameters) {
     }
     std::printf("generated subset: pixel recall %.3f precision %.3f, room F1 %.3f\n", recall / n, precision / n,
                 f1 / n);
-    EXPECT_GE(recall / n, 0.89);
-    EXPECT_GE(precision / n, 0.83);
-    EXPECT_GE(f1 / n, 0.72);
+    // Measured 0.918 / 0.866 / 0.762 (per-neck alpha with wall gaps); a little slack for other platforms.
+    EXPECT_GE(recall / n, 0.90);
+    EXPECT_GE(precision / n, 0.85);
+    EXPECT_GE(f1 / n, 0.74);
 }
 
 } // namespace

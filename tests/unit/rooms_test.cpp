@@ -68,5 +68,44 @@ TEST(Rooms, EveryRoomFaceLiesInFreeSpaceAndRoomsHaveOutlines) {
     }
 }
 
+/// Four 4 x 2.5 m rooms above a 1.2 m corridor (y 2.6..3.8), each open onto it through 1.7 m between wall
+/// stubs: openings wider than the corridor and 0.68 x the room's widest circle, so no ratio of widths makes
+/// them doors.
+OccupancyGrid cubicles() {
+    test::FloorPlan p(16.1, 3.8);
+    p.wall(0, 2.5, 16.1, 2.6);
+    for (double x : {4.0, 8.0, 12.0}) {
+        p.wall(x, 0, x + 0.1, 2.5);
+    }
+    for (double x : {1.2, 5.2, 9.2, 13.2}) {
+        p.open(x, 2.5, x + 1.7, 2.6);
+    }
+    return p.g;
+}
+
+TEST(Rooms, OpeningsBetweenWallStubsAreDoorsHoweverWide) {
+    const RoomSet rs = rooms(cubicles());
+    EXPECT_EQ(rs.rooms.size(), 5u); // four cubicles and the corridor
+    RoomParams off;
+    off.wallGapReachM = 0; // widths alone: the cubicles open onto the corridor too widely
+    EXPECT_LT(rooms(cubicles(), off).rooms.size(), 5u);
+}
+
+TEST(Rooms, ACorridorBetweenAlignedWallsIsNotCutAcross) {
+    // Rooms above and below a 2 m corridor (y 4..6) with their partitions in line across it (x = 4, 8) and 0.9 m
+    // doors mid-room: a line across the corridor from partition to partition has walls running on along it
+    // beyond both ends, but the corridor runs on past both ends on each side: one corridor, three rooms a side.
+    test::FloorPlan p(12.2, 10.0);
+    p.wall(0, 4.0, 12.2, 4.1).wall(0, 5.9, 12.2, 6.0);
+    for (double x : {4.0, 8.1}) {
+        p.wall(x, 0, x + 0.1, 4.0).wall(x, 6.0, x + 0.1, 10.0);
+    }
+    for (double x : {1.5, 5.5, 9.5}) {
+        p.open(x, 4.0, x + 0.9, 4.1).open(x, 5.9, x + 0.9, 6.0);
+    }
+    const RoomSet rs = rooms(p.g);
+    EXPECT_EQ(rs.rooms.size(), 7u);
+}
+
 } // namespace
 } // namespace ag

@@ -104,7 +104,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "libcgal-dev, libgmp-dev, libmpfr-dev, libopencv-core-dev, libopencv-imgproc-dev, libopencv-imgcodecs-dev, \
 libcairo2-dev, libpango1.0-dev, libpng-dev, libyaml-cpp-dev, nlohmann-json3-dev, libpugixml-dev, libtbb-dev, \
-libgeos-dev, fonts-dejavu-core")
+libgeos-dev, libspng-dev, fonts-dejavu-core")
 include(CPack)
 
 if(AG_BUILD_TESTS)

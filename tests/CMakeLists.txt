@@ -16,6 +16,7 @@ endfunction()
 ag_add_test(core_unit_tests unit
   unit/params_test.cpp
   unit/map_io_test.cpp
+  unit/image_io_test.cpp
   unit/preprocess_test.cpp
   unit/voronoi_test.cpp
   unit/rooms_test.cpp

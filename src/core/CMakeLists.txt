@@ -9,12 +9,17 @@ add_custom_command(
   DEPENDS ${AG_DEFAULT_MAP_PGM} ${AG_DEFAULT_MAP_YAML} ${CMAKE_CURRENT_SOURCE_DIR}/embed_map.cmake
   COMMENT "Embedding default map")
 
+# libspng (libspng-dev): PNG decoding and encoding with error codes, no stderr (image_io.cpp).
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+find_package(ZLIB REQUIRED) # crc32, to name the chunk whose CRC is wrong
+
 add_library(ag_core STATIC
   params.cpp
   params_yaml.cpp
   fs_util.cpp
   map_io.cpp
   netpbm.cpp
+  image_io.cpp
   preprocess.cpp
   voronoi.cpp
   rooms.cpp
@@ -28,5 +33,5 @@ add_library(ag_core STATIC
 target_include_directories(ag_core PUBLIC $<BUILD_INTERFACE:${AG_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ag_core
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE ag_warnings CGAL::CGAL ag_opencv yaml-cpp TBB::tbb GEOS::geos_c)
+  PRIVATE ag_warnings CGAL::CGAL ag_opencv yaml-cpp TBB::tbb GEOS::geos_c PkgConfig::SPNG ZLIB::ZLIB)
 target_compile_definitions(ag_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)

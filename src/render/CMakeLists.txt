@@ -14,9 +14,6 @@ add_custom_command(
   COMMENT "Embedding built-in styles"
   VERBATIM)
 
-# libpng (a Cairo dependency, libpng-dev) writes the PNGs with a fast zlib level.
-pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
-
 add_library(ag_render STATIC
   canvas.cpp
   cairo_canvas.cpp
@@ -29,4 +26,4 @@ add_library(ag_render STATIC
 target_include_directories(ag_render PUBLIC $<BUILD_INTERFACE:${AG_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ag_render
   PUBLIC ag_core
-  PRIVATE ag_warnings PkgConfig::CAIRO PkgConfig::PANGOCAIRO PkgConfig::LIBPNG yaml-cpp)
+  PRIVATE ag_warnings PkgConfig::CAIRO PkgConfig::PANGOCAIRO yaml-cpp)

@@ -2,6 +2,7 @@
 #include "ag/render/canvas.hpp"
 
 #include "ag/errors.hpp"
+#include "ag/image_io.hpp"
 #include "text_layout.hpp"
 
 #include <cairo.h>
@@ -10,7 +11,6 @@
 #include <cstring>
 #include <functional>
 #include <pango/pangocairo.h>
-#include <png.h>
 
 #if defined(__SANITIZE_ADDRESS__)
 #define AG_RENDER_ASAN 1
@@ -45,21 +45,6 @@ int hexDigit(char ch) {
         return ch - 'A' + 10;
     }
     return -1;
-}
-
-struct ReadState {
-    const std::string *bytes;
-    size_t pos;
-};
-
-cairo_status_t readFromString(void *closure, unsigned char *data, unsigned int length) {
-    auto *st = static_cast<ReadState *>(closure);
-    if (st->pos + length > st->bytes->size()) {
-        return CAIRO_STATUS_READ_ERROR;
-    }
-    std::memcpy(data, st->bytes->data() + st->pos, length);
-    st->pos += length;
-    return CAIRO_STATUS_SUCCESS;
 }
 
 } // namespace
@@ -253,51 +238,19 @@ RasterImage fromSurface(cairo_surface_t *s) {
     return img;
 }
 
-namespace {
-
-void pngWrite(png_structp png, png_bytep data, png_size_t length) {
-    static_cast<std::string *>(png_get_io_ptr(png))->append(reinterpret_cast<const char *>(data), length);
-}
-
-void pngFlush(png_structp /*png*/) {}
-
-[[noreturn]] void pngError(png_structp /*png*/, png_const_charp msg) {
-    throw InternalError(std::string("render: PNG: ") + msg);
-}
-
-void pngWarning(png_structp /*png*/, png_const_charp /*msg*/) {}
-
-} // namespace
-
 std::string encodeRows(int width, int height, bool alpha, const std::function<void(int, uint8_t *)> &row) {
-    // libpng directly rather than Cairo's writer: figures are flat colours, which a fast zlib level with the
-    // "up" filter compresses about as well as the default at a fraction of the time (see tests/bench).
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, pngError, pngWarning);
-    if (png == nullptr) {
-        throw InternalError("render: PNG: cannot create the encoder");
+    // Figures are flat colours, which a fast zlib level with the "up" filter compresses about as well as the
+    // default at a fraction of the time (see tests/bench). The encoder is the tool's one (ag/image_io.hpp).
+    Image img;
+    img.width = width;
+    img.height = height;
+    img.channels = alpha ? 4 : 3;
+    img.data.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * static_cast<size_t>(img.channels));
+    const size_t rowBytes = static_cast<size_t>(width) * static_cast<size_t>(img.channels);
+    for (int y = 0; y < height; ++y) {
+        row(y, img.data.data() + rowBytes * static_cast<size_t>(y));
     }
-    png_infop info = png_create_info_struct(png);
-    std::string out;
-    std::vector<uint8_t> buf(static_cast<size_t>(width) * (alpha ? 4 : 3));
-    try {
-        png_set_write_fn(png, &out, pngWrite, pngFlush);
-        png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
-                     alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-                     PNG_FILTER_TYPE_DEFAULT);
-        png_set_compression_level(png, 2);
-        png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-        png_write_info(png, info);
-        for (int y = 0; y < height; ++y) {
-            row(y, buf.data());
-            png_write_row(png, buf.data());
-        }
-        png_write_end(png, info);
-    } catch (...) {
-        png_destroy_write_struct(&png, &info);
-        throw;
-    }
-    png_destroy_write_struct(&png, &info);
-    return out;
+    return ag::encodePng(img, 2, true);
 }
 
 std::string surfaceToPng(cairo_surface_t *s) {
@@ -371,14 +324,32 @@ std::string encodePng(const RasterImage &img) {
 }
 
 RasterImage decodePng(const std::string &bytes, const std::string &name) {
-    ReadState st{&bytes, 0};
-    cairo_surface_t *s = cairo_image_surface_create_from_png_stream(readFromString, &st);
-    if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
-        cairo_surface_destroy(s);
-        throw InputError("render: " + name + ": not a readable PNG");
+    Image png;
+    try {
+        png = ag::decodePng(bytes, "render: " + name);
+    } catch (const InputError &e) {
+        throw InputError(std::string(e.what()) + " (not a readable PNG)");
     }
-    RasterImage img = detail::fromSurface(s);
-    cairo_surface_destroy(s);
+    RasterImage img;
+    img.width = png.width;
+    img.height = png.height;
+    const size_t n = static_cast<size_t>(png.width) * static_cast<size_t>(png.height);
+    const size_t bps = png.bitDepth == 16 ? 2 : 1;
+    img.rgba.resize(n * 4);
+    for (size_t i = 0; i < n; ++i) {
+        // 16-bit samples: the high byte (host-endian uint16).
+        auto sample = [&](int c) {
+            const size_t at = (i * static_cast<size_t>(png.channels) + static_cast<size_t>(c)) * bps;
+            uint16_t v = 0;
+            std::memcpy(&v, &png.data[at], bps);
+            return bps == 1 ? png.data[at] : static_cast<uint8_t>(v >> 8);
+        };
+        const bool grey = png.channels <= 2;
+        img.rgba[4 * i] = sample(0);
+        img.rgba[4 * i + 1] = sample(grey ? 0 : 1);
+        img.rgba[4 * i + 2] = sample(grey ? 0 : 2);
+        img.rgba[4 * i + 3] = png.channels == 2 ? sample(1) : png.channels == 4 ? sample(3) : 255;
+    }
     return img;
 }
 

@@ -2,6 +2,7 @@
 
 #include "ag/errors.hpp"
 #include "ag/fs_util.hpp"
+#include "ag/image_io.hpp"
 
 #include <algorithm>
 #include <opencv2/core.hpp>
@@ -47,11 +48,13 @@ bool thumbnail(const std::string &src, const std::string &dst, int maxW, int max
                    0, 0, cv::INTER_AREA);
         img = small;
     }
-    std::vector<uchar> buf;
-    if (!cv::imencode(".png", img, buf)) {
-        return false;
-    }
-    writeFileAtomic(dst, std::string(buf.begin(), buf.end()));
+    cv::cvtColor(img, img, cv::COLOR_BGR2RGB); // the tool's one PNG encoder (ag/image_io.hpp) takes RGB
+    Image png;
+    png.width = img.cols;
+    png.height = img.rows;
+    png.channels = 3;
+    png.data.assign(img.data, img.data + img.total() * 3);
+    writeFileAtomic(dst, encodePng(png));
     return true;
 }
 

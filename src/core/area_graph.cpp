@@ -9,6 +9,7 @@
 // Delaunay edge where two areas meet joins the neck's two nearest obstacle sites: the passage line.
 #include "ag/area_graph.hpp"
 
+#include "ag/grid_ops.hpp"
 #include "mesh_util.hpp"
 #include "polygon_valid.hpp"
 
@@ -470,6 +471,20 @@ void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomS
             }
         }
     }
+    // Mean distance to the nearest obstacle over each area's cells: a strip of width w has mean w / 4, so
+    // 4 x mean is the area's typical width, untouched by the bulges (junctions, door recesses) that widen its
+    // widest circle.
+    std::vector<uint8_t> blocked(grid.cells.size());
+    for (size_t i = 0; i < blocked.size(); ++i) {
+        blocked[i] = grid.cells[i] == Cell::kFree ? 0 : 1;
+    }
+    const std::vector<float> dt = distanceToBlocked(blocked, w, h);
+    std::vector<double> dtSum(n, 0.0);
+    for (size_t i = 0; i < ag.labels.size() && i < dt.size(); ++i) {
+        if (ag.labels[i] >= 0 && dt[i] < 1e9f) {
+            dtSum[ag.labels[i]] += dt[i];
+        }
+    }
     const double minRoomPx = rooms.minRoomAreaPx;
     for (size_t l = 0; l < n; ++l) {
         Area &a = ag.areas[l];
@@ -480,7 +495,9 @@ void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomS
             a.kind = AreaKind::kSliver;
         } else if (a.passages.empty() && cells < minRoomPx) {
             a.kind = AreaKind::kPocket;
-        } else if (a.neighbours.size() >= 2 && cells >= p.corridorElongation * 4.0 * maxR[l] * maxR[l]) {
+        } else if (const double width = a.cells > 0 ? 4.0 * dtSum[l] / cells : 0.0;
+                   a.neighbours.size() >= 2 && cells >= p.corridorElongation * width * width &&
+                   cells >= p.corridorWidestElongation * 4.0 * maxR[l] * maxR[l]) {
             a.kind = AreaKind::kCorridor;
         } else {
             a.kind = AreaKind::kRoom;

@@ -309,13 +309,14 @@ TEST_F(Browser, GalleryKeepsAreaColoursAcrossCellsAndShowsADifference) {
     fs::remove_all(sw);
     const std::string maps = std::string(AG_SOURCE_DIR) + "/maps";
     const auto r = runCli({"sweep", maps + "/office.yaml", maps + "/cluttered.yaml", "--param",
-                           "rooms.neck_ratio=0.5,0.6,0.7", "--gt", maps, "-j", "2", "-o", sw.string()});
+                           "rooms.neck_ratio_narrow_side=0.5,0.7,0.9", "--gt", maps, "-j", "2", "-o", sw.string()});
     ASSERT_EQ(r.code, 0) << describe(r);
     const json res = json::parse(readAll(sw / "results.json"));
     for (const json &j : res["jobs"]) {
         ASSERT_TRUE(j["files"].contains("cmp")) << j;
     }
-    // cluttered at 0.5 and 0.7: 11 and 14 areas, so the runs' area ids differ; most pixels keep their colour.
+    // cluttered at narrow-side ratio 0.5 and 0.9: 8 and 11 areas, so the runs' area ids differ; most pixels keep
+    // their colour.
     ASSERT_NE(res["jobs"][3]["counts"]["areas"], res["jobs"][5]["counts"]["areas"]);
     const std::string extra = R"JS(
 window.agExtra = function () {
@@ -365,7 +366,7 @@ window.agExtra = function () {
     EXPECT_EQ(x["officeSame"], 1.0) << x; // the same segmentation draws the same picture
     EXPECT_GT(x["clutteredSame"].get<double>(), 0.8) << x;
     EXPECT_LT(x["clutteredSame"].get<double>(), 1.0) << x; // the split rooms differ
-    EXPECT_EQ(x["means"], 3) << x;                         // one mean per neck_ratio value
+    EXPECT_EQ(x["means"], 3) << x;                         // one mean per parameter value
     EXPECT_EQ(x["sideBySide"], 2) << x;
     EXPECT_EQ(x["diffImages"], 2) << x;
     EXPECT_EQ(x["blend"], "difference") << x;
@@ -383,7 +384,7 @@ window.agExtra = function () {
         writeAll(sw / "shot.html", page);
         EXPECT_TRUE(screenshot(sw / "shot.html", art_ / png, 1400, 1700));
     }
-    std::cout << "cluttered 0.5 vs 0.7: " << x["clutteredSame"] << " of the pixels keep their colour; screenshots "
+    std::cout << "cluttered 0.5 vs 0.9: " << x["clutteredSame"] << " of the pixels keep their colour; screenshots "
               << (art_ / "gallery_compare.png").string() << ", " << (art_ / "gallery_difference.png").string() << "\n";
 }
 

@@ -22,6 +22,8 @@ find_package(CLI11 REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(TBB REQUIRED)
 find_package(GEOS 3.10 CONFIG REQUIRED) # polygon repair (GEOSMakeValidWithParams)
+# Mustache templates of report.html and the sweep gallery (header-only: libkainjow-mustache-dev)
+find_path(KAINJOW_MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo)
@@ -45,6 +47,21 @@ if(AG_SANITIZE)
 endif()
 
 set(AG_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+# ag_embed_text(CPP HPP NAMESPACE TYPE ARRAY COUNT NAME COMMENT FILES...): generates CPP (and HPP unless it is "")
+# holding the text of FILES as {name, text} entries of ARRAY in NAMESPACE (src/embed_text.cmake; NAME is NAME_WE
+# or NAME, how the entries are named), so the binary needs none of the files at run time.
+function(ag_embed_text cpp hpp namespace type array count name comment)
+  string(REPLACE ";" "|" _files "${ARGN}")
+  add_custom_command(
+    OUTPUT ${cpp} ${hpp}
+    COMMAND ${CMAKE_COMMAND} "-DIN_FILES=${_files}" -DOUT=${cpp} -DOUT_HPP=${hpp} -DNAMESPACE=${namespace}
+            -DTYPE=${type} -DARRAY=${array} -DCOUNT=${count} -DNAME=${name} -P ${AG_SOURCE_DIR}/src/embed_text.cmake
+    DEPENDS ${ARGN} ${AG_SOURCE_DIR}/src/embed_text.cmake
+    COMMENT "${comment}"
+    VERBATIM)
+endfunction()
+
 include(GNUInstallDirs)
 
 # libFuzzer: coverage instrumentation for every first-party target (tests/fuzz links the fuzzer runtime).

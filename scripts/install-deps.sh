@@ -10,6 +10,7 @@ pkgs=(build-essential cmake pkg-config clang clang-format libclang-rt-14-dev
       libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
       libcairo2-dev libpango1.0-dev libpng-dev fonts-dejavu-core
       libgeos-dev libspng-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpugixml-dev libtbb-dev
+      libkainjow-mustache-dev     # mustache templates of report.html and the gallery (header-only)
       libgtest-dev libgmock-dev libbenchmark-dev
       gdal-bin                    # the export e2e test checks the GeoJSON's extent with ogrinfo
       graphviz python3-networkx)  # the export e2e test reads the .dot / .graphml exports with them

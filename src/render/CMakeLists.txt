@@ -5,14 +5,8 @@ set(_styles
   ${AG_SOURCE_DIR}/styles/slides.yaml
   ${AG_SOURCE_DIR}/styles/test.yaml)
 set(_styles_cpp "${CMAKE_CURRENT_BINARY_DIR}/styles_data.cpp")
-string(REPLACE ";" "|" _styles_arg "${_styles}")
-add_custom_command(
-  OUTPUT ${_styles_cpp}
-  COMMAND ${CMAKE_COMMAND} "-DIN_FILES=${_styles_arg}" -DOUT=${_styles_cpp}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_styles.cmake
-  DEPENDS ${_styles} ${CMAKE_CURRENT_SOURCE_DIR}/embed_styles.cmake
-  COMMENT "Embedding built-in styles"
-  VERBATIM)
+ag_embed_text(${_styles_cpp} "" ag::render::embedded StyleText kStyles kStyleCount NAME_WE
+              "Embedding built-in styles" ${_styles})
 
 add_library(ag_render STATIC
   canvas.cpp

@@ -3,6 +3,7 @@
 
 #include "ag/errors.hpp"
 #include "ag/fs_util.hpp"
+#include "ag/image_io.hpp"
 #include "ag/map_io.hpp"
 #include "ag/params.hpp"
 #include "html_util.hpp"
@@ -11,7 +12,6 @@
 #include <filesystem>
 #include <map>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace ag::report {
@@ -99,7 +99,7 @@ cv::Mat drawRun(const std::vector<uint16_t> &labels, const std::vector<int> &slo
             const bool edge = (x + 1 < w && labels[i + 1] != 0 && labels[i + 1] != l) ||
                               (y + 1 < h && labels[i + w] != 0 && labels[i + w] != l);
             const auto rgb = slotColour(l < slots.size() ? slots[l] : -1);
-            row[c] = edge ? cv::Vec3b(70, 70, 70) : cv::Vec3b(rgb[2], rgb[1], rgb[0]);
+            row[c] = edge ? cv::Vec3b(70, 70, 70) : cv::Vec3b(rgb[0], rgb[1], rgb[2]); // RGB, as encodePng takes
         }
     }
     const int side = std::max(crop.w, crop.h);
@@ -248,16 +248,9 @@ int addComparisonImages(json &results, const std::string &dir) {
                 }
             }
             const cv::Mat img = drawRun(run.px, matchToReference(ref.px, run.px), grey, ref.w, ref.h, crop);
-            std::vector<uchar> buf;
+            Image picture{img.cols, img.rows, 3, 8, std::vector<uint8_t>(img.data, img.data + img.total() * 3)};
             try {
-                if (!cv::imencode(".png", img, buf)) {
-                    continue;
-                }
-            } catch (const cv::Exception &) {
-                continue;
-            }
-            try {
-                writeFileAtomic(cmp, std::string(buf.begin(), buf.end()));
+                writeFileAtomic(cmp, encodePng(picture)); // the tool's one PNG writer (ag/image_io.hpp)
                 writeFileAtomic((jobDir / "cmp.ref").string(), refId);
             } catch (const Error &) {
                 continue; // the cell keeps its thumbnail

@@ -5,6 +5,7 @@
 #include "ag/fs_util.hpp"
 #include "ag/report/slurm.hpp"
 #include "html_util.hpp"
+#include "template.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,7 +20,6 @@ namespace ag::report {
 namespace {
 
 namespace fs = std::filesystem;
-using detail::esc;
 using detail::field;
 using detail::num;
 using detail::text;
@@ -180,9 +180,9 @@ std::string valuesCaption(const json &row, const std::vector<std::string> &keys)
     return s;
 }
 
-std::string statusBadge(const std::string &status) {
-    const std::string cls = status == "ok" ? "ok" : status == "failed" ? "failed" : "pending";
-    return "<span class=\"badge " + cls + "\">" + esc(status) + "</span>";
+/// A status as the pages' badges show it: the text and its class (ok, failed or pending).
+json badge(const std::string &status) {
+    return {{"status", status}, {"class", status == "ok" ? "ok" : status == "failed" ? "failed" : "pending"}};
 }
 
 std::string scoreLine(const json &row) {
@@ -199,67 +199,64 @@ std::string scoreLine(const json &row) {
     return line;
 }
 
-void cellHtml(std::ostringstream &o, const json &row, int index, const std::vector<std::string> &keys, bool best,
-              bool lazy) {
+/// Links to the job's files that exist, in the order of `keys` (labelled by key).
+json fileLinks(const json &row, const std::vector<std::string> &keys) {
+    json links = json::array();
+    for (const std::string &key : keys) {
+        const std::string p = jobPath(row, key);
+        if (!p.empty()) {
+            links.push_back({{"label", key}, {"href", urlPath(p)}, {"first", links.empty()}});
+        }
+    }
+    return links;
+}
+
+/// One cell of a map grid (gallery_cell.mustache).
+json cellView(const json &row, int index, const std::vector<std::string> &keys, bool best) {
     const std::string status = text(field(row, "status"));
-    o << "<td class=\"cell " << esc(status) << (best ? " best" : "") << "\" data-job=\"" << index << "\">";
-    o << "<div class=\"bestmark\">★ best</div>";
+    const bool ok = status == "ok";
     const std::string cmp = jobPath(row, "cmp");
-    if (status == "ok" && !cmp.empty()) {
+    json picture = false;
+    if (ok && !cmp.empty()) {
         // Stable colours (compare.hpp): the same room has the same colour in every cell of a map. A click zooms.
-        o << "<a class=\"zoom\" href=\"" << urlPath(cmp) << "\" title=\"zoom (areas in the colours of "
-          << esc(text(field(row, "cmp_ref"))) << ")\"><img class=\"cmp\" src=\"" << urlPath(cmp) << "\" alt=\""
-          << esc(text(field(row, "id"))) << "\"" << (lazy ? " loading=\"lazy\"" : "") << "></a>";
-    } else if (status == "ok") {
+        picture = {{"cmp", urlPath(cmp)}, {"cmp_ref", text(field(row, "cmp_ref"))}, {"thumb", false}};
+    } else if (ok) {
         std::string thumb = jobPath(row, "thumb");
         const std::string fig = jobPath(row, "figure");
         if (thumb.empty()) {
             thumb = fig;
         }
-        if (!thumb.empty()) {
-            o << "<a href=\"" << urlPath(fig.empty() ? thumb : fig) << "\" title=\"open the full figure\"><img src=\""
-              << urlPath(thumb) << "\" alt=\"" << esc(text(field(row, "id"))) << "\""
-              << (lazy ? " loading=\"lazy\"" : "") << "></a>";
-        } else {
-            o << "<div class=\"nofig\">no figure</div>";
-        }
-    } else {
-        o << "<div class=\"failbox\">" << statusBadge(status);
-        if (status == "failed") {
-            o << " exit " << esc(text(field(row, "exit_code"))) << "<br>" << esc(text(field(row, "error")));
-        }
-        o << "</div>";
+        picture = {{"cmp", false},
+                   {"thumb", thumb.empty() ? json(false) : json(urlPath(thumb))},
+                   {"href", urlPath(fig.empty() ? thumb : fig)}};
     }
-    o << "<div class=\"cap\"><div class=\"vals\">" << esc(valuesCaption(row, keys)) << "</div>";
-    const std::string sl = scoreLine(row);
-    if (!sl.empty()) {
-        o << "<div class=\"sc\">" << esc(sl) << "</div>";
-    }
-    if (status == "ok") {
-        const json &c = field(row, "counts");
-        o << "<div>" << esc(text(field(c, "areas"))) << " areas · " << esc(text(field(c, "passages")))
-          << " passages · α " << esc(fmtMetric(metricValue(row, "alpha_radius_m"))) << " m</div>";
-    }
-    o << "<div class=\"mv\"></div><div class=\"links\">";
-    if (!cmp.empty() && status == "ok") {
-        o << "<label class=\"pick\"><input type=\"checkbox\" class=\"cmp-pick\" value=\"" << index
-          << "\"> compare</label> · ";
-    }
-    bool first = true;
-    for (const auto &[key, label] : std::vector<std::pair<std::string, std::string>>{
-             {"figure", "figure"}, {"svg", "svg"}, {"report", "report"}, {"log", "log"}}) {
-        const std::string p = jobPath(row, key);
-        if (!p.empty()) {
-            o << (first ? "" : " · ") << "<a href=\"" << urlPath(p) << "\">" << label << "</a>";
-            first = false;
-        }
-    }
-    o << "</div></div></td>";
+    const json &c = field(row, "counts");
+    return {{"missing", false},
+            {"status", status},
+            {"best", best},
+            {"job", index},
+            {"id", text(field(row, "id"))},
+            {"picture", picture},
+            {"failbox", ok ? json(false)
+                           : json{{"badge", badge(status)},
+                                  {"failed", status == "failed"},
+                                  {"exit_code", text(field(row, "exit_code"))},
+                                  {"error", text(field(row, "error"))}}},
+            {"values", valuesCaption(row, keys)},
+            {"score_line", scoreLine(row)},
+            {"counts", ok ? json{{"areas", text(field(c, "areas"))},
+                                 {"passages", text(field(c, "passages"))},
+                                 {"alpha", fmtMetric(metricValue(row, "alpha_radius_m"))}}
+                          : json(false)},
+            {"pick", ok && !cmp.empty()},
+            {"links", fileLinks(row, {"figure", "svg", "report", "log"})}};
 }
 
-void mapGrid(std::ostringstream &o, const json &results, const std::string &map, const std::vector<size_t> &mapJobs,
-             const std::vector<std::string> &keys, const std::vector<std::vector<std::string>> &vals,
-             const std::string &metric, int best, bool lazy) {
+/// One map's grid (gallery_grid.mustache): rows are the values of the first parameter, columns the combinations
+/// of the others (one row when there is one parameter).
+json gridView(const json &results, const std::string &map, const std::vector<size_t> &mapJobs,
+              const std::vector<std::string> &keys, const std::vector<std::vector<std::string>> &vals,
+              const std::string &metric, int best) {
     const json &jobs = field(results, "jobs");
     std::map<std::string, int> byValues; // "v1\x1fv2..." -> job index
     for (const size_t i : mapJobs) {
@@ -269,7 +266,6 @@ void mapGrid(std::ostringstream &o, const json &results, const std::string &map,
         }
         byValues.emplace(k, static_cast<int>(i));
     }
-    // Rows: values of the first parameter; columns: combinations of the others (one row when there is one).
     const size_t nRowKeys = keys.size() >= 2 ? 1 : 0;
     std::vector<std::vector<std::string>> rowCombos = {{}};
     std::vector<std::vector<std::string>> colCombos = {{}};
@@ -285,41 +281,29 @@ void mapGrid(std::ostringstream &o, const json &results, const std::string &map,
         }
         combos = std::move(grown);
     }
-    o << "<h2 id=\"map-" << esc(map) << "\">" << esc(map) << "</h2>\n<p class=\"muted bestline\" data-best-map=\""
-      << esc(map) << "\">";
+    json bestLine = false;
     if (best >= 0) {
         const auto &ms = galleryMetrics();
         const auto it = std::find_if(ms.begin(), ms.end(), [&](const Metric &m) { return m.key == metric; });
-        o << "best by " << esc(it == ms.end() ? metric : it->label) << ": "
-          << esc(valuesCaption(jobs[static_cast<size_t>(best)], keys)) << " ("
-          << fmtMetric(metricValue(jobs[static_cast<size_t>(best)], metric)) << ")";
+        bestLine = {{"metric", it == ms.end() ? metric : it->label},
+                    {"values", valuesCaption(jobs[static_cast<size_t>(best)], keys)},
+                    {"value", fmtMetric(metricValue(jobs[static_cast<size_t>(best)], metric))}};
     }
-    o << "</p>\n<div class=\"gridwrap\"><table class=\"grid\">\n<tr><th class=\"corner\">";
-    if (nRowKeys) {
-        o << esc(keys[0]) << " ↓";
+    std::string colKeys;
+    for (size_t i = nRowKeys; i < keys.size(); ++i) {
+        colKeys += (i > nRowKeys ? ", " : "") + keys[i];
     }
-    if (keys.size() > nRowKeys) {
-        o << (nRowKeys ? "<br>" : "");
-        for (size_t i = nRowKeys; i < keys.size(); ++i) {
-            o << (i > nRowKeys ? ", " : "") << esc(keys[i]);
-        }
-        o << " →";
-    }
-    o << "</th>";
+    json columns = json::array();
     for (const auto &cc : colCombos) {
-        o << "<th class=\"colh\">";
+        json parts = json::array();
         for (size_t i = 0; i < cc.size(); ++i) {
-            o << (i ? "<br>" : "") << esc(shortKey(keys[nRowKeys + i])) << " = " << esc(cc[i]);
+            parts.push_back({{"key", shortKey(keys[nRowKeys + i])}, {"value", cc[i]}, {"first", i == 0}});
         }
-        o << "</th>";
+        columns.push_back({{"parts", parts}});
     }
-    o << "</tr>\n";
+    json rows = json::array();
     for (const auto &rc : rowCombos) {
-        o << "<tr><th class=\"rowh\">";
-        if (!rc.empty()) {
-            o << esc(shortKey(keys[0])) << " = " << esc(rc[0]);
-        }
-        o << "</th>";
+        json cells = json::array();
         for (const auto &cc : colCombos) {
             std::string k;
             for (const std::string &v : rc) {
@@ -329,81 +313,86 @@ void mapGrid(std::ostringstream &o, const json &results, const std::string &map,
                 k += v + '\x1f';
             }
             const auto it = byValues.find(k);
-            if (it == byValues.end()) {
-                o << "<td class=\"cell missing\"><div class=\"failbox\">not run</div></td>";
-            } else {
-                cellHtml(o, jobs[static_cast<size_t>(it->second)], it->second, keys, it->second == best, lazy);
-            }
+            cells.push_back(it == byValues.end() ? json{{"missing", true}}
+                                                 : cellView(jobs[static_cast<size_t>(it->second)], it->second, keys,
+                                                            it->second == best));
         }
-        o << "</tr>\n";
+        rows.push_back({{"label", rc.empty() ? "" : shortKey(keys[0]) + " = " + rc[0]}, {"cells", cells}});
     }
-    o << "</table></div>\n";
+    return {{"map", map},
+            {"best_line", bestLine},
+            {"row_key", nRowKeys ? json(keys[0]) : json(false)},
+            {"both_keys", nRowKeys && keys.size() > nRowKeys},
+            {"col_keys", keys.size() > nRowKeys ? json(colKeys) : json(false)},
+            {"columns", columns},
+            {"rows", rows}};
 }
 
-void jobsTable(std::ostringstream &o, const json &results, const std::vector<std::string> &keys,
-               const std::map<std::string, int> &best, bool paged) {
-    const json &jobs = field(results, "jobs");
-    const std::vector<std::pair<std::string, std::string>> cols = {{"f1_per_room", "F1 room"},
-                                                                   {"recall_per_room", "R room"},
-                                                                   {"precision_per_room", "P room"},
-                                                                   {"recall_pixel", "R px"},
-                                                                   {"precision_pixel", "P px"},
-                                                                   {"room_f1", "F1 matched"},
-                                                                   {"areas", "areas"},
-                                                                   {"passages", "passages"},
-                                                                   {"alpha_radius_m", "α m"},
-                                                                   {"time_total_ms", "pipeline ms"},
-                                                                   {"elapsed_s", "job s"}};
-    o << "<h2 id=\"all-jobs\">All jobs (" << jobs.size() << ")</h2>\n<p class=\"muted\">Click a column header to "
-      << "sort.";
-    if (paged) {
-        o << " " << kRowsPerPage << " rows per page.";
-    }
-    o << "</p>\n<div class=\"pager\" id=\"rows-pager\"></div>\n<div class=\"gridwrap\"><table class=\"t sortable\" "
-         "id=\"jobs\">\n<thead><tr><th>#</th><th>map</th>";
+/// The columns of the jobs table after the parameters and the status: (metric, header).
+const std::vector<std::pair<std::string, std::string>> &jobColumns() {
+    static const std::vector<std::pair<std::string, std::string>> kCols = {{"f1_per_room", "F1 room"},
+                                                                           {"recall_per_room", "R room"},
+                                                                           {"precision_per_room", "P room"},
+                                                                           {"recall_pixel", "R px"},
+                                                                           {"precision_pixel", "P px"},
+                                                                           {"room_f1", "F1 matched"},
+                                                                           {"areas", "areas"},
+                                                                           {"passages", "passages"},
+                                                                           {"alpha_radius_m", "α m"},
+                                                                           {"time_total_ms", "pipeline ms"},
+                                                                           {"elapsed_s", "job s"}};
+    return kCols;
+}
+
+/// One row of the jobs table (gallery_job_rows.mustache).
+json jobRow(const json &r, size_t i, const std::vector<std::string> &keys, const std::map<std::string, int> &best) {
+    const std::string map = text(field(r, "map"));
+    const auto bi = best.find(map);
+    json params = json::array();
     for (const std::string &k : keys) {
-        o << "<th>" << esc(shortKey(k)) << "</th>";
+        params.push_back(text(field(field(r, "params"), k)));
     }
-    o << "<th>status</th>";
-    for (const auto &c : cols) {
-        o << "<th>" << esc(c.second) << "</th>";
+    json metrics = json::array();
+    for (const auto &c : jobColumns()) {
+        const double v = metricValue(r, c.first);
+        metrics.push_back({{"sort", std::isfinite(v) ? num(v, 6) : ""}, {"text", fmtMetric(v)}});
     }
-    o << "<th>links</th><th>error</th></tr></thead>\n<tbody>\n";
-    if (paged) {
-        o << "</tbody></table></div>\n<template id=\"job-rows\">\n"; // rows enter the table a page at a time
-    }
-    for (size_t i = 0; i < jobs.size(); ++i) {
-        const json &r = jobs[i];
-        const std::string map = text(field(r, "map"));
-        const auto bi = best.find(map);
-        const bool isBest = bi != best.end() && bi->second == static_cast<int>(i);
-        o << "<tr data-job=\"" << i << "\"" << (isBest ? " class=\"best\"" : "") << "><td class=\"n\" data-v=\""
-          << text(field(r, "index")) << "\">" << text(field(r, "index")) << "</td><td>" << esc(map) << "</td>";
-        for (const std::string &k : keys) {
-            const std::string v = text(field(field(r, "params"), k));
-            o << "<td class=\"n\" data-v=\"" << esc(v) << "\">" << esc(v) << "</td>";
-        }
-        o << "<td>" << statusBadge(text(field(r, "status"))) << "</td>";
-        for (const auto &c : cols) {
-            const double v = metricValue(r, c.first);
-            o << "<td class=\"n\" data-v=\"" << (std::isfinite(v) ? num(v, 6) : "") << "\">" << fmtMetric(v) << "</td>";
-        }
-        o << "<td class=\"links\">";
-        bool first = true;
-        for (const char *key : {"figure", "report", "log"}) {
-            const std::string p = jobPath(r, key);
-            if (!p.empty()) {
-                o << (first ? "" : " · ") << "<a href=\"" << urlPath(p) << "\">" << key << "</a>";
-                first = false;
-            }
-        }
-        const std::string err = text(field(r, "error"));
-        o << "</td><td class=\"err\" title=\"" << esc(err) << "\">" << esc(err) << "</td></tr>\n";
-    }
-    o << (paged ? "</template>\n" : "</tbody></table></div>\n");
+    return {{"job", i},
+            {"best", bi != best.end() && bi->second == static_cast<int>(i)},
+            {"index", text(field(r, "index"))},
+            {"map", map},
+            {"params", params},
+            {"badge", badge(text(field(r, "status")))},
+            {"metrics", metrics},
+            {"links", fileLinks(r, {"figure", "report", "log"})},
+            {"error", text(field(r, "error"))}};
 }
 
-void failedList(std::ostringstream &o, const json &results, const std::vector<std::string> &keys) {
+/// The jobs table (gallery_jobs.mustache); its rows are rendered kRowsPerRender at a time, so a large sweep's
+/// page is never held as one view.
+json jobsView(const json &results, const std::vector<std::string> &keys, const std::map<std::string, int> &best) {
+    constexpr size_t kRowsPerRender = 500;
+    const json &jobs = field(results, "jobs");
+    json paramHeads = json::array();
+    for (const std::string &k : keys) {
+        paramHeads.push_back(shortKey(k));
+    }
+    json metricHeads = json::array();
+    for (const auto &c : jobColumns()) {
+        metricHeads.push_back(c.second);
+    }
+    std::string rowsHtml;
+    for (size_t first = 0; first < jobs.size(); first += kRowsPerRender) {
+        json rows = json::array();
+        for (size_t i = first; i < std::min(jobs.size(), first + kRowsPerRender); ++i) {
+            rows.push_back(jobRow(jobs[i], i, keys, best));
+        }
+        rowsHtml += detail::renderTemplate("gallery_job_rows.mustache", {{"rows", rows}});
+    }
+    return {{"count", jobs.size()}, {"param_heads", paramHeads}, {"metric_heads", metricHeads}, {"rows", rowsHtml}};
+}
+
+json failedView(const json &results, const std::vector<std::string> &keys) {
     const json &jobs = field(results, "jobs");
     std::vector<size_t> failed;
     for (size_t i = 0; i < jobs.size(); ++i) {
@@ -411,300 +400,22 @@ void failedList(std::ostringstream &o, const json &results, const std::vector<st
             failed.push_back(i);
         }
     }
-    o << "<h2 id=\"failed\">Failed jobs (" << failed.size() << ")</h2>\n";
-    if (failed.empty()) {
-        o << "<p class=\"muted\">None.</p>\n";
-        return;
-    }
-    o << "<table class=\"t\" id=\"failed-jobs\">\n<tr><th>job</th><th>map</th><th>values</th><th>exit</th><th>error"
-         "</th><th>log</th></tr>\n";
     const size_t listed = jobs.size() > kPagedThreshold ? std::min(failed.size(), kFailedListed) : failed.size();
+    json rows = json::array();
     for (size_t n = 0; n < listed; ++n) {
         const json &r = jobs[failed[n]];
         const std::string log = jobPath(r, "log");
-        o << "<tr><td><code>" << esc(text(field(r, "id"))) << "</code></td><td>" << esc(text(field(r, "map")))
-          << "</td><td>" << esc(valuesCaption(r, keys)) << "</td><td class=\"n\">" << esc(text(field(r, "exit_code")))
-          << "</td><td class=\"err\">" << esc(text(field(r, "error"))) << "</td><td>"
-          << (log.empty() ? "" : "<a href=\"" + urlPath(log) + "\">stderr</a>") << "</td></tr>\n";
+        rows.push_back({{"id", text(field(r, "id"))},
+                        {"map", text(field(r, "map"))},
+                        {"values", valuesCaption(r, keys)},
+                        {"exit_code", text(field(r, "exit_code"))},
+                        {"error", text(field(r, "error"))},
+                        {"log", log.empty() ? "" : urlPath(log)}});
     }
-    o << "</table>\n";
-    if (listed < failed.size()) {
-        o << "<p class=\"muted\">… and " << failed.size() - listed
-          << " more: sort the table below by status, or see results.csv.</p>\n";
-    }
+    return {{"count", failed.size()},
+            {"table", failed.empty() ? json(false) : json{{"rows", rows}}},
+            {"more", listed < failed.size() ? json(failed.size() - listed) : json(false)}};
 }
-
-const char *kGalleryCss = R"CSS(
-.controls { position: sticky; top: 0; z-index: 5; display: flex; flex-wrap: wrap; gap: 6px 18px; align-items: center;
-            padding: 8px 12px; background: var(--panel); border: 1px solid var(--line); border-radius: 6px; }
-.controls select, .controls input { font: inherit; }
-.controls input[type=number] { width: 7em; }
-.gridwrap { overflow-x: auto; }
-table.grid { border-collapse: separate; border-spacing: 8px; margin-left: -8px; }
-table.grid th { font-weight: 600; font-size: 13px; color: var(--muted); text-align: center; padding: 2px 4px; }
-table.grid th.rowh { text-align: right; white-space: nowrap; }
-table.grid th.corner { text-align: left; font-weight: 400; }
-td.cell { position: relative; vertical-align: top; width: 250px; padding: 6px; background: #fff;
-          border: 2px solid var(--line); border-radius: 8px; }
-td.cell img { display: block; width: 100%; height: auto; border-radius: 4px; background: #fff; }
-td.cell .cap { font-size: 12px; line-height: 1.35; margin-top: 4px; }
-td.cell .vals { font-weight: 600; }
-td.cell .sc { color: var(--good); }
-td.cell .mv:empty { display: none; }
-td.cell .mv { font-weight: 600; }
-td.cell.failed { border-color: #f1b5ae; background: var(--badbg); }
-td.cell.missing, td.cell.pending, td.cell.running { background: var(--panel); }
-td.cell .failbox { min-height: 80px; font-size: 12px; color: var(--bad); word-break: break-word; }
-td.cell .nofig { min-height: 80px; color: var(--muted); }
-td.cell .bestmark { display: none; position: absolute; top: -11px; right: 8px; background: #f5b400; color: #222;
-                    font-size: 11px; font-weight: 700; padding: 1px 7px; border-radius: 9px; }
-td.cell.best { border-color: #f5b400; box-shadow: 0 0 0 2px #f5b400; }
-td.cell.best .bestmark { display: block; }
-td.cell.dim { opacity: 0.25; }
-tr.best td { background: #fff7d6; }
-table.sortable th { cursor: pointer; user-select: none; }
-table.sortable td.links { white-space: nowrap; }
-table.sortable td.err { max-width: 240px; font-size: 12px; white-space: nowrap; overflow: hidden;
-                       text-overflow: ellipsis; }
-#failed-jobs td.err { max-width: 520px; font-size: 12px; }
-table.sortable th.asc::after { content: " ▲"; }
-.pager:empty { display: none; }
-td.cell img.cmp { image-rendering: pixelated; }
-td.cell label.pick { white-space: nowrap; }
-#mean-row td.best { background: #fff7d6; font-weight: 700; }
-#compare { position: fixed; left: 12px; right: 12px; bottom: 12px; z-index: 20; max-height: 70vh; overflow: auto;
-           background: #fff; border: 2px solid var(--line); border-radius: 8px; padding: 8px 12px;
-           box-shadow: 0 4px 24px rgba(0, 0, 0, 0.25); }
-#compare .cmphead { display: flex; gap: 14px; align-items: center; flex-wrap: wrap; margin-bottom: 6px; }
-#cmp-body { display: flex; gap: 12px; align-items: flex-start; }
-#cmp-body figure { margin: 0; min-width: 0; max-width: 49%; }
-#cmp-body figcaption { font-size: 12px; font-weight: 600; }
-#cmp-body img { max-width: 100%; max-height: 52vh; width: auto; height: auto; display: block;
-                image-rendering: pixelated; }
-#cmp-body .stack { position: relative; display: inline-block; }
-#cmp-body .stack img + img { position: absolute; left: 0; top: 0; mix-blend-mode: difference; }
-#zoom { position: fixed; inset: 0; z-index: 30; background: rgba(0, 0, 0, 0.8); display: flex;
-        align-items: center; justify-content: center; cursor: zoom-out; }
-#zoom[hidden] { display: none; }
-#zoom img { max-width: 96vw; max-height: 96vh; image-rendering: pixelated; background: #fff; }
-.pager { display: flex; gap: 10px; align-items: center; margin: 8px 0; font-size: 14px; }
-.pager button { font: inherit; padding: 2px 10px; }
-table.sortable th.desc::after { content: " ▼"; }
-)CSS";
-
-const char *kGalleryJs = R"JS(
-(function () {
-  var data = JSON.parse(document.getElementById('ag-data').textContent);
-  var metrics = data.metrics, jobs = data.jobs, paged = !!data.paged;
-  var sel = document.getElementById('metric'), thr = document.getElementById('threshold');
-  var hide = document.getElementById('hidefail');
-  var table = document.getElementById('jobs'), body = table.tBodies[0];
-  // Every row of the jobs table; a paged gallery keeps them in a <template> and shows one page at a time.
-  var rowTpl = document.getElementById('job-rows');
-  var rows = Array.prototype.slice.call((rowTpl ? rowTpl.content : body).querySelectorAll('tr'));
-  var rowPage = 0, mapPage = 0, pass = [];
-  function def(k) { for (var i = 0; i < metrics.length; i++) { if (metrics[i].key === k) { return metrics[i]; } } return null; }
-  function fmt(v) {
-    if (typeof v !== 'number' || !isFinite(v)) { return '\u2013'; }
-    var a = Math.abs(v);
-    if (Number.isInteger(v)) { return String(v); }
-    return v.toFixed(a >= 100 ? 0 : a >= 10 ? 1 : 3);
-  }
-  function pager(id, page, pages, label, go) {
-    var el = document.getElementById(id);
-    if (!el) { return; }
-    el.textContent = '';
-    if (pages <= 1) { return; }
-    function button(text, to, off) {
-      var b = document.createElement('button');
-      b.type = 'button'; b.textContent = text; b.disabled = off;
-      b.addEventListener('click', function () { go(to); });
-      el.appendChild(b);
-    }
-    button('\u2039 previous', page - 1, page === 0);
-    var span = document.createElement('span');
-    span.textContent = label + ' (page ' + (page + 1) + ' of ' + pages + ')';
-    el.appendChild(span);
-    button('next \u203a', page + 1, page >= pages - 1);
-  }
-  function renderRows() {
-    if (!paged) { rows.forEach(function (r) { r.style.display = pass[+r.getAttribute('data-job')] ? '' : 'none'; }); return; }
-    var shown = rows.filter(function (r) { return pass[+r.getAttribute('data-job')]; });
-    var per = data.rowsPerPage, pages = Math.max(1, Math.ceil(shown.length / per));
-    rowPage = Math.min(rowPage, pages - 1);
-    var part = shown.slice(rowPage * per, (rowPage + 1) * per);
-    body.textContent = '';
-    part.forEach(function (r) { body.appendChild(r); });
-    pager('rows-pager', rowPage, pages, 'rows ' + (shown.length ? rowPage * per + 1 : 0) + '\u2013' +
-          (rowPage * per + part.length) + ' of ' + shown.length, function (p) { rowPage = p; renderRows(); });
-  }
-  function renderGrids() {
-    var host = document.getElementById('grids');
-    var tpls = document.querySelectorAll('template.mapgrid'), per = data.mapsPerPage;
-    var pages = Math.max(1, Math.ceil(tpls.length / per));
-    mapPage = Math.max(0, Math.min(mapPage, pages - 1));
-    host.textContent = '';
-    for (var i = mapPage * per; i < Math.min(tpls.length, (mapPage + 1) * per); i++) {
-      host.appendChild(document.importNode(tpls[i].content, true));
-    }
-    pager('maps-pager', mapPage, pages, 'maps ' + (mapPage * per + 1) + '\u2013' +
-          Math.min(tpls.length, (mapPage + 1) * per) + ' of ' + tpls.length, function (p) { mapPage = p; renderGrids(); });
-    update();
-  }
-  function update() {
-    var k = sel.value, md = def(k), higher = !md || md.higher, t = parseFloat(thr.value);
-    document.getElementById('thr-label').textContent = higher ? 'at least' : 'at most';
-    var best = {}, shown = 0;
-    jobs.forEach(function (j, i) {
-      var v = k ? j.m[k] : undefined, ok = true;
-      if (k && isFinite(t)) { ok = typeof v === 'number' && (higher ? v >= t : v <= t); }
-      if (hide.checked && j.status !== 'ok') { ok = false; }
-      pass[i] = ok;
-      if (ok) { shown++; }
-      if (j.status !== 'ok' || typeof v !== 'number') { return; }
-      var b = best[j.map];
-      if (b === undefined || (higher ? v > jobs[b].m[k] : v < jobs[b].m[k])) { best[j.map] = i; }
-    });
-    function mark(el) {
-      var i = +el.getAttribute('data-job'), j = jobs[i], v = k ? j.m[k] : undefined;
-      el.classList.toggle('best', best[j.map] === i);
-      if (el.tagName !== 'TR') { el.classList.toggle('dim', !pass[i]); }
-      var mv = el.querySelector('.mv');
-      if (mv) { mv.textContent = k && j.status === 'ok' ? md.label + ': ' + fmt(v) : ''; }
-    }
-    document.querySelectorAll('td.cell[data-job]').forEach(mark);
-    rows.forEach(mark);
-    renderRows();
-    document.getElementById('shown').textContent = shown + ' of ' + jobs.length + ' jobs shown';
-    document.querySelectorAll('[data-best-map]').forEach(function (el) {
-      var b = best[el.getAttribute('data-best-map')];
-      el.textContent = (b === undefined || !md) ? (k ? 'no job has ' + md.label : 'pick a metric to mark the best cell')
-        : 'best by ' + md.label + ': ' + jobs[b].label + ' (' + fmt(jobs[b].m[k]) + ')';
-    });
-  }
-  [sel, thr, hide].forEach(function (el) {
-    el.addEventListener('input', function () { rowPage = 0; update(); });
-    el.addEventListener('change', function () { rowPage = 0; update(); });
-  });
-  table.querySelectorAll('thead th').forEach(function (th, col) {
-    th.addEventListener('click', function () {
-      var asc = !th.classList.contains('asc');
-      table.querySelectorAll('thead th').forEach(function (h) { h.classList.remove('asc', 'desc'); });
-      th.classList.add(asc ? 'asc' : 'desc');
-      function key(r) {
-        var c = r.cells[col], v = c.getAttribute('data-v');
-        if (v !== null) { return v === '' ? null : (isNaN(+v) ? v : +v); }
-        return c.textContent;
-      }
-      rows.sort(function (a, b) {
-        var x = key(a), y = key(b);
-        if (x === y) { return 0; }
-        if (x === null) { return 1; }
-        if (y === null) { return -1; }
-        var r = (typeof x === 'number' && typeof y === 'number') ? x - y : String(x).localeCompare(String(y));
-        return asc ? r : -r;
-      });
-      if (paged) { rowPage = 0; renderRows(); } else { rows.forEach(function (r) { body.appendChild(r); }); }
-    });
-  });
-  var jump = document.getElementById('mapjump');
-  if (jump) {
-    jump.addEventListener('change', function () {
-      var i = data.maps.indexOf(jump.value);
-      if (i < 0) { return; }
-      mapPage = Math.floor(i / data.mapsPerPage);
-      renderGrids();
-      var h = document.getElementById('map-' + jump.value);
-      if (h) { h.scrollIntoView(); }
-    });
-  }
-  // Mean over all maps, per parameter value (the labels of the first map's jobs, in job order).
-  function renderMeans(k, md) {
-    var tbl = document.getElementById('mean-row');
-    if (!tbl) { return; }
-    var order = [], sum = {}, cnt = {};
-    jobs.forEach(function (j) {
-      if (!(j.label in sum)) { order.push(j.label); sum[j.label] = 0; cnt[j.label] = 0; }
-      var v = k ? j.m[k] : undefined;
-      if (j.status === 'ok' && typeof v === 'number') { sum[j.label] += v; cnt[j.label]++; }
-    });
-    var best = -1, higher = !md || md.higher;
-    order.forEach(function (l, i) {
-      if (!cnt[l]) { return; }
-      var m = sum[l] / cnt[l], b = best >= 0 ? sum[order[best]] / cnt[order[best]] : 0;
-      if (best < 0 || (higher ? m > b : m < b)) { best = i; }
-    });
-    var h = '<tr><th>' + (md ? md.label : 'pick a metric') + '</th>';
-    order.forEach(function (l) { h += '<th>' + l.replace(/&/g, '&amp;').replace(/</g, '&lt;') + '</th>'; });
-    h += '</tr><tr><th>mean over all maps</th>';
-    order.forEach(function (l, i) {
-      h += '<td class="n' + (i === best ? ' best' : '') + '" data-label="' + l.replace(/"/g, '&quot;') + '">' +
-           (cnt[l] ? fmt(sum[l] / cnt[l]) + ' <span class="muted">(' + cnt[l] + ')</span>' : '\u2013') + '</td>';
-    });
-    tbl.innerHTML = h + '</tr>';
-  }
-  var baseUpdate = update;
-  update = function () { baseUpdate(); var k = sel.value; renderMeans(k, def(k)); };
-  // Compare two cells: tick "compare" on two; side by side, or their difference (equal pixels turn black).
-  var picked = [];
-  function renderCompare() {
-    var box = document.getElementById('compare'), bodyEl = document.getElementById('cmp-body');
-    if (picked.length < 2) { box.hidden = true; return; }
-    var a = jobs[picked[0]], b = jobs[picked[1]];
-    var mode = document.querySelector('input[name=cmpmode]:checked').value;
-    var name = function (j) { return j.map + ': ' + j.label; };
-    document.getElementById('cmp-names').textContent = name(a) + '  vs  ' + name(b);
-    bodyEl.textContent = '';
-    function fig(cap, srcs) {
-      var f = document.createElement('figure'), c = document.createElement('figcaption'),
-          s = document.createElement('div');
-      c.textContent = cap; s.className = 'stack';
-      srcs.forEach(function (src) { var im = document.createElement('img'); im.src = src; s.appendChild(im); });
-      f.appendChild(c); f.appendChild(s); bodyEl.appendChild(f);
-    }
-    if (mode === 'diff') {
-      fig('difference of ' + name(a) + ' and ' + name(b), [a.cmp, b.cmp]);
-    } else {
-      fig(name(a), [a.cmp]);
-      fig(name(b), [b.cmp]);
-    }
-    document.getElementById('cmp-note').textContent = a.map !== b.map
-      ? 'Different maps: their colours are matched to different reference runs.'
-      : (mode === 'diff' ? 'Black where both cells agree; coloured where an area differs.' : '');
-    box.hidden = false;
-  }
-  document.addEventListener('change', function (e) {
-    var t = e.target;
-    if (t.classList && t.classList.contains('cmp-pick')) {
-      var i = +t.value, at = picked.indexOf(i);
-      if (t.checked && at < 0) { picked.push(i); }
-      if (!t.checked && at >= 0) { picked.splice(at, 1); }
-      while (picked.length > 2) {
-        var old = picked.shift();
-        document.querySelectorAll('.cmp-pick[value="' + old + '"]').forEach(function (c) { c.checked = false; });
-      }
-      renderCompare();
-    } else if (t.name === 'cmpmode') { renderCompare(); }
-  });
-  document.getElementById('cmp-close').addEventListener('click', function () {
-    picked = [];
-    document.querySelectorAll('.cmp-pick').forEach(function (c) { c.checked = false; });
-    renderCompare();
-  });
-  var zoom = document.getElementById('zoom');
-  document.addEventListener('click', function (e) {
-    var a = e.target.closest ? e.target.closest('a.zoom') : null;
-    if (!a) { return; }
-    e.preventDefault();
-    var img = zoom.querySelector('img') || zoom.appendChild(document.createElement('img'));
-    img.alt = 'zoomed cell';
-    img.src = a.getAttribute('href');
-    zoom.hidden = false;
-  });
-  zoom.addEventListener('click', function () { zoom.hidden = true; });
-  if (paged) { renderGrids(); } else { update(); }
-})();
-)JS";
 
 } // namespace
 
@@ -856,7 +567,6 @@ std::string galleryHtml(const json &results) {
     const std::vector<std::string> maps = mapsOf(results);
     const json &jobs = field(results, "jobs");
     const std::string metric = defaultMetric(results);
-    const bool lazy = jobs.size() > kLazyThreshold;
     const bool paged = jobs.size() > kPagedThreshold;
     const std::map<std::string, int> best = bestJobs(results, metric);
     std::map<std::string, std::vector<size_t>> byMap;
@@ -873,96 +583,44 @@ std::string galleryHtml(const json &results) {
         ++byStatus[text(field(r, "status"))];
     }
 
-    std::ostringstream o;
-    o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-      << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>areagraph sweep gallery"
-      << "</title>\n<style>" << detail::baseCss() << kGalleryCss << "</style>\n</head>\n<body>\n";
-    o << "<h1>Sweep gallery</h1>\n<p>" << jobs.size() << " jobs on " << maps.size() << " map"
-      << (maps.size() == 1 ? "" : "s") << ": ";
-    bool first = true;
+    json statuses = json::array();
     for (const auto &[s, n] : byStatus) {
-        o << (first ? "" : ", ") << n << " " << statusBadge(s);
-        first = false;
+        statuses.push_back({{"count", n}, {"badge", badge(s)}, {"first", statuses.empty()}});
     }
-    o << ". Swept: ";
+    json swept = json::array();
     for (size_t i = 0; i < keys.size(); ++i) {
-        o << (i ? "; " : "") << "<code>" << esc(keys[i]) << "</code> ∈ {";
+        std::string set;
         for (size_t k = 0; k < vals[i].size(); ++k) {
-            o << (k ? ", " : "") << esc(vals[i][k]);
+            set += (k ? ", " : "") + vals[i][k];
         }
-        o << "}";
+        swept.push_back({{"key", keys[i]}, {"set", "{" + set + "}"}, {"first", i == 0}});
     }
-    if (keys.empty()) {
-        o << "nothing (default parameters)";
-    }
+    std::string shardList;
     const json &shards = field(results, "shards");
     if (shards.is_array() && !(shards.size() == 1 && text(shards[0]) == "1/1")) {
-        o << ". Shards: ";
         for (size_t i = 0; i < shards.size(); ++i) {
-            o << (i ? ", " : "") << esc(text(shards[i]));
+            shardList += (i ? ", " : "") + text(shards[i]);
         }
     }
-    o << ".</p>\n<p class=\"muted\">Data: <a href=\"results.csv\">results.csv</a> · <a href=\"results.json\">"
-      << "results.json</a>. Click a picture to zoom (or, without comparison pictures, for the full figure); each "
-         "caption links the run's report. Within a map the areas keep the colours of its first run, so the same "
-         "room has the same colour in every cell; tick <i>compare</i> on two cells to see them side by side or as "
-         "a difference.";
-    if (metric.empty()) {
-        o << " No ground truth was given, so no cell is marked best until you pick a metric.";
-    }
-    o << "</p>\n";
-
-    o << "<div class=\"controls\"><label>metric <select id=\"metric\"><option value=\"\""
-      << (metric.empty() ? " selected" : "") << ">(none)</option>";
+    json metricOptions = json::array();
     for (const Metric &m : galleryMetrics()) {
-        o << "<option value=\"" << esc(m.key) << "\"" << (m.key == metric ? " selected" : "") << ">" << esc(m.label)
-          << (m.higherIsBetter ? "" : " (lower is better)") << "</option>";
+        metricOptions.push_back(
+            {{"key", m.key}, {"label", m.label}, {"higher", m.higherIsBetter}, {"selected", m.key == metric}});
     }
-    o << "</select></label><label><span id=\"thr-label\">at least</span> <input id=\"threshold\" type=\"number\" "
-         "step=\"any\" placeholder=\"any\"></label><label><input type=\"checkbox\" id=\"hidefail\"> hide failed / "
-         "pending</label><span class=\"muted\" id=\"shown\"></span>"
-      << "<span><a href=\"#all-jobs\">all jobs</a> · <a href=\"#failed\">failed</a>";
-    if (paged) {
-        o << " · <label>map <select id=\"mapjump\">";
-        for (const std::string &m : maps) {
-            o << "<option>" << esc(m) << "</option>";
-        }
-        o << "</select></label>";
-    } else {
-        for (const std::string &m : maps) {
-            o << " · <a href=\"#map-" << esc(m) << "\">" << esc(m) << "</a>";
-        }
-    }
-    o << "</span></div>\n";
-
-    o << "<h2 id=\"means\">Mean over all maps</h2>\n<p class=\"muted\">The metric above, averaged per parameter "
-         "value over the maps where the job succeeded; the best mean is marked.</p>\n<div class=\"gridwrap\">"
-         "<table class=\"t\" id=\"mean-row\"></table></div>\n"
-      << "<div id=\"compare\" hidden><div class=\"cmphead\"><b>Compare</b> <span id=\"cmp-names\"></span> "
-         "<label><input type=\"radio\" name=\"cmpmode\" value=\"side\" checked> side by side</label> <label>"
-         "<input type=\"radio\" name=\"cmpmode\" value=\"diff\"> difference</label> <button type=\"button\" "
-         "id=\"cmp-close\">close</button></div><div id=\"cmp-body\"></div><p class=\"muted\" id=\"cmp-note\"></p>"
-         "</div>\n<div id=\"zoom\" hidden></div>\n";
-    if (paged) {
-        o << "<p class=\"muted\">" << maps.size() << " maps, " << mapsPerPage << " per page: the thumbnails of one "
-          << "page load at a time.</p>\n<div class=\"pager\" id=\"maps-pager\"></div>\n<div id=\"grids\"></div>\n";
-    }
+    // One map's grid at a time (a 10,000-job sweep's page is never one view).
+    std::string grids;
     static const std::vector<size_t> kNone;
     for (const std::string &m : maps) {
         const auto js = byMap.find(m);
         const auto b = best.find(m);
-        if (paged) {
-            o << "<template class=\"mapgrid\" data-map=\"" << esc(m) << "\">\n";
-        }
-        mapGrid(o, results, m, js == byMap.end() ? kNone : js->second, keys, vals, metric,
-                b == best.end() ? -1 : b->second, lazy);
-        if (paged) {
-            o << "</template>\n";
-        }
+        json grid = gridView(results, m, js == byMap.end() ? kNone : js->second, keys, vals, metric,
+                             b == best.end() ? -1 : b->second);
+        grid["paged"] = paged;
+        grid["lazy"] = jobs.size() > kLazyThreshold;
+        grids += detail::renderTemplate("gallery_grid.mustache", grid);
     }
-    failedList(o, results, keys);
-    jobsTable(o, results, keys, best, paged);
 
+    // What the page's script works on: the metrics, and per job its map, status, caption and metric values.
     json data = {{"metrics", json::array()}, {"jobs", json::array()}, {"paged", paged}};
     if (paged) {
         data["mapsPerPage"] = mapsPerPage;
@@ -990,9 +648,24 @@ std::string galleryHtml(const json &results) {
         }
         data["jobs"].push_back(dj);
     }
-    o << "<script type=\"application/json\" id=\"ag-data\">" << detail::scriptJson(data) << "</script>\n<script>"
-      << kGalleryJs << "</script>\n</body>\n</html>\n";
-    return o.str();
+
+    const json view = {{"job_count", jobs.size()},
+                       {"map_count", maps.size()},
+                       {"one_map", maps.size() == 1},
+                       {"statuses", statuses},
+                       {"swept", swept},
+                       {"shards", shardList},
+                       {"metric", metric},
+                       {"metrics", metricOptions},
+                       {"maps", maps},
+                       {"paged", paged},
+                       {"maps_per_page", mapsPerPage},
+                       {"rows_per_page", kRowsPerPage},
+                       {"grids", grids},
+                       {"failed", failedView(results, keys)},
+                       {"jobs", jobsView(results, keys, best)},
+                       {"data", detail::scriptJson(data)}};
+    return detail::renderTemplate("gallery.html.mustache", view);
 }
 
 void writeSweepOutputs(const json &results, const std::string &dir) {

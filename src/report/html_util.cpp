@@ -109,32 +109,6 @@ std::string dataUri(const std::string &mime, const std::string &bytes) {
     return out;
 }
 
-const char *baseCss() {
-    return R"CSS(
-:root { --fg:#1d2433; --muted:#5b6577; --line:#d5dae3; --bg:#ffffff; --panel:#f4f6f9; --accent:#1f6feb;
-        --bad:#b42318; --badbg:#fdecea; --good:#1a7f37; }
-* { box-sizing: border-box; }
-body { font: 14px/1.45 "DejaVu Sans", "Helvetica Neue", Arial, sans-serif; color: var(--fg); background: var(--bg);
-       margin: 0; padding: 18px 24px 40px; }
-h1 { font-size: 22px; margin: 0 0 4px; }
-h2 { font-size: 17px; margin: 26px 0 8px; border-bottom: 1px solid var(--line); padding-bottom: 4px; }
-h3 { font-size: 15px; margin: 16px 0 6px; }
-.muted { color: var(--muted); }
-table.t { border-collapse: collapse; margin: 4px 0 10px; }
-table.t th, table.t td { border: 1px solid var(--line); padding: 3px 8px; text-align: left; vertical-align: top; }
-table.t th { background: var(--panel); font-weight: 600; }
-table.t td.n { text-align: right; font-variant-numeric: tabular-nums; }
-.cols { display: flex; flex-wrap: wrap; gap: 8px 32px; align-items: flex-start; }
-.err { color: var(--bad); }
-.badge { display: inline-block; padding: 0 6px; border-radius: 8px; font-size: 12px; font-weight: 600; }
-.badge.ok { background: #e6f4ea; color: var(--good); }
-.badge.failed { background: var(--badbg); color: var(--bad); }
-.badge.pending { background: var(--panel); color: var(--muted); }
-a { color: var(--accent); }
-code { background: var(--panel); padding: 0 3px; border-radius: 3px; }
-)CSS";
-}
-
 std::string relativePath(const std::string &path, const std::string &base) {
     namespace fs = std::filesystem;
     std::error_code ec;

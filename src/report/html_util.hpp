@@ -1,5 +1,5 @@
 #pragma once
-// Small helpers shared by report_html.cpp and gallery.cpp (private to ag_report).
+// Small helpers shared by report_html.cpp and gallery.cpp (private to ag_report); their markup is in templates/.
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -25,9 +25,6 @@ const nlohmann::json &field(const nlohmann::json &j, const std::string &key);
 
 /// `bytes` as a data: URI of type `mime` (base64).
 std::string dataUri(const std::string &mime, const std::string &bytes);
-
-/// The shared stylesheet of report and gallery pages.
-const char *baseCss();
 
 /// `path` relative to directory `base` (both may be relative to the current directory).
 std::string relativePath(const std::string &path, const std::string &base);

@@ -4,13 +4,13 @@
 #include "ag/params.hpp"
 #include "ag/report/report.hpp"
 #include "html_util.hpp"
+#include "template.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
-#include <sstream>
 
 namespace ag::report {
 
@@ -52,8 +52,9 @@ std::string idList(const json &arr) {
     return s;
 }
 
-void row(std::ostringstream &o, const std::string &k, const std::string &v, bool numeric = false) {
-    o << "<tr><th>" << esc(k) << "</th><td" << (numeric ? " class=\"n\"" : "") << ">" << esc(v) << "</td></tr>\n";
+/// A key/value row of a summary table (row.mustache).
+json row(const std::string &k, const std::string &v, bool numeric = false) {
+    return {{"k", k}, {"v", v}, {"numeric", numeric}};
 }
 
 std::string metres(const json &v, int decimals, const std::string &unit) {
@@ -73,103 +74,78 @@ std::string imageSrc(const FigureFiles &figs, const std::string &rel) {
     return urlPath(rel);
 }
 
-void figuresSection(std::ostringstream &o, const FigureFiles &figs) {
-    o << "<h2 id=\"figures\">Figures</h2>\n";
-    std::vector<std::pair<std::string, std::string>> links; // (label, file)
+json figuresView(const FigureFiles &figs) {
+    json links = json::array();
     for (const auto &[label, file] :
          std::vector<std::pair<std::string, std::string>>{{"figure.png", figs.figurePng},
                                                           {"figure.svg (Inkscape layers)", figs.figureSvg},
                                                           {"figure.pdf", figs.figurePdf},
                                                           {"overview.png", figs.overviewPng}}) {
         if (!file.empty()) {
-            links.emplace_back(label, file);
+            links.push_back({{"label", label}, {"href", urlPath(file)}, {"first", links.empty()}});
         }
     }
-    if (!links.empty()) {
-        o << "<p>Open: ";
-        for (size_t i = 0; i < links.size(); ++i) {
-            o << (i ? " · " : "") << "<a href=\"" << urlPath(links[i].second) << "\">" << esc(links[i].first) << "</a>";
-        }
-        o << "</p>\n";
-    }
+    json v = {{"links", links.empty() ? json(false) : json{{"items", links}}}, {"layers", false}, {"single", false}};
     if (!figs.layers.empty()) {
         // Per-layer legends (legend/NAME.png) replace the legend layer's single image, so switching a layer off
         // also drops its legend entries; the `legend` box shows or hides them all.
         const bool perLayerLegend = !figs.legends.empty();
-        auto shown = [&](const std::string &l) { return !(perLayerLegend && l == "legend"); };
-        o << "<div class=\"layerbar\" id=\"layer-controls\"><b>Layers:</b>\n";
+        json boxes = json::array();
+        json stack = json::array();
         for (const std::string &l : figs.layers) {
-            o << "<label><input type=\"checkbox\" value=\"" << esc(l) << "\"" << (kDefaultOn.count(l) ? " checked" : "")
-              << "> " << esc(l) << "</label>\n";
-        }
-        o << "<button type=\"button\" id=\"layers-all\">all</button><button type=\"button\" id=\"layers-none\">none"
-             "</button><span class=\"zoom\"><b>Zoom:</b><button type=\"button\" id=\"zoom-in\" title=\"zoom in\">+"
-             "</button><button type=\"button\" id=\"zoom-out\" title=\"zoom out\">&minus;</button><button "
-             "type=\"button\" id=\"zoom-fit\">fit</button> <span class=\"muted\">wheel to zoom, drag to pan</span>"
-             "</span></div>\n<div class=\"viewport\" id=\"viewport\"><div class=\"stack\" id=\"layer-stack\">\n";
-        for (const std::string &l : figs.layers) {
-            if (!shown(l)) {
-                continue;
+            const bool on = kDefaultOn.count(l) != 0;
+            boxes.push_back({{"name", l}, {"on", on}});
+            if (!(perLayerLegend && l == "legend")) {
+                stack.push_back({{"name", l}, {"on", on}, {"src", imageSrc(figs, "layers/" + l + ".png")}});
             }
-            o << "<img id=\"L-" << esc(l) << "\" src=\"" << imageSrc(figs, "layers/" + l + ".png") << "\" alt=\"layer "
-              << esc(l) << "\" draggable=\"false\"" << (kDefaultOn.count(l) ? "" : " style=\"visibility:hidden\"")
-              << ">\n";
         }
-        o << "</div></div>\n";
-        if (perLayerLegend) {
-            o << "<div class=\"legend\" id=\"legend\">\n";
-            for (const std::string &l : figs.legends) {
-                o << "<img id=\"G-" << esc(l) << "\" src=\"" << imageSrc(figs, "legend/" + l + ".png")
-                  << "\" alt=\"legend of " << esc(l) << "\">\n";
-            }
-            o << "</div>\n";
+        json legends = json::array();
+        for (const std::string &l : figs.legends) {
+            legends.push_back({{"name", l}, {"src", imageSrc(figs, "legend/" + l + ".png")}});
         }
+        v["layers"] = {
+            {"boxes", boxes}, {"stack", stack}, {"legends", legends.empty() ? json(false) : json{{"items", legends}}}};
     } else if (!figs.figurePng.empty() || !figs.overviewPng.empty()) {
         const std::string f = figs.figurePng.empty() ? figs.overviewPng : figs.figurePng;
-        o << "<p class=\"muted\">No per-layer images (layers/NAME.png) in this folder.</p>\n<a href=\"" << urlPath(f)
-          << "\"><img class=\"fig\" src=\"" << imageSrc(figs, f) << "\" alt=\"figure\"></a>\n";
-    } else {
-        o << "<p class=\"muted\">No figures were written for this run.</p>\n";
+        v["single"] = {{"href", urlPath(f)}, {"src", imageSrc(figs, f)}};
     }
+    return v;
 }
 
-void mapSection(std::ostringstream &o, const json &doc) {
+json mapRows(const json &doc) {
     const json &m = field(doc, "map");
     const json &c = field(doc, "counts");
-    o << "<div><h3>Map</h3><table class=\"t\">\n";
-    row(o, "name", text(field(m, "name")));
-    row(o, "source",
-        field(m, "source").is_string() && !field(m, "source").get<std::string>().empty()
-            ? field(m, "source").get<std::string>()
-            : "(embedded default map)");
+    json rows = json::array();
+    rows.push_back(row("name", text(field(m, "name"))));
+    rows.push_back(row("source", field(m, "source").is_string() && !field(m, "source").get<std::string>().empty()
+                                     ? field(m, "source").get<std::string>()
+                                     : "(embedded default map)"));
     const double w = numOr(field(m, "width"), 0.0);
     const double h = numOr(field(m, "height"), 0.0);
     const double res = numOr(field(m, "resolution"), 0.0);
-    row(o, "size", num(w, 0) + " × " + num(h, 0) + " cells (" + num(w * h / 1e6, 2) + " MP)");
-    row(o, "resolution", num(res, 4) + " m/cell");
-    row(o, "extent", num(w * res, 2) + " × " + num(h * res, 2) + " m");
+    rows.push_back(row("size", num(w, 0) + " × " + num(h, 0) + " cells (" + num(w * h / 1e6, 2) + " MP)"));
+    rows.push_back(row("resolution", num(res, 4) + " m/cell"));
+    rows.push_back(row("extent", num(w * res, 2) + " × " + num(h * res, 2) + " m"));
     const json &org = field(m, "origin");
     if (org.is_array() && org.size() >= 2) {
-        row(o, "origin",
-            "(" + text(org[0]) + ", " + text(org[1]) + ") m" +
-                (org.size() > 2 ? ", yaw " + text(org[2]) + " rad" : ""));
+        rows.push_back(row("origin", "(" + text(org[0]) + ", " + text(org[1]) + ") m" +
+                                         (org.size() > 2 ? ", yaw " + text(org[2]) + " rad" : "")));
     }
     if (field(c, "free_cells").is_number()) {
-        row(o, "free space",
-            text(field(c, "free_cells")) + " cells (" + num(numOr(field(c, "free_cells"), 0.0) * res * res, 1) +
-                " m²)");
+        rows.push_back(row("free space", text(field(c, "free_cells")) + " cells (" +
+                                             num(numOr(field(c, "free_cells"), 0.0) * res * res, 1) + " m²)"));
     }
-    o << "</table></div>\n";
+    return rows;
 }
 
-void alphaSection(std::ostringstream &o, const json &doc) {
+json alphaRows(const json &doc) {
     const json &a = field(field(doc, "params"), "alpha");
     const double res = numOr(field(field(doc, "map"), "resolution"), 0.0);
-    o << "<div><h3>α (room alpha shapes)</h3><table class=\"t\">\n";
-    row(o, "R", metres(field(a, "radius_m"), 3, "m") + " = " + metres(field(a, "radius_px"), 2, "px"));
-    row(o, "α = R²", metres(field(a, "alpha_px2"), 2, "px²"));
-    row(o, "chosen by", text(field(a, "source")));
-    row(o, "why", text(field(a, "reason")));
+    json rows = json::array();
+    rows.push_back(row("R", metres(field(a, "radius_m"), 3, "m") + " = " + metres(field(a, "radius_px"), 2, "px")));
+    rows.push_back(row("α = R²", metres(field(a, "alpha_px2"), 2, "px²")));
+    rows.push_back(row("chosen by", text(field(a, "source"))));
+    rows.push_back(row("why", text(field(a, "reason"))));
     const json &necks = field(a, "neck_clearances_px");
     if (necks.is_array() && !necks.empty()) {
         std::string s;
@@ -179,21 +155,19 @@ void alphaSection(std::ostringstream &o, const json &doc) {
         if (necks.size() > 40) {
             s += ", … (" + std::to_string(necks.size()) + " in all)";
         }
-        row(o, "door-like necks (width, m)", s);
+        rows.push_back(row("door-like necks (width, m)", s));
     }
-    o << "</table></div>\n";
+    return rows;
 }
 
-void countsSection(std::ostringstream &o, const json &doc) {
+json countsView(const json &doc) {
     const json &c = field(doc, "counts");
-    o << "<div><h3>Counts</h3><table class=\"t\">\n<tr><th></th><th>before pruning</th><th>after pruning</th>"
-         "<th>Topology Graph</th></tr>\n";
-    o << "<tr><th>Voronoi vertices</th><td class=\"n\">" << text(field(c, "voronoi_raw_vertices"))
-      << "</td><td class=\"n\">" << text(field(c, "voronoi_kept_vertices")) << "</td><td class=\"n\">"
-      << text(field(c, "topology_vertices")) << "</td></tr>\n";
-    o << "<tr><th>Voronoi edges</th><td class=\"n\">" << text(field(c, "voronoi_raw_edges")) << "</td><td class=\"n\">"
-      << text(field(c, "voronoi_kept_edges")) << "</td><td class=\"n\">" << text(field(c, "topology_edges"))
-      << "</td></tr>\n</table>\n<table class=\"t\">\n";
+    json v = {{"voronoi_vertices",
+               json::array({text(field(c, "voronoi_raw_vertices")), text(field(c, "voronoi_kept_vertices")),
+                            text(field(c, "topology_vertices"))})},
+              {"voronoi_edges", json::array({text(field(c, "voronoi_raw_edges")), text(field(c, "voronoi_kept_edges")),
+                                             text(field(c, "topology_edges"))})},
+              {"rows", json::array()}};
     const std::vector<std::pair<std::string, std::string>> keys = {{"voronoi_sites", "obstacle sites"},
                                                                    {"dead_ends_removed", "dead ends removed"},
                                                                    {"vertices_merged", "vertices merged"},
@@ -208,24 +182,24 @@ void countsSection(std::ostringstream &o, const json &doc) {
                                    "free_cells",           "obstacle_cells",        "cells_cleared"};
     for (const auto &[k, label] : keys) {
         if (c.contains(k)) {
-            row(o, label, text(c[k]), true);
+            v["rows"].push_back(row(label, text(c[k]), true));
             shown.insert(k);
         }
     }
     if (c.is_object()) {
-        for (const auto &[k, v] : c.items()) {
+        for (const auto &[k, val] : c.items()) {
             if (!shown.count(k)) {
-                row(o, k, text(v), true);
+                v["rows"].push_back(row(k, text(val), true));
             }
         }
     }
-    o << "</table></div>\n";
+    return v;
 }
 
-void timingSection(std::ostringstream &o, const json &doc) {
+json timingView(const json &doc) {
     const json &t = field(doc, "timings");
     if (!t.is_object() || t.empty()) {
-        return;
+        return false;
     }
     std::vector<std::pair<std::string, double>> stages;
     for (const auto &[k, v] : t.items()) {
@@ -241,80 +215,69 @@ void timingSection(std::ostringstream &o, const json &doc) {
             total += s.second;
         }
     }
-    o << "<div><h3>Stage timings</h3><table class=\"t\" id=\"timings\">\n<tr><th>stage</th><th>ms</th><th>share"
-         "</th></tr>\n";
+    json rows = json::array();
     for (const auto &[stage, ms] : stages) {
         const double share = total > 0.0 ? ms / total : 0.0;
-        o << "<tr><td>" << esc(stage) << "</td><td class=\"n\">" << num(ms, 1) << "</td><td><span class=\"bar\" "
-          << "style=\"width:" << num(std::clamp(share, 0.0, 1.0) * 160.0, 0) << "px\"></span> " << num(share * 100, 0)
-          << " %</td></tr>\n";
+        rows.push_back({{"stage", stage},
+                        {"ms", num(ms, 1)},
+                        {"bar_px", num(std::clamp(share, 0.0, 1.0) * 160.0, 0)},
+                        {"percent", num(share * 100, 0)}});
     }
-    o << "<tr><th>total</th><th class=\"n\">" << num(total, 1) << "</th><th></th></tr>\n</table></div>\n";
+    return {{"stages", rows}, {"total", num(total, 1)}};
 }
 
-void scoresSection(std::ostringstream &o, const json &doc) {
+json scoresView(const json &doc) {
     const json &s = field(doc, "scores");
     if (!s.is_object()) {
-        return;
+        return false;
     }
-    o << "<div><h3>Ground-truth scores</h3><table class=\"t\" id=\"scores\">\n<tr><th></th><th>recall</th>"
-         "<th>precision</th></tr>\n";
-    o << "<tr><th>per room</th><td class=\"n\">" << num(numOr(field(s, "recall_per_room"), NAN), 4)
-      << "</td><td class=\"n\">" << num(numOr(field(s, "precision_per_room"), NAN), 4) << "</td></tr>\n";
-    o << "<tr><th>pixel-weighted</th><td class=\"n\">" << num(numOr(field(s, "recall_pixel"), NAN), 4)
-      << "</td><td class=\"n\">" << num(numOr(field(s, "precision_pixel"), NAN), 4) << "</td></tr>\n";
+    auto score = [&](const char *key) { return num(numOr(field(s, key), NAN), 4); };
+    // Room F1: one number for both sides, rooms and segments matched one to one (IoU > 0.5).
     const bool hasF1 = field(s, "room_f1").is_number();
-    if (hasF1) {
-        // One number for both sides: rooms and segments matched one to one (IoU > 0.5).
-        o << "<tr><th>room F1</th><td class=\"n\" colspan=\"2\" id=\"room-f1\">"
-          << num(numOr(field(s, "room_f1"), NAN), 4) << "</td></tr>\n";
-    }
-    o << "</table>\n";
-    o << "<p class=\"muted\">" << text(field(s, "gt_rooms")) << " ground-truth rooms, " << text(field(s, "segments"))
-      << " segments";
-    if (hasF1) {
-        o << ", " << text(field(s, "matched_rooms")) << " matched one to one (IoU &gt; 0.5)";
-    }
-    o << ".</p></div>\n";
+    return {{"recall_per_room", score("recall_per_room")},
+            {"precision_per_room", score("precision_per_room")},
+            {"recall_pixel", score("recall_pixel")},
+            {"precision_pixel", score("precision_pixel")},
+            {"room_f1", hasF1 ? json(score("room_f1")) : json(false)},
+            {"gt_rooms", text(field(s, "gt_rooms"))},
+            {"segments", text(field(s, "segments"))},
+            {"matched_rooms", text(field(s, "matched_rooms"))}};
 }
 
 // Where the segmentation is wrong (areagraph.json "room_errors", written by `run --gt`): one row per kept GT room,
 // sortable by any column (the page's script); merged and split rooms are marked in the colours of the errors layer.
-void roomErrorsSection(std::ostringstream &o, const json &doc) {
+json roomErrorsView(const json &doc) {
     const json &e = field(doc, "room_errors");
     const json &rooms = field(e, "rooms");
     if (!rooms.is_array()) {
-        return;
+        return false;
     }
-    o << "<h2 id=\"room-errors\">Ground-truth rooms (" << rooms.size() << ")</h2>\n<p>"
-      << "<span class=\"key merged\"></span> " << text(field(e, "merged_rooms")) << " of " << rooms.size()
-      << " rooms are merged with another room into one area, <span class=\"key split\"></span> "
-      << text(field(e, "split_rooms")) << " are split over several areas, <span class=\"key outside\"></span> "
-      << text(field(e, "outside_cells"))
-      << " labelled cells lie in no ground-truth room (layer <code>errors</code>). Best area: the area "
-         "overlapping the room most; recall, precision and IoU are of that pair. Click a column to sort.</p>\n";
-    o << "<table class=\"t sortable\" id=\"room-error-table\">\n<thead><tr><th data-type=\"n\">room</th>"
-         "<th data-type=\"n\">cells</th><th data-type=\"n\">best area</th><th data-type=\"n\">recall</th>"
-         "<th data-type=\"n\">precision</th><th data-type=\"n\">IoU</th><th data-type=\"s\">merged with (rooms)"
-         "</th><th data-type=\"s\">split into (areas)</th></tr></thead>\n<tbody>\n";
+    json rows = json::array();
     for (const json &r : rooms) {
         const bool merged = field(r, "merged_with").is_array() && !field(r, "merged_with").empty();
         const bool split = field(r, "split_into").is_array() && !field(r, "split_into").empty();
         const double best = numOr(field(r, "best_area"), -1.0);
-        o << "<tr class=\"" << (merged ? "merged" : "") << (merged && split ? " " : "") << (split ? "split" : "")
-          << "\"><td class=\"n\">" << text(field(r, "room")) << "</td><td class=\"n\">" << text(field(r, "cells"))
-          << "</td><td class=\"n\">" << (best >= 0 ? num(best, 0) : "") << "</td><td class=\"n\">"
-          << num(numOr(field(r, "recall"), NAN), 3) << "</td><td class=\"n\">"
-          << num(numOr(field(r, "precision"), NAN), 3) << "</td><td class=\"n\">" << num(numOr(field(r, "iou"), NAN), 3)
-          << "</td><td>" << esc(idList(field(r, "merged_with"))) << "</td><td>" << esc(idList(field(r, "split_into")))
-          << "</td></tr>\n";
+        rows.push_back(
+            {{"class", std::string(merged ? "merged" : "") + (merged && split ? " " : "") + (split ? "split" : "")},
+             {"room", text(field(r, "room"))},
+             {"cells", text(field(r, "cells"))},
+             {"best_area", best >= 0 ? num(best, 0) : ""},
+             {"recall", num(numOr(field(r, "recall"), NAN), 3)},
+             {"precision", num(numOr(field(r, "precision"), NAN), 3)},
+             {"iou", num(numOr(field(r, "iou"), NAN), 3)},
+             {"merged_with", idList(field(r, "merged_with"))},
+             {"split_into", idList(field(r, "split_into"))}});
     }
-    o << "</tbody></table>\n";
+    return {{"count", rooms.size()},
+            {"merged_rooms", text(field(e, "merged_rooms"))},
+            {"split_rooms", text(field(e, "split_rooms"))},
+            {"outside_cells", text(field(e, "outside_cells"))},
+            {"rooms", rows}};
 }
 
 // Plans are added to the document by the planning step; their exact shape belongs to that step, so they are
-// shown generically: an array of objects becomes a table of its scalar fields.
-void objectTable(std::ostringstream &o, const json &arr) {
+// shown generically: an array of objects becomes a table of its scalar fields (object_table.mustache).
+json objectTable(const json &arr) {
     std::vector<std::string> cols;
     for (const json &r : arr) {
         if (!r.is_object()) {
@@ -331,144 +294,111 @@ void objectTable(std::ostringstream &o, const json &arr) {
     }
     // Identifying columns first (keys are stored sorted, which would put "name" in the middle).
     std::stable_partition(cols.begin(), cols.end(), [](const std::string &c) { return c.empty() || c == "name"; });
-    o << "<table class=\"t\">\n<tr>";
-    for (const std::string &c : cols) {
-        o << "<th>" << esc(c) << "</th>";
-    }
-    o << "</tr>\n";
+    json rows = json::array();
     for (const json &r : arr) {
-        o << "<tr>";
+        json cells = json::array();
         for (const std::string &c : cols) {
             const json &v = field(r, c);
-            if (v.is_array()) {
-                std::string s;
-                for (size_t i = 0; i < v.size(); ++i) {
-                    s += (i ? ", " : "") + text(v[i]);
-                }
-                o << "<td>" << esc(s) << "</td>";
-            } else {
-                o << "<td" << (v.is_number() ? " class=\"n\"" : "") << ">" << esc(text(v)) << "</td>";
-            }
+            cells.push_back({{"v", v.is_array() ? idList(v) : text(v)}, {"numeric", v.is_number()}});
         }
-        o << "</tr>\n";
+        rows.push_back({{"cells", cells}});
     }
-    o << "</table>\n";
+    return {{"columns", cols}, {"rows", rows}};
 }
 
 // One planning document (plan.json of `areagraph plan`, bench_plan.json of `bench-plan`, or a "plans" object a
 // step put into areagraph.json): arrays of objects and objects of objects become tables, scalars a key/value list.
-void planDocument(std::ostringstream &o, const json &p) {
+json planDocument(const json &p) {
     constexpr size_t kMaxRows = 50;
+    json blocks = json::array();
+    json scalars = json::array();
+    auto block = [&](const std::string &title, const std::string &note, const json &table) {
+        blocks.push_back({{"title", title}, {"note", note}, {"table", objectTable(table)}});
+    };
     if (p.is_array()) {
-        objectTable(o, p);
-        return;
-    }
-    if (!p.is_object()) {
-        return;
-    }
-    std::vector<std::pair<std::string, const json *>> scalars;
-    for (const auto &[k, v] : p.items()) {
-        if (v.is_array() && !v.empty() && v[0].is_object()) {
-            o << "<h3>" << esc(k) << "</h3>\n";
-            if (v.size() > kMaxRows) {
-                o << "<p class=\"muted\">First " << kMaxRows << " of " << v.size() << " rows.</p>\n";
-                objectTable(o, json(std::vector<json>(v.begin(), v.begin() + kMaxRows)));
-            } else {
-                objectTable(o, v);
+        block("", "", p);
+    } else if (p.is_object()) {
+        for (const auto &[k, v] : p.items()) {
+            if (v.is_array() && !v.empty() && v[0].is_object()) {
+                if (v.size() > kMaxRows) {
+                    block(k, "First " + std::to_string(kMaxRows) + " of " + std::to_string(v.size()) + " rows.",
+                          json(std::vector<json>(v.begin(), v.begin() + kMaxRows)));
+                } else {
+                    block(k, "", v);
+                }
+            } else if (v.is_object() && !v.empty() &&
+                       std::all_of(v.begin(), v.end(), [](const json &e) { return e.is_object(); })) {
+                json rows = json::array();
+                for (const auto &[name, obj] : v.items()) {
+                    json r = {{"", name}};
+                    r.update(obj);
+                    rows.push_back(r);
+                }
+                block(k, "", rows);
+            } else if (v.is_primitive()) {
+                scalars.push_back(row(k, text(v)));
             }
-        } else if (v.is_object() && !v.empty() &&
-                   std::all_of(v.begin(), v.end(), [](const json &e) { return e.is_object(); })) {
-            json rows = json::array();
-            for (const auto &[name, obj] : v.items()) {
-                json r = {{"", name}};
-                r.update(obj);
-                rows.push_back(r);
-            }
-            o << "<h3>" << esc(k) << "</h3>\n";
-            objectTable(o, rows);
-        } else if (v.is_primitive()) {
-            scalars.emplace_back(k, &v);
         }
     }
-    if (!scalars.empty()) {
-        o << "<table class=\"t\">\n";
-        for (const auto &[k, v] : scalars) {
-            row(o, k, text(*v));
-        }
-        o << "</table>\n";
-    }
+    return {{"blocks", blocks}, {"scalars", scalars.empty() ? json(false) : json{{"rows", scalars}}}};
 }
 
-void plansSection(std::ostringstream &o, const json &doc, const FigureFiles &figs) {
+json plansView(const json &doc, const FigureFiles &figs) {
     const json &plans = field(doc, "plans");
     const json &bench = field(doc, "bench_plan");
     if (plans.is_null() && bench.is_null() && figs.planPng.empty()) {
-        return;
+        return false;
     }
-    o << "<h2 id=\"plans\">Plans</h2>\n";
-    if (!figs.planPng.empty()) {
-        o << "<a href=\"" << urlPath(figs.planPng) << "\"><img class=\"fig plan\" src=\""
-          << imageSrc(figs, figs.planPng) << "\" alt=\"planned paths\"></a>\n";
-    }
-    if (!plans.is_null()) {
-        planDocument(o, plans);
-    }
-    if (!bench.is_null()) {
-        o << "<h3>Planner benchmark (bench-plan)</h3>\n";
-        planDocument(o, bench);
-    }
+    return {{"figure", figs.planPng.empty()
+                           ? json(false)
+                           : json{{"href", urlPath(figs.planPng)}, {"src", imageSrc(figs, figs.planPng)}}},
+            {"plan_doc", plans.is_null() ? json(false) : planDocument(plans)},
+            {"bench_doc", bench.is_null() ? json(false) : planDocument(bench)}};
 }
 
-void areasSection(std::ostringstream &o, const json &doc) {
+json areasView(const json &doc) {
     const json &areas = field(doc, "areas");
-    const json &passages = field(doc, "passages");
-    o << "<h2 id=\"areas\">Areas (" << (areas.is_array() ? areas.size() : 0) << ")</h2>\n";
-    if (!areas.is_array() || areas.empty()) {
-        o << "<p class=\"muted\">No areas.</p>\n";
-    } else {
-        double sum = 0.0;
-        o << "<table class=\"t\" id=\"area-table\">\n<tr><th>id</th><th>kind</th><th>area m²</th><th>cells</th>"
-             "<th>neighbours</th><th>passages</th></tr>\n";
-        for (const json &a : areas) {
-            sum += numOr(field(a, "area_m2"), 0.0);
-            o << "<tr><td class=\"n\">" << text(field(a, "id")) << "</td><td>" << esc(text(field(a, "kind")))
-              << "</td><td class=\"n\">" << num(numOr(field(a, "area_m2"), NAN), 2) << "</td><td class=\"n\">"
-              << text(field(a, "cells")) << "</td><td>" << esc(idList(field(a, "neighbours"))) << "</td><td>"
-              << esc(idList(field(a, "passages"))) << "</td></tr>\n";
-        }
-        o << "<tr><th colspan=\"2\">total</th><th class=\"n\">" << num(sum, 2) << "</th><th colspan=\"3\"></th></tr>\n"
-          << "</table>\n";
+    json rows = json::array();
+    double sum = 0.0;
+    for (const json &a : areas.is_array() ? areas : json::array()) {
+        sum += numOr(field(a, "area_m2"), 0.0);
+        rows.push_back({{"id", text(field(a, "id"))},
+                        {"kind", text(field(a, "kind"))},
+                        {"area_m2", num(numOr(field(a, "area_m2"), NAN), 2)},
+                        {"cells", text(field(a, "cells"))},
+                        {"neighbours", idList(field(a, "neighbours"))},
+                        {"passages", idList(field(a, "passages"))}});
     }
-    o << "<h2 id=\"passages\">Passages (" << (passages.is_array() ? passages.size() : 0) << ")</h2>\n";
-    if (!passages.is_array() || passages.empty()) {
-        o << "<p class=\"muted\">No passages.</p>\n";
-        return;
-    }
-    o << "<table class=\"t\">\n<tr><th>id</th><th>areas</th><th>width m</th><th>centre (world, m)</th></tr>\n";
-    for (const json &p : passages) {
-        const json &c = field(p, "center_world");
-        o << "<tr><td class=\"n\">" << text(field(p, "id")) << "</td><td>" << esc(idList(field(p, "areas")))
-          << "</td><td class=\"n\">" << num(numOr(field(p, "width_m"), NAN), 2) << "</td><td>"
-          << (c.is_array() && c.size() == 2 ? "(" + num(numOr(c[0], NAN), 2) + ", " + num(numOr(c[1], NAN), 2) + ")"
-                                            : "")
-          << "</td></tr>\n";
-    }
-    o << "</table>\n";
+    return {{"count", rows.size()},
+            {"table", rows.empty() ? json(false) : json{{"rows", rows}, {"total_m2", num(sum, 2)}}}};
 }
 
-void paramsSection(std::ostringstream &o, const json &doc) {
+json passagesView(const json &doc) {
+    const json &passages = field(doc, "passages");
+    json rows = json::array();
+    for (const json &p : passages.is_array() ? passages : json::array()) {
+        const json &c = field(p, "center_world");
+        rows.push_back({{"id", text(field(p, "id"))},
+                        {"areas", idList(field(p, "areas"))},
+                        {"width_m", num(numOr(field(p, "width_m"), NAN), 2)},
+                        {"centre", c.is_array() && c.size() == 2
+                                       ? "(" + num(numOr(c[0], NAN), 2) + ", " + num(numOr(c[1], NAN), 2) + ")"
+                                       : ""}});
+    }
+    return {{"count", rows.size()}, {"table", rows.empty() ? json(false) : json{{"rows", rows}}}};
+}
+
+json paramsView(const json &doc) {
     const json &p = field(doc, "params");
     if (!p.is_object()) {
-        return;
+        return false;
     }
     Params defaults;
     std::map<std::string, std::string> defText;
     for (const auto &[k, v] : paramValues(defaults)) {
         defText[k] = v;
     }
-    o << "<h2 id=\"params\">Effective parameters</h2>\n<p class=\"muted\">Values that differ from the defaults are "
-         "<b>bold</b>.</p>\n<table class=\"t\" id=\"param-table\">\n<tr><th>key</th><th>value</th><th>default</th>"
-         "</tr>\n";
+    json rows = json::array();
     for (const auto &[k, v] : p.items()) {
         if (k == "alpha") {
             continue;
@@ -487,140 +417,10 @@ void paramsSection(std::ostringstream &o, const json &doc) {
                 changed = true;
             }
         }
-        o << "<tr" << (changed ? " class=\"changed\"" : "") << "><td><code>" << esc(k) << "</code></td><td class=\"n\">"
-          << esc(text(v)) << "</td><td class=\"n muted\">" << esc(def) << "</td></tr>\n";
+        rows.push_back({{"key", k}, {"value", text(v)}, {"default", def}, {"changed", changed}});
     }
-    o << "</table>\n";
+    return {{"rows", rows}};
 }
-
-const char *kReportCss = R"CSS(
-.layerbar { display: flex; flex-wrap: wrap; gap: 4px 14px; align-items: center; margin: 6px 0 8px;
-            padding: 6px 10px; background: var(--panel); border: 1px solid var(--line); border-radius: 6px; }
-.layerbar label { white-space: nowrap; cursor: pointer; }
-.layerbar button { font: inherit; padding: 0 8px; }
-.viewport { overflow: hidden; border: 1px solid var(--line); background: #fff; max-width: 100%; width: fit-content;
-            max-height: 85vh; cursor: grab; touch-action: none; }
-.viewport.dragging { cursor: grabbing; }
-.stack { display: inline-grid; max-width: 100%; transform-origin: 0 0; }
-.stack img { grid-area: 1 / 1; max-width: 100%; height: auto; display: block; user-select: none; }
-.legend { display: flex; flex-wrap: wrap; gap: 2px 10px; margin: 4px 0 8px; }
-.legend img { display: block; }
-.zoom { margin-left: 12px; }
-img.fig { max-width: 100%; border: 1px solid var(--line); }
-tr.changed td { font-weight: 700; }
-.cols table.t td { max-width: 560px; }
-.bar { display: inline-block; height: 10px; background: var(--accent); vertical-align: middle; border-radius: 2px; }
-nav a { margin-right: 12px; }
-table.sortable th { cursor: pointer; user-select: none; }
-table.sortable th.asc::after { content: " \\25B2"; } table.sortable th.desc::after { content: " \\25BC"; }
-.key { display: inline-block; width: 12px; height: 12px; border: 1px solid #555; vertical-align: -1px; }
-.key.merged, tr.merged td:first-child { background: #EE7733; }
-.key.split, tr.split td:nth-child(8) { background: #0077BB; color: #fff; }
-.key.outside { background: #882255; }
-)CSS";
-
-const char *kReportJs = R"JS(
-(function () {
-  var bar = document.getElementById('layer-controls');
-  if (!bar) { return; }
-  var boxes = bar.querySelectorAll('input[type=checkbox]');
-  var legendBox = bar.querySelector('input[value=legend]');
-  function apply() {
-    var legendOn = !legendBox || legendBox.checked;
-    boxes.forEach(function (cb) {
-      var img = document.getElementById('L-' + cb.value);
-      if (img) { img.style.visibility = cb.checked ? 'visible' : 'hidden'; }
-      var key = document.getElementById('G-' + cb.value);
-      if (key) { key.style.display = cb.checked && legendOn ? '' : 'none'; }
-    });
-  }
-  boxes.forEach(function (cb) { cb.addEventListener('change', apply); });
-  function setAll(on) { boxes.forEach(function (cb) { cb.checked = on; }); apply(); }
-  document.getElementById('layers-all').addEventListener('click', function () { setAll(true); });
-  document.getElementById('layers-none').addEventListener('click', function () { setAll(false); });
-  apply();
-})();
-(function () {
-  // Zoom (wheel, buttons) and pan (drag) of the layer stack; the state is on window.agZoom for tests.
-  var vp = document.getElementById('viewport');
-  var stack = document.getElementById('layer-stack');
-  if (!vp || !stack) { return; }
-  var z = {scale: 1, x: 0, y: 0};
-  window.agZoom = z;
-  function clampPan() {
-    var w = vp.clientWidth, h = vp.clientHeight;
-    var sw = stack.offsetWidth * z.scale, sh = stack.offsetHeight * z.scale;
-    z.x = Math.min(0, Math.max(w - sw, z.x));
-    z.y = Math.min(0, Math.max(h - sh, z.y));
-  }
-  function show() {
-    clampPan();
-    stack.style.transform = 'translate(' + z.x + 'px,' + z.y + 'px) scale(' + z.scale + ')';
-  }
-  function zoomAt(factor, cx, cy) {
-    var s = Math.min(32, Math.max(1, z.scale * factor));
-    z.x = cx - (cx - z.x) * s / z.scale;
-    z.y = cy - (cy - z.y) * s / z.scale;
-    z.scale = s;
-    show();
-  }
-  vp.addEventListener('wheel', function (e) {
-    e.preventDefault();
-    var r = vp.getBoundingClientRect();
-    zoomAt(e.deltaY < 0 ? 1.25 : 0.8, e.clientX - r.left, e.clientY - r.top);
-  }, {passive: false});
-  var drag = null;
-  vp.addEventListener('mousedown', function (e) {
-    drag = {x: e.clientX, y: e.clientY, ox: z.x, oy: z.y};
-    vp.classList.add('dragging');
-    e.preventDefault();
-  });
-  window.addEventListener('mousemove', function (e) {
-    if (!drag) { return; }
-    z.x = drag.ox + e.clientX - drag.x;
-    z.y = drag.oy + e.clientY - drag.y;
-    show();
-  });
-  window.addEventListener('mouseup', function () { drag = null; vp.classList.remove('dragging'); });
-  document.getElementById('zoom-in').addEventListener('click', function () {
-    zoomAt(1.5, vp.clientWidth / 2, vp.clientHeight / 2);
-  });
-  document.getElementById('zoom-out').addEventListener('click', function () {
-    zoomAt(1 / 1.5, vp.clientWidth / 2, vp.clientHeight / 2);
-  });
-  document.getElementById('zoom-fit').addEventListener('click', function () {
-    z.scale = 1; z.x = 0; z.y = 0; show();
-  });
-})();
-(function () {
-  // Sortable tables: click a header to sort by it, again to reverse.
-  document.querySelectorAll('table.sortable').forEach(function (table) {
-    var heads = table.querySelectorAll('thead th');
-    heads.forEach(function (th, col) {
-      th.addEventListener('click', function () {
-        var asc = !th.classList.contains('asc');
-        heads.forEach(function (h) { h.classList.remove('asc', 'desc'); });
-        th.classList.add(asc ? 'asc' : 'desc');
-        var numeric = th.getAttribute('data-type') === 'n';
-        var body = table.tBodies[0];
-        var rows = Array.prototype.slice.call(body.rows);
-        rows.sort(function (a, b) {
-          var x = a.cells[col].textContent, y = b.cells[col].textContent;
-          var c;
-          if (numeric) {
-            var fx = x === '' ? -Infinity : parseFloat(x), fy = y === '' ? -Infinity : parseFloat(y);
-            c = fx - fy;
-          } else {
-            c = x.localeCompare(y);
-          }
-          return asc ? c : -c;
-        });
-        rows.forEach(function (r) { body.appendChild(r); });
-      });
-    });
-  });
-})();
-)JS";
 
 } // namespace
 
@@ -666,36 +466,25 @@ FigureFiles scanFigures(const std::string &runDir) {
 }
 
 std::string runReportHtml(const json &doc, const FigureFiles &figs) {
-    std::ostringstream o;
-    const std::string name = text(field(field(doc, "map"), "name"));
-    o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-      << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>areagraph report: "
-      << esc(name) << "</title>\n<style>" << detail::baseCss() << kReportCss << "</style>\n</head>\n<body>\n";
-    o << "<h1>Area Graph report: " << esc(name) << "</h1>\n";
     const json &c = field(doc, "counts");
-    o << "<p class=\"muted\">" << text(field(c, "areas")) << " areas, " << text(field(c, "passages"))
-      << " passages, α chosen by " << esc(text(field(field(field(doc, "params"), "alpha"), "source")))
-      << ". Generated from <a href=\"areagraph.json\">areagraph.json</a>.</p>\n";
-    o << "<nav><a href=\"#figures\">figures</a><a href=\"#summary\">summary</a>"
-      << (field(doc, "room_errors").is_null() ? "" : "<a href=\"#room-errors\">ground-truth rooms</a>")
-      << (field(doc, "plans").is_null() && field(doc, "bench_plan").is_null() && figs.planPng.empty()
-              ? ""
-              : "<a href=\"#plans\">plans</a>")
-      << "<a href=\"#areas\">areas</a><a href=\"#passages\">passages</a><a href=\"#params\">parameters</a></nav>\n";
-    figuresSection(o, figs);
-    o << "<h2 id=\"summary\">Summary</h2>\n<div class=\"cols\">\n";
-    mapSection(o, doc);
-    alphaSection(o, doc);
-    countsSection(o, doc);
-    timingSection(o, doc);
-    scoresSection(o, doc);
-    o << "</div>\n";
-    roomErrorsSection(o, doc);
-    plansSection(o, doc, figs);
-    areasSection(o, doc);
-    paramsSection(o, doc);
-    o << "<script>" << kReportJs << "</script>\n</body>\n</html>\n";
-    return o.str();
+    const json view = {{"name", text(field(field(doc, "map"), "name"))},
+                       {"areas", text(field(c, "areas"))},
+                       {"passages", text(field(c, "passages"))},
+                       {"alpha_source", text(field(field(field(doc, "params"), "alpha"), "source"))},
+                       {"nav_room_errors", !field(doc, "room_errors").is_null()},
+                       {"figures", figuresView(figs)},
+                       {"summary",
+                        {{"map", mapRows(doc)},
+                         {"alpha", alphaRows(doc)},
+                         {"counts", countsView(doc)},
+                         {"timings", timingView(doc)},
+                         {"scores", scoresView(doc)}}},
+                       {"room_errors", roomErrorsView(doc)},
+                       {"plans", plansView(doc, figs)},
+                       {"area_table", areasView(doc)},
+                       {"passage_table", passagesView(doc)},
+                       {"params", paramsView(doc)}};
+    return detail::renderTemplate("report.html.mustache", view);
 }
 
 json loadRunDocument(const std::string &runDir) {

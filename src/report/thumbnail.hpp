@@ -1,5 +1,5 @@
 #pragma once
-// Gallery thumbnails (OpenCV stays inside this file's .cpp).
+// Gallery thumbnails: read and written through ag/image_io.hpp, scaled with OpenCV (which stays in the .cpp).
 #include <string>
 
 namespace ag::report::detail {

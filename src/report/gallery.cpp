@@ -14,6 +14,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace ag::report {
 
@@ -236,7 +237,7 @@ json cellView(const json &row, int index, const std::vector<std::string> &keys, 
             {"best", best},
             {"job", index},
             {"id", text(field(row, "id"))},
-            {"picture", picture},
+            {"picture", std::move(picture)},
             {"failbox", ok ? json(false)
                            : json{{"badge", badge(status)},
                                   {"failed", status == "failed"},
@@ -299,7 +300,7 @@ json gridView(const json &results, const std::string &map, const std::vector<siz
         for (size_t i = 0; i < cc.size(); ++i) {
             parts.push_back({{"key", shortKey(keys[nRowKeys + i])}, {"value", cc[i]}, {"first", i == 0}});
         }
-        columns.push_back({{"parts", parts}});
+        columns.push_back({{"parts", std::move(parts)}});
     }
     json rows = json::array();
     for (const auto &rc : rowCombos) {
@@ -317,15 +318,15 @@ json gridView(const json &results, const std::string &map, const std::vector<siz
                                                  : cellView(jobs[static_cast<size_t>(it->second)], it->second, keys,
                                                             it->second == best));
         }
-        rows.push_back({{"label", rc.empty() ? "" : shortKey(keys[0]) + " = " + rc[0]}, {"cells", cells}});
+        rows.push_back({{"label", rc.empty() ? "" : shortKey(keys[0]) + " = " + rc[0]}, {"cells", std::move(cells)}});
     }
     return {{"map", map},
-            {"best_line", bestLine},
+            {"best_line", std::move(bestLine)},
             {"row_key", nRowKeys ? json(keys[0]) : json(false)},
             {"both_keys", nRowKeys && keys.size() > nRowKeys},
             {"col_keys", keys.size() > nRowKeys ? json(colKeys) : json(false)},
-            {"columns", columns},
-            {"rows", rows}};
+            {"columns", std::move(columns)},
+            {"rows", std::move(rows)}};
 }
 
 /// The columns of the jobs table after the parameters and the status: (metric, header).
@@ -361,9 +362,9 @@ json jobRow(const json &r, size_t i, const std::vector<std::string> &keys, const
             {"best", bi != best.end() && bi->second == static_cast<int>(i)},
             {"index", text(field(r, "index"))},
             {"map", map},
-            {"params", params},
+            {"params", std::move(params)},
             {"badge", badge(text(field(r, "status")))},
-            {"metrics", metrics},
+            {"metrics", std::move(metrics)},
             {"links", fileLinks(r, {"figure", "report", "log"})},
             {"error", text(field(r, "error"))}};
 }
@@ -387,9 +388,12 @@ json jobsView(const json &results, const std::vector<std::string> &keys, const s
         for (size_t i = first; i < std::min(jobs.size(), first + kRowsPerRender); ++i) {
             rows.push_back(jobRow(jobs[i], i, keys, best));
         }
-        rowsHtml += detail::renderTemplate("gallery_job_rows.mustache", {{"rows", rows}});
+        rowsHtml += detail::renderTemplate("gallery_job_rows.mustache", {{"rows", std::move(rows)}});
     }
-    return {{"count", jobs.size()}, {"param_heads", paramHeads}, {"metric_heads", metricHeads}, {"rows", rowsHtml}};
+    return {{"count", jobs.size()},
+            {"param_heads", std::move(paramHeads)},
+            {"metric_heads", std::move(metricHeads)},
+            {"rows", std::move(rowsHtml)}};
 }
 
 json failedView(const json &results, const std::vector<std::string> &keys) {
@@ -413,7 +417,7 @@ json failedView(const json &results, const std::vector<std::string> &keys) {
                         {"log", log.empty() ? "" : urlPath(log)}});
     }
     return {{"count", failed.size()},
-            {"table", failed.empty() ? json(false) : json{{"rows", rows}}},
+            {"table", failed.empty() ? json(false) : json{{"rows", std::move(rows)}}},
             {"more", listed < failed.size() ? json(failed.size() - listed) : json(false)}};
 }
 
@@ -652,16 +656,16 @@ std::string galleryHtml(const json &results) {
     const json view = {{"job_count", jobs.size()},
                        {"map_count", maps.size()},
                        {"one_map", maps.size() == 1},
-                       {"statuses", statuses},
-                       {"swept", swept},
+                       {"statuses", std::move(statuses)},
+                       {"swept", std::move(swept)},
                        {"shards", shardList},
                        {"metric", metric},
-                       {"metrics", metricOptions},
+                       {"metrics", std::move(metricOptions)},
                        {"maps", maps},
                        {"paged", paged},
                        {"maps_per_page", mapsPerPage},
                        {"rows_per_page", kRowsPerPage},
-                       {"grids", grids},
+                       {"grids", std::move(grids)},
                        {"failed", failedView(results, keys)},
                        {"jobs", jobsView(results, keys, best)},
                        {"data", detail::scriptJson(data)}};

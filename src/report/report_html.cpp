@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <utility>
 
 namespace ag::report {
 
@@ -85,7 +86,9 @@ json figuresView(const FigureFiles &figs) {
             links.push_back({{"label", label}, {"href", urlPath(file)}, {"first", links.empty()}});
         }
     }
-    json v = {{"links", links.empty() ? json(false) : json{{"items", links}}}, {"layers", false}, {"single", false}};
+    json v = {{"links", links.empty() ? json(false) : json{{"items", std::move(links)}}},
+              {"layers", false},
+              {"single", false}};
     if (!figs.layers.empty()) {
         // Per-layer legends (legend/NAME.png) replace the legend layer's single image, so switching a layer off
         // also drops its legend entries; the `legend` box shows or hides them all.
@@ -103,8 +106,9 @@ json figuresView(const FigureFiles &figs) {
         for (const std::string &l : figs.legends) {
             legends.push_back({{"name", l}, {"src", imageSrc(figs, "legend/" + l + ".png")}});
         }
-        v["layers"] = {
-            {"boxes", boxes}, {"stack", stack}, {"legends", legends.empty() ? json(false) : json{{"items", legends}}}};
+        v["layers"] = {{"boxes", std::move(boxes)},
+                       {"stack", std::move(stack)},
+                       {"legends", legends.empty() ? json(false) : json{{"items", std::move(legends)}}}};
     } else if (!figs.figurePng.empty() || !figs.overviewPng.empty()) {
         const std::string f = figs.figurePng.empty() ? figs.overviewPng : figs.figurePng;
         v["single"] = {{"href", urlPath(f)}, {"src", imageSrc(figs, f)}};
@@ -223,7 +227,7 @@ json timingView(const json &doc) {
                         {"bar_px", num(std::clamp(share, 0.0, 1.0) * 160.0, 0)},
                         {"percent", num(share * 100, 0)}});
     }
-    return {{"stages", rows}, {"total", num(total, 1)}};
+    return {{"stages", std::move(rows)}, {"total", num(total, 1)}};
 }
 
 json scoresView(const json &doc) {
@@ -272,7 +276,7 @@ json roomErrorsView(const json &doc) {
             {"merged_rooms", text(field(e, "merged_rooms"))},
             {"split_rooms", text(field(e, "split_rooms"))},
             {"outside_cells", text(field(e, "outside_cells"))},
-            {"rooms", rows}};
+            {"rooms", std::move(rows)}};
 }
 
 // Plans are added to the document by the planning step; their exact shape belongs to that step, so they are
@@ -301,9 +305,9 @@ json objectTable(const json &arr) {
             const json &v = field(r, c);
             cells.push_back({{"v", v.is_array() ? idList(v) : text(v)}, {"numeric", v.is_number()}});
         }
-        rows.push_back({{"cells", cells}});
+        rows.push_back({{"cells", std::move(cells)}});
     }
-    return {{"columns", cols}, {"rows", rows}};
+    return {{"columns", std::move(cols)}, {"rows", std::move(rows)}};
 }
 
 // One planning document (plan.json of `areagraph plan`, bench_plan.json of `bench-plan`, or a "plans" object a
@@ -340,7 +344,8 @@ json planDocument(const json &p) {
             }
         }
     }
-    return {{"blocks", blocks}, {"scalars", scalars.empty() ? json(false) : json{{"rows", scalars}}}};
+    return {{"blocks", std::move(blocks)},
+            {"scalars", scalars.empty() ? json(false) : json{{"rows", std::move(scalars)}}}};
 }
 
 json plansView(const json &doc, const FigureFiles &figs) {
@@ -370,7 +375,7 @@ json areasView(const json &doc) {
                         {"passages", idList(field(a, "passages"))}});
     }
     return {{"count", rows.size()},
-            {"table", rows.empty() ? json(false) : json{{"rows", rows}, {"total_m2", num(sum, 2)}}}};
+            {"table", rows.empty() ? json(false) : json{{"rows", std::move(rows)}, {"total_m2", num(sum, 2)}}}};
 }
 
 json passagesView(const json &doc) {
@@ -385,7 +390,7 @@ json passagesView(const json &doc) {
                                        ? "(" + num(numOr(c[0], NAN), 2) + ", " + num(numOr(c[1], NAN), 2) + ")"
                                        : ""}});
     }
-    return {{"count", rows.size()}, {"table", rows.empty() ? json(false) : json{{"rows", rows}}}};
+    return {{"count", rows.size()}, {"table", rows.empty() ? json(false) : json{{"rows", std::move(rows)}}}};
 }
 
 json paramsView(const json &doc) {
@@ -419,7 +424,7 @@ json paramsView(const json &doc) {
         }
         rows.push_back({{"key", k}, {"value", text(v)}, {"default", def}, {"changed", changed}});
     }
-    return {{"rows", rows}};
+    return {{"rows", std::move(rows)}};
 }
 
 } // namespace

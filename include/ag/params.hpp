@@ -77,23 +77,15 @@ struct PlanParams {
     double robotRadiusM = 0.0;   ///< obstacle inflation for planning [m] [>= 0]
     double minClearanceM = 0.15; ///< shortened paths keep at least this distance from obstacles [m] [>= 0]
     bool shorten = true;         ///< shorten `voronoi` paths by string pulling
-    // The `voronoi` query's grid checks of the Topology Graph's detours (README, method step 6): where the graph
-    // was pruned (a neck narrower than the Voronoi clearance, a strip along the map border) or goes round clutter,
-    // a bounded grid A* inside the end's area looks for a shorter way.
-    double legCheckDetour = 1.5;       ///< a leg along the Topology Graph longer than this times the straight distance
-                                       ///< is checked against a grid path no longer than it [>= 1]
-    double legCheckReachM = 4.0;       ///< only passages this close to a query end get that check [m] [>= 0]
-    double sameAreaCheckDetour = 1.15; ///< a same-area path longer than this times the straight distance is
-                                       ///< checked against one grid A* between its ends [>= 1]
-    double sameAreaCheckReachM = 8.0;  ///< ... when its ends are at most this far apart [m] [>= 0]
-    int gridCheckCells = 6000;         ///< cells one such check settles at most (a same-area check: twice) [>= 0]
-    double endWindowM = 6.0;           ///< the final path's last this much at each end (inside the end's area)...
-                                       ///< [m] [>= 0]
-    double endWindowDetour = 1.4;      ///< ... is checked when longer than this times its chord [>= 1]
-    double endWindowGain = 1.05;   ///< ... by a grid A* bounded by its length over this (a clearly shorter way) [>= 1]
-    int offGraphChecks = 4;        ///< an end that sees no Topology point checks this many nearest bent legs [>= 0]
-    int offGraphCheckCells = 2000; ///< ... each with a guided grid A* settling at most this many cells [>= 0]
-    double shortPathM = 10.0;      ///< a joined path up to this long gets the full shortening effort [m] [>= 0]
+    // The `voronoi` planner's one length guarantee (README, method step 6): every piece of a path inside one area
+    // (a query end to a passage, passage to passage, or start to goal in one area) is at most maxDetour times the
+    // grid distance between its ends inside that area. A piece longer than maxDetour times its straight distance
+    // (the lower bound of that grid distance) is checked by one refineByGrid: a grid A* inside the area bounded by
+    // the piece's length / maxDetour; if that finds a way, the grid path (shortened) replaces the piece.
+    double maxDetour = 1.05;  ///< the bound: piece length / grid distance inside its area at most this [>= 1]
+    int refineCells = 40000;  ///< cells one refineByGrid settles at most; a piece whose check runs out of them is
+                              ///< kept unchecked (README: where that happens) [>= 0]
+    double shortPathM = 10.0; ///< a joined path up to this long gets the full shortening effort [m] [>= 0]
     bool operator==(const PlanParams &) const = default;
 };
 

@@ -5,6 +5,7 @@
 /// shortest paths along the Topology Graph inside one area). Both are built once per map and robot radius; queries
 /// (plan.hpp) only read them.
 #include "ag/area_graph.hpp"
+#include "ag/params.hpp"
 #include "ag/types.hpp"
 #include "ag/voronoi.hpp"
 
@@ -152,7 +153,16 @@ struct PassageGraph {
                                        ///< an area may also use the zones of that area's passages.
     double shortenedPx = -1.0; ///< voronoi: the straightClearancePx it was built with (< 0: edges not shortened)
     int32_t missingPairs = 0;  ///< passage pairs of one area not joined inside that area
+    int32_t refinedEdges = 0;  ///< voronoi: edges replaced by a grid path by the length guarantee
     double buildMs = 0.0;      ///< wall time of buildPassageGraph [ms]
+};
+
+/// The length guarantee a shortened voronoi build holds its edges to (PlanParams::maxDetour, refineCells): an edge
+/// is at most maxDetour times the grid distance between its nodes inside its area, unless its check ran out of
+/// refineCells.
+struct EdgeGuarantee {
+    double maxDetour = PlanParams{}.maxDetour; ///< [>= 1]
+    int refineCells = PlanParams{}.refineCells;
 };
 
 /// Builds the Passage Graph of the given kind (kAStar or kVoronoi) on a planning grid.
@@ -163,10 +173,12 @@ struct PassageGraph {
 ///            shortened: then every other edge is shortened once here (PassageEdge::shortcut), so a query only
 ///            has to join the pieces.
 /// @param[in] progress called about once a second while a build runs longer than a second (may be empty)
+/// @param[in] guarantee kVoronoi with straightClearancePx >= 0: the bound its edges are checked against
 /// @throws InternalError for kGrid.
 PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const AreaGraph &areaGraph,
                                const TopologyGraph &topo, double straightClearancePx = -1.0,
-                               const std::function<void(const std::string &)> &progress = {});
+                               const std::function<void(const std::string &)> &progress = {},
+                               const EdgeGuarantee &guarantee = {});
 
 /// True if a cell (astar) or Topology point (voronoi) with this label and zone entry may be used by a search
 /// inside `area`.

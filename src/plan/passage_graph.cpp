@@ -794,7 +794,8 @@ std::vector<std::array<int, 4>> voronoiAreaBoxes(const PassageGraph &pg, const P
     return box;
 }
 
-void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClearancePx, BuildProgress &progress) {
+void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClearancePx, const EdgeGuarantee &guarantee,
+                       BuildProgress &progress) {
     const TopoPointGraph &t = pg.topo;
     PlanWorkspace ws;
     const double res = g.meta.resolutionM;
@@ -907,7 +908,18 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     const bool anyPortless = std::any_of(pg.nodes.begin(), pg.nodes.end(), [&](const PassageNode &n) {
         return n.cell >= 0 && (n.port[0] < 0 || n.port[1] < 0);
     });
-    if (gridPairs.empty() && !anyPortless) {
+    // The length guarantee (PlanParams::maxDetour): an edge along the Topology Graph longer than maxDetour times
+    // its chord (the lower bound of the grid distance) is checked against the grid distance inside its area.
+    std::vector<size_t> bent;
+    if (straightClearancePx >= 0.0) {
+        for (size_t i = 0; i < pg.edges.size(); ++i) {
+            const PassageEdge &e = pg.edges[i];
+            if (!e.straight && e.lengthM / res > guarantee.maxDetour * dist(pg.nodes[e.a].p, pg.nodes[e.b].p)) {
+                bent.push_back(i);
+            }
+        }
+    }
+    if (gridPairs.empty() && !anyPortless && bent.empty()) {
         return; // the Topology Graph joins everything: no grid work (and no per-cell buffers) at all
     }
     const std::vector<std::array<int, 4>> box = voronoiAreaBoxes(pg, g);
@@ -929,7 +941,8 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     }
     pg.fields.assign(2 * pg.nodes.size(), {});
     std::array<std::vector<int32_t>, 3> buckets;
-    auto fieldOf = [&](int32_t node, int32_t area, DistanceField &scratch) -> const DistanceField & {
+    auto fieldOf = [&](int32_t node, int32_t area, DistanceField &scratch,
+                       float maxKey = kInf) -> const DistanceField & {
         const size_t slot = 2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area);
         DistanceField &f = keep[slot] != 0 ? pg.fields[slot] : scratch;
         if (keep[slot] != 0 && !f.d.empty()) {
@@ -943,11 +956,70 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
                 ws.target[c] = ts;
             }
         }
+        // A bounded field reaches no farther than maxKey from its source in either axis.
+        std::array<int, 4> b = box[area];
+        if (maxKey < kInf) {
+            const int reach = static_cast<int>(std::ceil(maxKey)) + 1;
+            const int sc = pg.nodes[node].cell % g.meta.width;
+            const int sr = pg.nodes[node].cell / g.meta.width;
+            b = {std::max(b[0], sc - reach), std::max(b[1], sr - reach), std::min(b[2], sc + reach),
+                 std::min(b[3], sr + reach)};
+        }
         boxDistanceField(
-            g, pg.nodes[node].cell, box[area], [&](int32_t u) { return g.labels[u] == area; },
-            [&](int32_t u) { return ws.target[u] == ts; }, f, buckets);
+            g, pg.nodes[node].cell, b, [&](int32_t u) { return g.labels[u] == area; },
+            [&](int32_t u) { return ws.target[u] == ts; }, f, buckets, keep[slot] != 0 ? kInf : maxKey);
         return f;
     };
+    // Bent edges, grouped by area and first node: one field from that node, bounded by the longest of its edges /
+    // maxDetour, checks them all; an edge whose far node the field reaches closer than its length / maxDetour is
+    // replaced by the field's descent, shortened.
+    std::sort(bent.begin(), bent.end(), [&](size_t x, size_t y) {
+        return std::tie(pg.edges[x].area, pg.edges[x].a) < std::tie(pg.edges[y].area, pg.edges[y].a);
+    });
+    {
+        DistanceField checkField;
+        std::vector<int32_t> cells;
+        for (size_t i = 0; i < bent.size();) {
+            progress.tick("edges checked", i, bent.size());
+            size_t j = i;
+            float bound = 0.0f;
+            while (j < bent.size() && pg.edges[bent[j]].area == pg.edges[bent[i]].area &&
+                   pg.edges[bent[j]].a == pg.edges[bent[i]].a) {
+                bound = std::max(bound, static_cast<float>(pg.edges[bent[j]].lengthM / res / guarantee.maxDetour));
+                ++j;
+            }
+            const int32_t area = pg.edges[bent[i]].area;
+            const int32_t src = pg.edges[bent[i]].a;
+            if (pg.nodes[src].cell >= 0 && area >= 0 && area < g.areaCount && box[area][2] >= box[area][0]) {
+                const DistanceField &f = fieldOf(src, area, checkField, bound + 2.0f);
+                for (size_t k = i; k < j; ++k) {
+                    PassageEdge &e = pg.edges[bent[k]];
+                    const PassageNode &nb = pg.nodes[e.b];
+                    const double lenPx = e.lengthM / res;
+                    if (nb.cell < 0 ||
+                        !(f.at(nb.cell % g.meta.width, nb.cell / g.meta.width) * guarantee.maxDetour < lenPx) ||
+                        !descendField(g, f, nb.cell, cells, [&](int32_t u) { return g.labels[u] == area; })) {
+                        continue;
+                    }
+                    std::reverse(cells.begin(), cells.end());
+                    std::vector<Point2> viaGrid;
+                    for (const int32_t c : cells) {
+                        viaGrid.push_back(cellCentre(g, c));
+                    }
+                    viaGrid.front() = pg.nodes[e.a].p;
+                    viaGrid.back() = nb.p;
+                    viaGrid = shortenPath(g, viaGrid, straightClearancePx);
+                    const double viaGridPx = polylineLengthPx(viaGrid);
+                    if (viaGridPx < lenPx) {
+                        e.shortcut = std::move(viaGrid);
+                        e.lengthM = viaGridPx * res;
+                        ++pg.refinedEdges;
+                    }
+                }
+            }
+            i = j;
+        }
+    }
     for (size_t slot = 0; slot < keep.size(); ++slot) {
         if (keep[slot] != 0) {
             const int32_t node = static_cast<int32_t>(slot / 2);
@@ -1017,7 +1089,8 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
 
 PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const AreaGraph &areaGraph,
                                const TopologyGraph &topo, double straightClearancePx,
-                               const std::function<void(const std::string &)> &progressSink) {
+                               const std::function<void(const std::string &)> &progressSink,
+                               const EdgeGuarantee &guarantee) {
     if (kind == PlannerKind::kGrid) {
         throw InternalError("plan: the grid planner has no Passage Graph");
     }
@@ -1076,7 +1149,7 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
     if (kind == PlannerKind::kAStar) {
         buildAStarEdges(pg, grid, progress);
     } else {
-        buildVoronoiEdges(pg, grid, straightClearancePx, progress);
+        buildVoronoiEdges(pg, grid, straightClearancePx, guarantee, progress);
         pg.shortenedPx = straightClearancePx < 0.0 ? -1.0 : straightClearancePx;
     }
     buildAdjacency(pg);

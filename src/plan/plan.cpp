@@ -554,19 +554,12 @@ bool descendTopoField(const TopoPointGraph &t, const std::vector<float> &f, int3
     return true;
 }
 
-// The voronoi query's grid checks are bounded by PlanParams (legCheckDetour, legCheckReachM, sameAreaCheck*,
-// gridCheckCells, endWindow*, offGraphCheck*; see params.hpp). Why those defaults: a leg (or same-area path)
-// along the Topology Graph much longer than the straight distance is where the graph was pruned (a neck narrower
-// than the Voronoi clearance, a strip along the map border) and the grid goes through; only nodes near an end are
-// checked, and each check settles a bounded number of cells whatever the resolution, so it stays a local repair.
-// Near each end the final path is checked when longer than endWindowDetour times its chord: there the graph may go
-// round clutter the grid passes, or the wide way round an obstacle whose other side is a neck it was pruned from;
-// the default is close to the sqrt(2) of one right-angle turn, so paths round one corner, which the grid cannot
-// beat, are rarely searched, and only a clearly shorter grid path (endWindowGain) is looked for. An end off the
-// graph checks its offGraphChecks nearest bent legs, however far, each with its own guided A*.
-
-/// With more candidate nodes than this the check is a plain Dijkstra (the heuristic would cost more than it saves).
-constexpr size_t kGridCheckHeuristicGoals = 4;
+// The voronoi planner's length guarantee (PlanParams::maxDetour, README method step 6): every piece of a path inside
+// one area, between a query end or passage node and the next, is at most maxDetour times the grid distance between
+// its ends inside that area. Passage Graph edges are checked when the graph is built (certifyEdges); a query checks
+// the two legs of its route and a same-area path with refineByGrid. The straight distance is a lower bound of the
+// grid distance, so a piece within maxDetour of its chord needs no search; a longer one gets one grid A* inside the
+// area bounded by its length / maxDetour: finding nothing proves the bound, finding a way replaces the piece.
 
 /// How the voronoi query joins one of its ends to one node of the end's area.
 struct LegPlan {
@@ -575,6 +568,11 @@ struct LegPlan {
     int32_t node = -1;
     Kind kind = kSight;
     std::vector<int32_t> cells; ///< kGrid: from the end's cell to the node's cell
+    /// Within the length guarantee: straight, a grid path, or its length (upperPx) within maxDetour of the straight
+    /// distance or checked by refineByGrid. An unchecked leg costs its straight distance (a lower bound) until a
+    /// route uses it; then it is checked and the route searched again.
+    bool checked = true;
+    float upperPx = 0.0f; ///< unchecked: the leg's length along the Topology Graph [px]
 };
 
 /// Shortening effort for the pieces a query shortens itself (its legs, a same-area Topology path); the graph's
@@ -640,7 +638,6 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     r.planner = PlannerKind::kVoronoi;
     const double res = g.meta.resolutionM;
     const float thr = static_cast<float>(params.minClearanceM / res);
-    const auto gridCheckCells = static_cast<int64_t>(params.gridCheckCells);
     climbIfBlind(g, pg, ep.s1, ep.prefix, thr, ws);
     climbIfBlind(g, pg, ep.g1, ep.suffix, thr, ws);
     const int32_t as = g.labels[ep.s1];
@@ -664,57 +661,23 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     // Where the pieces meet (the area cells of start and goal, the passages of the route) the joined path is
     // pulled tight once more; inside the pieces that is done already.
     std::vector<Point2> joins{sc, gc};
-    // The first params.endWindowM of `pts` from its front (the end whose area cell is `endCell`), as far as it stays
-    // in that area or outside every area, is re-planned by one bounded grid A* on those cells when it is bent
-    // (see params.endWindowDetour). @return whether it was, with the new path in `out`.
-    std::vector<Point2> windowJoins;
-    auto repairFront = [&](const std::vector<Point2> &pts, int32_t endCell, std::vector<Point2> &out) {
-        const int32_t area = g.labels[endCell];
-        // The end's area and the cells outside every area (an end joined to its area from there).
-        auto nearEnd = [&](int32_t u) { return g.labels[u] == area || g.labels[u] < 0; };
-        const double windowPx = params.endWindowM / res;
-        double along = 0.0;
-        Point2 q = pts.front();
-        size_t rest = pts.size(); // pts[rest..] is kept after the window
-        for (size_t i = 1; i < pts.size(); ++i) {
-            const int32_t ci = cellOf(g, pts[i]);
-            if (ci < 0 || !nearEnd(ci)) {
-                rest = i;
-                break;
-            }
-            const double step = dist(pts[i - 1], pts[i]);
-            if (along + step > windowPx) {
-                const double t = (windowPx - along) / step;
-                const Point2 cut{pts[i - 1].x + t * (pts[i].x - pts[i - 1].x),
-                                 pts[i - 1].y + t * (pts[i].y - pts[i - 1].y)};
-                const int32_t cc = cellOf(g, cut);
-                if (cc >= 0 && nearEnd(cc)) {
-                    q = cut;
-                    along = windowPx;
-                } else {
-                    q = pts[i - 1];
-                }
-                rest = i;
-                break;
-            }
-            along += step;
-            q = pts[i];
-            rest = i + 1;
-        }
-        if (along <= params.endWindowDetour * dist(pts.front(), q)) {
+    // The length guarantee for one piece `pts` inside `area` from cell `from` to cell `to` (see the comment above
+    // LegPlan): replaced by the grid path when that is shorter than its length / maxDetour. @return whether it was.
+    auto refineByGrid = [&](std::vector<Point2> &pts, int32_t from, int32_t to, int32_t area) {
+        const double len = polylineLengthPx(pts);
+        if (len <= params.maxDetour * dist(pts.front(), pts.back()) || from < 0 || to < 0) {
             return false;
         }
         std::vector<int32_t> cells;
-        if (!gridPath(g, cellOf(g, pts.front()), cellOf(g, q), ws, nearEnd, cells,
-                      static_cast<float>(along / params.endWindowGain), gridCheckCells)) {
+        if (!gridPath(g, from, to, ws, onArea(area), cells, static_cast<float>(len / params.maxDetour),
+                      static_cast<int64_t>(params.refineCells))) {
             return false;
         }
-        out = gridPiece(cells, pts.front(), q);
-        if (polylineLengthPx(out) >= along) {
+        std::vector<Point2> viaGrid = gridPiece(cells, pts.front(), pts.back());
+        if (polylineLengthPx(viaGrid) >= len) {
             return false;
         }
-        windowJoins.push_back(q);
-        out.insert(out.end(), pts.begin() + static_cast<std::ptrdiff_t>(rest), pts.end());
+        pts = std::move(viaGrid);
         return true;
     };
     auto finish = [&](const std::vector<Point2> &pts) {
@@ -726,20 +689,6 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         r.path = polylineLengthPx(r.path) * res <= params.shortPathM
                      ? shortenPathWith(g, r.path, thr, kShortPasses, kShortCornerRounds)
                      : shortenPathWith(g, r.path, thr, kQueryPasses, kJoinCornerRounds, &joins);
-        // The ends' windows are checked on the final path, which is tight elsewhere; where one is replaced, its
-        // far end is pulled tight once more.
-        std::vector<Point2> repaired;
-        if (r.path.size() > 2 && repairFront(r.path, ep.s1, repaired)) {
-            r.path = std::move(repaired);
-        }
-        std::reverse(r.path.begin(), r.path.end());
-        if (r.path.size() > 2 && repairFront(r.path, ep.g1, repaired)) {
-            r.path = std::move(repaired);
-        }
-        std::reverse(r.path.begin(), r.path.end());
-        if (!windowJoins.empty()) {
-            r.path = shortenPathWith(g, r.path, thr, kQueryPasses, kJoinCornerRounds, &windowJoins);
-        }
         r.found = true;
         return r;
     };
@@ -770,22 +719,17 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 appendPoints(topo, lg.path, true);
             }
         }
+        std::vector<int32_t> cells;
         if (!topo.empty()) {
             direct = shortenPathWith(g, topo, thr, kQueryPasses, kQueryCornerRounds);
             directPx = polylineLengthPx(direct);
-        }
-        std::vector<int32_t> cells;
-        const double straightPx = dist(sc, gc);
-        if (directPx > params.sameAreaCheckDetour * straightPx && straightPx <= params.sameAreaCheckReachM / res &&
-            gridPath(g, ep.s1, ep.g1, ws, onArea(as), cells,
-                     static_cast<float>(std::min(directPx, params.legCheckDetour * params.sameAreaCheckReachM / res)),
-                     2 * gridCheckCells)) {
-            std::vector<Point2> viaGrid = gridPiece(cells, sc, gc);
-            const double viaGridPx = polylineLengthPx(viaGrid);
-            if (viaGridPx < directPx) {
-                direct = std::move(viaGrid);
-                directPx = viaGridPx;
+            if (refineByGrid(direct, ep.s1, ep.g1, as)) {
+                directPx = polylineLengthPx(direct);
             }
+        } else if (gridPath(g, ep.s1, ep.g1, ws, onArea(as), cells, kInf, static_cast<int64_t>(params.refineCells))) {
+            // The Topology Graph does not join the two inside the area: the grid path there (as refineByGrid's).
+            direct = gridPiece(cells, sc, gc);
+            directPx = polylineLengthPx(direct);
         }
         if (!direct.empty() && !worthRouteAround(pg, as, directPx, sc, gc)) {
             return finish(direct);
@@ -813,7 +757,6 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     // sight path about as long as the straight line is taken without a segment test).
     std::vector<LegPlan> knownS;
     std::vector<LegPlan> knownG;
-    const double reachPx = params.legCheckReachM / res;
     auto costs = [&](int32_t area, const TopoLink &link, int32_t endCell, std::vector<LegPlan> &known) {
         const Point2 end = cellCentre(g, endCell);
         std::vector<NodeCost> out;
@@ -834,13 +777,6 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             }
             return out;
         }
-        std::vector<size_t> detours; // entries of `known` for a grid check: near, and the sight path long or none
-        float bound = 0.0f;
-        // An end that sees no Topology point (it was joined by a grid walk, maybe the wrong way) lies where the
-        // graph does not go: every leg longer than the straight line gets the grid check, however far (within the
-        // same budget of cells: such an end usually lies in a narrow place, a slot or a strip along the map
-        // border, where the search stays narrow too).
-        const bool offTopology = link.inSight.empty();
         for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
             const int32_t n = pg.areaNodes[k];
             const double euclid = dist(end, pg.nodes[n].p);
@@ -854,14 +790,10 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 if (along > kStraightSlack * euclid && visible(end, pg.nodes[n].p)) {
                     plan.kind = LegPlan::kStraight;
                     along = static_cast<float>(euclid);
-                } else if (offTopology ? along > kStraightSlack * euclid
-                                       : along > params.legCheckDetour * euclid && euclid <= reachPx) {
-                    if (pg.nodes[n].cell >= 0) {
-                        detours.push_back(known.size());
-                        bound = std::max(
-                            bound,
-                            offTopology ? along : std::min(along, static_cast<float>(params.legCheckDetour * reachPx)));
-                    }
+                } else if (along > params.maxDetour * euclid && pg.nodes[n].cell >= 0) {
+                    plan.checked = false;
+                    plan.upperPx = along;
+                    along = static_cast<float>(euclid);
                 }
                 known.push_back(std::move(plan));
                 c = static_cast<float>(along * res);
@@ -871,9 +803,15 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                     continue;
                 }
                 const double topo = f + pg.portLengthPx[slot] + link.lengthPx;
-                c = static_cast<float>((visible(end, pg.nodes[n].p) ? euclid : std::min(topo, kLegDetour * euclid)) *
-                                       res);
-                known.push_back({n, LegPlan::kUntested, {}});
+                LegPlan plan{n, LegPlan::kUntested, {}};
+                if (visible(end, pg.nodes[n].p)) {
+                    plan.kind = LegPlan::kStraight;
+                } else if (topo > params.maxDetour * euclid && pg.nodes[n].cell >= 0) {
+                    plan.checked = false;
+                    plan.upperPx = static_cast<float>(topo);
+                }
+                c = static_cast<float>((plan.checked && plan.kind != LegPlan::kStraight ? topo : euclid) * res);
+                known.push_back(std::move(plan));
             } else if (slot < pg.fields.size() && !pg.fields[slot].d.empty()) {
                 // The node has no Topology point on this side: its grid field inside the area (built with the
                 // graph) gives the leg's length; the leg itself is its descent, made only for the route's node.
@@ -893,47 +831,6 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                 known.push_back(std::move(plan));
             }
             out.push_back({n, c});
-        }
-        if (offTopology && !detours.empty()) {
-            // Off the graph the walk may have gone the wrong way (along a strip the graph does not cover, where the
-            // node may lie too): the nearest such nodes each get a guided grid A*, bounded by the leg it would
-            // replace, which in a strip runs straight along it.
-            std::sort(detours.begin(), detours.end(), [&](size_t x, size_t y) {
-                return dist(end, pg.nodes[known[x].node].p) < dist(end, pg.nodes[known[y].node].p);
-            });
-            detours.resize(std::min(detours.size(), static_cast<size_t>(params.offGraphChecks)));
-            for (const size_t d : detours) {
-                LegPlan &plan = known[d];
-                std::vector<int32_t> cells;
-                const int32_t cell = pg.nodes[plan.node].cell;
-                if (gridPath(g, endCell, cell, ws, onArea(area), cells, static_cast<float>(out[d].cost / res),
-                             static_cast<int64_t>(params.offGraphCheckCells)) &&
-                    ws.g[cell] * res < out[d].cost) {
-                    plan.kind = LegPlan::kGrid;
-                    plan.cells = std::move(cells);
-                    out[d].cost = static_cast<float>(ws.g[cell] * res);
-                }
-            }
-        } else if (!detours.empty()) {
-            // Near nodes the Topology Graph reaches only the long way round, or not at all (it was pruned in a neck
-            // the grid passes, or the end lies where it does not go): one grid A* inside the area, as far as
-            // such a grid path could be worth it, settles them all. Its heuristic, the octile distance to the
-            // nearest of them (none for many), is consistent, so every node it settles has its shortest distance.
-            std::vector<int32_t> cells;
-            for (const size_t d : detours) {
-                cells.push_back(pg.nodes[known[d].node].cell);
-            }
-            searchTargets(g, ws, endCell, cells, onArea(area), kGridCheckHeuristicGoals, bound, gridCheckCells);
-            for (const size_t d : detours) {
-                LegPlan &plan = known[d];
-                const int32_t cell = pg.nodes[plan.node].cell;
-                const float viaGrid = settledCell(ws, cell) ? ws.g[cell] : kInf;
-                if (viaGrid * res < out[d].cost) {
-                    plan.kind = LegPlan::kGrid;
-                    traceCells(ws, cell, plan.cells);
-                    out[d].cost = static_cast<float>(viaGrid * res);
-                }
-            }
         }
         // Nodes reached neither way drop out (`known` is parallel to `out`).
         size_t keep = 0;
@@ -1046,9 +943,44 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         out = shortenPathWith(g, out, thr, kQueryPasses, kQueryCornerRounds);
         return true;
     };
+    // The route over the Passage Graph, its legs held to the length guarantee lazily: a route whose first or last
+    // leg is unchecked gets that leg checked (refineByGrid's search, as a grid path if that is shorter than the leg
+    // / maxDetour, else the leg's own length) and is searched again, until both legs of the route are checked.
+    auto checkLeg = [&](std::vector<NodeCost> &cost, std::vector<LegPlan> &known, int32_t node, int32_t endCell,
+                        int32_t area) {
+        const auto it = std::find_if(known.begin(), known.end(), [&](const LegPlan &k) { return k.node == node; });
+        if (it == known.end() || it->checked) {
+            return false;
+        }
+        LegPlan &plan = *it;
+        NodeCost &c = cost[static_cast<size_t>(it - known.begin())];
+        plan.checked = true;
+        c.cost = static_cast<float>(plan.upperPx * res);
+        const int32_t cell = pg.nodes[node].cell;
+        std::vector<int32_t> cells;
+        if (gridPath(g, endCell, cell, ws, onArea(area), cells, static_cast<float>(plan.upperPx / params.maxDetour),
+                     static_cast<int64_t>(params.refineCells))) {
+            c.cost = static_cast<float>(ws.g[cell] * res);
+            plan.kind = LegPlan::kGrid;
+            plan.cells = std::move(cells);
+        }
+        return true;
+    };
+    std::vector<NodeCost> costS = costs(as, ls, ep.s1, knownS);
+    std::vector<NodeCost> costG = costs(ag, lg, ep.g1, knownG);
     float routeM = kInf;
-    const std::vector<RouteStep> route =
-        passageRoute(pg, costs(as, ls, ep.s1, knownS), costs(ag, lg, ep.g1, knownG), gc, ws, routeM);
+    std::vector<RouteStep> route;
+    for (;;) {
+        route = passageRoute(pg, costS, costG, gc, ws, routeM);
+        if (route.empty()) {
+            break;
+        }
+        const bool s = checkLeg(costS, knownS, route.front().node, ep.s1, as);
+        const bool t = checkLeg(costG, knownG, route.back().node, ep.g1, ag);
+        if (!s && !t) {
+            break;
+        }
+    }
     if (!direct.empty() && (route.empty() || routeM >= directPx * res)) {
         return finish(direct);
     }

@@ -234,10 +234,11 @@ inline void traceCells(const PlanWorkspace &ws, int32_t cell, std::vector<int32_
 /// cells of a box [x0, y0, x1, y1], into `f` (+inf where not reached). Cells with expand(idx) are entered and
 /// searched on; cells with only sink(idx) get a distance but are not searched from (the source always is). Each
 /// step costs at least 1 px, so a bucket queue of 1 px wide buckets settles every cell of a bucket exactly, in
-/// any order (Dial's algorithm): linear in the cells reached, no heap. `bucket` is scratch.
+/// any order (Dial's algorithm): linear in the cells reached, no heap. `bucket` is scratch. With maxKey the search
+/// stops at that distance [px]: cells farther away read +inf.
 template <class Expand, class Sink>
 void boxDistanceField(const PlanGrid &g, int32_t source, const std::array<int, 4> &box, Expand &&expand, Sink &&sink,
-                      DistanceField &f, std::array<std::vector<int32_t>, 3> &bucket) {
+                      DistanceField &f, std::array<std::vector<int32_t>, 3> &bucket, float maxKey = kInf) {
     const int w = g.meta.width;
     f.x0 = box[0];
     f.y0 = box[1];
@@ -262,6 +263,18 @@ void boxDistanceField(const PlanGrid &g, int32_t source, const std::array<int, 4
     const uint8_t *trav = g.traversable.data();
     for (int k = 0; pending > 0; ++k) {
         std::vector<int32_t> &cur = bucket[static_cast<size_t>(k % 3)];
+        if (static_cast<float>(k) > maxKey) {
+            // Bounded: the cells not settled yet read as unreached (+inf).
+            for (auto &b : bucket) {
+                for (const int32_t v : b) {
+                    if (f.d[local(v)] >= static_cast<float>(k)) {
+                        f.d[local(v)] = kInf;
+                    }
+                }
+                b.clear();
+            }
+            break;
+        }
         // A cell of this bucket (value in [k, k + 1)) relaxes others to k + 1 or more, so the bucket does not
         // grow while it is processed and its values are final.
         for (size_t i = 0; i < cur.size(); ++i) {

@@ -62,13 +62,15 @@ Planning buildPlanning(const PipelineResult &r, const PlanParams &params, BuildC
         {
             ScopedTimer t(ctx, std::string("passage_graph_") + plannerName(k));
             g = buildPassageGraph(k, out.grid, ag, r.voronoi.graph,
-                                  straightClearancePx(params, out.grid.meta.resolutionM), progress);
+                                  straightClearancePx(params, out.grid.meta.resolutionM), progress,
+                                  EdgeGuarantee{params.maxDetour, params.refineCells});
         }
         ctx.info(what + ": " + std::to_string(g.nodes.size()) + " vertices, " + std::to_string(g.edges.size()) +
                  " edges, built in " + fmt1(g.buildMs) + " ms" +
                  (g.missingPairs > 0
                       ? " (" + std::to_string(g.missingPairs) + " passage pairs not joined inside their area)"
-                      : ""));
+                      : "") +
+                 (g.refinedEdges > 0 ? ", " + std::to_string(g.refinedEdges) + " edges replaced by grid paths" : ""));
     };
     if (needs.astar) {
         build(PlannerKind::kAStar, out.astar);

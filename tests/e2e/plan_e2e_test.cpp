@@ -161,13 +161,8 @@ TEST(PlanE2E, SharedMapsRandomPairs) {
         ++maps;
         const Planning pl = prepare(path);
         const Ratios r = checkRandomPairs(pl, 60, 21);
-        // Known open defect (issue 14, no single length guarantee yet): since wall gaps are doors (issue 13),
-        // one of lab_c_scan_furnitures' 60 voronoi paths is 1.28 x the grid path.
-        expectLengths(r, name, std::string(name) == "lab_c_scan_furnitures.png" ? 1.30 : 1.15);
-        // Known open defect (issue 14): since per-neck rooms, lab_e has passages whose astar edges inside their
-        // area are missing (41 pairs "not joined inside their area"), and 2 of these 60 astar queries fall back.
-        const int allowed = std::string(name) == "../areagraph/input/lab_e.png" ? 2 : 0;
-        EXPECT_LE(r.fallbacks, allowed) << name << ": a Passage Graph planner fell back to grid A* on the whole map";
+        expectLengths(r, name);
+        EXPECT_EQ(r.fallbacks, 0) << name << ": a Passage Graph planner fell back to grid A* on the whole map";
     }
     if (maps == 0) {
         GTEST_SKIP() << "none of the chosen shared maps is present in " << dir;

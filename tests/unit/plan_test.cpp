@@ -11,6 +11,7 @@
 #include <cmath>
 #include <functional>
 #include <gtest/gtest.h>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -872,6 +873,112 @@ TEST(Plan, VoronoiGoesThroughANeckTheTopologyGraphMisses) {
     ag::PlanWorkspace ws;
     for (const Point2 goal : {Point2{52.5, 11.5}, Point2{33.5, 10.5}}) {
         expectNearGrid(p, PlannerKind::kVoronoi, {27.5, 10.5}, goal, 1.15, ws);
+    }
+}
+
+/// Two rooms joined by one door, cluttered with seeded blocks, whose Topology Graph only runs round each room's
+/// border: most pieces along it are far longer than the grid path, so the length guarantee has work everywhere.
+ThreeRooms clutteredRingRooms(unsigned seed) {
+    std::mt19937 rng(seed);
+    std::vector<std::string> rows = walledRows(80, 40, [](int c, int) { return c == 40 ? '#' : (c < 40 ? '0' : '1'); });
+    for (int r = 18; r <= 21; ++r) {
+        rows[r][40] = '0';
+    }
+    for (int k = 0; k < 14; ++k) {
+        const int cx = 6 + static_cast<int>(rng() % 68);
+        const int cy = 6 + static_cast<int>(rng() % 28);
+        const int rad = 1 + static_cast<int>(rng() % 3);
+        for (int r = cy - rad; r <= cy + rad; ++r) {
+            for (int c = cx - rad; c <= cx + rad; ++c) {
+                if (c < 36 || c > 44) {
+                    rows[r][c] = '#';
+                }
+            }
+        }
+    }
+    // Ring vertices 2 px inside each room's walls; the door's vertex joins the two rings.
+    std::vector<Point2> v;
+    std::vector<std::pair<int32_t, int32_t>> edges;
+    for (const auto &[x0, x1] : {std::pair<double, double>{2.5, 37.5}, {42.5, 77.5}}) {
+        const auto first = static_cast<int32_t>(v.size());
+        v.insert(v.end(), {{x0, 2.5}, {x1, 2.5}, {x1, 37.5}, {x0, 37.5}});
+        for (int32_t i = 0; i < 4; ++i) {
+            edges.emplace_back(first + i, first + (i + 1) % 4);
+        }
+    }
+    v.push_back({40.5, 19.5});
+    edges.emplace_back(1, 8);
+    edges.emplace_back(8, 4);
+    v[1] = {37.5, 19.5}; // the room-0 ring's right side passes the door
+    v[4] = {42.5, 19.5};
+    return scene(rows, {door(0, {40.5, 17.5}, {40.5, 22.5}, 0, 1)}, v, edges);
+}
+
+TEST(Plan, VoronoiPiecesKeepTheLengthGuaranteeOnRandomPairs) {
+    // The guarantee (PlanParams::maxDetour): every Passage Graph edge, and every piece of a path inside one area
+    // (a same-area path, a leg from a query end to the door), is at most maxDetour x the grid distance between its
+    // ends inside that area. With one door every route crosses it, so a cross-area path is at most maxDetour x
+    // (grid distance start -> door inside area 0 + door -> goal inside area 1).
+    for (const unsigned seed : {3u, 4u}) {
+        const ThreeRooms t = clutteredRingRooms(seed);
+        for (const double maxDetour : {1.0, 1.05, 1.3}) {
+            ag::PlanParams params;
+            params.maxDetour = maxDetour;
+            params.refineCells = 1 << 20;
+            Planners p;
+            p.grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, 0.0);
+            p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0, {},
+                                              ag::EdgeGuarantee{maxDetour, params.refineCells});
+            ag::PlanWorkspace ws;
+            const double res = p.grid.meta.resolutionM;
+            // Grid distance [px] inside `area` (the target cell may lie outside it, as a door's cell may).
+            auto inside = [&](int32_t from, int32_t to, int32_t area) {
+                std::vector<int32_t> cells;
+                const bool ok = ag::plan_detail::gridPath(
+                    p.grid, from, to, ws, [&](int32_t u) { return p.grid.labels[u] == area; }, cells);
+                return ok ? static_cast<double>(ws.g[to]) : std::numeric_limits<double>::infinity();
+            };
+            const ag::PassageNode &door = p.voronoi.nodes.at(0);
+            ASSERT_GE(door.cell, 0);
+            std::mt19937 rng(seed * 100 + static_cast<unsigned>(maxDetour * 100));
+            std::vector<int32_t> cells;
+            for (int32_t i = 0; i < static_cast<int32_t>(p.grid.traversable.size()); ++i) {
+                if (p.grid.traversable[i] != 0 && p.grid.labels[i] >= 0) {
+                    cells.push_back(i);
+                }
+            }
+            int checked = 0;
+            int bent = 0;
+            for (int q = 0; q < 150; ++q) {
+                const int32_t a = cells[rng() % cells.size()];
+                const int32_t b = cells[rng() % cells.size()];
+                const int32_t la = p.grid.labels[a];
+                const int32_t lb = p.grid.labels[b];
+                const double bound =
+                    la == lb ? inside(a, b, la)
+                             : inside(a, door.cell, la) + inside(b, door.cell, lb); // from the goal to the door
+                if (!std::isfinite(bound)) {
+                    continue; // a pocket the clutter closed off inside its room
+                }
+                const Point2 s = ag::plan_detail::cellCentre(p.grid, a);
+                const Point2 g = ag::plan_detail::cellCentre(p.grid, b);
+                const ag::PlanResult r = ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws);
+                ASSERT_TRUE(r.found) << "pair " << q;
+                std::string why;
+                ASSERT_TRUE(collisionFree(p.grid, r.path, why)) << "pair " << q << ": " << why;
+                EXPECT_LE(r.lengthM / res, maxDetour * bound + 1e-3)
+                    << "seed " << seed << " max_detour " << maxDetour << " pair " << q << " (" << s.x << "," << s.y
+                    << ") -> (" << g.x << "," << g.y << ")";
+                ++checked;
+                bent += ag::dist(s, g) * 1.05 < bound ? 1 : 0;
+            }
+            EXPECT_GT(checked, 100);
+            EXPECT_GT(bent, 20) << "the clutter should bend many grid paths";
+            for (const ag::PassageEdge &e : p.voronoi.edges) {
+                EXPECT_LE(e.lengthM / res,
+                          maxDetour * inside(p.voronoi.nodes[e.a].cell, p.voronoi.nodes[e.b].cell, e.area) + 1e-3);
+            }
+        }
     }
 }
 

@@ -80,10 +80,12 @@ add_dependencies(report_e2e_tests areagraph)
 ag_add_test(slurm_unit_tests unit
   unit/slurm_script_test.cpp
   LIBS ag_report)
-# --- the comparing gallery (issue 15, item 9): areas matched to a reference run; thumbnails (issue 16) ---
+# --- the comparing gallery (issue 15, item 9): areas matched to a reference run; thumbnails and the pages'
+# templates (issue 16) ---
 ag_add_test(compare_unit_tests unit
   unit/compare_test.cpp
   unit/thumbnail_test.cpp
+  unit/template_test.cpp
   LIBS ag_report)
 target_include_directories(compare_unit_tests PRIVATE ${AG_SOURCE_DIR}/src)
 ag_add_test(slurm_e2e_tests e2e

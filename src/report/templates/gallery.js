@@ -139,14 +139,24 @@
       var m = sum[l] / cnt[l], b = best >= 0 ? sum[order[best]] / cnt[order[best]] : 0;
       if (best < 0 || (higher ? m > b : m < b)) { best = i; }
     });
-    var h = '<tr><th>' + (md ? md.label : 'pick a metric') + '</th>';
-    order.forEach(function (l) { h += '<th>' + l.replace(/&/g, '&amp;').replace(/</g, '&lt;') + '</th>'; });
-    h += '</tr><tr><th>mean over all maps</th>';
+    // Built as elements (text is never parsed as markup): a header row of labels, then the means.
+    function cell(tag, text, cls) {
+      var c = document.createElement(tag);
+      c.textContent = text;
+      if (cls) { c.className = cls; }
+      return c;
+    }
+    var head = document.createElement('tr'), means = document.createElement('tr');
+    head.appendChild(cell('th', md ? md.label : 'pick a metric'));
+    means.appendChild(cell('th', 'mean over all maps'));
     order.forEach(function (l, i) {
-      h += '<td class="n' + (i === best ? ' best' : '') + '" data-label="' + l.replace(/"/g, '&quot;') + '">' +
-           (cnt[l] ? fmt(sum[l] / cnt[l]) + ' <span class="muted">(' + cnt[l] + ')</span>' : '\u2013') + '</td>';
+      head.appendChild(cell('th', l));
+      var td = cell('td', cnt[l] ? fmt(sum[l] / cnt[l]) + ' ' : '\u2013', 'n' + (i === best ? ' best' : ''));
+      td.setAttribute('data-label', l);
+      if (cnt[l]) { td.appendChild(cell('span', '(' + cnt[l] + ')', 'muted')); }
+      means.appendChild(td);
     });
-    tbl.innerHTML = h + '</tr>';
+    tbl.replaceChildren(head, means);
   }
   var baseUpdate = update;
   update = function () { baseUpdate(); var k = sel.value; renderMeans(k, def(k)); };

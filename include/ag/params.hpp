@@ -64,9 +64,10 @@ struct AreaParams {
                                      ///< one's width are one space and merge; 0 = never [0..1]
     double junctionMaxDisks = 3.0;   ///< alpha-shape rooms up to this many alpha disks large that open to two or
                                      ///< more neighbours (corridor junctions) merge into them; 0 = never [>= 0]
-    double corridorElongation = 4.0; ///< an area joining two or more others is a corridor when its area is at
+    double corridorElongation = 3.0; ///< an area joining two or more others is a corridor when its area is at
                                      ///< least this times its typical width squared (L / w; width = 4 x the mean
-                                     ///< distance of its cells to the nearest obstacle, w for a strip) [>= 0]
+                                     ///< distance of its cells to the nearest wall, clutter left out, w for a
+                                     ///< strip) [>= 0]
     double corridorWidestElongation = 3.0; ///< ... and at least this times its widest empty circle's diameter
                                            ///< squared (a hall with pillars or furniture is no corridor) [>= 0]
     bool splitCorridors = false;           ///< give every non-room Topology Graph edge its own area (paper behaviour)

@@ -29,6 +29,10 @@ struct RoomSet {
     std::vector<double> neckClearancesPx; ///< auto mode: door-like neck clearances found [px]
     std::vector<AlphaRoom> rooms;
     std::vector<int32_t> faceRoom; ///< per mesh face: room id or -1
+    /// Per cell (row-major): distance to the nearest cell of the building structure that is not free (walls,
+    /// unknown, outside), clutter left out as for the rooms [px]; the areas stage reads an area's typical
+    /// and widest width from it, so furniture does not make a room look narrow.
+    std::vector<float> structureClearancePx;
 };
 
 /// Chooses R (from widths, an explicit value, or the map's clearance profile) and extracts the rooms.

@@ -440,8 +440,10 @@ void keepAreasConnected(const DelaunayMesh &m, int w, int h, int32_t nAreas, std
 ///  - unknown: most of its cells are the map's unknown grey made free by the map's thresholds;
 ///  - sliver: no empty circle in it is as wide as the narrowest door (laser-ray slivers, gaps along walls);
 ///  - pocket: no passage to any other area and smaller than a room (free pockets inside walls);
-///  - corridor: elongated (its area is at least corridorElongation times the square of its widest empty circle's
-///    diameter: for a strip of width w and length L that is L / w) and joining at least two areas;
+///  - corridor: elongated and joining at least two areas. Elongated: its area is at least corridorElongation
+///    times the square of its typical width (4 x the mean distance of its cells to the nearest wall: for a strip
+///    of width w and length L, area / width^2 is L / w) and corridorWidestElongation times the square of its
+///    widest circle's diameter. The typical width leaves clutter out (RoomSet::structureClearancePx);
 ///  - room otherwise.
 void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomSet &rooms, const AreaParams &p,
                    AreaGraph &ag) {
@@ -471,14 +473,10 @@ void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomS
             }
         }
     }
-    // Mean distance to the nearest obstacle over each area's cells: a strip of width w has mean w / 4, so
-    // 4 x mean is the area's typical width, untouched by the bulges (junctions, door recesses) that widen its
-    // widest circle.
-    std::vector<uint8_t> blocked(grid.cells.size());
-    for (size_t i = 0; i < blocked.size(); ++i) {
-        blocked[i] = grid.cells[i] == Cell::kFree ? 0 : 1;
-    }
-    const std::vector<float> dt = distanceToBlocked(blocked, w, h);
+    // Mean distance to the nearest wall over each area's cells: a strip of width w has mean w / 4, so 4 x mean
+    // is the area's typical width, untouched by the bulges (junctions, door recesses) that widen its widest
+    // circle. From the building structure (clutter left out), so a furnished room does not read as a strip.
+    const std::vector<float> &dt = rooms.structureClearancePx;
     std::vector<double> dtSum(n, 0.0);
     for (size_t i = 0; i < ag.labels.size() && i < dt.size(); ++i) {
         if (ag.labels[i] >= 0 && dt[i] < 1e9f) {

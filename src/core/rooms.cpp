@@ -3,6 +3,7 @@
 // apart into one component per room.
 #include "ag/rooms.hpp"
 
+#include "ag/grid_ops.hpp"
 #include "mesh_util.hpp"
 
 #include <algorithm>
@@ -335,6 +336,13 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     const OccupancyGrid structure =
         structureGrid(clean.grid, p.clutterMaxAreaM2 * pxPerM * pxPerM, p.wallMinElongation);
     const DelaunayMesh m = buildDelaunay(structure, vp.boundaryAlphaM * pxPerM);
+    {
+        std::vector<uint8_t> blocked(structure.cells.size());
+        for (size_t i = 0; i < blocked.size(); ++i) {
+            blocked[i] = structure.cells[i] == Cell::kFree ? 0 : 1;
+        }
+        rs.structureClearancePx = distanceToBlocked(blocked, meta.width, meta.height);
+    }
     const double minAreaPx = p.minRoomAreaM2 * pxPerM * pxPerM;
     auto edges = innerEdges(m);
     rs.doorMinPx = p.doorMinWidthM * pxPerM;

@@ -99,6 +99,39 @@ TEST(AreaGraph, CorridorJunctionsAtWideDoorsStayPartOfTheCorridor) {
     EXPECT_TRUE(r2.rooms.perNeck);
 }
 
+/// The area under point (x, y) [m].
+const Area &areaAt(const PipelineResult &r, double x, double y) {
+    const AreaGraph &ag = r.areaGraph;
+    const double res = ag.meta.resolutionM;
+    const int32_t l = ag.labels[static_cast<size_t>(y / res) * ag.meta.width + static_cast<int>(x / res)];
+    return ag.areas.at(static_cast<size_t>(l));
+}
+
+TEST(AreaGraph, AFurnishedRoomBetweenTwoRoomsIsARoomAndTheCorridorACorridor) {
+    // Three 4 x 4 m rooms in a row with 0.9 m doors between them; the middle one joins the other two and is
+    // full of furniture (0.4 m boxes, 0.6 m apart). Measured with the furniture, its typical width (4 x mean
+    // distance to an obstacle) and widest circle are those of the gaps between boxes, and it reads as a long
+    // strip; measured on the structure it is the square it is.
+    test::FloorPlan p(12.2, 4.0);
+    for (double x : {4.0, 8.1}) {
+        p.wall(x, 0, x + 0.1, 4.0).open(x, 1.5, x + 0.1, 2.4);
+    }
+    for (double x = 4.9; x < 7.6; x += 1.0) {
+        for (double y = 0.5; y < 3.6; y += 1.0) {
+            p.wall(x, y, x + 0.4, y + 0.4);
+        }
+    }
+    const PipelineResult r = run(p.g);
+    const Area &mid = areaAt(r, 4.6, 2.0);
+    EXPECT_EQ(mid.neighbours.size(), 2u);
+    EXPECT_EQ(mid.kind, AreaKind::kRoom);
+    EXPECT_EQ(areaAt(r, 2.0, 2.0).kind, AreaKind::kRoom);
+    // A 2 m wide, 12 m long corridor that joins three rooms is a corridor.
+    const PipelineResult c = run(test::corridorWithRooms());
+    EXPECT_EQ(areaAt(c, 6.0, 5.0).kind, AreaKind::kCorridor);
+    EXPECT_EQ(areaAt(c, 2.0, 2.0).kind, AreaKind::kRoom);
+}
+
 TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {
     const PipelineResult r = run(test::corridorWithRooms());
     EXPECT_EQ(r.areaGraph.unmerged.size(), r.voronoi.graph.edges.size());

@@ -69,6 +69,15 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
         const int r = static_cast<int>(std::floor(y));
         return c >= 0 && r >= 0 && c < w && r < h && g.at(c, r) == Cell::kOccupied;
     };
+    // Probes (x, y) + k (dx, dy) for k = from..to: is any of them occupied (wantOccupied) or not occupied?
+    auto anyAlong = [&](double x, double y, double dx, double dy, int from, int to, bool wantOccupied) {
+        for (int k = from; k <= to; ++k) {
+            if (occupied(x + k * dx, y + k * dy) == wantOccupied) {
+                return true;
+            }
+        }
+        return false;
+    };
     const int steps = std::max(1, static_cast<int>(std::lround(reachPx)));
     const int band = static_cast<int>(std::lround(bandPx));
     const int face = std::max(band + 1, static_cast<int>(std::lround(faceReachPx)));
@@ -87,47 +96,26 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
         // The end is a jamb: just inside the gap the line has open space on both sides (not the corner of
         // a room, nor a wall the line meets at a slant).
         for (int d = 1; d <= 2; ++d) {
-            const double x = s.x - d * ux;
-            const double y = s.y - d * uy;
             for (int side : {-1, 1}) {
-                for (int k = 1; k <= mouthPx; ++k) {
-                    if (occupied(x + side * k * nx, y + side * k * ny)) {
-                        return false;
-                    }
+                if (anyAlong(s.x - d * ux, s.y - d * uy, side * nx, side * ny, 1, mouthPx, true)) {
+                    return false;
                 }
             }
         }
+        const double x = s.x - 2 * ux;
+        const double y = s.y - 2 * uy;
         for (int side : {-1, 1}) {
             bool &reach = sideReaches[side < 0 ? 0 : 1];
-            const double x = s.x - 2 * ux;
-            const double y = s.y - 2 * uy;
-            for (int k = 1; k <= face && reach; ++k) {
-                reach = !occupied(x + side * k * nx, y + side * k * ny);
-            }
-            for (int t = 1; t <= lateral + 2 && reach; ++t) {
-                reach = !occupied(x + side * face * nx + t * ux, y + side * face * ny + t * uy);
-            }
+            reach = reach && !anyAlong(x, y, side * nx, side * ny, 1, face, true) &&
+                    !anyAlong(x + side * face * nx, y + side * face * ny, ux, uy, 1, lateral + 2, true);
         }
+        // Beyond the jamb: a thin wall along the line (occupied within `band` of it, both faces free).
         int hits = 0;
         for (int t = 1; t <= steps; ++t) {
-            const double x = s.x + t * ux;
-            const double y = s.y + t * uy;
-            bool wall = false;
-            for (int k = -band; k <= band && !wall; ++k) {
-                wall = occupied(x + k * nx, y + k * ny);
-            }
-            if (!wall) {
-                continue;
-            }
-            bool faces = true;
-            for (int side : {-1, 1}) {
-                bool open = false;
-                for (int d = 1; d <= face && !open; ++d) {
-                    open = !occupied(x + side * d * nx, y + side * d * ny);
-                }
-                faces = faces && open;
-            }
-            hits += faces ? 1 : 0;
+            const double wx = s.x + t * ux;
+            const double wy = s.y + t * uy;
+            hits += anyAlong(wx, wy, nx, ny, -band, band, true) && anyAlong(wx, wy, -nx, -ny, 1, face, false) &&
+                    anyAlong(wx, wy, nx, ny, 1, face, false);
         }
         if (hits < minFraction * steps) {
             return false;

@@ -49,6 +49,10 @@ struct RoomParams {
     double wallGapReachM = 0.25; ///< auto mode: a neck whose jambs are wall ends, the wall running on along its line
                                  ///< at least this far beyond both, is a door whatever the ratios; 0 = off [m] [>= 0]
     double wallGapFaceM = 0.4;   ///< auto mode: thickest wall for that test (both faces free within this) [m] [> 0]
+    double tubeRatio = 0.4;      ///< auto mode: a door neck at most this times both sides' widest circles that lies
+                                 ///< in a strip of about its width (a corridor between halls) makes the strip its
+                                 ///< own region, cut where it opens out; 0 = off [0..1]
+    double tubeMinLength = 3.0;  ///< auto mode: ... when the strip is at least this many times as long as wide [>= 0]
     int porousMinGaps = 3;       ///< auto mode: two regions apart at this many door necks or more are one (a porous
                                  ///< partition: racking, screens); 0 = never [>= 0]
 };

@@ -102,6 +102,10 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "auto: a gap whose wall runs on this far along its line beyond both jambs is a door, 0 = off [m]"),
         dbl("rooms.wall_gap_face_m", &p.rooms.wallGapFaceM, 0, kInf, true,
             "auto: thickest wall for the wall-gap test [m]"),
+        dbl("rooms.tube_ratio", &p.rooms.tubeRatio, 0, 1, false,
+            "auto: a neck this much narrower than both sides, in a strip, makes the strip a region, 0 = off"),
+        dbl("rooms.tube_min_length", &p.rooms.tubeMinLength, 0, kInf, false,
+            "auto: ... when the strip is this many times as long as wide"),
         integer("rooms.porous_min_gaps", &p.rooms.porousMinGaps, 0, 1000000,
                 "auto: this many doors between two "
                 "regions make them one (porous partition), 0 = never"),

@@ -143,7 +143,8 @@ struct NeckSplit {
 
 NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, std::vector<MeshEdge> edges,
                        double doorMinPx, double doorMaxPx, double minAreaPx, double wideRatio, double narrowRatio,
-                       int porousGaps, double gapReachPx, double gapBandPx, double gapFacePx) {
+                       int porousGaps, double gapReachPx, double gapBandPx, double gapFacePx, double tubeRatio,
+                       double tubeMinLength) {
     std::erase_if(edges, [&](const MeshEdge &e) { return e.clearance < doorMinPx; });
     std::sort(edges.begin(), edges.end(), [](const MeshEdge &a, const MeshEdge &b) {
         return a.clearance != b.clearance ? a.clearance > b.clearance : (a.f != b.f ? a.f < b.f : a.g < b.g);
@@ -226,10 +227,73 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
         }
     }
     std::sort(out.necks.begin(), out.necks.end());
+    // A tube: a door neck inside a strip of about its own width that runs between two spaces much wider than
+    // it (at least 1 / tubeRatio x, a corridor between halls). Cut at the neck alone, each half of the strip
+    // would join the space it leads to. The strip is its own region, cut where it opens out: its faces are
+    // those reached from the neck that are no wider than a door's narrower side may be (neck / narrowRatio).
+    std::vector<int32_t> tubeOf(m.faces.size(), -1);
+    std::vector<double> tubeArea;
+    std::vector<double> tubeMaxR;
+    std::vector<int32_t> stack;
+    std::vector<int32_t> tube;
+    for (const MeshEdge &d : doors) {
+        const int32_t a = uf.find(d.f);
+        const int32_t b = uf.find(d.g);
+        const double c = d.clearance;
+        if (tubeRatio <= 0 || a == b || c > tubeRatio * maxR[a] || c > tubeRatio * maxR[b] || tubeOf[d.f] >= 0 ||
+            tubeOf[d.g] >= 0) {
+            continue;
+        }
+        const double widest = c / narrowRatio;
+        const auto id = static_cast<int32_t>(tubeArea.size());
+        tube.clear();
+        double tArea = 0;
+        double tMaxR = 0;
+        for (const int32_t start : {d.f, d.g}) {
+            const int32_t root = uf.find(start);
+            if (m.faces[start].radiusPx > widest) {
+                continue;
+            }
+            stack.assign(1, start);
+            tubeOf[start] = id;
+            while (!stack.empty()) {
+                const int32_t fi = stack.back();
+                stack.pop_back();
+                tube.push_back(fi);
+                tArea += mesh::faceArea(m, fi);
+                tMaxR = std::max(tMaxR, m.faces[fi].radiusPx);
+                for (const int32_t g : m.faces[fi].nb) {
+                    if (g >= 0 && tubeOf[g] < 0 && m.faces[g].inFree && m.faces[g].radiusPx <= widest &&
+                        uf.find(g) == root) {
+                        tubeOf[g] = id;
+                        stack.push_back(g);
+                    }
+                }
+            }
+        }
+        if (tArea >= std::max(minAreaPx, tubeMinLength * 4 * c * c)) {
+            tubeArea.push_back(tArea);
+            tubeMaxR.push_back(tMaxR);
+        } else {
+            for (const int32_t fi : tube) {
+                tubeOf[fi] = -1;
+            }
+        }
+    }
     out.faceRegion.assign(m.faces.size(), -1);
     std::vector<int32_t> regionOfRoot(m.faces.size(), -1);
+    std::vector<int32_t> regionOfTube(tubeArea.size(), -1);
     for (int32_t fi = 0; fi < nf; ++fi) {
         if (!m.faces[fi].inFree || m.faces[fi].radiusPx < doorMinPx) {
+            continue;
+        }
+        if (const int32_t t = tubeOf[fi]; t >= 0) {
+            if (regionOfTube[t] < 0) {
+                regionOfTube[t] = static_cast<int32_t>(out.regionArea.size());
+                out.regionArea.push_back(tubeArea[t]);
+                out.regionMaxR.push_back(tubeMaxR[t]);
+            }
+            out.faceRegion[fi] = regionOfTube[t];
             continue;
         }
         const int32_t root = uf.find(fi);
@@ -358,10 +422,10 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     std::vector<int32_t> faceRoom;
     if (rs.alphaSource.empty()) {
         const double doorMinPx = rs.doorMinPx / 2; // a clearance: half the width
-        NeckSplit ns = splitAtNecks(m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx,
-                                    p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps,
-                                    p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
-                                    std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM);
+        NeckSplit ns = splitAtNecks(
+            m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx, p.neckRatio,
+            p.neckRatioNarrowSide, p.porousMinGaps, p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
+            std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM, p.tubeRatio, p.tubeMinLength);
         rs.perNeck = true;
         rs.alphaSource = "auto";
         rs.neckClearancesPx = ns.necks;

@@ -132,6 +132,28 @@ TEST(AreaGraph, AFurnishedRoomBetweenTwoRoomsIsARoomAndTheCorridorACorridor) {
     EXPECT_EQ(areaAt(c, 2.0, 2.0).kind, AreaKind::kRoom);
 }
 
+TEST(AreaGraph, ACorridorBetweenTwoHallsIsItsOwnArea) {
+    // Two 8 x 8 m halls joined by a 1.2 m wide, 6 m long corridor. Its narrowest cross-section is a door neck
+    // (much narrower than either hall); cut there alone, each half of the corridor would join a hall.
+    test::FloorPlan p(22.2, 8.0);
+    p.wall(8.0, 0, 14.2, 3.4).wall(8.0, 4.6, 14.2, 8.0);
+    const PipelineResult r = run(p.g);
+    const Area &corridor = areaAt(r, 11.1, 4.0);
+    EXPECT_NE(corridor.id, areaAt(r, 4.0, 4.0).id);
+    EXPECT_NE(corridor.id, areaAt(r, 18.0, 4.0).id);
+    EXPECT_NE(areaAt(r, 4.0, 4.0).id, areaAt(r, 18.0, 4.0).id);
+    for (const double x : {8.3, 9.5, 12.7, 13.9}) {
+        EXPECT_EQ(areaAt(r, x, 4.0).id, corridor.id) << x;
+    }
+    EXPECT_NEAR(corridor.areaM2, 1.2 * 6.2, 1.5);
+    EXPECT_EQ(corridor.kind, AreaKind::kCorridor);
+    // Without the rule the corridor is halved between the halls.
+    Params off;
+    off.rooms.tubeRatio = 0.0;
+    const PipelineResult r2 = run(p.g, off);
+    EXPECT_EQ(r2.areaGraph.areas.size(), 2u);
+}
+
 TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {
     const PipelineResult r = run(test::corridorWithRooms());
     EXPECT_EQ(r.areaGraph.unmerged.size(), r.voronoi.graph.edges.size());

@@ -17,11 +17,11 @@ layers: [map, areas, passages, paths, labels, legend, scalebar]
 ids: false
 palette: ["#77AADD", "#EE8866", "#EEDD88", "#FFAABB", "#99DDFF", "#44BB99", "#BBCC33", "#AAAA00"]
 path_palette: ["#000000", "#E69F00", "#0072B2", "#56B4E9"]
-# occupied: walls and obstacles; unknown: never observed (inside or outside the building); outside: a veil over
-# everything beyond the mapped region, so the building's own walls stand out.
-# Walls drawn grey in an input image are unknown cells (as map_server reads them): a mid grey, so they read as
-# walls and never as the pale space outside the building.
-map: {free: "#ffffff", occupied: "#333333", unknown: "#a3a3a3", outside: "#ffffffc8"}
+# One colour per cell class (cell_classes.hpp, computed by the pipeline): occupied = walls and obstacles, unknown =
+# unobserved cells in the building (walls drawn grey in an input image are unknown cells, as map_server reads
+# them: a mid grey, so they read as walls), outside = everything beyond the building's walls (map.wall_band_m
+# from its free space) reached from the map border, outside the mapped region or never observed (a courtyard).
+map: {free: "#ffffff", occupied: "#333333", unknown: "#a3a3a3", outside: "#ebebeb"}
 voronoi: {color: "#9a9a9a", width: 0.45}
 topology:
   junction: {color: "#332288", width: 1.2}

@@ -5,7 +5,7 @@ background: "#1b1b1f"
 font: {family: DejaVu Sans, size: 22}
 palette: ["#56B4E9", "#E69F00", "#009E73", "#F0E442", "#CC79A7", "#0072B2", "#D55E00"]  # Okabe-Ito without grey/black
 path_palette: ["#ffffff", "#F0E442", "#56B4E9", "#CC79A7"]
-map: {free: "#3a3a42", occupied: "#a3a3ab", unknown: "#1b1b1f", outside: "#1b1b1fc0"}  # mid-grey walls: no glare from large occupied blobs
+map: {free: "#3a3a42", occupied: "#a3a3ab", unknown: "#6b6b73", outside: "#1b1b1f"}  # light walls, mid-grey unknown, the outside is the background
 voronoi: {color: "#8a8a8a", width: 1.2}
 topology:
   junction: {color: "#56B4E9", width: 3.5}

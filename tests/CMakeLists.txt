@@ -103,6 +103,7 @@ endif()
 ag_add_test(geometry_unit_tests unit
   unit/polygon_valid_test.cpp
   unit/grid_ops_test.cpp
+  unit/cell_classes_test.cpp
   LIBS GEOS::geos_c)
 target_include_directories(geometry_unit_tests PRIVATE ${AG_SOURCE_DIR}/src)
 ag_add_test(gis_e2e_tests e2e

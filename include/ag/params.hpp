@@ -17,6 +17,11 @@ struct MapParams {
     bool unknownIsObstacle = true; ///< treat unknown cells as obstacles (Voronoi sites)
     double maxMegapixels = 150.0;  ///< refuse maps larger than this [MP] [> 0]
     double maxMemoryGiB = 8.0;     ///< refuse maps whose estimated peak memory exceeds this [GiB] [> 0]
+    double wallBandM = 0.2; ///< figures: non-free cells within this of the building's free space are its walls (drawn
+                            ///< as the map has them); farther ones reached from the map border or outside the mapped
+                            ///< region are drawn as outside (cell_classes.hpp) [m] [>= 0]
+    double thickestObstacleM = 2.0; ///< figures: an enclosed non-free region thicker than this is drawn as outside (a
+                                    ///< courtyard, an unmapped part), thinner ones as obstacles [m] [> 0]
 };
 
 /// Step 1: denoising.

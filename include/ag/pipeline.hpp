@@ -2,6 +2,7 @@
 /// @file pipeline.hpp
 /// The whole Area Graph pipeline (steps 1-5) returning every intermediate.
 #include "ag/area_graph.hpp"
+#include "ag/cell_classes.hpp"
 #include "ag/params.hpp"
 #include "ag/preprocess.hpp"
 #include "ag/rooms.hpp"
@@ -56,6 +57,7 @@ struct PipelineResult {
     VoronoiResult voronoi; ///< steps 2-3
     RoomSet rooms;         ///< step 4
     AreaGraph areaGraph;   ///< step 5
+    CellClasses cells;     ///< what each map cell shows in a figure (after step 3: needs the mapped region)
     std::vector<StageTiming> timings;
 };
 

@@ -26,6 +26,7 @@ add_library(ag_core STATIC
   area_graph.cpp
   polygon_valid.cpp
   grid_ops.cpp
+  cell_classes.cpp
   pipeline.cpp
   eval.cpp
   result_json.cpp

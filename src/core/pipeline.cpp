@@ -40,6 +40,12 @@ PipelineResult runPipeline(const OccupancyGrid &grid, const Params &params, Buil
         res.voronoi = buildTopology(res.clean, params.voronoi);
     }
     {
+        // The figure classes of the map's cells (walls, outside), from the mapped region of step 3; drawn, never
+        // used by a later stage.
+        ScopedTimer t(ctx, "cell_classes");
+        res.cells = classifyCells(grid, res.voronoi.boundary, params.map);
+    }
+    {
         // 4. Rooms: alpha shapes with alpha = R^2.
         ScopedTimer t(ctx, "rooms");
         res.rooms = findRooms(res.clean, res.voronoi, params.voronoi, params.rooms);

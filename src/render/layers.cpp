@@ -29,6 +29,9 @@ Polygon ringsAsPolygon(const std::vector<Ring> &rings) {
     return p;
 }
 
+/// Smallest area number a crowded figure falls back to [pt at the final size] (print journals ask for >= 6 pt).
+constexpr double kSmallestLabelPt = 6.0;
+
 /// Axis-aligned box in figure units.
 struct Box {
     double x0, y0, x1, y1;
@@ -40,58 +43,70 @@ Box textBoxAt(Point2 centerFig, const TextExtent &e, double pad) {
             centerFig.y + e.height / 2 + pad};
 }
 
+/// What placeTexts does with a text that finds no free place near its point.
+struct Crowding {
+    double shrinkTo = 0.0;    ///< try again at this font size first (only if smaller) [figure units]; 0 = never
+    bool dropCrowded = false; ///< then leave it out; false = draw it on its point anyway
+};
+
 /// Places centred texts without overlaps: each tries its own point, then nearby offsets (widening rings); a text
 /// moved far from its point gets a thin leader line. Earlier items have priority; `placed` holds the boxes taken
-/// so far (by earlier calls too) and gets the new ones.
-void placeTexts(Canvas &c, const std::vector<std::pair<Point2, std::string>> &items, const TextStyle &ts,
-                const Stroke &leader, std::vector<Box> &placed) {
+/// so far (by earlier calls too) and gets the new ones. A text with no free place is shrunk and/or dropped as
+/// `crowding` says. Returns how many were left out.
+size_t placeTexts(Canvas &c, const std::vector<std::pair<Point2, std::string>> &items, const TextStyle &ts,
+                  const Stroke &leader, std::vector<Box> &placed, const Crowding &crowding = {}) {
     const View &v = c.view();
     // Labels stay on the map, never in the legend strip below it.
     const Box frame{0.0, 0.0, static_cast<double>(v.width), static_cast<double>(v.mapFrameBottom())};
+    std::vector<double> sizes = {ts.size};
+    if (crowding.shrinkTo > 0.0 && crowding.shrinkTo < ts.size) {
+        sizes.push_back(crowding.shrinkTo);
+    }
+    size_t dropped = 0;
     for (const auto &[at, text] : items) {
-        const TextExtent e = measureText(text, ts);
         const Point2 f = v.toFigure(at);
-        const double stepX = e.width * 0.75 + 2.0;
-        const double stepY = e.height * 0.75 + 2.0;
         bool done = false;
-        for (int ring = 0; ring <= 3 && !done; ++ring) {
-            static const int kDirs[9][2] = {{0, 0},  {0, -1},  {0, 1}, {1, 0}, {-1, 0},
-                                            {1, -1}, {-1, -1}, {1, 1}, {-1, 1}};
-            for (int d = ring == 0 ? 0 : 1; d < (ring == 0 ? 1 : 9) && !done; ++d) {
-                const Point2 cand{f.x + kDirs[d][0] * stepX * ring, f.y + kDirs[d][1] * stepY * ring};
-                const Box b = textBoxAt(cand, e, 1.0);
-                if (b.x0 < frame.x0 || b.y0 < frame.y0 || b.x1 > frame.x1 || b.y1 > frame.y1) {
-                    continue;
-                }
-                if (std::any_of(placed.begin(), placed.end(), [&](const Box &o) { return o.overlaps(b); })) {
-                    continue;
-                }
-                placed.push_back(b);
-                if (ring >= 2 && leader.visible()) {
-                    // Leader from the anchor point to the nearest edge of the moved label.
-                    const Point2 edge{std::clamp(f.x, b.x0, b.x1), std::clamp(f.y, b.y0, b.y1)};
-                    c.polyline({at, v.fromFigure(edge)}, leader);
-                }
-                TextStyle centred = ts;
-                centred.anchor = Anchor::kCenter;
-                c.text(v.fromFigure(cand), text, centred);
-                done = true;
-            }
-        }
-        if (!done) {
-            // Nowhere free nearby: draw in place rather than drop the label (a dropped id is worse in a figure).
-            placed.push_back(textBoxAt(f, e, 1.0));
+        for (size_t k = 0; k < sizes.size() && !done; ++k) {
             TextStyle centred = ts;
             centred.anchor = Anchor::kCenter;
+            centred.size = sizes[k];
+            const TextExtent e = measureText(text, centred);
+            const double stepX = e.width * 0.75 + 2.0;
+            const double stepY = e.height * 0.75 + 2.0;
+            for (int ring = 0; ring <= 3 && !done; ++ring) {
+                static const int kDirs[9][2] = {{0, 0},  {0, -1},  {0, 1}, {1, 0}, {-1, 0},
+                                                {1, -1}, {-1, -1}, {1, 1}, {-1, 1}};
+                for (int d = ring == 0 ? 0 : 1; d < (ring == 0 ? 1 : 9) && !done; ++d) {
+                    const Point2 cand{f.x + kDirs[d][0] * stepX * ring, f.y + kDirs[d][1] * stepY * ring};
+                    const Box b = textBoxAt(cand, e, 1.0);
+                    if (b.x0 < frame.x0 || b.y0 < frame.y0 || b.x1 > frame.x1 || b.y1 > frame.y1) {
+                        continue;
+                    }
+                    if (std::any_of(placed.begin(), placed.end(), [&](const Box &o) { return o.overlaps(b); })) {
+                        continue;
+                    }
+                    placed.push_back(b);
+                    if (ring >= 2 && leader.visible()) {
+                        // Leader from the anchor point to the nearest edge of the moved label.
+                        const Point2 edge{std::clamp(f.x, b.x0, b.x1), std::clamp(f.y, b.y0, b.y1)};
+                        c.polyline({at, v.fromFigure(edge)}, leader);
+                    }
+                    c.text(v.fromFigure(cand), text, centred);
+                    done = true;
+                }
+            }
+        }
+        if (!done && crowding.dropCrowded) {
+            ++dropped;
+        } else if (!done) {
+            // Nowhere free nearby: draw in place rather than drop it (a dropped debug id is worse than an overlap).
+            TextStyle centred = ts;
+            centred.anchor = Anchor::kCenter;
+            placed.push_back(textBoxAt(f, measureText(text, centred), 1.0));
             c.text(at, text, centred);
         }
     }
-}
-
-void placeTexts(Canvas &c, const std::vector<std::pair<Point2, std::string>> &items, const TextStyle &ts,
-                const Stroke &leader) {
-    std::vector<Box> placed;
-    placeTexts(c, items, ts, leader, placed);
+    return dropped;
 }
 
 /// The map rows drawn: those above the bottom of the map frame (a legend strip under a cropped map must not
@@ -293,34 +308,47 @@ std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &p
     return colour;
 }
 
-void drawMap(Canvas &c, const OccupancyGrid &grid, const std::vector<Ring> &boundary, const Style &s) {
+Color mapClassColor(const Style &s, CellClass k) {
+    switch (k) {
+    case CellClass::kFree:
+        return s.mapFree;
+    case CellClass::kOccupied:
+        return s.mapOccupied;
+    case CellClass::kUnknown:
+        return s.mapUnknown;
+    case CellClass::kOutside:
+        break;
+    }
+    // A translucent outside colour is laid over the unknown colour (one opaque colour for the class).
+    return over(s.mapOutside, s.mapUnknown);
+}
+
+void drawMap(Canvas &c, const OccupancyGrid &grid, const CellClasses &classes, const Style &s) {
     const MapMeta &m = grid.meta;
-    if (m.width <= 0 || m.height <= 0 || grid.cells.size() != static_cast<size_t>(m.width) * m.height) {
+    const size_t n = static_cast<size_t>(std::max(0, m.width)) * static_cast<size_t>(std::max(0, m.height));
+    if (n == 0 || grid.cells.size() != n) {
         return;
+    }
+    // Each class in one colour. A style without an outside colour (alpha 0) shows the map's own cells there.
+    const bool outsideShown = s.mapOutside.visible() && classes.cells.size() == n;
+    Color lut[4];
+    for (int k = 0; k < 4; ++k) {
+        lut[k] = mapClassColor(s, static_cast<CellClass>(k));
     }
     RasterImage img;
     img.width = m.width;
     img.height = m.height;
-    img.rgba.resize(grid.cells.size() * 4);
-    const Color lut[3] = {s.mapFree, s.mapOccupied, s.mapUnknown};
+    img.rgba.resize(n * 4);
     const size_t shown = static_cast<size_t>(visibleRows(c.view(), m.height)) * static_cast<size_t>(m.width);
     for (size_t i = 0; i < shown; ++i) {
-        const Color col = lut[std::min<size_t>(2, static_cast<size_t>(grid.cells[i]))];
+        const auto k = outsideShown ? static_cast<size_t>(classes.cells[i]) : static_cast<size_t>(grid.cells[i]);
+        const Color col = lut[std::min<size_t>(3, k)];
         img.rgba[4 * i] = col.r;
         img.rgba[4 * i + 1] = col.g;
         img.rgba[4 * i + 2] = col.b;
         img.rgba[4 * i + 3] = col.a;
     }
     c.image(img, {0.0, 0.0}, 1.0);
-    if (s.mapOutside.visible() && !boundary.empty()) {
-        // Veil everything outside the mapped region (the boundary rings are holes in a frame-sized rectangle), so
-        // the walls of the building stand out from the occupied space around it.
-        Polygon veil;
-        const double rows = visibleRows(c.view(), m.height);
-        veil.outer = {{0.0, 0.0}, {double(m.width), 0.0}, {double(m.width), rows}, {0.0, rows}};
-        veil.holes = boundary;
-        c.polygon(veil, Fill{s.mapOutside}, Stroke{});
-    }
 }
 
 void drawVoronoi(Canvas &c, const VoronoiResult &vor, const Style &s) {
@@ -619,7 +647,10 @@ void drawIds(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const 
 }
 
 void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
-    // Largest areas first: they get their own point, small ones move aside.
+    // Largest areas first: they get their own point, small ones move aside. Where numbers crowd (a column-wide
+    // figure of a large map) a number with no free place nearby is set at 6 pt, the smallest print size, and
+    // failing that left out: numbers never overlap (render_unit_tests). Every area keeps its id in the SVG
+    // (area-N), GeoJSON and areagraph.json.
     std::vector<size_t> order(graph.areas.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
@@ -631,7 +662,11 @@ void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
             items.emplace_back(a.labelPoint, std::to_string(a.id));
         }
     }
-    placeTexts(c, items, s.label, leaderStroke(s.label));
+    std::vector<Box> placed;
+    Crowding crowding;
+    crowding.shrinkTo = kSmallestLabelPt * 96.0 / 72.0;
+    crowding.dropCrowded = true;
+    placeTexts(c, items, s.label, leaderStroke(s.label), placed, crowding);
 }
 
 namespace {
@@ -662,21 +697,26 @@ std::vector<LegendEntry> legendEntries(const PipelineResult &r, const PlanOverla
     std::vector<LegendEntry> entries;
     const AreaGraph &g = r.areaGraph;
     if (on("map")) {
-        // One swatch per cell class the map has, and the veil outside the mapped region.
-        bool has[3] = {false, false, false};
-        for (Cell cell : r.grid.cells) {
-            has[std::min<size_t>(2, static_cast<size_t>(cell))] = true;
+        // One swatch per cell class the figure shows (cell_classes.hpp), in the colour it is drawn in.
+        const bool outsideShown = s.mapOutside.visible() && r.cells.cells.size() == r.grid.cells.size();
+        long count[4] = {0, 0, 0, 0};
+        if (outsideShown) {
+            for (size_t k = 0; k < 4; ++k) {
+                count[k] = r.cells.count[k];
+            }
+        } else {
+            for (Cell cell : r.grid.cells) {
+                ++count[std::min<size_t>(2, static_cast<size_t>(cell))];
+            }
         }
-        Stroke frame = s.legendFrame;
-        if (has[1]) {
-            entries.push_back({Sym::kSwatch, "occupied", frame, {}, Fill{s.mapOccupied}, {}});
-        }
-        if (has[2]) {
-            entries.push_back({Sym::kSwatch, "unknown", frame, {}, Fill{s.mapUnknown}, {}});
-        }
-        if (s.mapOutside.visible() && !r.voronoi.boundary.empty()) {
-            entries.push_back(
-                {Sym::kSwatch, "outside the mapped region", frame, {}, Fill{over(s.mapOutside, s.mapUnknown)}, {}});
+        const Stroke frame = s.legendFrame;
+        const std::pair<CellClass, const char *> names[] = {{CellClass::kOccupied, "occupied"},
+                                                            {CellClass::kUnknown, "unknown"},
+                                                            {CellClass::kOutside, "outside the building"}};
+        for (const auto &[k, label] : names) {
+            if (count[static_cast<size_t>(k)] > 0) {
+                entries.push_back({Sym::kSwatch, label, frame, {}, Fill{mapClassColor(s, k)}, {}});
+            }
         }
     }
     if (on("voronoi")) {
@@ -1092,7 +1132,7 @@ void drawLayer(Canvas &c, const std::string &name, const PipelineResult &r, cons
     c.beginLayer(name);
     const AreaGraph &g = r.areaGraph;
     if (name == "map") {
-        drawMap(c, r.grid, r.voronoi.boundary, s);
+        drawMap(c, r.grid, r.cells, s);
     } else if (name == "voronoi") {
         drawVoronoi(c, r.voronoi, s);
     } else if (name == "topology") {

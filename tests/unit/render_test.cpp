@@ -45,6 +45,7 @@ PipelineResult twoRooms() {
     }
     r.grid.grey.assign(r.grid.cells.size(), 254);
     r.clean.grid = r.grid;
+    r.cells = classifyCells(r.grid, {{{1, 1}, {59, 1}, {59, 39}, {1, 39}}}, MapParams{});
     r.voronoi.rawEdges = {{{15, 20}, {30, 20}}, {{30, 20}, {45, 20}}, {{15, 20}, {5, 5}}, {{45, 20}, {55, 35}}};
     r.voronoi.boundary = {{{1, 1}, {59, 1}, {59, 39}, {1, 39}}};
     TopologyGraph &g = r.voronoi.graph;
@@ -324,12 +325,90 @@ TEST(RenderLayers, EveryLayerDrawsIntoItsOwnGroup) {
     }
     EXPECT_TRUE(c.opsIn("").empty()) << "nothing is drawn outside a layer";
     const auto map = c.opsIn("map");
-    ASSERT_EQ(map.size(), 2U);
+    ASSERT_EQ(map.size(), 1U) << "one raster, every cell class in it (no veil drawn over it)";
     EXPECT_EQ(map[0].kind, DrawOp::Kind::kImage);
     EXPECT_EQ(map[0].imageWidth, 60);
     EXPECT_EQ(map[0].imageHeight, 40);
-    EXPECT_EQ(map[1].kind, DrawOp::Kind::kPolygon) << "the veil outside the mapped region";
-    EXPECT_EQ(map[1].holes, r.voronoi.boundary.size());
+}
+
+/// 200 rooms of 1.5 m x 1.5 m (30 x 30 cells) in a 20 x 10 grid: at 3.5 in wide each is 17 figure units across,
+/// narrower than an 8 pt three-digit number.
+PipelineResult manySmallRooms() {
+    PipelineResult r;
+    MapMeta m;
+    m.name = "many_rooms";
+    m.width = 600;
+    m.height = 300;
+    m.resolutionM = 0.05;
+    r.grid.meta = m;
+    r.grid.cells.assign(static_cast<size_t>(m.width) * m.height, Cell::kFree);
+    r.grid.grey.assign(r.grid.cells.size(), 254);
+    r.voronoi.boundary = {{{0, 0}, {600, 0}, {600, 300}, {0, 300}}};
+    r.areaGraph.meta = m;
+    for (int j = 0; j < 10; ++j) {
+        for (int i = 0; i < 20; ++i) {
+            Area a;
+            a.id = j * 20 + i;
+            a.kind = AreaKind::kRoom;
+            a.polygons = {rect(30.0 * i, 30.0 * j, 30.0 * i + 30, 30.0 * j + 30)};
+            a.cells = 900 - a.id; // distinct sizes: a fixed priority order
+            a.labelPoint = {30.0 * i + 15, 30.0 * j + 15};
+            r.areaGraph.areas.push_back(a);
+        }
+    }
+    return r;
+}
+
+TEST(RenderLayers, CrowdedAreaNumbersNeverOverlapAndStayPrintable) {
+    const PipelineResult r = manySmallRooms();
+    FigureOptions o = optionsFor("paper");
+    o.width = parseLength("3.5in", "--width");
+    const View v = figureView(r, o);
+    RecordingCanvas c(v);
+    drawLayer(c, "labels", r, PlanOverlay{}, {"areas", "labels"}, o.style);
+    struct Placed {
+        double x0, y0, x1, y1;
+        std::string text;
+    };
+    std::vector<Placed> boxes;
+    for (const DrawOp &op : c.opsIn("labels")) {
+        if (op.kind != DrawOp::Kind::kText) {
+            continue;
+        }
+        EXPECT_GE(op.textStyle.size * 72.0 / 96.0, 6.0 - 1e-9) << op.text << ": under 6 pt";
+        const TextExtent e = measureText(op.text, op.textStyle);
+        const Point2 f = v.toFigure(op.points.at(0));
+        boxes.push_back({f.x - e.width / 2, f.y - e.height / 2, f.x + e.width / 2, f.y + e.height / 2, op.text});
+        EXPECT_GE(boxes.back().y0, -1e-9);
+        EXPECT_LE(boxes.back().y1, v.mapFrameBottom() + 1e-9) << "numbers stay on the map";
+    }
+    for (size_t a = 0; a < boxes.size(); ++a) {
+        for (size_t b = a + 1; b < boxes.size(); ++b) {
+            const bool overlap = boxes[a].x0 < boxes[b].x1 && boxes[b].x0 < boxes[a].x1 && boxes[a].y0 < boxes[b].y1 &&
+                                 boxes[b].y0 < boxes[a].y1;
+            EXPECT_FALSE(overlap) << boxes[a].text << " and " << boxes[b].text;
+        }
+    }
+    // Crowded, not emptied: a good share is numbered, some at the fallback size, the largest rooms first.
+    EXPECT_GE(boxes.size(), 60U);
+    EXPECT_LT(boxes.size(), 200U);
+    EXPECT_TRUE(std::any_of(boxes.begin(), boxes.end(), [](const Placed &p) { return p.text == "0"; }));
+    const auto ops = c.opsIn("labels");
+    EXPECT_TRUE(std::any_of(ops.begin(), ops.end(), [&](const DrawOp &op) {
+        return op.kind == DrawOp::Kind::kText && op.textStyle.size < o.style.label.size;
+    })) << "some numbers fall back to 6 pt";
+    // With room to spare (no --width: 1 unit per cell) every number is drawn at full size.
+    FigureOptions wide = optionsFor("paper");
+    RecordingCanvas all(figureView(r, wide));
+    drawLayer(all, "labels", r, PlanOverlay{}, {"areas", "labels"}, wide.style);
+    size_t texts = 0;
+    for (const DrawOp &op : all.opsIn("labels")) {
+        if (op.kind == DrawOp::Kind::kText) {
+            ++texts;
+            EXPECT_EQ(op.textStyle.size, wide.style.label.size);
+        }
+    }
+    EXPECT_EQ(texts, 200U);
 }
 
 TEST(RenderLayers, TopologyTellsDeadEndsFromJunctionEdges) {
@@ -566,8 +645,25 @@ TEST(RenderFigure, PngMatchesTheFrameAndLayersStack) {
         return img.rgba[(static_cast<size_t>(y) * img.width + x) * 4];
     };
     EXPECT_LT(px(map, 4 * 30 + 2, 4 * 5 + 2), 60) << "a wall inside the mapped region stays dark";
-    EXPECT_GT(px(map, 1, 1), 150) << "the outer wall cell lies outside the boundary: veiled";
+    EXPECT_LT(px(map, 1, 1), 60) << "the outer wall is within the wall band of free space: a wall";
     EXPECT_GT(px(map, 4 * 20 + 2, 4 * 5 + 2), 250);
+    // Each class in its one colour: cells the pipeline calls outside, whatever the map has there.
+    PipelineResult outside = r;
+    const Color want = mapClassColor(o.style, CellClass::kOutside);
+    for (int y = 0; y < 40; ++y) {
+        outside.cells.cells[static_cast<size_t>(y) * 60] = CellClass::kOutside;
+        outside.cells.cells[static_cast<size_t>(y) * 60 + 10] = CellClass::kOutside;
+    }
+    const RasterImage veiled = decodePng(renderLayerPng("map", outside, somePlan(), o), "map");
+    for (int x : {1, 4 * 10 + 1}) {
+        const size_t i = (static_cast<size_t>(4 * 20 + 1) * veiled.width + x) * 4;
+        EXPECT_EQ(veiled.rgba[i], want.r) << "x " << x << ": an occupied and a free cell called outside look alike";
+        EXPECT_EQ(veiled.rgba[i + 1], want.g);
+        EXPECT_EQ(veiled.rgba[i + 2], want.b);
+    }
+    EXPECT_NE(want, o.style.mapOccupied);
+    EXPECT_NE(want, o.style.mapUnknown);
+    EXPECT_NE(want, o.style.mapFree);
     const RasterImage passages = decodePng(renderLayerPng("passages", r, somePlan(), o), "passages");
     EXPECT_GT(opaquePixels(passages), 0);
     EXPECT_LT(opaquePixels(passages), long(fig.width) * fig.height / 4) << "transparent background";

@@ -3,6 +3,7 @@
 /// One free function per figure layer. Each takes const stage data and a Style and draws into a Canvas; none
 /// computes geometry (label placement and colour choice only).
 #include "ag/area_graph.hpp"
+#include "ag/cell_classes.hpp"
 #include "ag/eval.hpp"
 #include "ag/render/canvas.hpp"
 #include "ag/render/style.hpp"
@@ -43,9 +44,12 @@ std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &p
 /// The style's area palette as it is shown: each colour at the area fill opacity over the map's free colour.
 std::vector<Color> shownFills(const Style &s);
 
-/// The occupancy grid as a raster (free / occupied / unknown colours); outside the `boundary` rings (the mapped
-/// region) a veil of style colour `map.outside` lightens the map.
-void drawMap(Canvas &c, const OccupancyGrid &grid, const std::vector<Ring> &boundary, const Style &s);
+/// The map as a raster, one style colour per cell class of `classes` (free, occupied, unknown, outside; computed by
+/// the pipeline, PipelineResult::cells). A style whose `map.outside` is fully transparent shows the map's own
+/// classes (free / occupied / unknown) everywhere instead.
+void drawMap(Canvas &c, const OccupancyGrid &grid, const CellClasses &classes, const Style &s);
+/// The colour a cell class is drawn in (a translucent `map.outside` laid over `map.unknown`).
+Color mapClassColor(const Style &s, CellClass k);
 void drawVoronoi(Canvas &c, const VoronoiResult &vor, const Style &s);
 void drawTopology(Canvas &c, const TopologyGraph &graph, const Style &s);
 void drawBoundary(Canvas &c, const std::vector<Ring> &boundary, const Style &s);

@@ -42,7 +42,8 @@ struct Style {
     Color mapFree{255, 255, 255, 255};
     Color mapOccupied{0, 0, 0, 255};
     Color mapUnknown{205, 205, 205, 255};
-    Color mapOutside{255, 255, 255, 0}; ///< veil over everything outside the mapped region; alpha 0 = none
+    Color mapOutside{255, 255, 255, 0}; ///< cells outside the building (CellClass::kOutside); translucent = laid over
+                                        ///< mapUnknown; alpha 0 = no such class, the map's own cells are shown
     // voronoi
     Stroke voronoi{{150, 150, 150, 255}, 0.5, {}};
     // topology

@@ -28,14 +28,18 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo)
 
-# OpenCV: only core/imgproc/imgcodecs are needed (Debian's per-module -dev packages ship no CMake config).
+# OpenCV: only core/imgproc (and imgcodecs for test tools) are needed (Debian's per-module -dev packages ship no CMake config).
 find_path(OpenCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 foreach(m core imgproc imgcodecs)
   find_library(OpenCV_${m}_LIB opencv_${m} REQUIRED)
 endforeach()
 add_library(ag_opencv INTERFACE)
 target_include_directories(ag_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIR})
-target_link_libraries(ag_opencv INTERFACE ${OpenCV_core_LIB} ${OpenCV_imgproc_LIB} ${OpenCV_imgcodecs_LIB})
+target_link_libraries(ag_opencv INTERFACE ${OpenCV_core_LIB} ${OpenCV_imgproc_LIB})
+# imgcodecs only for test tools (ag_floorgen, ag_bench_io): linked into areagraph it loads ~140 more shared
+# libraries (GDAL, GDCM, HEIF, ...) at every start (issue 15: start-up cost); images go through ag/image_io.hpp.
+add_library(ag_opencv_imgcodecs INTERFACE)
+target_link_libraries(ag_opencv_imgcodecs INTERFACE ag_opencv ${OpenCV_imgcodecs_LIB})
 
 # Warnings and sanitizers for first-party targets.
 add_library(ag_warnings INTERFACE)

@@ -1,14 +1,16 @@
 #include "ag/eval.hpp"
 
 #include "ag/errors.hpp"
+#include "ag/image_io.hpp"
+#include "netpbm.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
@@ -134,15 +136,22 @@ std::vector<uint32_t> loadColourImage(const std::string &path, int &width, int &
     if (bytes.empty()) {
         throw InputError(err(path, "the file is empty"));
     }
-    const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char *>(bytes.data()));
+    // PNG through image_io, Netpbm through netpbm (as maps are read): OpenCV's imgcodecs, and the ~140 shared
+    // libraries it loads at every start of the binary (GDAL, GDCM, HEIF...), are not linked.
     cv::Mat img;
-    try {
-        img = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception &) {
-        img.release();
-    }
-    if (img.empty()) {
-        throw InputError(err(path, "cannot decode the file as an image"));
+    if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6') {
+        img = netpbm::decodePnm(bytes, "eval: " + path);
+    } else if (bytes.rfind("\x89PNG\r\n\x1a\n", 0) == 0) {
+        const Image png = decodePng(bytes, "eval: " + path);
+        img = cv::Mat(png.height, png.width, CV_MAKETYPE(png.bitDepth == 16 ? CV_16U : CV_8U, png.channels));
+        std::memcpy(img.data, png.data.data(), png.data.size());
+        if (png.channels == 3) {
+            cv::cvtColor(img, img, cv::COLOR_RGB2BGR); // the order the loop below reads
+        } else if (png.channels == 4) {
+            cv::cvtColor(img, img, cv::COLOR_RGBA2BGRA);
+        }
+    } else {
+        throw InputError(err(path, "cannot decode the file as an image (PNG or Netpbm expected)"));
     }
     if (img.depth() == CV_16U) {
         cv::Mat eight;

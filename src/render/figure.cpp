@@ -6,8 +6,12 @@
 #include "ag/pipeline.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <filesystem>
+#include <functional>
+#include <thread>
 
 namespace ag::render {
 
@@ -296,12 +300,19 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
                                       const std::string &outDir) {
     validateFigureOptions(opt);
     ensureDir(outDir);
-    std::vector<std::string> written;
+    // Every file is rendered on its own, so they are rendered on the hardware threads at once (the largest share
+    // of a default run's output time, issue 15); each call has its own Cairo surface and Pango layouts, and text is
+    // measured in a thread_local context. Files are written afterwards, in this order.
+    struct Job {
+        std::string name;
+        std::function<std::string()> render;
+    };
+    std::vector<Job> jobs;
+    std::vector<std::string> stale;
     for (const std::string &f : kFormats) {
         if (has(opt.formats, f)) {
-            const std::string name = "figure." + formatExt(parseFormat(f));
-            writeFileAtomic(outDir + "/" + name, renderFigure(parseFormat(f), r, plan, opt));
-            written.push_back(name);
+            jobs.push_back({"figure." + formatExt(parseFormat(f)),
+                            [&r, &plan, &opt, f] { return renderFigure(parseFormat(f), r, plan, opt); }});
         }
     }
     if (opt.layerPngs && has(opt.formats, "png")) {
@@ -311,26 +322,62 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
         for (const std::string &l : layerNames()) {
             const std::string name = "layers/" + l + ".png";
             if (has(layers, l) && layerHasContent(l, r, plan)) {
-                writeFileAtomic(outDir + "/" + name, renderLayerPng(l, r, plan, opt));
-                written.push_back(name);
+                jobs.push_back({name, [&r, &plan, &opt, l] { return renderLayerPng(l, r, plan, opt); }});
             } else {
                 // A layer PNG of an earlier run in this folder would describe other data.
-                std::error_code ec;
-                std::filesystem::remove(outDir + "/" + name, ec);
+                stale.push_back(name);
             }
             const std::string legendName = "legend/" + l + ".png";
-            const std::string legend = has(layers, l) && has(layers, "legend") && l != "legend" && l != "scalebar"
-                                           ? renderLayerLegendPng(l, r, plan, opt)
-                                           : std::string();
-            if (!legend.empty()) {
-                ensureDir(outDir + "/legend");
-                writeFileAtomic(outDir + "/" + legendName, legend);
-                written.push_back(legendName);
+            if (has(layers, l) && has(layers, "legend") && l != "legend" && l != "scalebar") {
+                // Empty when the layer has no legend entry: then no file (and an old one goes).
+                jobs.push_back({legendName, [&r, &plan, &opt, l] { return renderLayerLegendPng(l, r, plan, opt); }});
             } else {
-                std::error_code ec;
-                std::filesystem::remove(outDir + "/" + legendName, ec);
+                stale.push_back(legendName);
             }
         }
+    }
+    std::vector<std::string> bytes(jobs.size());
+    std::vector<std::exception_ptr> failed(jobs.size());
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+        for (size_t k = next++; k < jobs.size(); k = next++) {
+            try {
+                bytes[k] = jobs[k].render();
+            } catch (...) {
+                failed[k] = std::current_exception();
+            }
+        }
+    };
+    const size_t threads = std::min<size_t>({jobs.size(), std::max(1U, std::thread::hardware_concurrency()), 8});
+    std::vector<std::thread> pool;
+    for (size_t t = 1; t < threads; ++t) {
+        pool.emplace_back(work);
+    }
+    work();
+    for (std::thread &t : pool) {
+        t.join();
+    }
+    for (const std::exception_ptr &e : failed) {
+        if (e) {
+            std::rethrow_exception(e);
+        }
+    }
+    std::vector<std::string> written;
+    for (size_t k = 0; k < jobs.size(); ++k) {
+        if (bytes[k].empty()) {
+            stale.push_back(jobs[k].name);
+            continue;
+        }
+        const std::string dir = std::filesystem::path(jobs[k].name).parent_path().string();
+        if (!dir.empty()) {
+            ensureDir(outDir + "/" + dir);
+        }
+        writeFileAtomic(outDir + "/" + jobs[k].name, bytes[k]);
+        written.push_back(jobs[k].name);
+    }
+    for (const std::string &name : stale) {
+        std::error_code ec;
+        std::filesystem::remove(outDir + "/" + name, ec);
     }
     return written;
 }

@@ -21,5 +21,5 @@ target_compile_definitions(ag_bench_plan PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}
 
 # Image I/O (issue 16): map load (PNG, PGM) and the label PNG round trip on ~4 MP.
 add_executable(ag_bench_io bench_io.cpp)
-target_link_libraries(ag_bench_io PRIVATE ag_warnings ag_core ag_opencv benchmark::benchmark)
+target_link_libraries(ag_bench_io PRIVATE ag_warnings ag_core ag_opencv_imgcodecs benchmark::benchmark)
 target_compile_definitions(ag_bench_io PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}")

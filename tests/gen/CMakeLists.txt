@@ -1,7 +1,7 @@
 # ag_floorgen: seeded synthetic floor plans with room ground truth (test data generator, see README.md).
 add_library(ag_floorgen_lib STATIC floorgen.cpp)
 target_include_directories(ag_floorgen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ag_floorgen_lib PUBLIC ag_opencv nlohmann_json::nlohmann_json PRIVATE ag_warnings)
+target_link_libraries(ag_floorgen_lib PUBLIC ag_opencv_imgcodecs nlohmann_json::nlohmann_json PRIVATE ag_warnings)
 
 add_executable(ag_floorgen main.cpp)
 target_link_libraries(ag_floorgen PRIVATE ag_warnings ag_floorgen_lib)

@@ -161,6 +161,7 @@ CellClasses classifyCells(const OccupancyGrid &grid, const std::vector<Ring> &bo
         // The grey of the cell each flood started from, so it cannot creep along an anti-aliased gradient.
         std::vector<uint8_t> sheetGrey = haveGrey ? grid.grey : std::vector<uint8_t>(n, 0);
         std::vector<size_t> queue;
+        queue.reserve(n / 2);
         for (int r = 0; r < h; ++r) {
             for (int c = 0; c < w; ++c) {
                 const size_t i = static_cast<size_t>(r) * static_cast<size_t>(w) + static_cast<size_t>(c);

@@ -117,17 +117,17 @@ TEST(PipelineE2E, BormannBenchmarkQualityWithDefaultParameters) {
                 "precision %.3f pixel precision %.3f room F1 %.3f\n",
                 plainR, plainP, pixelPrecision[0] / n[0], roomF1[0] / n[0], furnR, furnP, pixelPrecision[1] / n[1],
                 roomF1[1] / n[1]);
-    // Per-neck alpha with wall gaps (issue 13) measures per-room recall / precision 0.973 / 0.929 plain and
-    // 0.928 / 0.930 furnished, pixel precision 0.904 / 0.898, room F1 0.880 / 0.829 (the global alpha before it:
+    // Per-neck alpha with wall gaps and strips (issue 13) measures per-room recall / precision 0.972 / 0.933 plain
+    // and 0.927 / 0.931 furnished, pixel precision 0.910 / 0.902, room F1 0.886 / 0.831 (the global alpha before it:
     // pixel precision 0.798 / 0.791 and room F1 0.80 / 0.78, per-room recall 0.994 / 0.952). Floors a little below.
     EXPECT_GE(plainR, 0.95);
     EXPECT_GE(plainP, 0.92);
     EXPECT_GE(furnR, 0.91);
     EXPECT_GE(furnP, 0.92);
-    EXPECT_GE(pixelPrecision[0] / n[0], 0.89);
-    EXPECT_GE(pixelPrecision[1] / n[1], 0.88);
-    EXPECT_GE(roomF1[0] / n[0], 0.86);
-    EXPECT_GE(roomF1[1] / n[1], 0.81);
+    EXPECT_GE(pixelPrecision[0] / n[0], 0.90);
+    EXPECT_GE(pixelPrecision[1] / n[1], 0.89);
+    EXPECT_GE(roomF1[0] / n[0], 0.875);
+    EXPECT_GE(roomF1[1] / n[1], 0.82);
 }
 
 TEST(PipelineE2E, OriginalAuthorsMapsRunSanely) {

@@ -92,9 +92,12 @@ struct PlanParams {
     // grid distance between its ends inside that area. A piece longer than maxDetour times its straight distance
     // (the lower bound of that grid distance) is checked by one refineByGrid: a grid A* inside the area bounded by
     // the piece's length / maxDetour; if that finds a way, the grid path (shortened) replaces the piece.
-    double maxDetour = 1.05;  ///< the bound: piece length / grid distance inside its area at most this [>= 1]
-    int refineCells = 40000;  ///< cells one refineByGrid settles at most; a piece whose check runs out of them is
-                              ///< kept unchecked (README: where that happens) [>= 0]
+    double maxDetour = 1.05; ///< the bound: piece length / grid distance inside its area at most this [>= 1]
+    int refineCells = 40000; ///< cells one refineByGrid settles at most; a piece whose check runs out of them is
+                             ///< kept unchecked (README: where that happens) [>= 0]
+    /// Grid distance fields of passage sides a query computes when a leg needs one (kept in its PlanWorkspace for
+    /// later queries on the same graph), at most this many cells in total (4 bytes each) [>= 0]
+    int fieldCacheCells = 32 << 20;
     double shortPathM = 10.0; ///< a joined path up to this long gets the full shortening effort [m] [>= 0]
     bool operator==(const PlanParams &) const = default;
 };

@@ -154,7 +154,10 @@ struct PassageGraph {
     double shortenedPx = -1.0; ///< voronoi: the straightClearancePx it was built with (< 0: edges not shortened)
     int32_t missingPairs = 0;  ///< passage pairs of one area not joined inside that area
     int32_t refinedEdges = 0;  ///< voronoi: edges replaced by a grid path by the length guarantee
-    double buildMs = 0.0;      ///< wall time of buildPassageGraph [ms]
+    std::vector<std::array<int, 4>> areaBox; ///< voronoi: per area, the box [x0, y0, x1, y1] of its cells and its
+                                             ///< passages' node cells (where its distance fields lie)
+    uint64_t buildId = 0; ///< unique per build in this process (keys the query workspaces' field caches)
+    double buildMs = 0.0; ///< wall time of buildPassageGraph [ms]
 };
 
 /// The length guarantee a shortened voronoi build holds its edges to (PlanParams::maxDetour, refineCells): an edge

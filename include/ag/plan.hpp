@@ -5,6 +5,7 @@
 #include "ag/params.hpp"
 #include "ag/passage_graph.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -48,6 +49,12 @@ struct PlanWorkspace {
     std::vector<HeapItem> heap;
     std::vector<int32_t> scratch;
     std::vector<int32_t> stack;
+    // voronoi: grid distance fields of passage sides computed on demand, per node and side, for the graph with
+    // PassageGraph::buildId == fieldCacheGraph (PlanParams::fieldCacheCells bounds their cells)
+    std::vector<DistanceField> fieldCache;
+    uint64_t fieldCacheGraph = 0;
+    size_t fieldCacheCells = 0;
+    std::array<std::vector<int32_t>, 3> buckets;
 };
 
 /// The cell of a pixel-frame point, checked for a query. @throws QueryError (naming `what`, e.g. "start") if the

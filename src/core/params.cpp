@@ -133,6 +133,8 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "voronoi: a path piece inside one area at most this x its grid distance there"),
         integer("plan.refine_cells", &p.plan.refineCells, 0, 100000000,
                 "voronoi: cells one refineByGrid check settles at most"),
+        integer("plan.field_cache_cells", &p.plan.fieldCacheCells, 0, 1000000000,
+                "voronoi: cells of passage distance fields a query workspace keeps"),
         dbl("plan.short_path_m", &p.plan.shortPathM, 0, kInf, false,
             "voronoi: full shortening effort up to this path length [m]"),
     };

@@ -9,6 +9,7 @@
 #include "plan_internal.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -799,6 +800,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     const TopoPointGraph &t = pg.topo;
     PlanWorkspace ws;
     const double res = g.meta.resolutionM;
+    pg.areaBox = voronoiAreaBoxes(pg, g);
     auto portOf = [&](int32_t node, int32_t area) { return pg.nodes[node].port[sideOf(pg.nodes[node], area)]; };
     auto portLen = [&](int32_t node, int32_t area) {
         return pg.portLengthPx[2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area)];
@@ -922,7 +924,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     if (gridPairs.empty() && !anyPortless && bent.empty()) {
         return; // the Topology Graph joins everything: no grid work (and no per-cell buffers) at all
     }
-    const std::vector<std::array<int, 4>> box = voronoiAreaBoxes(pg, g);
+    const std::vector<std::array<int, 4>> &box = pg.areaBox;
     std::vector<uint8_t> keep(2 * pg.nodes.size(), 0);
     size_t keptCells = 0;
     for (size_t i = 0; i < pg.nodes.size(); ++i) {
@@ -1153,6 +1155,8 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
         pg.shortenedPx = straightClearancePx < 0.0 ? -1.0 : straightClearancePx;
     }
     buildAdjacency(pg);
+    static std::atomic<uint64_t> builds{0};
+    pg.buildId = ++builds;
     pg.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return pg;
 }

@@ -572,7 +572,8 @@ struct LegPlan {
     /// distance or checked by refineByGrid. An unchecked leg costs its straight distance (a lower bound) until a
     /// route uses it; then it is checked and the route searched again.
     bool checked = true;
-    float upperPx = 0.0f; ///< unchecked: the leg's length along the Topology Graph [px]
+    float upperPx = 0.0f;                 ///< unchecked: the leg's length along the Topology Graph [px]
+    const DistanceField *field = nullptr; ///< kField: the node side's field (the graph's or the workspace's)
 };
 
 /// Shortening effort for the pieces a query shortens itself (its legs, a same-area Topology path); the graph's
@@ -757,6 +758,47 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     // sight path about as long as the straight line is taken without a segment test).
     std::vector<LegPlan> knownS;
     std::vector<LegPlan> knownG;
+    // The grid distance field of a node side inside `area`: the graph's, else the workspace's, computed here on
+    // first use (as the build computes its own: the area's cells, its passages' cells as sinks) while the
+    // workspace's fields stay within params.fieldCacheCells; null beyond that.
+    auto sideField = [&](size_t slot, int32_t node, int32_t area) -> const DistanceField * {
+        if (slot < pg.fields.size() && !pg.fields[slot].d.empty()) {
+            return &pg.fields[slot];
+        }
+        if (ws.fieldCacheGraph != pg.buildId) {
+            ws.fieldCache.assign(2 * pg.nodes.size(), {});
+            ws.fieldCacheGraph = pg.buildId;
+            ws.fieldCacheCells = 0;
+        }
+        DistanceField &f = ws.fieldCache[slot];
+        if (!f.d.empty()) {
+            return &f;
+        }
+        if (static_cast<size_t>(area) >= pg.areaBox.size() || pg.nodes[node].cell < 0) {
+            return nullptr;
+        }
+        const std::array<int, 4> &b = pg.areaBox[static_cast<size_t>(area)];
+        if (b[2] < b[0]) {
+            return nullptr;
+        }
+        const size_t cells = static_cast<size_t>(b[2] - b[0] + 1) * static_cast<size_t>(b[3] - b[1] + 1);
+        if (ws.fieldCacheCells + cells > static_cast<size_t>(params.fieldCacheCells)) {
+            return nullptr;
+        }
+        ensureGridBuffers(ws, g.traversable.size());
+        const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
+        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+            const int32_t c = pg.nodes[pg.areaNodes[k]].cell;
+            if (c >= 0) {
+                ws.target[c] = ts;
+            }
+        }
+        boxDistanceField(
+            g, pg.nodes[node].cell, b, [&](int32_t u) { return g.labels[u] == area; },
+            [&](int32_t u) { return ws.target[u] == ts; }, f, ws.buckets);
+        ws.fieldCacheCells += cells;
+        return &f;
+    };
     auto costs = [&](int32_t area, const TopoLink &link, int32_t endCell, std::vector<LegPlan> &known) {
         const Point2 end = cellCentre(g, endCell);
         std::vector<NodeCost> out;
@@ -791,9 +833,19 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                     plan.kind = LegPlan::kStraight;
                     along = static_cast<float>(euclid);
                 } else if (along > params.maxDetour * euclid && pg.nodes[n].cell >= 0) {
-                    plan.checked = false;
-                    plan.upperPx = along;
-                    along = static_cast<float>(euclid);
+                    // The length guarantee: against the node side's grid field where there is one (a lookup),
+                    // else checked lazily (checkLeg).
+                    const DistanceField *f = sideField(slot, n, area);
+                    const float d = f != nullptr ? f->at(endCell % g.meta.width, endCell / g.meta.width) : kInf;
+                    if (f == nullptr) {
+                        plan.checked = false;
+                        plan.upperPx = along;
+                        along = static_cast<float>(euclid);
+                    } else if (d < kInf && along > params.maxDetour * d) {
+                        plan.kind = LegPlan::kField;
+                        plan.field = f;
+                        along = d;
+                    }
                 }
                 known.push_back(std::move(plan));
                 c = static_cast<float>(along * res);
@@ -820,7 +872,9 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
                     continue;
                 }
                 c = static_cast<float>(f * res);
-                known.push_back({n, LegPlan::kField, {}});
+                LegPlan plan{n, LegPlan::kField, {}};
+                plan.field = &pg.fields[slot];
+                known.push_back(std::move(plan));
             } else {
                 // The node has no Topology point on this side: a grid path inside the area, if there is one.
                 LegPlan plan{n, LegPlan::kGrid, {}};
@@ -860,8 +914,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         if (it != known.end() && it->kind == LegPlan::kField) {
             std::vector<int32_t> cells;
-            const size_t fslot = 2 * static_cast<size_t>(node) + sideOf(n, area);
-            if (!descendField(g, pg.fields[fslot], cellOf(g, end), cells, onArea(area))) {
+            if (!descendField(g, *it->field, cellOf(g, end), cells, onArea(area))) {
                 return false;
             }
             out = gridPiece(cells, end, n.p);

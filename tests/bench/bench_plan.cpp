@@ -5,7 +5,11 @@
 //    rooms off it) and "rooms" (sistD: a corridor with many rooms; without ../shared both are the office map scaled
 //    x3). grid, astar and voronoi run the same cross-building pairs (the quarter of random pairs with the longest
 //    grid path);
-//  - at the end, per map, the ratios grid / voronoi and grid / astar measured in this run.
+//  - at the end, per map, the ratios grid / voronoi and grid / astar measured in this run;
+//  - the real SLAM maps willow-full and hospital (../shared/maps/ros, skipped when absent, issue 14): the voronoi
+//    Passage Graph build, and per-pair query times of grid, astar and voronoi over 300 random pairs (seed 1, the
+//    largest free component, as bench-plan draws them), the planners interleaved pair by pair: medians, their
+//    ratios and the pairs slower than grid A*; with the CPU model and load average.
 // Run: build-*/tests/bench/ag_bench_plan [--benchmark_filter=...]
 #include "ag/map_io.hpp"
 #include "ag/passage_graph.hpp"
@@ -17,6 +21,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
@@ -136,6 +141,44 @@ std::unique_ptr<Prepared> prepare(int which, int factor, bool withGraphs) {
     return pr;
 }
 
+/// A map file as is (a SLAM map), both graphs and 300 random pairs in its largest free component (seed 1, drawn
+/// as bench-plan draws them).
+std::unique_ptr<Prepared> prepareFile(const std::string &path) {
+    auto pr = std::make_unique<Prepared>();
+    ag::Params p;
+    const ag::OccupancyGrid g = ag::loadMap(path, p.map);
+    ag::BuildContext ctx;
+    pr->r = ag::runPipeline(g, p, ctx);
+    const ag::AreaGraph &ag = pr->r.areaGraph;
+    pr->grid = ag::buildPlanGrid(pr->r.clean.grid, ag.labels, static_cast<int32_t>(ag.areas.size()), 0.0);
+    const double straightPx = p.plan.minClearanceM / pr->grid.meta.resolutionM;
+    pr->astar = ag::buildPassageGraph(PlannerKind::kAStar, pr->grid, ag, pr->r.voronoi.graph);
+    pr->voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, pr->grid, ag, pr->r.voronoi.graph, straightPx, {},
+                                        ag::EdgeGuarantee{p.plan.maxDetour, p.plan.refineCells});
+    std::vector<int32_t> size(static_cast<size_t>(pr->grid.components), 0);
+    for (const int32_t c : pr->grid.component) {
+        if (c >= 0) {
+            ++size[static_cast<size_t>(c)];
+        }
+    }
+    const auto big = static_cast<int32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+    std::vector<int32_t> cells;
+    for (size_t i = 0; i < pr->grid.component.size(); ++i) {
+        if (pr->grid.component[i] == big) {
+            cells.push_back(static_cast<int32_t>(i));
+        }
+    }
+    std::mt19937_64 rng(1);
+    std::uniform_int_distribution<size_t> pick(0, cells.size() - 1);
+    const int w = pr->grid.meta.width;
+    for (int q = 0; q < 300; ++q) {
+        const int32_t a = cells[pick(rng)];
+        const int32_t b = cells[pick(rng)];
+        pr->pairs.push_back({{a % w + 0.5, a / w + 0.5}, {b % w + 0.5, b / w + 0.5}});
+    }
+    return pr;
+}
+
 const Prepared &map1() {
     static const std::unique_ptr<Prepared> p = prepare(0, source(0).f1, false);
     return *p;
@@ -250,8 +293,117 @@ void perPairMedians(int which) {
                 median(ratio), *std::min_element(ratio.begin(), ratio.end()));
 }
 
+/// The real SLAM maps (issue 14), 0 = willow-full, 1 = hospital; null when ../shared is absent.
+constexpr const char *kSlamName[2] = {"willow-full", "hospital"};
+
+const Prepared *slam(int which) {
+    static const std::unique_ptr<Prepared> p[2] = {
+        [] {
+            const std::string path = std::string(AG_SOURCE_DIR) + "/../shared/maps/ros/willow-full-0.05.yaml";
+            return std::filesystem::exists(path) ? prepareFile(path) : nullptr;
+        }(),
+        [] {
+            const std::string path = std::string(AG_SOURCE_DIR) + "/../shared/maps/ros/hospital.yaml";
+            return std::filesystem::exists(path) ? prepareFile(path) : nullptr;
+        }()};
+    return p[which].get();
+}
+
+void BM_BuildVoronoiSlam(benchmark::State &state, int which) {
+    const Prepared *m = slam(which);
+    if (m == nullptr) {
+        state.SkipWithError("../shared/maps/ros absent");
+        return;
+    }
+    const ag::PlanParams params;
+    const double straightPx = params.minClearanceM / m->grid.meta.resolutionM;
+    size_t edges = 0;
+    for (auto _ : state) {
+        ag::PassageGraph g =
+            ag::buildPassageGraph(PlannerKind::kVoronoi, m->grid, m->r.areaGraph, m->r.voronoi.graph, straightPx, {},
+                                  ag::EdgeGuarantee{params.maxDetour, params.refineCells});
+        edges = g.edges.size();
+        benchmark::DoNotOptimize(g);
+    }
+    state.counters["megapixels"] = static_cast<double>(m->grid.traversable.size()) / 1e6;
+    state.counters["nodes"] = static_cast<double>(m->voronoi.nodes.size());
+    state.counters["edges"] = static_cast<double>(edges);
+}
+
+std::string cpuModel() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.rfind("model name", 0) == 0) {
+            return line.substr(line.find(':') + 2);
+        }
+    }
+    return "unknown CPU";
+}
+
+std::string loadAverage() {
+    std::ifstream in("/proc/loadavg");
+    std::string a;
+    std::string b;
+    std::string c;
+    in >> a >> b >> c;
+    return a + " " + b + " " + c;
+}
+
+/// Per-pair times on a SLAM map: 300 random pairs, each timed for grid (once), astar and voronoi (the mean of
+/// several runs) in turn, after one untimed pass over all pairs (the workspace allocated, its fields computed).
+void slamMedians(int which) {
+    const Prepared *m = slam(which);
+    if (m == nullptr) {
+        return;
+    }
+    ag::PlanWorkspace ws;
+    const ag::PlanParams params;
+    std::vector<double> tg;
+    std::vector<double> ta;
+    std::vector<double> tv;
+    auto timeMs = [&](PlannerKind k, const ag::PassageGraph *pg, Point2 s, Point2 g, int reps) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < reps; ++i) {
+            benchmark::DoNotOptimize(ag::planPath(k, m->grid, pg, s, g, params, ws));
+        }
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / reps;
+    };
+    for (const auto &[s, g] : m->pairs) {
+        benchmark::DoNotOptimize(ag::planPath(PlannerKind::kVoronoi, m->grid, &m->voronoi, s, g, params, ws));
+        benchmark::DoNotOptimize(ag::planPath(PlannerKind::kAStar, m->grid, &m->astar, s, g, params, ws));
+    }
+    int slowerV = 0;
+    int slowerA = 0;
+    std::vector<double> rv;
+    std::vector<double> ra;
+    for (const auto &[s, g] : m->pairs) {
+        tg.push_back(timeMs(PlannerKind::kGrid, nullptr, s, g, 1));
+        ta.push_back(timeMs(PlannerKind::kAStar, &m->astar, s, g, 5));
+        tv.push_back(timeMs(PlannerKind::kVoronoi, &m->voronoi, s, g, 20));
+        slowerV += tv.back() > tg.back() ? 1 : 0;
+        slowerA += ta.back() > tg.back() ? 1 : 0;
+        rv.push_back(tg.back() / tv.back());
+        ra.push_back(tg.back() / ta.back());
+    }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : (v[(v.size() - 1) / 2] + v[v.size() / 2]) / 2.0;
+    };
+    std::printf("%s (%.2f MP, %zu pairs): median query grid %.3f ms, astar %.4f ms, voronoi %.4f ms; ratio of "
+                "medians grid/voronoi %.0fx, grid/astar %.1fx; median per-pair ratio voronoi %.0fx, astar %.1fx; "
+                "lowest per-pair ratio voronoi %.1fx, astar %.1fx; pairs slower than grid: voronoi %d, astar %d "
+                "(load %s)\n",
+                kSlamName[which], static_cast<double>(m->grid.traversable.size()) / 1e6, m->pairs.size(), median(tg),
+                median(ta), median(tv), median(tg) / median(tv), median(tg) / median(ta), median(rv), median(ra),
+                *std::min_element(rv.begin(), rv.end()), *std::min_element(ra.begin(), ra.end()), slowerV, slowerA,
+                loadAverage().c_str());
+}
+
 } // namespace
 
+BENCHMARK_CAPTURE(BM_BuildVoronoiSlam, voronoi_willow_full, 0)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(BM_BuildVoronoiSlam, voronoi_hospital, 1)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_CAPTURE(BM_BuildPassageGraph, voronoi_1MP, PlannerKind::kVoronoi)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BuildPassageGraph, astar_1MP, PlannerKind::kAStar)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_BuildPlanGrid)->Unit(benchmark::kMillisecond);
@@ -272,6 +424,7 @@ int main(int argc, char **argv) {
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
         return 1;
     }
+    std::printf("machine: %s, load average %s\n", cpuModel().c_str(), loadAverage().c_str());
     RatioReporter rep;
     benchmark::RunSpecifiedBenchmarks(&rep);
     auto t = [&](const std::string &name) {
@@ -296,6 +449,9 @@ int main(int argc, char **argv) {
             std::printf("\n");
             perPairMedians(which);
         }
+    }
+    for (int which = 0; which < 2; ++which) {
+        slamMedians(which);
     }
     benchmark::Shutdown();
     return 0;

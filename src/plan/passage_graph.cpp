@@ -196,9 +196,21 @@ int32_t portCell(const PlanGrid &g, const Passage &p) {
     return best >= 0 ? best : bestAny;
 }
 
+/// Distance from q to the segment a-b [px].
+double segmentDistance(Point2 q, Point2 a, Point2 b) {
+    const double dx = b.x - a.x;
+    const double dy = b.y - a.y;
+    const double l2 = dx * dx + dy * dy;
+    const double t = l2 > 0.0 ? std::clamp(((q.x - a.x) * dx + (q.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+    return dist(q, {a.x + t * dx, a.y + t * dy});
+}
+
 /// Places where two areas touch (4-adjacent traversable cells with different areas) that no passage of that
-/// pair covers, one per connected stretch of contact, as extra passages (id -1). The Area Graph may miss a door;
-/// without these the planners would detour (or fall back) where the grid walks straight through.
+/// pair covers, as extra passages (id -1): the contact cells farther than kCoveredPx from every passage line of
+/// their pair, one passage per connected stretch of them, and a stretch longer than kContactSpanPx split along
+/// its length into pieces of at most that span. The Area Graph may miss a door, or two areas may touch along a
+/// border much longer than their passage; without these the planners would detour (or fall back) where the grid
+/// walks straight through.
 std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Passage> &passages) {
     const int w = g.meta.width;
     const int h = g.meta.height;
@@ -239,7 +251,21 @@ std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Pass
     std::vector<uint8_t> done(n, 0);
     std::vector<int32_t> cluster;
     std::vector<int32_t> stack;
+    /// A contact cell this close to a passage line of its pair is that passage's [px].
     constexpr double kCoveredPx = 12.0;
+    /// An uncovered stretch of contact is split into pieces of at most this span [px] (2 m at 5 cm).
+    constexpr double kContactSpanPx = 40.0;
+    for (const int32_t k : contactCells) {
+        const auto a = static_cast<int32_t>(code[k] / ac);
+        const auto b = static_cast<int32_t>(code[k] % ac);
+        for (const Passage &p : passages) {
+            if (((p.areaA == a && p.areaB == b) || (p.areaA == b && p.areaB == a)) &&
+                segmentDistance(cellCentre(g, k), p.line.a, p.line.b) <= kCoveredPx) {
+                done[k] = 1; // covered: never a seed nor part of a stretch
+                break;
+            }
+        }
+    }
     for (const int32_t seed : contactCells) {
         if (done[seed] != 0) {
             continue;
@@ -269,45 +295,59 @@ std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Pass
         }
         const auto a = static_cast<int32_t>(pc / ac);
         const auto b = static_cast<int32_t>(pc % ac);
-        bool covered = false;
-        for (const Passage &p : passages) {
-            if (!((p.areaA == a && p.areaB == b) || (p.areaA == b && p.areaB == a))) {
-                continue;
-            }
-            for (const int32_t v : cluster) {
-                if (dist(cellCentre(g, v), p.center) <= kCoveredPx) {
-                    covered = true;
-                    break;
-                }
-            }
-            if (covered) {
-                break;
-            }
-        }
-        if (covered || cluster.size() < 2) {
+        if (cluster.size() < 2) {
             continue;
         }
-        Point2 mean{0.0, 0.0};
+        // Along the stretch's longer axis of its box, in pieces of at most kContactSpanPx; each piece's passage
+        // at its cell nearest the piece's mean.
+        int x0 = w;
+        int x1 = -1;
+        int y0 = h;
+        int y1 = -1;
         for (const int32_t v : cluster) {
-            const Point2 q = cellCentre(g, v);
-            mean.x += q.x;
-            mean.y += q.y;
+            x0 = std::min(x0, v % w);
+            x1 = std::max(x1, v % w);
+            y0 = std::min(y0, v / w);
+            y1 = std::max(y1, v / w);
         }
-        mean.x /= static_cast<double>(cluster.size());
-        mean.y /= static_cast<double>(cluster.size());
-        int32_t best = cluster[0];
-        for (const int32_t v : cluster) {
-            if (dist(cellCentre(g, v), mean) < dist(cellCentre(g, best), mean)) {
-                best = v;
+        const bool alongX = x1 - x0 >= y1 - y0;
+        auto key = [&](int32_t v) { return alongX ? v % w : v / w; };
+        std::sort(cluster.begin(), cluster.end(), [&](int32_t u, int32_t v) { return key(u) < key(v); });
+        const int span = (alongX ? x1 - x0 : y1 - y0) + 1;
+        const int pieces = std::max(1, static_cast<int>(std::ceil(span / kContactSpanPx)));
+        const int lo = alongX ? x0 : y0;
+        size_t i = 0;
+        for (int piece = 0; piece < pieces; ++piece) {
+            const int hi = lo + static_cast<int>(std::ceil(static_cast<double>(span) * (piece + 1) / pieces));
+            const size_t begin = i;
+            while (i < cluster.size() && key(cluster[i]) < hi) {
+                ++i;
             }
+            if (i - begin < 2) {
+                continue;
+            }
+            Point2 mean{0.0, 0.0};
+            for (size_t j = begin; j < i; ++j) {
+                const Point2 q = cellCentre(g, cluster[j]);
+                mean.x += q.x;
+                mean.y += q.y;
+            }
+            mean.x /= static_cast<double>(i - begin);
+            mean.y /= static_cast<double>(i - begin);
+            int32_t best = cluster[begin];
+            for (size_t j = begin; j < i; ++j) {
+                if (dist(cellCentre(g, cluster[j]), mean) < dist(cellCentre(g, best), mean)) {
+                    best = cluster[j];
+                }
+            }
+            Passage p;
+            p.id = -1;
+            p.areaA = a;
+            p.areaB = b;
+            p.center = cellCentre(g, best);
+            p.line = {p.center, p.center};
+            out.push_back(p);
         }
-        Passage p;
-        p.id = -1;
-        p.areaA = a;
-        p.areaB = b;
-        p.center = cellCentre(g, best);
-        p.line = {p.center, p.center};
-        out.push_back(p);
     }
     return out;
 }

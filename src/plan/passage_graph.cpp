@@ -991,13 +991,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
             return f;
         }
         ensureGridBuffers(ws, g.traversable.size());
-        const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
-        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
-            const int32_t c = pg.nodes[pg.areaNodes[k]].cell;
-            if (c >= 0) {
-                ws.target[c] = ts;
-            }
-        }
+        const uint32_t ts = markAreaNodeCells(pg, area, ws);
         // A bounded field reaches no farther than maxKey from its source in either axis.
         std::array<int, 4> b = box[area];
         if (maxKey < kInf) {

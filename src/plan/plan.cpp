@@ -786,13 +786,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             return nullptr;
         }
         ensureGridBuffers(ws, g.traversable.size());
-        const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
-        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
-            const int32_t c = pg.nodes[pg.areaNodes[k]].cell;
-            if (c >= 0) {
-                ws.target[c] = ts;
-            }
-        }
+        const uint32_t ts = markAreaNodeCells(pg, area, ws);
         boxDistanceField(
             g, pg.nodes[node].cell, b, [&](int32_t u) { return g.labels[u] == area; },
             [&](int32_t u) { return ws.target[u] == ts; }, f, ws.buckets);

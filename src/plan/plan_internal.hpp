@@ -110,6 +110,19 @@ inline uint32_t nextStamp(std::vector<uint32_t> &marks, uint32_t &stamp) {
     return stamp;
 }
 
+/// Marks the cells of every Passage Graph node of `area` in ws.target with a fresh stamp and returns it (the
+/// targets of a field grown inside that area).
+inline uint32_t markAreaNodeCells(const PassageGraph &pg, int32_t area, PlanWorkspace &ws) {
+    const uint32_t ts = nextStamp(ws.target, ws.targetStamp);
+    for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+        const int32_t c = pg.nodes[pg.areaNodes[k]].cell;
+        if (c >= 0) {
+            ws.target[c] = ts;
+        }
+    }
+    return ts;
+}
+
 inline void heapPush(std::vector<PlanWorkspace::HeapItem> &h, float f, int32_t v) {
     h.push_back({f, v});
     std::push_heap(h.begin(), h.end(), [](const auto &x, const auto &y) { return x.f > y.f; });

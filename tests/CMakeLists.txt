@@ -21,7 +21,10 @@ ag_add_test(core_unit_tests unit
   unit/voronoi_test.cpp
   unit/rooms_test.cpp
   unit/area_graph_test.cpp
-  unit/eval_test.cpp)
+  unit/eval_test.cpp
+  LIBS CGAL::CGAL)
+# voronoi_test checks the mesh's alpha filtration against CGAL::Alpha_shape_2 itself.
+target_compile_definitions(core_unit_tests PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
 ag_add_test(core_e2e_tests e2e
   e2e/pipeline_e2e_test.cpp
   e2e/cli_e2e_test.cpp)

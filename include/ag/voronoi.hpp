@@ -12,7 +12,7 @@
 
 namespace ag {
 
-/// The Delaunay triangulation of the obstacle sites as plain arrays (exported from CGAL's Alpha_shape_2).
+/// The Delaunay triangulation of the obstacle sites as plain arrays (from CGAL), with its alpha filtration.
 struct DelaunayMesh {
     struct Face {
         std::array<int32_t, 3> v{};           ///< site indices, counter-clockwise (y down: clockwise on screen)

@@ -168,23 +168,25 @@ DelaunayMesh buildMesh(const OccupancyGrid &g) {
     if (dt.dimension() < 2) {
         return m;
     }
-    // The alpha shape shares the triangulation (the constructor swaps it in) and stores, per face, the alpha
-    // at which it enters the alpha complex.
-    cgal::AlphaShape as(dt, 0, cgal::AlphaShape::GENERAL);
+    // The alpha filtration is read off the triangulation itself: a face enters the alpha complex at its squared
+    // circumradius (as in CGAL::Alpha_shape_2's GENERAL mode, computed with the same kernel functor), an edge at
+    // mesh::edgeClearance squared. CGAL::Alpha_shape_2 would also sort every simplex into interval maps that no
+    // stage reads (about a third of this stage's time on a 1 MP SLAM map).
+    const auto squaredRadius = cgal::K().compute_squared_radius_2_object();
     int32_t nf = 0;
-    for (auto f = as.finite_faces_begin(); f != as.finite_faces_end(); ++f) {
+    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
         f->info() = nf++;
     }
     m.faces.resize(static_cast<size_t>(nf));
-    for (auto f = as.finite_faces_begin(); f != as.finite_faces_end(); ++f) {
+    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
         DelaunayMesh::Face &out = m.faces[static_cast<size_t>(f->info())];
         for (int i = 0; i < 3; ++i) {
             out.v[i] = f->vertex(i)->info();
-            out.nb[i] = as.is_infinite(f->neighbor(i)) ? -1 : f->neighbor(i)->info();
+            out.nb[i] = dt.is_infinite(f->neighbor(i)) ? -1 : f->neighbor(i)->info();
         }
-        const cgal::CPoint c = as.circumcenter(f);
+        const cgal::CPoint c = dt.circumcenter(f);
         out.circumcenter = {c.x(), c.y()};
-        out.alpha = CGAL::to_double(f->get_alpha());
+        out.alpha = CGAL::to_double(squaredRadius(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
         out.radiusPx = std::sqrt(out.alpha);
         const int cc = static_cast<int>(std::floor(c.x()));
         const int cr = static_cast<int>(std::floor(c.y()));

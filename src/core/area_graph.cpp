@@ -19,6 +19,7 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <queue>
+#include <tbb/parallel_for.h>
 #include <unordered_map>
 
 namespace ag {
@@ -157,9 +158,11 @@ void contoursOf(const std::vector<int32_t> &labels, int w, int h, std::vector<Ar
             }
         }
     }
-    for (int32_t l = 0; l < n; ++l) {
+    // Areas are outlined in parallel: each reads the label image and writes only its own Area. Most of the time
+    // goes into repairing outlines that touch themselves (validPolygons).
+    tbb::parallel_for(int32_t{0}, n, [&](int32_t l) {
         if (maxX[l] < 0) {
-            continue;
+            return;
         }
         // One-cell margin so contours never touch the ROI border.
         const int x0 = minX[l] - 1;
@@ -227,7 +230,7 @@ void contoursOf(const std::vector<int32_t> &labels, int w, int h, std::vector<Ar
             }
             areas[l].polygons = validPolygons(std::move(areas[l].polygons));
         }
-    }
+    });
 }
 
 } // namespace

@@ -23,3 +23,10 @@ target_compile_definitions(ag_bench_plan PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}
 add_executable(ag_bench_io bench_io.cpp)
 target_link_libraries(ag_bench_io PRIVATE ag_warnings ag_core ag_opencv_imgcodecs benchmark::benchmark)
 target_compile_definitions(ag_bench_io PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}")
+
+# Whole command (issues 13, 14): `areagraph run` with default outputs on the ROS maps and the office map; wall time,
+# wall / logged pipeline total, and a distance-transform baseline of each map measured in the same run.
+add_executable(ag_bench_run bench_run.cpp)
+target_link_libraries(ag_bench_run PRIVATE ag_warnings ag_core ag_opencv benchmark::benchmark)
+target_compile_definitions(ag_bench_run PRIVATE AG_SOURCE_DIR="${AG_SOURCE_DIR}" AG_CLI="$<TARGET_FILE:areagraph>")
+add_dependencies(ag_bench_run areagraph)

@@ -1,0 +1,173 @@
+// Whole-command benchmark (issues 13 and 14): `areagraph run MAP` with its default outputs, as a user runs it, in
+// its own process, on the public SLAM maps of ../shared/maps/ros (each map is skipped when absent) and on the
+// embedded office map. Per map it reports the command's wall time, the pipeline stages' logged total and the
+// command's logged total (areagraph.json "timings"), wall / pipeline (issue 14: at most 1.5) and the share of the
+// wall time the log accounts for, and next to it a baseline measured in the same run: one OpenCV distance
+// transform of the same grid (the machine's speed right now). Issue 13's target: no map under 2 MP takes more
+// than 3 s for the whole run.
+//   build/tests/bench/ag_bench_run --benchmark_counters_tabular=true
+#include "ag/map_io.hpp"
+
+#include <algorithm>
+#include <benchmark/benchmark.h>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path workDir() {
+    static const fs::path d = fs::temp_directory_path() / ("ag_bench_run_" + std::to_string(::getpid()));
+    return d;
+}
+
+/// The maps: the embedded office map, then every YAML map of ../shared/maps/ros.
+std::vector<std::pair<std::string, std::string>> benchMaps() {
+    std::vector<std::pair<std::string, std::string>> maps{{"office", std::string(AG_SOURCE_DIR) + "/maps/office.yaml"}};
+    const fs::path ros = fs::path(AG_SOURCE_DIR) / "../shared/maps/ros";
+    if (fs::is_directory(ros)) {
+        std::vector<fs::path> found;
+        for (const auto &e : fs::directory_iterator(ros)) {
+            if (e.path().extension() == ".yaml") {
+                found.push_back(e.path());
+            }
+        }
+        std::sort(found.begin(), found.end());
+        for (const fs::path &p : found) {
+            maps.emplace_back(p.stem().string(), fs::weakly_canonical(p).string());
+        }
+    }
+    return maps;
+}
+
+void wholeRun(benchmark::State &state, const std::string &name, const std::string &map) {
+    const fs::path out = workDir() / name;
+    const std::string cmd =
+        std::string(AG_CLI) + " run '" + map + "' -o '" + out.string() + "' >/dev/null 2>'" + out.string() + ".log'";
+    double pipelineMs = 0;
+    double totalMs = 0;
+    for (auto _ : state) {
+        state.PauseTiming();
+        fs::remove_all(out);
+        state.ResumeTiming();
+        const auto t0 = std::chrono::steady_clock::now();
+        const int rc = std::system(cmd.c_str());
+        const auto t1 = std::chrono::steady_clock::now();
+        state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+        if (rc != 0) {
+            state.SkipWithError(("run failed, see " + out.string() + ".log").c_str());
+            return;
+        }
+        state.PauseTiming();
+        std::ifstream in(out / "areagraph.json");
+        const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+        if (doc.is_discarded() || !doc.contains("timings")) {
+            state.SkipWithError(("no timings in " + (out / "areagraph.json").string()).c_str());
+            return;
+        }
+        pipelineMs += doc["timings"].value("pipeline", 0.0);
+        totalMs += doc["timings"].value("total", 0.0);
+        state.ResumeTiming();
+    }
+    const ag::OccupancyGrid g = ag::loadMap(map, ag::MapParams{});
+    const auto n = static_cast<double>(state.iterations());
+    state.counters["megapixels"] = static_cast<double>(g.cells.size()) / 1e6;
+    state.counters["pipeline_ms"] = pipelineMs / n;
+    state.counters["logged_total_ms"] = totalMs / n;
+}
+
+void baselineDistanceTransform(benchmark::State &state, const std::string &map) {
+    const ag::OccupancyGrid g = ag::loadMap(map, ag::MapParams{});
+    cv::Mat mask(g.meta.height, g.meta.width, CV_8U);
+    for (size_t i = 0; i < g.cells.size(); ++i) {
+        mask.data[i] = g.cells[i] == ag::Cell::kFree ? 255 : 0;
+    }
+    for (auto _ : state) {
+        cv::Mat dt;
+        cv::distanceTransform(mask, dt, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+        benchmark::DoNotOptimize(dt.data);
+    }
+    state.counters["megapixels"] = static_cast<double>(g.cells.size()) / 1e6;
+}
+
+/// Console output, then one summary line per map: wall time, wall / pipeline, the logged share of the wall time
+/// and wall / baseline (all from this run).
+class SummaryReporter : public benchmark::ConsoleReporter {
+  public:
+    void ReportRuns(const std::vector<Run> &runs) override {
+        for (const Run &r : runs) {
+            if (r.run_type != Run::RT_Iteration || r.error_occurred) {
+                continue;
+            }
+            const std::string name = r.benchmark_name();
+            const double wallMs = r.GetAdjustedRealTime(); // every benchmark here is in milliseconds
+            if (name.rfind("baseline/", 0) == 0) {
+                baselineMs_[name.substr(9, name.find('/', 9) - 9)] = wallMs;
+            } else if (name.rfind("run/", 0) == 0) {
+                const std::string map = name.substr(4, name.find('/', 4) - 4);
+                Row row;
+                row.map = map;
+                row.wallMs = wallMs;
+                row.pipelineMs = r.counters.at("pipeline_ms").value;
+                row.loggedMs = r.counters.at("logged_total_ms").value;
+                row.megapixels = r.counters.at("megapixels").value;
+                rows_.push_back(row);
+            }
+        }
+        ConsoleReporter::ReportRuns(runs);
+    }
+    void Finalize() override {
+        ConsoleReporter::Finalize();
+        std::printf("\nwhole `areagraph run` per map (wall = the command as a user waits for it):\n");
+        std::printf("%-20s %6s %9s %9s %8s %10s %12s\n", "map", "MP", "wall_ms", "pipe_ms", "wall/pipe", "logged/wall",
+                    "wall/baseline");
+        for (const Row &row : rows_) {
+            const auto b = baselineMs_.find(row.map);
+            std::printf("%-20s %6.2f %9.0f %9.0f %8.2f %10.2f %12.0f\n", row.map.c_str(), row.megapixels, row.wallMs,
+                        row.pipelineMs, row.pipelineMs > 0 ? row.wallMs / row.pipelineMs : 0.0,
+                        row.wallMs > 0 ? row.loggedMs / row.wallMs : 0.0,
+                        b != baselineMs_.end() && b->second > 0 ? row.wallMs / b->second : 0.0);
+        }
+    }
+
+  private:
+    struct Row {
+        std::string map;
+        double wallMs = 0, pipelineMs = 0, loggedMs = 0, megapixels = 0;
+    };
+    std::vector<Row> rows_;
+    std::map<std::string, double> baselineMs_;
+};
+
+} // namespace
+
+int main(int argc, char **argv) {
+    fs::create_directories(workDir());
+    for (const auto &[name, map] : benchMaps()) {
+        benchmark::RegisterBenchmark(("baseline/" + name).c_str(), baselineDistanceTransform, map)
+            ->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark(("run/" + name).c_str(), wholeRun, name, map)
+            ->Unit(benchmark::kMillisecond)
+            ->UseManualTime()
+            ->Iterations(3);
+    }
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+        return 1;
+    }
+    SummaryReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    benchmark::Shutdown();
+    fs::remove_all(workDir());
+    return 0;
+}

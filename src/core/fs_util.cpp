@@ -204,8 +204,14 @@ StagedDir::StagedDir(const std::string &target) : target_(target) {
             created_.insert(created_.begin(), it->string());
         }
     }
-    const fs::path staging =
-        inside_ ? dir / (".areagraph.tmp." + pid) : parent / ("." + dir.filename().string() + ".tmp." + pid);
+    // Built by appending: gcc 12's -Wrestrict warns (falsely) on "." + std::string&& here.
+    std::string stagingName = inside_ ? std::string(".areagraph") : std::string(".");
+    if (!inside_) {
+        stagingName += dir.filename().string();
+    }
+    stagingName += ".tmp.";
+    stagingName += pid;
+    const fs::path staging = inside_ ? dir / stagingName : parent / stagingName;
     fs::remove_all(staging, ec); // a leftover of a killed process with the same pid
     if (::mkdir(staging.c_str(), 0777) != 0) {
         const int err = errno;

@@ -32,4 +32,10 @@ Image decodePng(const std::string &bytes, const std::string &name,
 /// every row instead of the adaptive choice (fast for flat figures) @throws InternalError on a malformed image.
 std::string encodePng(const Image &img, int compressionLevel = 6, bool filterUp = false);
 
+/// Encodes an indexed PNG: `img` (1 channel, 8 bit) holds indices into `paletteRgba` (4 bytes an entry, RGBA, at
+/// most 256 entries; a tRNS chunk is written when an entry is not opaque). Parameters as encodePng.
+/// @throws InternalError on a malformed image or palette, or an index past the palette.
+std::string encodeIndexedPng(const Image &img, const std::vector<uint8_t> &paletteRgba, int compressionLevel = 6,
+                             bool filterUp = false);
+
 } // namespace ag

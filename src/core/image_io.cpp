@@ -201,7 +201,9 @@ Image decodePng(const std::string &bytes, const std::string &name,
     return img;
 }
 
-std::string encodePng(const Image &img, int compressionLevel, bool filterUp) {
+namespace {
+
+std::string encodeWith(const Image &img, int compressionLevel, bool filterUp, const std::vector<uint8_t> *palette) {
     const size_t bps = img.bitDepth == 16 ? 2 : 1;
     if (img.width <= 0 || img.height <= 0 || img.channels < 1 || img.channels > 4 ||
         (img.bitDepth != 8 && img.bitDepth != 16) ||
@@ -225,7 +227,28 @@ std::string encodePng(const Image &img, int compressionLevel, bool filterUp) {
     ihdr.height = static_cast<uint32_t>(img.height);
     ihdr.bit_depth = static_cast<uint8_t>(img.bitDepth);
     ihdr.color_type = kColour[img.channels];
+    if (palette != nullptr) {
+        ihdr.color_type = SPNG_COLOR_TYPE_INDEXED;
+    }
     spng_set_ihdr(ctx.get(), &ihdr);
+    if (palette != nullptr) {
+        spng_plte plte{};
+        spng_trns trns{};
+        plte.n_entries = static_cast<uint32_t>(palette->size() / 4);
+        bool translucent = false;
+        for (uint32_t k = 0; k < plte.n_entries; ++k) {
+            plte.entries[k].red = (*palette)[4 * k];
+            plte.entries[k].green = (*palette)[4 * k + 1];
+            plte.entries[k].blue = (*palette)[4 * k + 2];
+            trns.type3_alpha[k] = (*palette)[4 * k + 3];
+            translucent = translucent || trns.type3_alpha[k] != 255;
+        }
+        spng_set_plte(ctx.get(), &plte);
+        if (translucent) {
+            trns.n_type3_entries = plte.n_entries;
+            spng_set_trns(ctx.get(), &trns);
+        }
+    }
     // SPNG_FMT_PNG takes the samples as the IHDR says, 16-bit ones host-endian.
     int rc = spng_encode_image(ctx.get(), img.data.data(), img.data.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
     if (rc != 0) {
@@ -239,6 +262,26 @@ std::string encodePng(const Image &img, int compressionLevel, bool filterUp) {
     std::string out(static_cast<const char *>(buf), size);
     std::free(buf);
     return out;
+}
+
+} // namespace
+
+std::string encodePng(const Image &img, int compressionLevel, bool filterUp) {
+    return encodeWith(img, compressionLevel, filterUp, nullptr);
+}
+
+std::string encodeIndexedPng(const Image &img, const std::vector<uint8_t> &paletteRgba, int compressionLevel,
+                             bool filterUp) {
+    const size_t entries = paletteRgba.size() / 4;
+    const bool bad = img.channels != 1 || img.bitDepth != 8 || paletteRgba.size() % 4 != 0 || entries == 0 ||
+                     entries > 256 ||
+                     std::any_of(img.data.begin(), img.data.end(), [&](uint8_t v) { return v >= entries; });
+    if (bad) {
+        throw InternalError("image_io: encodeIndexedPng: malformed " + std::to_string(img.width) + " x " +
+                            std::to_string(img.height) + " image or palette of " + std::to_string(entries) +
+                            " entries");
+    }
+    return encodeWith(img, compressionLevel, filterUp, &paletteRgba);
 }
 
 } // namespace ag

@@ -5,9 +5,11 @@
 #include "ag/image_io.hpp"
 #include "text_layout.hpp"
 
+#include <algorithm>
 #include <cairo.h>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <pango/pangocairo.h>
@@ -181,25 +183,55 @@ TextExtent measureText(const std::string &text, const TextStyle &style) {
 
 namespace detail {
 
+namespace {
+
+uint32_t premultiplied(Color c) {
+    const uint32_t a = c.a;
+    return (a << 24) | ((c.r * a / 255) << 16) | ((c.g * a / 255) << 8) | (c.b * a / 255);
+}
+
+const cairo_user_data_key_t kPixelsKey{};
+
+} // namespace
+
 cairo_surface_t *toSurface(const RasterImage &img) {
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, img.width, img.height);
-    if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
-        cairo_surface_destroy(s);
+    // Every pixel is written below, so the buffer is not cleared first (it is freed with the surface).
+    const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, img.width);
+    auto *data =
+        stride > 0
+            ? static_cast<unsigned char *>(std::malloc(static_cast<size_t>(stride) * static_cast<size_t>(img.height)))
+            : nullptr;
+    cairo_surface_t *s =
+        data != nullptr ? cairo_image_surface_create_for_data(data, CAIRO_FORMAT_ARGB32, img.width, img.height, stride)
+                        : nullptr;
+    if (s == nullptr || cairo_surface_status(s) != CAIRO_STATUS_SUCCESS ||
+        cairo_surface_set_user_data(s, &kPixelsKey, data, std::free) != CAIRO_STATUS_SUCCESS) {
+        if (s != nullptr) {
+            cairo_surface_destroy(s);
+        }
+        std::free(data);
         throw InternalError("render: cannot create a " + std::to_string(img.width) + " x " +
                             std::to_string(img.height) + " image surface");
     }
-    cairo_surface_flush(s);
-    unsigned char *data = cairo_image_surface_get_data(s);
-    const int stride = cairo_image_surface_get_stride(s);
-    for (int y = 0; y < img.height; ++y) {
-        auto *row = reinterpret_cast<uint32_t *>(data + static_cast<size_t>(y) * stride);
-        const uint8_t *src = img.rgba.data() + static_cast<size_t>(y) * img.width * 4;
-        for (int x = 0; x < img.width; ++x) {
-            const uint32_t a = src[4 * x + 3];
-            const uint32_t r = src[4 * x] * a / 255;
-            const uint32_t g = src[4 * x + 1] * a / 255;
-            const uint32_t b = src[4 * x + 2] * a / 255;
-            row[x] = (a << 24) | (r << 16) | (g << 8) | b;
+    if (img.indexed()) {
+        uint32_t lut[256] = {};
+        for (size_t k = 0; k < std::min<size_t>(256, img.palette.size()); ++k) {
+            lut[k] = premultiplied(img.palette[k]);
+        }
+        for (int y = 0; y < img.height; ++y) {
+            auto *row = reinterpret_cast<uint32_t *>(data + static_cast<size_t>(y) * stride);
+            const uint8_t *src = img.index.data() + static_cast<size_t>(y) * img.width;
+            for (int x = 0; x < img.width; ++x) {
+                row[x] = lut[src[x]];
+            }
+        }
+    } else {
+        for (int y = 0; y < img.height; ++y) {
+            auto *row = reinterpret_cast<uint32_t *>(data + static_cast<size_t>(y) * stride);
+            const uint8_t *src = img.rgba.data() + static_cast<size_t>(y) * img.width * 4;
+            for (int x = 0; x < img.width; ++x) {
+                row[x] = premultiplied(Color{src[4 * x], src[4 * x + 1], src[4 * x + 2], src[4 * x + 3]});
+            }
         }
     }
     cairo_surface_mark_dirty(s);
@@ -300,6 +332,36 @@ std::string surfaceToPng(cairo_surface_t *s) {
 } // namespace detail
 
 std::string encodePng(const RasterImage &img) {
+    if (img.indexed()) {
+        const size_t n = static_cast<size_t>(std::max(0, img.width)) * static_cast<size_t>(std::max(0, img.height));
+        if (n == 0 || img.index.size() != n || img.palette.size() > 255) {
+            throw InternalError("render: encodePng: bad indexed raster " + std::to_string(img.width) + " x " +
+                                std::to_string(img.height));
+        }
+        // An indexed PNG: a byte a pixel to compress instead of three or four. Indices past the palette name one
+        // transparent entry added at its end.
+        Image png;
+        png.width = img.width;
+        png.height = img.height;
+        png.channels = 1;
+        png.data = img.index;
+        const auto past = static_cast<uint8_t>(img.palette.size());
+        bool anyPast = false;
+        for (uint8_t &v : png.data) {
+            if (v >= past) {
+                v = past;
+                anyPast = true;
+            }
+        }
+        std::vector<uint8_t> palette;
+        for (const Color &c : img.palette) {
+            palette.insert(palette.end(), {c.r, c.g, c.b, c.a});
+        }
+        if (anyPast) {
+            palette.insert(palette.end(), {0, 0, 0, 0});
+        }
+        return ag::encodeIndexedPng(png, palette, 2, true);
+    }
     if (img.width <= 0 || img.height <= 0 || img.rgba.size() != static_cast<size_t>(img.width) * img.height * 4) {
         throw InternalError("render: encodePng: bad raster " + std::to_string(img.width) + " x " +
                             std::to_string(img.height));

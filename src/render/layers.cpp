@@ -335,18 +335,17 @@ void drawMap(Canvas &c, const OccupancyGrid &grid, const CellClasses &classes, c
     for (int k = 0; k < 4; ++k) {
         lut[k] = mapClassColor(s, static_cast<CellClass>(k));
     }
+    // One palette index a cell: the class (or the map's own cell) names its colour; rows below the figure's map
+    // frame stay transparent (an index past the palette).
     RasterImage img;
     img.width = m.width;
     img.height = m.height;
-    img.rgba.resize(n * 4);
+    img.palette.assign(lut, lut + 4);
+    img.index.resize(n, 4);
     const size_t shown = static_cast<size_t>(visibleRows(c.view(), m.height)) * static_cast<size_t>(m.width);
     for (size_t i = 0; i < shown; ++i) {
-        const auto k = outsideShown ? static_cast<size_t>(classes.cells[i]) : static_cast<size_t>(grid.cells[i]);
-        const Color col = lut[std::min<size_t>(3, k)];
-        img.rgba[4 * i] = col.r;
-        img.rgba[4 * i + 1] = col.g;
-        img.rgba[4 * i + 2] = col.b;
-        img.rgba[4 * i + 3] = col.a;
+        const auto k = outsideShown ? static_cast<uint8_t>(classes.cells[i]) : static_cast<uint8_t>(grid.cells[i]);
+        img.index[i] = std::min<uint8_t>(3, k);
     }
     c.image(img, {0.0, 0.0}, 1.0);
 }
@@ -475,16 +474,12 @@ void drawErrors(Canvas &c, const SegmentationErrors &errors, const Style &s) {
     RasterImage img;
     img.width = errors.width;
     img.height = errors.height;
-    img.rgba.assign(errors.pixels.size() * 4, 0);
     const Color none{0, 0, 0, 0};
-    const Color lut[5] = {none, s.errorMerged, s.errorSplit, s.errorOutside, s.errorCorrect};
+    img.palette = {none, s.errorMerged, s.errorSplit, s.errorOutside, s.errorCorrect};
+    img.index.assign(errors.pixels.size(), 0);
     const size_t shown = static_cast<size_t>(visibleRows(c.view(), errors.height)) * static_cast<size_t>(errors.width);
     for (size_t i = 0; i < shown; ++i) {
-        const Color col = lut[std::min<size_t>(4, errors.pixels[i])];
-        img.rgba[4 * i] = col.r;
-        img.rgba[4 * i + 1] = col.g;
-        img.rgba[4 * i + 2] = col.b;
-        img.rgba[4 * i + 3] = col.a;
+        img.index[i] = static_cast<uint8_t>(std::min<size_t>(4, errors.pixels[i]));
     }
     c.image(img, {0.0, 0.0}, 1.0);
     for (const std::vector<Ring> &room : errors.outlines) {

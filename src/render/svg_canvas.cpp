@@ -186,10 +186,14 @@ class SvgCanvas final : public OutputCanvas {
         RasterImage sub;
         sub.width = x1 - x0;
         sub.height = y1 - y0;
-        sub.rgba.resize(static_cast<size_t>(sub.width) * sub.height * 4);
+        sub.palette = img.palette;
+        const int bpp = img.indexed() ? 1 : 4; // bytes a pixel
+        const std::vector<uint8_t> &src = img.indexed() ? img.index : img.rgba;
+        std::vector<uint8_t> &dst = img.indexed() ? sub.index : sub.rgba;
+        dst.resize(static_cast<size_t>(sub.width) * sub.height * bpp);
         for (int y = y0; y < y1; ++y) {
-            std::copy_n(img.rgba.begin() + (static_cast<std::ptrdiff_t>(y) * img.width + x0) * 4, sub.width * 4,
-                        sub.rgba.begin() + static_cast<std::ptrdiff_t>(y - y0) * sub.width * 4);
+            std::copy_n(src.begin() + (static_cast<std::ptrdiff_t>(y) * img.width + x0) * bpp, sub.width * bpp,
+                        dst.begin() + static_cast<std::ptrdiff_t>(y - y0) * sub.width * bpp);
         }
         const Point2 tl = v.toFigure({topLeft.x + x0 * cellSize, topLeft.y + y0 * cellSize});
         const double k = v.scale * cellSize;

@@ -65,6 +65,25 @@ TEST(ImageIo, SizeIsCheckedBeforeDecoding) {
     EXPECT_EQ(seenH, 20);
 }
 
+TEST(ImageIo, IndexedPngDecodesToItsPaletteColours) {
+    Image idx = pattern(11, 5, 1, 8);
+    for (uint8_t &v : idx.data) {
+        v = static_cast<uint8_t>(v % 3);
+    }
+    const std::vector<uint8_t> palette = {10, 20, 30, 255, 200, 100, 0, 255, 1, 2, 3, 0};
+    const Image back = decodePng(encodeIndexedPng(idx, palette, 2, true), "x.png");
+    ASSERT_EQ(back.channels, 4) << "a translucent entry gives an alpha channel";
+    for (size_t i = 0; i < idx.data.size(); ++i) {
+        for (size_t k = 0; k < 4; ++k) {
+            EXPECT_EQ(back.data[4 * i + k], palette[4 * idx.data[i] + k]) << "pixel " << i;
+        }
+    }
+    const std::vector<uint8_t> opaque = {10, 20, 30, 255, 200, 100, 0, 255, 1, 2, 3, 255};
+    EXPECT_EQ(decodePng(encodeIndexedPng(idx, opaque), "x.png").channels, 3);
+    EXPECT_THROW(encodeIndexedPng(idx, {1, 2, 3, 255, 4, 5, 6, 255}), InternalError) << "index 2 past 2 entries";
+    EXPECT_THROW(encodeIndexedPng(pattern(4, 4, 3, 8), opaque), InternalError) << "not one channel";
+}
+
 TEST(ImageIo, MalformedImageIsAnInternalError) {
     Image img = pattern(4, 4, 3, 8);
     img.data.pop_back();

@@ -628,6 +628,41 @@ TEST(RenderFigure, PdfIsAPdf) {
     EXPECT_NE(pdf.find("/Font"), std::string::npos) << "labels are real text with an embedded font";
 }
 
+TEST(RenderFigure, IndexedRasterDrawsAsItsRgbaForm) {
+    // The map and errors layers hand the canvas one palette index a cell; each backend shows the same pixels as
+    // the RGBA form (index past the palette: transparent).
+    RasterImage indexed;
+    indexed.width = 6;
+    indexed.height = 4;
+    indexed.palette = {Color{250, 10, 10, 255}, Color{10, 10, 250, 128}};
+    RasterImage rgba = indexed;
+    rgba.palette.clear();
+    for (int i = 0; i < 24; ++i) {
+        const auto k = static_cast<uint8_t>(i % 3);
+        indexed.index.push_back(k);
+        const Color c = k < 2 ? indexed.palette[k] : Color{0, 0, 0, 0};
+        rgba.rgba.insert(rgba.rgba.end(), {c.r, c.g, c.b, c.a});
+    }
+    const RasterImage viaPng = decodePng(encodePng(indexed), "indexed");
+    EXPECT_EQ(viaPng.rgba, rgba.rgba);
+    View v;
+    v.width = 6;
+    v.height = 4;
+    for (Format f : {Format::kPng, Format::kSvg}) {
+        auto a = makeCanvas(f, v, Color{0, 0, 0, 0});
+        auto b = makeCanvas(f, v, Color{0, 0, 0, 0});
+        a->image(indexed, {0.0, 0.0}, 1.0);
+        b->image(rgba, {0.0, 0.0}, 1.0);
+        const std::string ia = a->finish();
+        const std::string ib = b->finish();
+        if (f == Format::kPng) {
+            EXPECT_EQ(decodePng(ia, "a").rgba, decodePng(ib, "b").rgba);
+        } else {
+            EXPECT_NE(ia.find("data:image/png;base64,"), std::string::npos);
+        }
+    }
+}
+
 TEST(RenderFigure, PngMatchesTheFrameAndLayersStack) {
     const PipelineResult r = twoRooms();
     FigureOptions o = optionsFor("paper");

@@ -68,11 +68,17 @@ struct TextExtent {
 /// Measures a text with Pango (the same layout the backends draw).
 TextExtent measureText(const std::string &text, const TextStyle &style);
 
-/// An RGBA raster, row-major, 4 bytes per pixel, not premultiplied.
+/// A raster, row-major: RGBA (4 bytes per pixel, not premultiplied), or, when `palette` is not empty, one byte
+/// per pixel in `index` naming a palette colour (an index past the palette is transparent). Layers of a few
+/// colours per map cell (map classes, errors) use the indexed form: a quarter of the memory, one table look-up a
+/// pixel on the way to Cairo, and an indexed PNG in SVG.
 struct RasterImage {
     int width = 0;
     int height = 0;
-    std::vector<uint8_t> rgba;
+    std::vector<uint8_t> rgba;  ///< RGBA form: width * height * 4 bytes (empty when indexed)
+    std::vector<uint8_t> index; ///< indexed form: width * height palette indices
+    std::vector<Color> palette; ///< indexed form: at most 256 colours; empty = RGBA form
+    [[nodiscard]] bool indexed() const { return !palette.empty(); }
 };
 
 /// Mapping from the map's pixel frame to figure units, and the pixel density of raster output.

@@ -99,6 +99,38 @@ struct PlanParams {
     /// later queries on the same graph), at most this many cells in total (4 bytes each) [>= 0]
     int fieldCacheCells = 32 << 20;
     double shortPathM = 10.0; ///< a joined path up to this long gets the full shortening effort [m] [>= 0]
+
+    // Passage Graph build (buildPassageGraph). Contacts: where two areas touch without a passage of theirs.
+    double contactCoveredPx = 12.0; ///< a contact cell this close to a passage line of its pair is covered [px] [>= 0]
+    double contactSpanPx = 40.0;    ///< an uncovered contact stretch is split into pieces of at most this span [px]
+                                    ///< (2 m at 5 cm) [> 0]
+    int linkCandidates = 8;      ///< joining a cell (port or query end) to the Topology Graph tries this many nearest
+                                 ///< points of its area in order [1, 64]
+    double topoSimplifyPx = 0.5; ///< voronoi: Topology polylines simplified by chords straying at most this [px] [>= 0]
+    double topoMaxChordM = 0.5;  ///< voronoi: ... and no longer than this (query ends join at points) [m] [> 0]
+    int sightEdgePasses = 1;     ///< voronoi: string-pulling passes shortening an edge from its sight path [>= 0]
+    int sightEdgeCornerRounds = 4;    ///< voronoi: corner-cutting rounds for that edge [>= 0]
+    int voronoiFieldCells = 32 << 20; ///< voronoi: grid distance fields of node sides without a Topology point are
+                                      ///< kept up to this many cells in total (4 bytes each) [cells] [>= 0]
+    int portZoneSteps = 4; ///< astar: a port zone reaches this many grid steps from the port cell [cells] [>= 0]
+    int astarFieldCells = 96 << 20; ///< astar: per-node grid distance fields are built when all of them fit in this
+                                    ///< many cells (4 bytes each), else queries search the area [cells] [>= 0]
+
+    // Queries (planPath).
+    double straightSlack = 1.02;    ///< a path inside one area no longer than this x its straight distance is not
+                                    ///< worth routing around, and a leg is checked only beyond it [>= 1]
+    double legEstimate = 1.15;      ///< voronoi: an unchecked leg's cost estimate, this x its straight length [>= 1]
+    double astarCrossReplanM = 1.5; ///< astar: path re-planned by grid A* this far either side of each passage [m]
+                                    ///< [>= 0]
+    int climbSteps = 16; ///< voronoi: a query end that sees no Topology point climbs the clearance field at most
+                         ///< this many cells [cells] [>= 0]
+    int queryPasses = 0; ///< voronoi: string-pulling passes (after the first) on query pieces and joined paths [>= 0]
+    int legPasses = 0;   ///< voronoi: ... on a leg along a sight tree [>= 0]
+    int queryCornerRounds = 2;  ///< voronoi: corner-cutting rounds on query pieces and legs [>= 0]
+    int joinCornerRounds = 2;   ///< voronoi: ... on the joined path longer than short_path_m [>= 0]
+    int shortPasses = 2;        ///< voronoi: string-pulling passes on a joined path up to short_path_m [>= 0]
+    int shortCornerRounds = 8;  ///< voronoi: corner-cutting rounds on a joined path up to short_path_m [>= 0]
+    double shortenStepPx = 3.0; ///< shortening resamples a path at this spacing between passes [px] [> 0]
     bool operator==(const PlanParams &) const = default;
 };
 

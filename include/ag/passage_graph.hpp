@@ -160,14 +160,6 @@ struct PassageGraph {
     double buildMs = 0.0; ///< wall time of buildPassageGraph [ms]
 };
 
-/// The length guarantee a shortened voronoi build holds its edges to (PlanParams::maxDetour, refineCells): an edge
-/// is at most maxDetour times the grid distance between its nodes inside its area, unless its check ran out of
-/// refineCells.
-struct EdgeGuarantee {
-    double maxDetour = PlanParams{}.maxDetour; ///< [>= 1]
-    int refineCells = PlanParams{}.refineCells;
-};
-
 /// Builds the Passage Graph of the given kind (kAStar or kVoronoi) on a planning grid.
 /// @param[in] topo the Topology Graph (used by kVoronoi only)
 /// @param[in] straightClearancePx kVoronoi: passages of one area that see each other with at least this
@@ -176,12 +168,14 @@ struct EdgeGuarantee {
 ///            shortened: then every other edge is shortened once here (PassageEdge::shortcut), so a query only
 ///            has to join the pieces.
 /// @param[in] progress called about once a second while a build runs longer than a second (may be empty)
-/// @param[in] guarantee kVoronoi with straightClearancePx >= 0: the bound its edges are checked against
+/// @param[in] params the build's tuning (PlanParams' Passage Graph fields) and, for kVoronoi with
+///            straightClearancePx >= 0, the length guarantee its edges are held to: an edge is at most maxDetour
+///            times the grid distance between its nodes inside its area, unless its check ran out of refineCells
 /// @throws InternalError for kGrid.
 PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const AreaGraph &areaGraph,
                                const TopologyGraph &topo, double straightClearancePx = -1.0,
                                const std::function<void(const std::string &)> &progress = {},
-                               const EdgeGuarantee &guarantee = {});
+                               const PlanParams &params = {});
 
 /// True if a cell (astar) or Topology point (voronoi) with this label and zone entry may be used by a search
 /// inside `area`.

@@ -54,15 +54,15 @@ class BuildProgress {
 
 namespace plan_detail {
 
-TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, PlanWorkspace &ws,
-                        bool walk) {
+TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, int candidates,
+                        PlanWorkspace &ws, bool walk) {
     const TopoPointGraph &t = pg.topo;
     TopoLink link;
     const Point2 c = cellCentre(g, cell);
     const int32_t *ids = t.areaPoints.data() + t.areaOffset[area];
     const int32_t cnt = t.areaOffset[area + 1] - t.areaOffset[area];
-    constexpr int kCandidates = 8;
-    std::pair<double, int32_t> best[kCandidates];
+    const int kCandidates = std::clamp(candidates, 1, kMaxLinkCandidates);
+    std::pair<double, int32_t> best[kMaxLinkCandidates];
     int nb = 0;
     auto consider = [&](int32_t i) {
         const double d = (t.points[i].x - c.x) * (t.points[i].x - c.x) + (t.points[i].y - c.y) * (t.points[i].y - c.y);
@@ -206,12 +206,13 @@ double segmentDistance(Point2 q, Point2 a, Point2 b) {
 }
 
 /// Places where two areas touch (4-adjacent traversable cells with different areas) that no passage of that
-/// pair covers, as extra passages (id -1): the contact cells farther than kCoveredPx from every passage line of
-/// their pair, one passage per connected stretch of them, and a stretch longer than kContactSpanPx split along
+/// pair covers, as extra passages (id -1): the contact cells farther than coveredPx from every passage line of
+/// their pair, one passage per connected stretch of them, and a stretch longer than spanPx split along
 /// its length into pieces of at most that span. The Area Graph may miss a door, or two areas may touch along a
 /// border much longer than their passage; without these the planners would detour (or fall back) where the grid
 /// walks straight through.
-std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Passage> &passages) {
+std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Passage> &passages, double coveredPx,
+                                       double spanPx) {
     const int w = g.meta.width;
     const int h = g.meta.height;
     const size_t n = g.traversable.size();
@@ -251,16 +252,12 @@ std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Pass
     std::vector<uint8_t> done(n, 0);
     std::vector<int32_t> cluster;
     std::vector<int32_t> stack;
-    /// A contact cell this close to a passage line of its pair is that passage's [px].
-    constexpr double kCoveredPx = 12.0;
-    /// An uncovered stretch of contact is split into pieces of at most this span [px] (2 m at 5 cm).
-    constexpr double kContactSpanPx = 40.0;
     for (const int32_t k : contactCells) {
         const auto a = static_cast<int32_t>(code[k] / ac);
         const auto b = static_cast<int32_t>(code[k] % ac);
         for (const Passage &p : passages) {
             if (((p.areaA == a && p.areaB == b) || (p.areaA == b && p.areaB == a)) &&
-                segmentDistance(cellCentre(g, k), p.line.a, p.line.b) <= kCoveredPx) {
+                segmentDistance(cellCentre(g, k), p.line.a, p.line.b) <= coveredPx) {
                 done[k] = 1; // covered: never a seed nor part of a stretch
                 break;
             }
@@ -298,7 +295,7 @@ std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Pass
         if (cluster.size() < 2) {
             continue;
         }
-        // Along the stretch's longer axis of its box, in pieces of at most kContactSpanPx; each piece's passage
+        // Along the stretch's longer axis of its box, in pieces of at most spanPx; each piece's passage
         // at its cell nearest the piece's mean.
         int x0 = w;
         int x1 = -1;
@@ -314,7 +311,7 @@ std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Pass
         auto key = [&](int32_t v) { return alongX ? v % w : v / w; };
         std::sort(cluster.begin(), cluster.end(), [&](int32_t u, int32_t v) { return key(u) < key(v); });
         const int span = (alongX ? x1 - x0 : y1 - y0) + 1;
-        const int pieces = std::max(1, static_cast<int>(std::ceil(span / kContactSpanPx)));
+        const int pieces = std::max(1, static_cast<int>(std::ceil(span / spanPx)));
         const int lo = alongX ? x0 : y0;
         size_t i = 0;
         for (int piece = 0; piece < pieces; ++piece) {
@@ -401,10 +398,9 @@ void buildAdjacency(PassageGraph &pg) {
 
 /// Port zones on the grid: cells within a few steps of each port cell that belong to the passage's areas or to
 /// no area, so that a search in either area can leave the port even if it sits on the other side of the line.
-void buildGridZones(PassageGraph &pg, const PlanGrid &g) {
+void buildGridZones(PassageGraph &pg, const PlanGrid &g, int steps) {
     const int w = g.meta.width;
     pg.zone.assign(g.traversable.size(), -1);
-    constexpr int kRadius = 4;
     std::vector<int32_t> frontier;
     std::vector<int32_t> next;
     for (size_t i = 0; i < pg.nodes.size(); ++i) {
@@ -418,7 +414,7 @@ void buildGridZones(PassageGraph &pg, const PlanGrid &g) {
         };
         frontier.assign(1, n.cell);
         pg.zone[n.cell] = static_cast<int32_t>(i);
-        for (int step = 0; step < kRadius && !frontier.empty(); ++step) {
+        for (int step = 0; step < steps && !frontier.empty(); ++step) {
             next.clear();
             for (const int32_t v : frontier) {
                 const int r = v / w;
@@ -467,7 +463,7 @@ std::vector<std::array<int, 4>> areaBoxes(const PassageGraph &pg, const PlanGrid
     return box;
 }
 
-void buildAStarEdges(PassageGraph &pg, const PlanGrid &g, BuildProgress &progress) {
+void buildAStarEdges(PassageGraph &pg, const PlanGrid &g, size_t fieldBudgetCells, BuildProgress &progress) {
     PlanWorkspace ws;
     const double res = g.meta.resolutionM;
     const int w = g.meta.width;
@@ -483,8 +479,7 @@ void buildAStarEdges(PassageGraph &pg, const PlanGrid &g, BuildProgress &progres
             }
         }
     }
-    constexpr size_t kFieldBudgetCells = size_t{96} << 20; // 384 MiB of floats
-    const bool withFields = fieldCells <= kFieldBudgetCells;
+    const bool withFields = fieldCells <= fieldBudgetCells;
     if (withFields) {
         pg.fields.assign(2 * pg.nodes.size(), {});
     }
@@ -548,10 +543,10 @@ void buildAStarEdges(PassageGraph &pg, const PlanGrid &g, BuildProgress &progres
     }
 }
 
-/// True if the chord pl[i]-pl[j] is at most maxChordPx long, stays within kSimplifyPx of every point between them
+/// True if the chord pl[i]-pl[j] is at most maxChordPx long, stays within simplifyPx of every point between them
 /// and on traversable cells.
-bool chordFits(const PlanGrid &g, const std::vector<Point2> &pl, size_t i, size_t j, double maxChordPx) {
-    constexpr double kSimplifyPx = 0.5;
+bool chordFits(const PlanGrid &g, const std::vector<Point2> &pl, size_t i, size_t j, double maxChordPx,
+               double simplifyPx) {
     const Point2 a = pl[i];
     const Point2 b = pl[j];
     const double dx = b.x - a.x;
@@ -562,15 +557,14 @@ bool chordFits(const PlanGrid &g, const std::vector<Point2> &pl, size_t i, size_
     }
     for (size_t k = i + 1; k < j; ++k) {
         const double off = len > 0.0 ? std::abs((pl[k].x - a.x) * dy - (pl[k].y - a.y) * dx) / len : dist(pl[k], a);
-        if (off > kSimplifyPx) {
+        if (off > simplifyPx) {
             return false;
         }
     }
     return segmentTraversable(g, a, b);
 }
 
-TopoPointGraph buildPointGraph(const PlanGrid &g, const TopologyGraph &topo) {
-    constexpr double kMaxChordM = 0.5;
+TopoPointGraph buildPointGraph(const PlanGrid &g, const TopologyGraph &topo, double simplifyPx, double maxChordM) {
     TopoPointGraph t;
     for (const TopoVertex &v : topo.vertices) {
         t.points.push_back(v.p);
@@ -582,15 +576,15 @@ TopoPointGraph buildPointGraph(const PlanGrid &g, const TopologyGraph &topo) {
             continue;
         }
         // The polyline simplified: a point is kept only where the chord from the last kept point to the next one
-        // would stray more than kSimplifyPx from the points in between, leave traversable space or grow longer
-        // than kMaxChordM (query ends join the graph at its points, so they must not be far apart). Fewer points
+        // would stray more than simplifyPx from the points in between, leave traversable space or grow longer
+        // than maxChordM (query ends join the graph at its points, so they must not be far apart). Fewer points
         // make every search on this graph and every shortening of a path along it cheaper.
         int32_t prev = e.a;
         const std::vector<Point2> &pl = e.polyline;
         const size_t n = pl.size();
         size_t anchor = 0;
         for (size_t k = 1; k + 1 < n; ++k) {
-            if (chordFits(g, pl, anchor, k + 1, kMaxChordM / g.meta.resolutionM)) {
+            if (chordFits(g, pl, anchor, k + 1, maxChordM / g.meta.resolutionM, simplifyPx)) {
                 continue;
             }
             const auto id = static_cast<int32_t>(t.points.size());
@@ -756,10 +750,6 @@ void buildSightTree(PassageGraph &pg, const PlanGrid &g, const PlanWorkspace &ws
     }
 }
 
-/// Shortening effort for an edge that starts from its sight path (already any-angle, so little is left to do).
-constexpr int kSightEdgePasses = 1;
-constexpr int kSightEdgeCornerRounds = 4;
-
 /// An edge's path from node a to node b along b's sight tree: a's port path, then from a's port up the tree of
 /// b's side in the edge's area. Empty if there is no such tree or it does not reach a's port.
 std::vector<Point2> sightPath(const PassageGraph &pg, const PassageEdge &e) {
@@ -806,10 +796,6 @@ std::vector<Point2> sightPath(const PassageGraph &pg, const PassageEdge &e) {
     return out;
 }
 
-/// The voronoi variant keeps grid distance fields only for node sides without a Topology point, within this many
-/// cells in total (floats: 128 MiB); beyond it such legs are searched per query.
-constexpr size_t kVoronoiFieldBudgetCells = size_t{32} << 20;
-
 /// Bounding boxes of each area's cells and its passages' node cells (the voronoi variant's grid fields).
 std::vector<std::array<int, 4>> voronoiAreaBoxes(const PassageGraph &pg, const PlanGrid &g) {
     const int w = g.meta.width;
@@ -835,7 +821,7 @@ std::vector<std::array<int, 4>> voronoiAreaBoxes(const PassageGraph &pg, const P
     return box;
 }
 
-void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClearancePx, const EdgeGuarantee &guarantee,
+void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClearancePx, const PlanParams &params,
                        BuildProgress &progress) {
     const TopoPointGraph &t = pg.topo;
     PlanWorkspace ws;
@@ -936,8 +922,8 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
             } else {
                 std::vector<Point2> sight = sightPath(pg, e);
                 e.shortcut = sight.empty() ? shortenPath(g, edgePoints(pg, e), straightClearancePx)
-                                           : shortenPathWith(g, sight, straightClearancePx, kSightEdgePasses,
-                                                             kSightEdgeCornerRounds);
+                                           : shortenPathWith(g, sight, straightClearancePx, params.sightEdgePasses,
+                                                             params.sightEdgeCornerRounds, params.shortenStepPx);
                 e.lengthM = polylineLengthPx(e.shortcut) * res;
             }
         }
@@ -956,7 +942,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     if (straightClearancePx >= 0.0) {
         for (size_t i = 0; i < pg.edges.size(); ++i) {
             const PassageEdge &e = pg.edges[i];
-            if (!e.straight && e.lengthM / res > guarantee.maxDetour * dist(pg.nodes[e.a].p, pg.nodes[e.b].p)) {
+            if (!e.straight && e.lengthM / res > params.maxDetour * dist(pg.nodes[e.a].p, pg.nodes[e.b].p)) {
                 bent.push_back(i);
             }
         }
@@ -974,7 +960,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
             if (n.cell >= 0 && n.port[side] < 0 && area >= 0 && area < g.areaCount && box[area][2] >= box[area][0]) {
                 const size_t cells = static_cast<size_t>(box[area][2] - box[area][0] + 1) *
                                      static_cast<size_t>(box[area][3] - box[area][1] + 1);
-                if (keptCells + cells <= kVoronoiFieldBudgetCells) {
+                if (keptCells + cells <= static_cast<size_t>(params.voronoiFieldCells)) {
                     keep[2 * i + side] = 1;
                     keptCells += cells;
                 }
@@ -1021,7 +1007,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
             float bound = 0.0f;
             while (j < bent.size() && pg.edges[bent[j]].area == pg.edges[bent[i]].area &&
                    pg.edges[bent[j]].a == pg.edges[bent[i]].a) {
-                bound = std::max(bound, static_cast<float>(pg.edges[bent[j]].lengthM / res / guarantee.maxDetour));
+                bound = std::max(bound, static_cast<float>(pg.edges[bent[j]].lengthM / res / params.maxDetour));
                 ++j;
             }
             const int32_t area = pg.edges[bent[i]].area;
@@ -1033,7 +1019,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
                     const PassageNode &nb = pg.nodes[e.b];
                     const double lenPx = e.lengthM / res;
                     if (nb.cell < 0 ||
-                        !(f.at(nb.cell % g.meta.width, nb.cell / g.meta.width) * guarantee.maxDetour < lenPx) ||
+                        !(f.at(nb.cell % g.meta.width, nb.cell / g.meta.width) * params.maxDetour < lenPx) ||
                         !descendField(g, f, nb.cell, cells, [&](int32_t u) { return g.labels[u] == area; })) {
                         continue;
                     }
@@ -1125,8 +1111,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
 
 PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const AreaGraph &areaGraph,
                                const TopologyGraph &topo, double straightClearancePx,
-                               const std::function<void(const std::string &)> &progressSink,
-                               const EdgeGuarantee &guarantee) {
+                               const std::function<void(const std::string &)> &progressSink, const PlanParams &params) {
     if (kind == PlannerKind::kGrid) {
         throw InternalError("plan: the grid planner has no Passage Graph");
     }
@@ -1136,13 +1121,14 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
     pg.kind = kind;
     pg.meta = grid.meta;
     if (kind == PlannerKind::kVoronoi) {
-        pg.topo = buildPointGraph(grid, topo);
+        pg.topo = buildPointGraph(grid, topo, params.topoSimplifyPx, params.topoMaxChordM);
     }
     std::vector<Passage> passages = areaGraph.passages;
     for (Passage &p : passages) {
         p.id = static_cast<int32_t>(&p - passages.data());
     }
-    const std::vector<Passage> extra = uncoveredContacts(grid, areaGraph.passages);
+    const std::vector<Passage> extra =
+        uncoveredContacts(grid, areaGraph.passages, params.contactCoveredPx, params.contactSpanPx);
     passages.insert(passages.end(), extra.begin(), extra.end());
     pg.nodes.resize(passages.size());
     for (size_t i = 0; i < passages.size(); ++i) {
@@ -1171,7 +1157,7 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
                 if (area < 0 || area >= grid.areaCount) {
                     continue;
                 }
-                TopoLink link = linkToTopology(grid, pg, n.cell, area, ws);
+                TopoLink link = linkToTopology(grid, pg, n.cell, area, params.linkCandidates, ws);
                 n.port[side] = link.point;
                 pg.portPath[2 * i + side] = std::move(link.path);
                 pg.portLengthPx[2 * i + side] = link.lengthPx;
@@ -1180,12 +1166,12 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
     }
     buildAreaNodeIndex(pg, grid.areaCount);
     if (kind == PlannerKind::kAStar) {
-        buildGridZones(pg, grid);
+        buildGridZones(pg, grid, params.portZoneSteps);
     }
     if (kind == PlannerKind::kAStar) {
-        buildAStarEdges(pg, grid, progress);
+        buildAStarEdges(pg, grid, static_cast<size_t>(params.astarFieldCells), progress);
     } else {
-        buildVoronoiEdges(pg, grid, straightClearancePx, guarantee, progress);
+        buildVoronoiEdges(pg, grid, straightClearancePx, params, progress);
         pg.shortenedPx = straightClearancePx < 0.0 ? -1.0 : straightClearancePx;
     }
     buildAdjacency(pg);

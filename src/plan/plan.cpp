@@ -162,14 +162,11 @@ std::vector<NodeCost> collectPointCosts(const PassageGraph &pg, int32_t area, co
     return out;
 }
 
-/// A path (a same-area direct path, a leg's sight path) within this factor of the straight distance counts as
-/// about straight: it is taken as it is, without a segment test or a search for something shorter.
-constexpr double kStraightSlack = 1.02;
-
 /// Whether a same-area query whose direct path is `directPx` long should also search the Passage Graph: only if
-/// the area has two passage sides to leave and re-enter by and the direct path is not about straight.
-bool worthRouteAround(const PassageGraph &pg, int32_t area, double directPx, Point2 a, Point2 b) {
-    return pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area] >= 2 && directPx > kStraightSlack * dist(a, b);
+/// the area has two passage sides to leave and re-enter by and the direct path is not about straight (longer than
+/// PlanParams::straightSlack x the straight distance; a path within it is taken as it is).
+bool worthRouteAround(const PassageGraph &pg, int32_t area, double directPx, Point2 a, Point2 b, double straightSlack) {
+    return pg.areaNodeOffset[area + 1] - pg.areaNodeOffset[area] >= 2 && directPx > straightSlack * dist(a, b);
 }
 
 /// A* over the Passage Graph from the virtual start (costs `fromStart`) to the virtual goal (`toGoal`).
@@ -353,10 +350,8 @@ PlanResult fallbackGrid(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &
     return r;
 }
 
-/// How far along the path either side of a passage node the astar query re-plans the crossing [m].
-constexpr double kCrossReplanM = 1.5;
-
-PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, PlanWorkspace &ws) {
+PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, const PlanParams &params,
+                     PlanWorkspace &ws) {
     PlanResult r;
     r.planner = PlannerKind::kAStar;
     const int32_t as = g.labels[ep.s1];
@@ -380,7 +375,8 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
                 g, ep.s1, ep.g1, ws, [&](int32_t u) { return usableInArea(pg, as, g.labels[u], pg.zone[u]); }, cells)) {
             appendCells(direct, g, cells);
             directM = polylineLengthPx(direct) * res;
-            if (!worthRouteAround(pg, as, directM / res, cellCentre(g, ep.s1), cellCentre(g, ep.g1))) {
+            if (!worthRouteAround(pg, as, directM / res, cellCentre(g, ep.s1), cellCentre(g, ep.g1),
+                                  params.straightSlack)) {
                 return finish(std::move(direct));
             }
         }
@@ -440,10 +436,10 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
     }
     appendCells(mid, g, cells);
     // The route crosses each passage at its node; the grid path may cross it anywhere along the passage. Around
-    // each node (kCrossReplanM of path either side) one grid A* inside the passage's two areas, no longer than
-    // the piece it replaces, finds where. Nodes whose pieces overlap (passages close together, where the grid
-    // path may cut across the area between them) are re-planned as one piece inside all their areas.
-    const auto reach = static_cast<size_t>(std::ceil(kCrossReplanM / res));
+    // each node (PlanParams::astarCrossReplanM of path either side) one grid A* inside the passage's two areas, no
+    // longer than the piece it replaces, finds where. Nodes whose pieces overlap (passages close together, where the
+    // grid path may cut across the area between them) are re-planned as one piece inside all their areas.
+    const auto reach = static_cast<size_t>(std::ceil(params.astarCrossReplanM / res));
     struct Window {
         size_t a = 0;
         size_t b = 0;
@@ -497,19 +493,16 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, P
 
 /// Joins both query ends to the Topology Graph inside their areas. @return false (with the reason) if one end
 /// reaches no Topology point there.
-bool linkEnds(const PlanGrid &g, const PassageGraph &pg, const Endpoints &ep, PlanWorkspace &ws, TopoLink &ls,
-              TopoLink &lg, std::string &why) {
-    ls = linkToTopology(g, pg, ep.s1, g.labels[ep.s1], ws);
-    lg = linkToTopology(g, pg, ep.g1, g.labels[ep.g1], ws);
+bool linkEnds(const PlanGrid &g, const PassageGraph &pg, const Endpoints &ep, int candidates, PlanWorkspace &ws,
+              TopoLink &ls, TopoLink &lg, std::string &why) {
+    ls = linkToTopology(g, pg, ep.s1, g.labels[ep.s1], candidates, ws);
+    lg = linkToTopology(g, pg, ep.g1, g.labels[ep.g1], candidates, ws);
     if (ls.point < 0 || lg.point < 0) {
         why = std::string("no Topology Graph point reachable in the ") + (ls.point < 0 ? "start" : "goal") + " area";
         return false;
     }
     return true;
 }
-
-/// Detour factor over the straight distance for start/goal legs that are not in sight (see planVoronoi).
-constexpr double kLegDetour = 1.15;
 
 /// Descends a port's Topology field from point `from` to the port (value 0), appending the points passed. Each
 /// step goes to the unvisited neighbour with the lowest value not above the current one; a dead end (coincident
@@ -576,32 +569,25 @@ struct LegPlan {
     const DistanceField *field = nullptr; ///< kField: the node side's field (the graph's or the workspace's)
 };
 
-/// Shortening effort for the pieces a query shortens itself (its legs, a same-area Topology path); the graph's
-/// edges got the full effort when it was built.
-constexpr int kQueryPasses = 0;
-constexpr int kLegPasses = 0; ///< a leg along a sight tree (see leg())
-constexpr int kQueryCornerRounds = 2;
-constexpr int kJoinCornerRounds = 2; ///< the whole path, once its pieces are joined
-/// A joined path up to PlanParams::shortPathM long gets instead:
-constexpr int kShortPasses = 2;
-constexpr int kShortCornerRounds = 8;
+// Shortening effort for the pieces a query shortens itself (its legs, a same-area Topology path; the graph's
+// edges got the full effort when it was built): PlanParams::queryPasses, legPasses, queryCornerRounds,
+// joinCornerRounds, and for a joined path up to shortPathM long shortPasses and shortCornerRounds.
 
 /// A query end closer to obstacles than the clearance that sees no Topology point (boxed in by a speck of noise,
-/// say) first moves up the clearance field, a cell at a time and at most kClimbSteps, until it has the clearance
-/// or sees the graph; the cells go onto its end path (`cells`, as joinArea's) and the planner starts from there.
-/// Without that its link would be a grid walk, and every leg a grid check.
-constexpr int kClimbSteps = 16;
-
+/// say) first moves up the clearance field, a cell at a time and at most PlanParams::climbSteps, until it has the
+/// clearance or sees the graph; the cells go onto its end path (`cells`, as joinArea's) and the planner starts from
+/// there. Without that its link would be a grid walk, and every leg a grid check.
 void climbIfBlind(const PlanGrid &g, const PassageGraph &pg, int32_t &cell, std::vector<int32_t> &cells, float thr,
-                  PlanWorkspace &ws) {
+                  const PlanParams &params, PlanWorkspace &ws) {
     const int32_t area = g.labels[cell];
-    if (g.clearancePx[cell] >= thr || !linkToTopology(g, pg, cell, area, ws, false).inSight.empty()) {
+    if (g.clearancePx[cell] >= thr ||
+        !linkToTopology(g, pg, cell, area, params.linkCandidates, ws, false).inSight.empty()) {
         return;
     }
     const int w = g.meta.width;
     std::vector<int32_t> climbed;
     int32_t c = cell;
-    for (int step = 0; step < kClimbSteps && g.clearancePx[c] < thr; ++step) {
+    for (int step = 0; step < params.climbSteps && g.clearancePx[c] < thr; ++step) {
         const int cx = c % w;
         const int cy = c / w;
         int32_t best = -1;
@@ -621,7 +607,7 @@ void climbIfBlind(const PlanGrid &g, const PassageGraph &pg, int32_t &cell, std:
         }
         c = best;
         climbed.push_back(c);
-        if (!linkToTopology(g, pg, c, area, ws, false).inSight.empty()) {
+        if (!linkToTopology(g, pg, c, area, params.linkCandidates, ws, false).inSight.empty()) {
             cells.insert(cells.end(), climbed.begin(), climbed.end());
             cell = c;
             return;
@@ -639,8 +625,8 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     r.planner = PlannerKind::kVoronoi;
     const double res = g.meta.resolutionM;
     const float thr = static_cast<float>(params.minClearanceM / res);
-    climbIfBlind(g, pg, ep.s1, ep.prefix, thr, ws);
-    climbIfBlind(g, pg, ep.g1, ep.suffix, thr, ws);
+    climbIfBlind(g, pg, ep.s1, ep.prefix, thr, params, ws);
+    climbIfBlind(g, pg, ep.g1, ep.suffix, thr, params, ws);
     const int32_t as = g.labels[ep.s1];
     const int32_t ag = g.labels[ep.g1];
     const Point2 sc = cellCentre(g, ep.s1);
@@ -656,7 +642,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         appendCells(pts, g, cells);
         pts.front() = from;
         pts.back() = to;
-        return shortenPathWith(g, pts, thr, kQueryPasses, kQueryCornerRounds);
+        return shortenPathWith(g, pts, thr, params.queryPasses, params.queryCornerRounds, params.shortenStepPx);
     };
     std::vector<Point2> mid;
     // Where the pieces meet (the area cells of start and goal, the passages of the route) the joined path is
@@ -687,9 +673,11 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         appendCells(r.path, g, ep.suffix, true);
         // A short path gets the full effort everywhere (its tests are short): there a few px of a corner
         // matter most, relatively.
-        r.path = polylineLengthPx(r.path) * res <= params.shortPathM
-                     ? shortenPathWith(g, r.path, thr, kShortPasses, kShortCornerRounds)
-                     : shortenPathWith(g, r.path, thr, kQueryPasses, kJoinCornerRounds, &joins);
+        r.path =
+            polylineLengthPx(r.path) * res <= params.shortPathM
+                ? shortenPathWith(g, r.path, thr, params.shortPasses, params.shortCornerRounds, params.shortenStepPx)
+                : shortenPathWith(g, r.path, thr, params.queryPasses, params.joinCornerRounds, params.shortenStepPx,
+                                  &joins);
         r.found = true;
         return r;
     };
@@ -698,8 +686,8 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     }
     // An end whose area holds no Topology point it can reach (the graph was pruned there entirely) is joined to
     // its area's passages by grid paths inside the area instead (see costs()).
-    const TopoLink ls = linkToTopology(g, pg, ep.s1, as, ws);
-    const TopoLink lg = linkToTopology(g, pg, ep.g1, ag, ws);
+    const TopoLink ls = linkToTopology(g, pg, ep.s1, as, params.linkCandidates, ws);
+    const TopoLink lg = linkToTopology(g, pg, ep.g1, ag, params.linkCandidates, ws);
     // Same area: the direct path inside it, unless a route out through its passages and back is shorter (see
     // worthRouteAround).
     std::vector<Point2> direct;
@@ -722,7 +710,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         std::vector<int32_t> cells;
         if (!topo.empty()) {
-            direct = shortenPathWith(g, topo, thr, kQueryPasses, kQueryCornerRounds);
+            direct = shortenPathWith(g, topo, thr, params.queryPasses, params.queryCornerRounds, params.shortenStepPx);
             directPx = polylineLengthPx(direct);
             if (refineByGrid(direct, ep.s1, ep.g1, as)) {
                 directPx = polylineLengthPx(direct);
@@ -732,7 +720,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             direct = gridPiece(cells, sc, gc);
             directPx = polylineLengthPx(direct);
         }
-        if (!direct.empty() && !worthRouteAround(pg, as, directPx, sc, gc)) {
+        if (!direct.empty() && !worthRouteAround(pg, as, directPx, sc, gc, params.straightSlack)) {
             return finish(direct);
         }
     }
@@ -816,14 +804,14 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
             const int32_t n = pg.areaNodes[k];
             const double euclid = dist(end, pg.nodes[n].p);
-            float c = static_cast<float>(kLegDetour * euclid * res);
+            float c = static_cast<float>(params.legEstimate * euclid * res);
             const size_t slot = 2 * static_cast<size_t>(n) + sideOf(pg.nodes[n], area);
             if (sight && !pg.sightLength[slot].empty()) {
                 float along = sightEntry(slot, link, end).second;
                 // A sight path about as long as the straight line is as good as it; only a longer one is worth
                 // a segment test.
                 LegPlan plan{n, LegPlan::kSight, {}};
-                if (along > kStraightSlack * euclid && visible(end, pg.nodes[n].p)) {
+                if (along > params.straightSlack * euclid && visible(end, pg.nodes[n].p)) {
                     plan.kind = LegPlan::kStraight;
                     along = static_cast<float>(euclid);
                 } else if (along > params.maxDetour * euclid && pg.nodes[n].cell >= 0) {
@@ -953,8 +941,8 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             }
             // The sight tree was shortened from the node; from this end it can still bend more than needed
             // (it is any-angle only towards its root), so a leg that is not about straight is pulled once more.
-            if (out.size() > 2 && polylineLengthPx(out) > kStraightSlack * dist(end, n.p)) {
-                out = shortenPathWith(g, out, thr, kLegPasses, kQueryCornerRounds);
+            if (out.size() > 2 && polylineLengthPx(out) > params.straightSlack * dist(end, n.p)) {
+                out = shortenPathWith(g, out, thr, params.legPasses, params.queryCornerRounds, params.shortenStepPx);
             }
             return true;
         }
@@ -987,7 +975,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             appendPoints(out, topo);
         }
         appendPoints(out, pg.portPath[slot], true);
-        out = shortenPathWith(g, out, thr, kQueryPasses, kQueryCornerRounds);
+        out = shortenPathWith(g, out, thr, params.queryPasses, params.queryCornerRounds, params.shortenStepPx);
         return true;
     };
     // The route over the Passage Graph, its legs held to the length guarantee lazily: a route whose first or last
@@ -1063,7 +1051,7 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
     TopoLink ls;
     TopoLink lg;
     std::string why;
-    if (!linkEnds(g, pg, ep, ws, ls, lg, why)) {
+    if (!linkEnds(g, pg, ep, params.linkCandidates, ws, ls, lg, why)) {
         return fallbackGrid(g, ep.s, ep.g, ws, r, why);
     }
     // With shortening on, a straight segment that passes the shortcut test replaces a leg along the Topology
@@ -1105,7 +1093,7 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
     }
     // A same-area direct path that is not about straight competes with a route out of the area and back.
     const double directPx = ok ? polylineLengthPx(mid) : kInf;
-    if (!ok || worthRouteAround(pg, as, directPx, sc, gc)) {
+    if (!ok || worthRouteAround(pg, as, directPx, sc, gc, params.straightSlack)) {
         const TopoPointGraph &t = pg.topo;
         auto areaSearch = [&](int32_t from, int32_t area, double extraPx, Point2 end, std::vector<int32_t> &direct) {
             std::vector<NodeCost> costs;
@@ -1146,7 +1134,7 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
                     if (straight) {
                         // Shortening pulls a leg along the Topology Graph towards the straight line; estimate it
                         // as a detour over the straight distance, if that is less than the Topology length.
-                        const auto est = static_cast<float>(kLegDetour * dist(end, pg.nodes[n].p) * res);
+                        const auto est = static_cast<float>(params.legEstimate * dist(end, pg.nodes[n].p) * res);
                         for (NodeCost &x : costs) {
                             if (x.node == n) {
                                 x.cost = std::min(x.cost, est);
@@ -1319,7 +1307,7 @@ PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *
                              std::string("the ") + (ep.s1 < 0 ? "start " + fmtPt(grid, s) : "goal " + fmtPt(grid, t)) +
                                  " cannot reach any area");
         } else if (kind == PlannerKind::kAStar) {
-            r = planAStar(grid, *graph, ep, ws);
+            r = planAStar(grid, *graph, ep, params, ws);
         } else {
             r = planVoronoi(grid, *graph, ep, params, ws);
         }
@@ -1555,11 +1543,13 @@ std::vector<Point2> pullString(const PlanGrid &g, const std::vector<Point2> &p, 
 } // namespace
 
 std::vector<Point2> shortenPath(const PlanGrid &grid, const std::vector<Point2> &path, double minClearancePx) {
-    return plan_detail::shortenPathWith(grid, path, minClearancePx, 2, 8);
+    const PlanParams d;
+    return plan_detail::shortenPathWith(grid, path, minClearancePx, d.shortPasses, d.shortCornerRounds,
+                                        d.shortenStepPx);
 }
 
 std::vector<Point2> plan_detail::shortenPathWith(const PlanGrid &grid, const std::vector<Point2> &path,
-                                                 double minClearancePx, int passes, int cornerRounds,
+                                                 double minClearancePx, int passes, int cornerRounds, double stepPx,
                                                  std::vector<Point2> *cornersOnly) {
     if (path.size() < 3) {
         return path;
@@ -1583,7 +1573,6 @@ std::vector<Point2> plan_detail::shortenPathWith(const PlanGrid &grid, const std
     std::vector<Point2> cur = pullString(grid, path, floor, ends, segFloor, cl, runMin);
     // Further passes over the pulled path, resampled, let corners slide off the original (Voronoi) vertices
     // towards the obstacles they wrap around.
-    constexpr double kStepPx = 3.0;
     std::vector<Point2> dense;
     std::vector<float> denseFloor;
     std::vector<float> nextFloor;
@@ -1592,7 +1581,7 @@ std::vector<Point2> plan_detail::shortenPathWith(const PlanGrid &grid, const std
         denseFloor.assign(1, segFloor[0]);
         for (size_t k = 1; k < cur.size(); ++k) {
             const double len = dist(cur[k - 1], cur[k]);
-            const int pieces = std::max(1, static_cast<int>(len / kStepPx));
+            const int pieces = std::max(1, static_cast<int>(len / stepPx));
             for (int q = 1; q <= pieces; ++q) {
                 const double f = static_cast<double>(q) / pieces;
                 dense.push_back(

@@ -668,11 +668,13 @@ inline bool segmentOk(const PlanGrid &g, Point2 a, Point2 b, float ca, float cb,
     });
 }
 
-/// shortenPath with its effort chosen: `passes` string-pulling passes over the resampled path after the first,
-/// and `cornerRounds` rounds of corner cutting (shortenPath: 2 and 8). With `cornersOnly`, corners are cut only
-/// at those points (the list grows by the points that replace them).
+/// shortenPath with its effort chosen: `passes` string-pulling passes over the path resampled every `stepPx`
+/// after the first, and `cornerRounds` rounds of corner cutting (shortenPath: PlanParams' shortPasses,
+/// shortCornerRounds and shortenStepPx). With `cornersOnly`, corners are cut only at those points (the list grows
+/// by the points that replace them).
 std::vector<Point2> shortenPathWith(const PlanGrid &grid, const std::vector<Point2> &path, double minClearancePx,
-                                    int passes, int cornerRounds, std::vector<Point2> *cornersOnly = nullptr);
+                                    int passes, int cornerRounds, double stepPx,
+                                    std::vector<Point2> *cornersOnly = nullptr);
 
 /// Result of joining a cell to the Topology point graph inside its area.
 struct TopoLink {
@@ -683,10 +685,13 @@ struct TopoLink {
                                   ///< (nearest first; `point` is the first when there is one)
 };
 
-/// Joins a cell to the Topology Graph inside `area`: a straight segment to one of the nearest points of the area
-/// if one is visible, else (with `walk`) a grid path inside the area to the first point reached. point = -1 if
-/// none.
-TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, PlanWorkspace &ws,
-                        bool walk = true);
+/// The largest PlanParams::linkCandidates (the candidates live in a fixed array).
+constexpr int kMaxLinkCandidates = 64;
+
+/// Joins a cell to the Topology Graph inside `area`: a straight segment to one of the `candidates` (at most
+/// kMaxLinkCandidates) nearest points of the area if one is visible, else (with `walk`) a grid path inside the area
+/// to the first point reached. point = -1 if none.
+TopoLink linkToTopology(const PlanGrid &g, const PassageGraph &pg, int32_t cell, int32_t area, int candidates,
+                        PlanWorkspace &ws, bool walk = true);
 
 } // namespace ag::plan_detail

@@ -62,8 +62,7 @@ Planning buildPlanning(const PipelineResult &r, const PlanParams &params, BuildC
         {
             ScopedTimer t(ctx, std::string("passage_graph_") + plannerName(k));
             g = buildPassageGraph(k, out.grid, ag, r.voronoi.graph,
-                                  straightClearancePx(params, out.grid.meta.resolutionM), progress,
-                                  EdgeGuarantee{params.maxDetour, params.refineCells});
+                                  straightClearancePx(params, out.grid.meta.resolutionM), progress, params);
         }
         ctx.info(what + ": " + std::to_string(g.nodes.size()) + " vertices, " + std::to_string(g.edges.size()) +
                  " edges, built in " + fmt1(g.buildMs) + " ms" +

@@ -153,8 +153,8 @@ std::unique_ptr<Prepared> prepareFile(const std::string &path) {
     pr->grid = ag::buildPlanGrid(pr->r.clean.grid, ag.labels, static_cast<int32_t>(ag.areas.size()), 0.0);
     const double straightPx = p.plan.minClearanceM / pr->grid.meta.resolutionM;
     pr->astar = ag::buildPassageGraph(PlannerKind::kAStar, pr->grid, ag, pr->r.voronoi.graph);
-    pr->voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, pr->grid, ag, pr->r.voronoi.graph, straightPx, {},
-                                        ag::EdgeGuarantee{p.plan.maxDetour, p.plan.refineCells});
+    pr->voronoi =
+        ag::buildPassageGraph(PlannerKind::kVoronoi, pr->grid, ag, pr->r.voronoi.graph, straightPx, {}, p.plan);
     std::vector<int32_t> size(static_cast<size_t>(pr->grid.components), 0);
     for (const int32_t c : pr->grid.component) {
         if (c >= 0) {
@@ -319,9 +319,8 @@ void BM_BuildVoronoiSlam(benchmark::State &state, int which) {
     const double straightPx = params.minClearanceM / m->grid.meta.resolutionM;
     size_t edges = 0;
     for (auto _ : state) {
-        ag::PassageGraph g =
-            ag::buildPassageGraph(PlannerKind::kVoronoi, m->grid, m->r.areaGraph, m->r.voronoi.graph, straightPx, {},
-                                  ag::EdgeGuarantee{params.maxDetour, params.refineCells});
+        ag::PassageGraph g = ag::buildPassageGraph(PlannerKind::kVoronoi, m->grid, m->r.areaGraph, m->r.voronoi.graph,
+                                                   straightPx, {}, params);
         edges = g.edges.size();
         benchmark::DoNotOptimize(g);
     }

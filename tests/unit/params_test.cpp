@@ -64,6 +64,14 @@ TEST(Params, SetParamParsesEachType) {
     expectUsage([&] { setParam(p, "voronoi.dead_end_rounds", "2.5"); }, {"voronoi.dead_end_rounds"});
     expectUsage([&] { setParam(p, "areas.split_corridors", "maybe"); }, {"areas.split_corridors"});
     EXPECT_DOUBLE_EQ(p.voronoi.clearanceM, 0.25); // failed sets change nothing
+    // Planning's tuning constants are parameters too (issue 14), with their ranges.
+    setParam(p, "plan.link_candidates", "12");
+    setParam(p, "plan.contact_span_px", "20");
+    EXPECT_EQ(p.plan.linkCandidates, 12);
+    EXPECT_DOUBLE_EQ(p.plan.contactSpanPx, 20.0);
+    expectUsage([&] { setParam(p, "plan.link_candidates", "65"); }, {"plan.link_candidates", "range"});
+    expectUsage([&] { setParam(p, "plan.contact_span_px", "0"); }, {"plan.contact_span_px", "range"});
+    expectUsage([&] { setParam(p, "plan.straight_slack", "0.9"); }, {"plan.straight_slack", "range"});
 }
 
 TEST(Params, ValidateReportsEveryProblem) {

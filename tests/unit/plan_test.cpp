@@ -307,6 +307,26 @@ TEST(PassageGraph, BuildsNodesAndEdgesForBothVariants) {
     }
 }
 
+TEST(PassageGraph, TuningParametersReachTheBuild) {
+    // The build's tuning constants are PlanParams fields (issue 14): changing one changes the graph.
+    const ThreeRooms t = threeRooms();
+    const ag::PlanGrid grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, 0.0);
+    auto zoneCells = [](const ag::PassageGraph &g) {
+        return std::count_if(g.zone.begin(), g.zone.end(), [](int32_t z) { return z >= 0; });
+    };
+    ag::PlanParams params;
+    const ag::PassageGraph astar = ag::buildPassageGraph(PlannerKind::kAStar, grid, t.areas, t.topo, -1.0, {}, params);
+    params.portZoneSteps = 1;
+    const ag::PassageGraph narrow = ag::buildPassageGraph(PlannerKind::kAStar, grid, t.areas, t.topo, -1.0, {}, params);
+    EXPECT_LT(zoneCells(narrow), zoneCells(astar));
+    params = {};
+    const ag::PassageGraph voronoi =
+        ag::buildPassageGraph(PlannerKind::kVoronoi, grid, t.areas, t.topo, 3.0, {}, params);
+    params.topoMaxChordM = 0.1;
+    const ag::PassageGraph dense = ag::buildPassageGraph(PlannerKind::kVoronoi, grid, t.areas, t.topo, 3.0, {}, params);
+    EXPECT_GT(dense.topo.points.size(), voronoi.topo.points.size());
+}
+
 TEST(Plan, AllPlannersCrossThreeRoomsCollisionFree) {
     const ThreeRooms t = threeRooms();
     const Planners p = makePlanners(t);
@@ -927,8 +947,7 @@ TEST(Plan, VoronoiPiecesKeepTheLengthGuaranteeOnRandomPairs) {
             params.refineCells = 1 << 20;
             Planners p;
             p.grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, 0.0);
-            p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0, {},
-                                              ag::EdgeGuarantee{maxDetour, params.refineCells});
+            p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0, {}, params);
             ag::PlanWorkspace ws;
             const double res = p.grid.meta.resolutionM;
             // Grid distance [px] inside `area` (the target cell may lie outside it, as a door's cell may).

@@ -8,6 +8,8 @@
 #include "ag/passage_graph.hpp"
 #include "ag/pipeline.hpp"
 #include "ag/plan.hpp"
+#include "ag/plan_bench.hpp"
+#include "ag/plan_json.hpp"
 #include "ag/planning.hpp"
 #include "ag/render/figure.hpp"
 #include "ag/render/style.hpp"
@@ -17,6 +19,7 @@
 #include "map_flags.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,9 +27,6 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <numeric>
-#include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -123,34 +123,7 @@ struct Units {
     [[nodiscard]] Point2 toPx(const MapMeta &m, Point2 p) const {
         return metres ? m.toPixel(p) : Point2{p.x + 0.5, p.y + 0.5};
     }
-    [[nodiscard]] Point2 fromPx(const MapMeta &m, Point2 p) const {
-        return metres ? m.toWorld(p) : Point2{p.x - 0.5, p.y - 0.5};
-    }
 };
-
-double round6(double v) {
-    return std::round(v * 1e6) / 1e6;
-}
-
-nlohmann::json resultJson(const PlanResult &r, const MapMeta &m, const Units &u) {
-    nlohmann::json j;
-    j["name"] = plannerName(r.planner);
-    j["found"] = r.found;
-    j["length_m"] = r.found ? nlohmann::json(round6(r.lengthM)) : nlohmann::json(nullptr);
-    j["time_ms"] = round6(r.timeMs);
-    j["areas"] = r.areas;
-    nlohmann::json path = nlohmann::json::array();
-    for (const Point2 &p : r.path) {
-        const Point2 q = u.fromPx(m, p);
-        path.push_back({round6(q.x), round6(q.y)});
-    }
-    j["path"] = path;
-    j["fallback"] = r.fallback;
-    if (!r.note.empty()) {
-        j["note"] = r.note;
-    }
-    return j;
-}
 
 /// The planner as the paper names it (Table I).
 const char *paperName(PlannerKind k) {
@@ -248,11 +221,7 @@ void planCommand(const PlanOptions &opt) {
     for (const PlannerKind k : kinds) {
         results.push_back(planPath(k, s.planning, startPx, goalPx, s.params.plan, ws));
     }
-    nlohmann::json doc;
-    doc["planners"] = nlohmann::json::array();
-    for (const PlanResult &r : results) {
-        doc["planners"].push_back(resultJson(r, meta, units));
-    }
+    const nlohmann::json doc = planJson(results, meta, units.metres);
     const std::vector<std::string> figs = writePlanFigures(s, overlayFor(s, results, startPx, goalPx), opt.fig);
     writeFileAtomic(s.outDir + "/plan.json", doc.dump(2) + "\n");
     if (opt.json) {
@@ -277,69 +246,6 @@ void planCommand(const PlanOptions &opt) {
     }
 }
 
-double median(std::vector<double> v) {
-    if (v.empty()) {
-        return std::nan("");
-    }
-    std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-struct BenchRow {
-    Point2 start; ///< [px]
-    Point2 goal;
-    double straightM = 0.0;
-    PlanResult r[3];
-};
-
-/// Summary of one planner over a set of rows (Table I of the paper, plus ratios to grid).
-nlohmann::json summarise(const std::vector<const BenchRow *> &rows, int k) {
-    std::vector<double> len;
-    std::vector<double> time;
-    std::vector<double> areas;
-    std::vector<double> lenRatio;
-    std::vector<double> speedup;
-    int found = 0;
-    int fallbacks = 0;
-    int parity = 0;
-    for (const BenchRow *row : rows) {
-        const PlanResult &r = row->r[k];
-        const PlanResult &g = row->r[0];
-        parity += r.found == g.found ? 1 : 0;
-        time.push_back(r.timeMs);
-        fallbacks += r.fallback ? 1 : 0;
-        if (!r.found) {
-            continue;
-        }
-        ++found;
-        len.push_back(r.lengthM);
-        areas.push_back(static_cast<double>(r.areas.size()));
-        if (g.found && g.lengthM > 0.0) {
-            lenRatio.push_back(r.lengthM / g.lengthM);
-        }
-        if (r.timeMs > 0.0) {
-            speedup.push_back(g.timeMs / r.timeMs);
-        }
-    }
-    nlohmann::json j;
-    j["queries"] = rows.size();
-    j["found"] = found;
-    j["same_found_as_grid"] = parity;
-    j["fallbacks"] = fallbacks;
-    j["median_length_m"] = median(len);
-    j["median_time_ms"] = median(time);
-    j["mean_time_ms"] =
-        time.empty() ? 0.0 : std::accumulate(time.begin(), time.end(), 0.0) / static_cast<double>(time.size());
-    j["max_time_ms"] = time.empty() ? 0.0 : *std::max_element(time.begin(), time.end());
-    j["median_areas_crossed"] = median(areas);
-    j["length_ratio_vs_grid_median"] = median(lenRatio);
-    j["length_ratio_vs_grid_worst"] =
-        lenRatio.empty() ? std::nan("") : *std::max_element(lenRatio.begin(), lenRatio.end());
-    j["speedup_vs_grid_median"] = median(speedup);
-    return j;
-}
-
 void benchCommand(const BenchOptions &opt) {
     if (opt.pairs < 1 || opt.pairs > 1000000) {
         throw UsageError("--pairs: value " + std::to_string(opt.pairs) + " must be in [1, 1000000]");
@@ -347,133 +253,33 @@ void benchCommand(const BenchOptions &opt) {
     BuildContext ctx;
     ctx.log = logLine;
     const Session s = prepare(opt.m, PlanningNeeds{true, true}, ctx);
-    const PlanGrid &grid = s.planning.grid;
-    const MapMeta &meta = grid.meta;
-    // Pairs are drawn from the largest connected free region (the space a robot drives in), with a fixed seed.
-    std::vector<int32_t> compSize(static_cast<size_t>(grid.components), 0);
-    for (const int32_t c : grid.component) {
-        if (c >= 0) {
-            ++compSize[static_cast<size_t>(c)];
-        }
-    }
-    if (compSize.empty()) {
+    const MapMeta &meta = s.planning.grid.meta;
+    if (s.planning.grid.components < 1) {
         throw InputError("bench-plan: " + (opt.m.map.empty() ? std::string("default map") : opt.m.map) +
                          ": no free space to plan in");
     }
-    const auto big = static_cast<int32_t>(std::max_element(compSize.begin(), compSize.end()) - compSize.begin());
-    std::vector<int32_t> cells;
-    for (size_t i = 0; i < grid.component.size(); ++i) {
-        if (grid.component[i] == big) {
-            cells.push_back(static_cast<int32_t>(i));
-        }
-    }
-    std::mt19937_64 rng(opt.seed);
-    std::uniform_int_distribution<size_t> pick(0, cells.size() - 1);
-    const int w = meta.width;
-    PlanWorkspace ws;
-    std::vector<BenchRow> rows;
-    const PlannerKind kinds[3] = {PlannerKind::kGrid, PlannerKind::kAStar, PlannerKind::kVoronoi};
-    for (int q = 0; q < opt.pairs; ++q) {
-        const int32_t a = cells[pick(rng)];
-        const int32_t b = cells[pick(rng)];
-        BenchRow row;
-        row.start = {a % w + 0.5, a / w + 0.5};
-        row.goal = {b % w + 0.5, b / w + 0.5};
-        row.straightM = dist(row.start, row.goal) * meta.resolutionM;
-        for (int k = 0; k < 3; ++k) {
-            row.r[k] = planPath(kinds[k], s.planning, row.start, row.goal, s.params.plan, ws);
-        }
-        rows.push_back(std::move(row));
-    }
-    // "Long" queries: the quarter of pairs with the longest grid paths (across the building).
-    std::vector<double> gridLens;
-    for (const BenchRow &r : rows) {
-        if (r.r[0].found) {
-            gridLens.push_back(r.r[0].lengthM);
-        }
-    }
-    std::sort(gridLens.begin(), gridLens.end());
-    const double longCut = gridLens.empty() ? 0.0 : gridLens[gridLens.size() * 3 / 4];
-    std::vector<const BenchRow *> all;
-    std::vector<const BenchRow *> longRows;
-    for (const BenchRow &r : rows) {
-        all.push_back(&r);
-        if (r.r[0].found && r.r[0].lengthM >= longCut) {
-            longRows.push_back(&r);
-        }
-    }
+    const PlanBench bench = benchPlanners(s.planning, s.params.plan, opt.pairs, opt.seed);
+    writeFileAtomic(s.outDir + "/bench_plan.csv", benchPlanCsv(bench, meta));
+    writeFileAtomic(s.outDir + "/bench_plan.json",
+                    benchPlanJson(bench, s.planning, s.params.plan, opt.pairs, opt.seed).dump(2) + "\n");
 
-    std::ostringstream csv;
-    csv << "pair,start_x_m,start_y_m,goal_x_m,goal_y_m,straight_m";
-    for (const PlannerKind k : kinds) {
-        const std::string n = plannerName(k);
-        csv << ',' << n << "_found," << n << "_length_m," << n << "_time_ms," << n << "_areas," << n << "_fallback";
-    }
-    csv << '\n';
-    nlohmann::json jrows = nlohmann::json::array();
-    for (size_t i = 0; i < rows.size(); ++i) {
-        const BenchRow &r = rows[i];
-        const Point2 sw = meta.toWorld(r.start);
-        const Point2 gw = meta.toWorld(r.goal);
-        csv << i << ',' << fmt(sw.x, 3) << ',' << fmt(sw.y, 3) << ',' << fmt(gw.x, 3) << ',' << fmt(gw.y, 3) << ','
-            << fmt(r.straightM, 3);
-        nlohmann::json jr;
-        jr["pair"] = i;
-        jr["start_m"] = {round6(sw.x), round6(sw.y)};
-        jr["goal_m"] = {round6(gw.x), round6(gw.y)};
-        jr["straight_m"] = round6(r.straightM);
-        for (int k = 0; k < 3; ++k) {
-            const PlanResult &p = r.r[k];
-            csv << ',' << (p.found ? 1 : 0) << ',' << (p.found ? fmt(p.lengthM, 4) : "") << ',' << fmt(p.timeMs, 4)
-                << ',' << p.areas.size() << ',' << (p.fallback ? 1 : 0);
-            jr[plannerName(kinds[k])] = {{"found", p.found},
-                                         {"length_m", p.found ? nlohmann::json(round6(p.lengthM)) : nullptr},
-                                         {"time_ms", round6(p.timeMs)},
-                                         {"areas_crossed", p.areas.size()},
-                                         {"fallback", p.fallback}};
-        }
-        csv << '\n';
-        jrows.push_back(jr);
-    }
-    nlohmann::json doc;
-    doc["map"] = {
-        {"name", meta.name}, {"width", meta.width}, {"height", meta.height}, {"resolution", meta.resolutionM}};
-    doc["seed"] = opt.seed;
-    doc["pairs"] = opt.pairs;
-    doc["robot_radius_m"] = s.params.plan.robotRadiusM;
-    doc["shorten"] = s.params.plan.shorten;
-    doc["min_clearance_m"] = s.params.plan.minClearanceM;
-    doc["build_ms"] = {{"planning_grid", s.planning.gridMs},
-                       {"astar", s.planning.astar.buildMs},
-                       {"voronoi", s.planning.voronoi.buildMs}};
-    doc["long_query_min_grid_length_m"] = longCut;
-    for (int k = 0; k < 3; ++k) {
-        doc["summary"][plannerName(kinds[k])] = summarise(all, k);
-        doc["summary_long"][plannerName(kinds[k])] = summarise(longRows, k);
-    }
-    doc["rows"] = jrows;
-    writeFileAtomic(s.outDir + "/bench_plan.csv", csv.str());
-    writeFileAtomic(s.outDir + "/bench_plan.json", doc.dump(2) + "\n");
-
-    auto num = [](const nlohmann::json &j, const char *key, int d) {
-        return j[key].is_number() && std::isfinite(j[key].get<double>()) ? fmt(j[key].get<double>(), d)
-                                                                         : std::string("-");
-    };
+    auto num = [](double v, int d) { return std::isfinite(v) ? fmt(v, d) : std::string("-"); };
     std::printf("map %s (%d x %d, %.3f m/px), %d pairs, seed %u\n", meta.name.c_str(), meta.width, meta.height,
                 meta.resolutionM, opt.pairs, opt.seed);
     std::printf("Passage Graph build: astar %.1f ms, voronoi %.1f ms (planning grid %.1f ms)\n",
                 s.planning.astar.buildMs, s.planning.voronoi.buildMs, s.planning.gridMs);
-    for (const auto &[title, key] : {std::pair<const char *, const char *>{"all pairs", "summary"},
-                                     {"long pairs (top quarter by grid length)", "summary_long"}}) {
+    for (const auto &[title, sums] :
+         {std::pair<const char *, const std::array<PlanBenchSummary, 3> *>{"all pairs", &bench.all},
+          {"long pairs (top quarter by grid length)", &bench.longest}}) {
         std::printf("\n%s:\n%-8s %6s %6s %11s %11s %11s %7s %10s %10s %9s\n", title, "planner", "found", "fallbk",
                     "med_len_m", "med_time_ms", "max_time_ms", "areas", "len/grid", "worst", "speedup");
-        for (const PlannerKind k : kinds) {
-            const nlohmann::json &j = doc[key][plannerName(k)];
-            std::printf("%-8s %6d %6d %11s %11s %11s %7s %10s %10s %9s\n", plannerName(k), j["found"].get<int>(),
-                        j["fallbacks"].get<int>(), num(j, "median_length_m", 3).c_str(),
-                        num(j, "median_time_ms", 4).c_str(), num(j, "max_time_ms", 3).c_str(),
-                        num(j, "median_areas_crossed", 1).c_str(), num(j, "length_ratio_vs_grid_median", 4).c_str(),
-                        num(j, "length_ratio_vs_grid_worst", 4).c_str(), num(j, "speedup_vs_grid_median", 1).c_str());
+        for (size_t k = 0; k < kBenchPlanners.size(); ++k) {
+            const PlanBenchSummary &j = (*sums)[k];
+            std::printf("%-8s %6d %6d %11s %11s %11s %7s %10s %10s %9s\n", plannerName(kBenchPlanners[k]), j.found,
+                        j.fallbacks, num(j.medianLengthM, 3).c_str(), num(j.medianTimeMs, 4).c_str(),
+                        num(j.maxTimeMs, 3).c_str(), num(j.medianAreasCrossed, 1).c_str(),
+                        num(j.lengthRatioMedian, 4).c_str(), num(j.lengthRatioWorst, 4).c_str(),
+                        num(j.speedupMedian, 1).c_str());
         }
     }
     std::fflush(stdout);

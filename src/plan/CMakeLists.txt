@@ -3,6 +3,8 @@ add_library(ag_plan STATIC
   plan_grid.cpp
   passage_graph.cpp
   plan.cpp
-  planning.cpp)
+  planning.cpp
+  plan_bench.cpp
+  plan_json.cpp)
 target_include_directories(ag_plan PUBLIC $<BUILD_INTERFACE:${AG_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ag_plan PUBLIC ag_core PRIVATE ag_warnings)

@@ -2,6 +2,8 @@
 #include "ag/errors.hpp"
 #include "ag/passage_graph.hpp"
 #include "ag/plan.hpp"
+#include "ag/plan_bench.hpp"
+#include "ag/plan_json.hpp"
 #include "ag/planning.hpp"
 #include "plan/plan_internal.hpp"
 #include "plan_check.hpp"
@@ -577,6 +579,50 @@ TEST(Planning, AQueryWithOtherParametersThanTheBuildIsAnError) {
     EXPECT_FALSE(pl.hasAStar);
     EXPECT_THROW(ag::planPath(PlannerKind::kAStar, pl, {5.5, 12.5}, {55.5, 5.5}, ag::PlanParams{}, ws),
                  ag::InternalError);
+}
+
+TEST(PlanBench, PairsAndStatisticsComeFromTheLibraryAndItsDocumentsAreVersioned) {
+    const ThreeRooms t = threeRooms();
+    const ag::PipelineResult r = asPipelineResult(t);
+    ag::BuildContext ctx;
+    const ag::PlanParams params;
+    const ag::Planning pl = ag::buildPlanning(r, params, ctx, {true, true});
+    const ag::PlanBench bench = ag::benchPlanners(pl, params, 20, 7);
+    ASSERT_EQ(bench.pairs.size(), 20u);
+    int found[3] = {0, 0, 0};
+    for (const ag::PlanBenchPair &row : bench.pairs) {
+        for (size_t k = 0; k < 3; ++k) {
+            EXPECT_EQ(row.r[k].planner, ag::kBenchPlanners[k]);
+            found[k] += row.r[k].found ? 1 : 0;
+        }
+    }
+    for (size_t k = 0; k < 3; ++k) {
+        EXPECT_EQ(bench.all[k].queries, 20);
+        EXPECT_EQ(bench.all[k].found, found[k]);
+        EXPECT_LE(bench.longest[k].queries, 20);
+        EXPECT_GE(bench.all[k].lengthRatioWorst, bench.all[k].lengthRatioMedian);
+    }
+    EXPECT_DOUBLE_EQ(bench.all[0].lengthRatioWorst, 1.0); // grid A* against itself
+    // The same seed draws the same pairs.
+    const ag::PlanBench again = ag::benchPlanners(pl, params, 20, 7);
+    for (size_t i = 0; i < bench.pairs.size(); ++i) {
+        EXPECT_EQ(again.pairs[i].start, bench.pairs[i].start);
+        EXPECT_EQ(again.pairs[i].goal, bench.pairs[i].goal);
+        EXPECT_EQ(again.pairs[i].r[2].lengthM, bench.pairs[i].r[2].lengthM);
+    }
+    const nlohmann::json doc = ag::benchPlanJson(bench, pl, params, 20, 7);
+    EXPECT_EQ(doc["format"], "bench_plan");
+    EXPECT_EQ(doc["version"], ag::kBenchPlanJsonVersion);
+    EXPECT_EQ(doc["rows"].size(), 20u);
+    EXPECT_EQ(doc["summary"]["voronoi"]["found"], found[2]);
+    const std::string csv = ag::benchPlanCsv(bench, pl.grid.meta);
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
+    const nlohmann::json plan = ag::planJson({bench.pairs[0].r[2]}, pl.grid.meta, true);
+    EXPECT_EQ(plan["format"], "plan");
+    EXPECT_EQ(plan["version"], ag::kPlanJsonVersion);
+    ASSERT_EQ(plan["planners"].size(), 1u);
+    EXPECT_EQ(plan["planners"][0]["name"], "voronoi");
+    EXPECT_EQ(plan["planners"][0]["path"].size(), bench.pairs[0].r[2].path.size());
 }
 
 TEST(Plan, ConnectivityParityWithGridOnRandomPairs) {

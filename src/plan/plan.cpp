@@ -200,47 +200,20 @@ std::vector<RouteStep> passageRoute(const PassageGraph &pg, const std::vector<No
     auto heur = [&](int32_t v) {
         return v == goalNode ? 0.0f : fastDist(pg.nodes[v].p, goalPx) * static_cast<float>(res);
     };
-    auto &heap = ws.heap;
-    heap.clear();
-    for (const NodeCost &s : fromStart) {
-        if (ws.pseen[s.node] == st && ws.pg[s.node] <= s.cost) {
-            continue;
-        }
-        ws.pseen[s.node] = st;
-        ws.pg[s.node] = s.cost;
-        ws.pparent[s.node] = -1;
-        parentEdge[s.node] = -1;
-        heapPush(heap, s.cost + heur(s.node), s.node);
-    }
-    auto relax = [&](int32_t u, float gu, int32_t from, int32_t edge) {
-        if (ws.pclosed[u] == st) {
-            return;
-        }
-        if (ws.pseen[u] != st || gu < ws.pg[u]) {
-            ws.pseen[u] = st;
-            ws.pg[u] = gu;
-            ws.pparent[u] = from;
-            parentEdge[u] = edge;
-            heapPush(heap, gu + heur(u), u);
+    auto seed = [&](auto &&push) {
+        for (const NodeCost &s : fromStart) {
+            if (!(ws.pseen[s.node] == st && ws.pg[s.node] <= s.cost)) {
+                parentEdge[s.node] = -1;
+            }
+            push(s.node, s.cost);
         }
     };
-    bool reached = false;
-    while (!heap.empty()) {
-        const auto top = heapPop(heap);
-        const int32_t v = top.v;
-        if (ws.pclosed[v] == st) {
-            continue;
-        }
-        ws.pclosed[v] = st;
-        if (v == goalNode) {
-            reached = true;
-            break;
-        }
-        const float gv = ws.pg[v];
+    // The virtual goal is entered from the nodes with a cost to it; every other step is a Passage Graph edge.
+    auto expand = [&](int32_t v, float gv, auto &&relax) {
         if (ws.ptarget[v] == gt) {
             for (const NodeCost &t : toGoal) {
-                if (t.node == v) {
-                    relax(goalNode, gv + t.cost, v, -1);
+                if (t.node == v && relax(goalNode, gv + t.cost)) {
+                    parentEdge[goalNode] = -1;
                 }
             }
         }
@@ -248,9 +221,15 @@ std::vector<RouteStep> passageRoute(const PassageGraph &pg, const std::vector<No
             const int32_t e = pg.adjEdge[k];
             const PassageEdge &edge = pg.edges[e];
             const int32_t u = edge.a == v ? edge.b : edge.a;
-            relax(u, gv + static_cast<float>(edge.lengthM), v, e);
+            if (relax(u, gv + static_cast<float>(edge.lengthM))) {
+                parentEdge[u] = e;
+            }
         }
-    }
+    };
+    const bool reached =
+        bestFirstSearch(
+            SearchArrays{ws.pg.data(), ws.pparent.data(), ws.pseen.data(), ws.pclosed.data(), st}, ws.heap, seed,
+            expand, [](int32_t) { return true; }, heur, [goalNode](int32_t v) { return v == goalNode; }, 1) >= 0;
     std::vector<RouteStep> route;
     if (!reached) {
         return route;

@@ -135,7 +135,78 @@ inline PlanWorkspace::HeapItem heapPop(std::vector<PlanWorkspace::HeapItem> &h) 
     return top;
 }
 
-/// Best-first search on the grid (8-connected, no corner cutting, step costs 1 / sqrt 2 px).
+/// The state one best-first search reads and writes: per vertex its cost g, its parent, and the stamps that
+/// say "g / parent valid" (seen == stamp) and "settled" (closed == stamp).
+struct SearchArrays {
+    float *g;
+    int32_t *parent;
+    uint32_t *seen;
+    uint32_t *closed;
+    uint32_t stamp;
+};
+
+/// The one best-first search of src/plan (A* with a consistent heuristic; Dijkstra with heur = 0), on any graph:
+/// `seed(push)` calls push(vertex, cost) for every source; `expand(v, gv, relax)` calls relax(u, gu) for every
+/// neighbour u of a settled vertex v with its cost through v (relax returns true if that improved u);
+/// `allowed(u)` says whether u may be entered (sources are always in); `heur(u)` is the estimate; `isGoal(v)` is
+/// tested when v is settled, and the search stops once `goalsNeeded` goals are settled, when the next key exceeds
+/// `maxKey` or once `maxSettled` vertices are settled. @return the last goal settled, or -1.
+template <class Seed, class Expand, class Allowed, class Heur, class IsGoal>
+int32_t bestFirstSearch(SearchArrays a, std::vector<PlanWorkspace::HeapItem> &heap, Seed &&seed, Expand &&expand,
+                        Allowed &&allowed, Heur &&heur, IsGoal &&isGoal, int goalsNeeded, float maxKey = kInf,
+                        int64_t maxSettled = std::numeric_limits<int64_t>::max()) {
+    const uint32_t st = a.stamp;
+    heap.clear();
+    seed([&](int32_t s, float c0) {
+        if (a.seen[s] == st && a.g[s] <= c0) {
+            return;
+        }
+        a.seen[s] = st;
+        a.g[s] = c0;
+        a.parent[s] = -1;
+        heapPush(heap, c0 + heur(s), s);
+    });
+    int32_t v = -1;
+    auto relax = [&](int32_t u, float gu) {
+        if (a.closed[u] == st || !allowed(u)) {
+            return false;
+        }
+        if (a.seen[u] != st || gu < a.g[u]) {
+            a.seen[u] = st;
+            a.g[u] = gu;
+            a.parent[u] = v;
+            heapPush(heap, gu + heur(u), u);
+            return true;
+        }
+        return false;
+    };
+    int found = 0;
+    int32_t last = -1;
+    while (!heap.empty()) {
+        const auto top = heapPop(heap);
+        v = top.v;
+        if (top.f > maxKey) {
+            break; // keys only grow (consistent heuristic): nothing within the bound is left
+        }
+        if (a.closed[v] == st) {
+            continue;
+        }
+        if (maxSettled-- <= 0) {
+            break; // out of budget: what is settled so far stays valid
+        }
+        a.closed[v] = st;
+        if (isGoal(v)) {
+            last = v;
+            if (++found >= goalsNeeded) {
+                break;
+            }
+        }
+        expand(v, a.g[v], relax);
+    }
+    return last;
+}
+
+/// Best-first search on the grid (8-connected, no corner cutting, step costs 1 / sqrt 2 px) by bestFirstSearch.
 /// `allowed(idx)` says whether a traversable cell may be entered (sources are always in); `heur(idx)` is an
 /// admissible estimate (return 0 for Dijkstra); `isGoal(idx)` is tested when a cell is settled and the search stops
 /// once `goalsNeeded` goals are settled, or when the next key exceeds `maxKey` or `maxSettled` cells are settled.
@@ -152,86 +223,46 @@ int32_t gridSearch(const PlanGrid &grid, PlanWorkspace &ws, const int32_t *sourc
     if (st == 1) {
         std::fill(ws.closed.begin(), ws.closed.end(), 0u);
     }
-    auto &heap = ws.heap;
-    heap.clear();
-    for (int i = 0; i < nSources; ++i) {
-        const int32_t s = sources[i];
-        const float c0 = sourceCost != nullptr ? sourceCost[i] : 0.0f;
-        if (ws.seen[s] == st && ws.g[s] <= c0) {
-            continue;
-        }
-        ws.seen[s] = st;
-        ws.g[s] = c0;
-        ws.parent[s] = -1;
-        heapPush(heap, c0 + heur(s), s);
-    }
     const uint8_t *trav = grid.traversable.data();
-    int found = 0;
-    int32_t last = -1;
-    while (!heap.empty()) {
-        const auto top = heapPop(heap);
-        const int32_t v = top.v;
-        if (top.f > maxKey) {
-            break; // keys only grow (consistent heuristic): nothing within the bound is left
+    auto seed = [&](auto &&push) {
+        for (int i = 0; i < nSources; ++i) {
+            push(sources[i], sourceCost != nullptr ? sourceCost[i] : 0.0f);
         }
-        if (ws.closed[v] == st) {
-            continue;
-        }
-        if (maxSettled-- <= 0) {
-            break; // out of budget: what is settled so far stays valid
-        }
-        ws.closed[v] = st;
-        if (isGoal(v)) {
-            last = v;
-            if (++found >= goalsNeeded) {
-                break;
-            }
-        }
-        const float gv = ws.g[v];
+    };
+    auto expand = [&](int32_t v, float gv, auto &&relax) {
         const int r = v / w;
         const int c = v - r * w;
         const bool left = c > 0 && trav[v - 1] != 0;
         const bool right = c + 1 < w && trav[v + 1] != 0;
         const bool up = r > 0 && trav[v - w] != 0;
         const bool down = r + 1 < h && trav[v + w] != 0;
-        auto relax = [&](int32_t u, float step) {
-            if (ws.closed[u] == st || !allowed(u)) {
-                return;
-            }
-            const float gu = gv + step;
-            if (ws.seen[u] != st || gu < ws.g[u]) {
-                ws.seen[u] = st;
-                ws.g[u] = gu;
-                ws.parent[u] = v;
-                heapPush(heap, gu + heur(u), u);
-            }
-        };
         if (left) {
-            relax(v - 1, 1.0f);
+            relax(v - 1, gv + 1.0f);
         }
         if (right) {
-            relax(v + 1, 1.0f);
+            relax(v + 1, gv + 1.0f);
         }
         if (up) {
-            relax(v - w, 1.0f);
+            relax(v - w, gv + 1.0f);
             if (left && trav[v - w - 1] != 0) {
-                relax(v - w - 1, kSqrt2);
+                relax(v - w - 1, gv + kSqrt2);
             }
             if (right && trav[v - w + 1] != 0) {
-                relax(v - w + 1, kSqrt2);
+                relax(v - w + 1, gv + kSqrt2);
             }
         }
         if (down) {
-            relax(v + w, 1.0f);
+            relax(v + w, gv + 1.0f);
             if (left && trav[v + w - 1] != 0) {
-                relax(v + w - 1, kSqrt2);
+                relax(v + w - 1, gv + kSqrt2);
             }
             if (right && trav[v + w + 1] != 0) {
-                relax(v + w + 1, kSqrt2);
+                relax(v + w + 1, gv + kSqrt2);
             }
         }
-    }
-    return last;
+    };
+    return bestFirstSearch(SearchArrays{ws.g.data(), ws.parent.data(), ws.seen.data(), ws.closed.data(), st}, ws.heap,
+                           seed, expand, allowed, heur, isGoal, goalsNeeded, maxKey, maxSettled);
 }
 
 /// Cells from the search root to `cell` (following ws.parent), as cell indices.
@@ -416,8 +447,8 @@ inline void ensurePointBuffers(PlanWorkspace &ws, size_t n) {
     }
 }
 
-/// Best-first search on a CSR graph (the Topology point graph or the Passage Graph), same contract as gridSearch
-/// but on ws.pg / ws.pparent / ws.pseen. `weight(k)` is the length of adjacency slot k.
+/// Best-first search on a CSR graph (the Topology point graph or the Passage Graph) by bestFirstSearch, same
+/// contract as gridSearch but on ws.pg / ws.pparent / ws.pseen. `weight(k)` is the length of adjacency slot k.
 template <class Allowed, class Heur, class IsGoal, class Weight>
 int32_t csrSearch(size_t nVertices, const std::vector<int32_t> &adjOffset, const std::vector<int32_t> &adjTarget,
                   Weight &&weight, PlanWorkspace &ws, const int32_t *sources, const float *sourceCost, int nSources,
@@ -427,50 +458,18 @@ int32_t csrSearch(size_t nVertices, const std::vector<int32_t> &adjOffset, const
     if (st == 1) {
         std::fill(ws.pclosed.begin(), ws.pclosed.end(), 0u);
     }
-    auto &heap = ws.heap;
-    heap.clear();
-    for (int i = 0; i < nSources; ++i) {
-        const int32_t s = sources[i];
-        const float c0 = sourceCost != nullptr ? sourceCost[i] : 0.0f;
-        if (ws.pseen[s] == st && ws.pg[s] <= c0) {
-            continue;
+    auto seed = [&](auto &&push) {
+        for (int i = 0; i < nSources; ++i) {
+            push(sources[i], sourceCost != nullptr ? sourceCost[i] : 0.0f);
         }
-        ws.pseen[s] = st;
-        ws.pg[s] = c0;
-        ws.pparent[s] = -1;
-        heapPush(heap, c0 + heur(s), s);
-    }
-    int found = 0;
-    int32_t last = -1;
-    while (!heap.empty()) {
-        const auto top = heapPop(heap);
-        const int32_t v = top.v;
-        if (ws.pclosed[v] == st) {
-            continue;
-        }
-        ws.pclosed[v] = st;
-        if (isGoal(v)) {
-            last = v;
-            if (++found >= goalsNeeded) {
-                break;
-            }
-        }
-        const float gv = ws.pg[v];
+    };
+    auto expand = [&](int32_t v, float gv, auto &&relax) {
         for (int32_t k = adjOffset[v]; k < adjOffset[v + 1]; ++k) {
-            const int32_t u = adjTarget[k];
-            if (ws.pclosed[u] == st || !allowed(u)) {
-                continue;
-            }
-            const float gu = gv + weight(k);
-            if (ws.pseen[u] != st || gu < ws.pg[u]) {
-                ws.pseen[u] = st;
-                ws.pg[u] = gu;
-                ws.pparent[u] = v;
-                heapPush(heap, gu + heur(u), u);
-            }
+            relax(adjTarget[k], gv + weight(k));
         }
-    }
-    return last;
+    };
+    return bestFirstSearch(SearchArrays{ws.pg.data(), ws.pparent.data(), ws.pseen.data(), ws.pclosed.data(), st},
+                           ws.heap, seed, expand, allowed, heur, isGoal, goalsNeeded);
 }
 
 inline void tracePoints(const PlanWorkspace &ws, int32_t v0, std::vector<int32_t> &out) {

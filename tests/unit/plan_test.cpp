@@ -688,6 +688,39 @@ TinyMap randomBlocks(unsigned seed) {
     return fromAscii(rows);
 }
 
+TEST(PlanInternal, OneBestFirstSearchHonoursGoalsBoundsAndBudget) {
+    // A path graph 0 - 1 - 2 - 3 - 4 with unit edges, searched by the one routine the planners share.
+    const int n = 5;
+    std::vector<float> g(n);
+    std::vector<int32_t> parent(n);
+    std::vector<uint32_t> seen(n, 0);
+    std::vector<uint32_t> closed(n, 0);
+    std::vector<ag::PlanWorkspace::HeapItem> heap;
+    uint32_t stamp = 0;
+    auto run = [&](int goals, float maxKey, int64_t budget, auto &&allowed) {
+        ++stamp;
+        return ag::plan_detail::bestFirstSearch(
+            ag::plan_detail::SearchArrays{g.data(), parent.data(), seen.data(), closed.data(), stamp}, heap,
+            [](auto &&push) { push(0, 0.0f); },
+            [&](int32_t v, float gv, auto &&relax) {
+                for (const int32_t u : {v - 1, v + 1}) {
+                    if (u >= 0 && u < n) {
+                        relax(u, gv + 1.0f);
+                    }
+                }
+            },
+            allowed, [](int32_t) { return 0.0f; }, [](int32_t v) { return v >= 3; }, goals, maxKey, budget);
+    };
+    auto any = [](int32_t) { return true; };
+    EXPECT_EQ(run(1, ag::plan_detail::kInf, 1000, any), 3);
+    EXPECT_FLOAT_EQ(g[3], 3.0f);
+    EXPECT_EQ(parent[3], 2);
+    EXPECT_EQ(run(2, ag::plan_detail::kInf, 1000, any), 4); // two goals settled
+    EXPECT_EQ(run(1, 2.5f, 1000, any), -1);                 // the goal lies beyond the key bound
+    EXPECT_EQ(run(1, ag::plan_detail::kInf, 3, any), -1);   // out of budget before the goal
+    EXPECT_EQ(run(1, ag::plan_detail::kInf, 1000, [](int32_t u) { return u != 2; }), -1); // cut off
+}
+
 TEST(PlanInternal, SkippingShortcutTestAgreesWithTheCellByCellTest) {
     for (const unsigned seed : {1u, 2u, 3u}) {
         const TinyMap m = randomBlocks(seed);

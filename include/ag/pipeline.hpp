@@ -2,6 +2,7 @@
 /// @file pipeline.hpp
 /// The whole Area Graph pipeline (steps 1-5) returning every intermediate.
 #include "ag/area_graph.hpp"
+#include "ag/area_neighbours.hpp"
 #include "ag/cell_classes.hpp"
 #include "ag/params.hpp"
 #include "ag/preprocess.hpp"
@@ -51,13 +52,14 @@ class ScopedTimer {
 };
 
 struct PipelineResult {
-    Params params;         ///< effective parameters
-    OccupancyGrid grid;    ///< as loaded
-    CleanGrid clean;       ///< step 1
-    VoronoiResult voronoi; ///< steps 2-3
-    RoomSet rooms;         ///< step 4
-    AreaGraph areaGraph;   ///< step 5
-    CellClasses cells;     ///< what each map cell shows in a figure (after step 3: needs the mapped region)
+    Params params;                 ///< effective parameters
+    OccupancyGrid grid;            ///< as loaded
+    CleanGrid clean;               ///< step 1
+    VoronoiResult voronoi;         ///< steps 2-3
+    RoomSet rooms;                 ///< step 4
+    AreaGraph areaGraph;           ///< step 5
+    CellClasses cells;             ///< what each map cell shows in a figure (after step 3: needs the mapped region)
+    AreaNeighbours areaNeighbours; ///< which areas touch (after step 5), for the figures' area colouring
     std::vector<StageTiming> timings;
 };
 

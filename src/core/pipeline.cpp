@@ -55,6 +55,12 @@ PipelineResult runPipeline(const OccupancyGrid &grid, const Params &params, Buil
         ScopedTimer t(ctx, "areas");
         res.areaGraph = buildAreaGraph(res.clean, res.voronoi, res.rooms, params.areas);
     }
+    {
+        // Which areas are neighbours, for the area colouring of every figure and layer (drawn, never used by a
+        // later stage): computed once here instead of by each renderer.
+        ScopedTimer t(ctx, "area_neighbours");
+        res.areaNeighbours = findAreaNeighbours(res.areaGraph);
+    }
     if (res.voronoi.graph.edges.empty()) {
         ctx.info("warning: no Voronoi edges with enough clearance (all free, all occupied or tiny map): empty "
                  "Topology Graph");

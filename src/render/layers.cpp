@@ -178,67 +178,23 @@ namespace {
 /// different colours to every reader.
 constexpr double kClearlyDifferent = 20.0;
 
-/// Areas that face each other across a thin wall (labels within `gap` cells along a row or a column) without a
-/// passage. They may share a colour, but should not look alike.
-std::vector<std::set<int>> facingAreas(const AreaGraph &g, int gap) {
-    const int w = g.meta.width;
-    const int h = g.meta.height;
-    std::vector<std::set<int>> adj(g.areas.size());
-    if (w <= 0 || h <= 0 || g.labels.size() != static_cast<size_t>(w) * h) {
-        return adj;
-    }
-    auto link = [&](int32_t a, int32_t b) {
-        if (a != b && a >= 0 && b >= 0 && static_cast<size_t>(a) < adj.size() && static_cast<size_t>(b) < adj.size()) {
-            adj[static_cast<size_t>(a)].insert(b);
-            adj[static_cast<size_t>(b)].insert(a);
-        }
-    };
-    auto scan = [&](int count, int length, auto at) {
-        for (int k = 0; k < count; ++k) {
-            int32_t last = -1;
-            int lastPos = -gap - 1;
-            for (int t = 0; t < length; ++t) {
-                const int32_t l = at(k, t);
-                if (l < 0) {
-                    continue;
-                }
-                if (last >= 0 && l != last && t - lastPos <= gap) {
-                    link(last, l);
-                }
-                last = l;
-                lastPos = t;
-            }
-        }
-    };
-    scan(h, w, [&](int y, int x) { return g.labels[static_cast<size_t>(y) * w + x]; });
-    scan(w, h, [&](int x, int y) { return g.labels[static_cast<size_t>(y) * w + x]; });
-    return adj;
-}
-
 } // namespace
 
 std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &palette) {
+    return colourAreas(graph, findAreaNeighbours(graph), palette);
+}
+
+std::vector<int> colourAreas(const AreaGraph &graph, const AreaNeighbours &neighbours,
+                             const std::vector<Color> &palette) {
     const size_t n = graph.areas.size();
-    // Hard constraint: areas joined by a passage (or listed as neighbours) never share a colour.
-    std::vector<std::set<int>> adj(n);
-    auto link = [&](int32_t a, int32_t b) {
-        if (a >= 0 && b >= 0 && a != b && static_cast<size_t>(a) < n && static_cast<size_t>(b) < n) {
-            adj[static_cast<size_t>(a)].insert(b);
-            adj[static_cast<size_t>(b)].insert(a);
-        }
-    };
-    for (size_t i = 0; i < n; ++i) {
-        for (int32_t nb : graph.areas[i].neighbours) {
-            link(static_cast<int32_t>(i), nb);
-        }
+    if (neighbours.joined.size() != n || neighbours.facing.size() != n) {
+        // Not computed for this graph (a hand-made result): find them here.
+        return colourAreas(graph, findAreaNeighbours(graph), palette);
     }
-    for (const Passage &p : graph.passages) {
-        link(p.areaA, p.areaB);
-    }
-    // Soft: areas facing each other across a wall up to 0.5 m thick should look different too.
-    const int gap =
-        graph.meta.resolutionM > 0.0 ? std::max(2, static_cast<int>(std::lround(0.5 / graph.meta.resolutionM))) : 2;
-    const std::vector<std::set<int>> facing = facingAreas(graph, gap);
+    // Hard constraint: areas joined by a passage (or listed as neighbours) never share a colour. Soft: areas
+    // facing each other across a wall up to 0.5 m thick should look different too.
+    const std::vector<std::vector<int32_t>> &adj = neighbours.joined;
+    const std::vector<std::vector<int32_t>> &facing = neighbours.facing;
     std::vector<size_t> order(n);
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
@@ -256,7 +212,7 @@ std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &p
     for (size_t i : order) {
         auto takenByNeighbour = [&](int c) {
             return std::any_of(adj[i].begin(), adj[i].end(),
-                               [&](int j) { return colour[static_cast<size_t>(j)] == c; });
+                               [&](int32_t j) { return colour[static_cast<size_t>(j)] == c; });
         };
         // Among palette colours no neighbour has, prefer those clearly different from every coloured neighbour
         // (facing ones included) and of these the least used, so the whole palette is used; if none is clearly
@@ -269,8 +225,8 @@ std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &p
                 continue;
             }
             double score = 1e9;
-            for (const std::set<int> *set : {static_cast<const std::set<int> *>(&adj[i]), &facing[i]}) {
-                for (int j : *set) {
+            for (const std::vector<int32_t> *set : {&adj[i], &facing[i]}) {
+                for (int32_t j : *set) {
                     const int cj = colour[static_cast<size_t>(j)];
                     if (cj >= 0 && cj < paletteSize) {
                         score = std::min(score, distance[static_cast<size_t>(c)][static_cast<size_t>(cj)]);
@@ -384,10 +340,11 @@ void drawBoundary(Canvas &c, const std::vector<Ring> &boundary, const Style &s) 
     }
 }
 
-void drawAlphaRooms(Canvas &c, const RoomSet &rooms, const AreaGraph &graph, const Style &s) {
+void drawAlphaRooms(Canvas &c, const RoomSet &rooms, const AreaGraph &graph, const Style &s,
+                    const AreaNeighbours &neighbours) {
     // Each room in the colour of the area made from it (touching rooms make neighbouring areas, so they differ),
     // at the style's room-fill opacity; a room without an area keeps the style's fill.
-    const std::vector<int> colour = colourAreas(graph, shownFills(s));
+    const std::vector<int> colour = colourAreas(graph, neighbours, shownFills(s));
     for (const AlphaRoom &room : rooms.rooms) {
         Fill fill = s.roomFill;
         for (size_t i = 0; i < graph.areas.size(); ++i) {
@@ -401,7 +358,8 @@ void drawAlphaRooms(Canvas &c, const RoomSet &rooms, const AreaGraph &graph, con
     }
 }
 
-void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &topo, const Style &s) {
+void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &topo, const Style &s,
+                       const AreaNeighbours &neighbours) {
     // Colour edge polygons so polygons of Topology Graph edges meeting at a vertex differ.
     const size_t n = graph.unmerged.size();
     std::vector<std::vector<int>> byVertex(topo.vertices.size());
@@ -430,7 +388,7 @@ void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &t
     // can be read; pieces meeting at a Topology Graph vertex alternate between that hue and a lighter tint, so the
     // pieces stay apart. An edge polygon of no area keeps a palette colour of its own.
     const std::vector<int> shade = greedyColour(adj);
-    const std::vector<int> areaColour = colourAreas(graph, shownFills(s));
+    const std::vector<int> areaColour = colourAreas(graph, neighbours, shownFills(s));
     for (size_t i = 0; i < n; ++i) {
         const int32_t a = graph.unmerged[i].area;
         Color base = a >= 0 && static_cast<size_t>(a) < areaColour.size()
@@ -454,9 +412,9 @@ std::vector<Color> shownFills(const Style &s) {
     return out;
 }
 
-void drawAreas(Canvas &c, const AreaGraph &graph, const Style &s) {
+void drawAreas(Canvas &c, const AreaGraph &graph, const Style &s, const AreaNeighbours &neighbours) {
     // Colours are chosen as they look: each fill over free space at the style's opacity.
-    const std::vector<int> colour = colourAreas(graph, shownFills(s));
+    const std::vector<int> colour = colourAreas(graph, neighbours, shownFills(s));
     for (size_t i = 0; i < graph.areas.size(); ++i) {
         const Fill fill{withOpacity(paletteColor(s, colour[i]), s.areaFillOpacity)};
         const std::string id = "area-" + std::to_string(graph.areas[i].id);
@@ -1135,11 +1093,11 @@ void drawLayer(Canvas &c, const std::string &name, const PipelineResult &r, cons
     } else if (name == "boundary") {
         drawBoundary(c, r.voronoi.boundary, s);
     } else if (name == "alpha-rooms") {
-        drawAlphaRooms(c, r.rooms, g, s);
+        drawAlphaRooms(c, r.rooms, g, s, r.areaNeighbours);
     } else if (name == "areas-unmerged") {
-        drawAreasUnmerged(c, g, r.voronoi.graph, s);
+        drawAreasUnmerged(c, g, r.voronoi.graph, s, r.areaNeighbours);
     } else if (name == "areas") {
-        drawAreas(c, g, s);
+        drawAreas(c, g, s, r.areaNeighbours);
     } else if (name == "errors") {
         drawErrors(c, plan.errors, s);
     } else if (name == "passages") {

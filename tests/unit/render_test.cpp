@@ -303,6 +303,23 @@ TEST(RenderColour, AreasFacingAcrossAWallLookDifferent) {
     ASSERT_EQ(col.size(), 2U);
     EXPECT_NE(col[0], col[1]);
     EXPECT_TRUE((col[0] == 2) != (col[1] == 2)) << "one of them takes the far colour: " << col[0] << ", " << col[1];
+    // The pipeline finds these neighbours once (PipelineResult::areaNeighbours); the colouring reads them.
+    const AreaNeighbours nb = findAreaNeighbours(g);
+    EXPECT_TRUE(nb.joined[0].empty() && nb.joined[1].empty());
+    EXPECT_EQ(nb.facing[0], std::vector<int32_t>{1});
+    EXPECT_EQ(nb.facing[1], std::vector<int32_t>{0});
+    EXPECT_EQ(colourAreas(g, nb, palette), col);
+    EXPECT_TRUE(findAreaNeighbours(g, 0.0).facing[0].size() == 1) << "at least 2 cells: a 1-cell wall faces";
+    AreaNeighbours none = nb;
+    none.facing = {{}, {}};
+    const std::vector<int> blind = colourAreas(g, none, palette);
+    EXPECT_NE(blind[0], blind[1]);
+    EXPECT_FALSE(blind[0] == 2 || blind[1] == 2) << "not told they face: the least used colours, 0 and 1";
+    g.passages.push_back(Passage{});
+    g.passages.back().areaA = 0;
+    g.passages.back().areaB = 1;
+    EXPECT_EQ(findAreaNeighbours(g).joined[0], std::vector<int32_t>{1});
+    g.passages.pop_back();
     // Without the label grid nothing says they face each other: any colours will do, but no crash.
     g.labels.clear();
     EXPECT_EQ(colourAreas(g, palette).size(), 2U);

@@ -3,6 +3,7 @@
 /// One free function per figure layer. Each takes const stage data and a Style and draws into a Canvas; none
 /// computes geometry (label placement and colour choice only).
 #include "ag/area_graph.hpp"
+#include "ag/area_neighbours.hpp"
 #include "ag/cell_classes.hpp"
 #include "ag/eval.hpp"
 #include "ag/render/canvas.hpp"
@@ -38,7 +39,12 @@ struct PlanOverlay {
 /// takes the one farthest from its neighbours' colours (worstDeltaE: normal and colour-blind vision), counting
 /// areas that face it across a thin wall in the label grid, so neighbouring areas never look alike. `palette` is
 /// compared as given: pass the colours as they are shown (shownFills). Colour choice only: no geometry.
+/// `neighbours` are the pipeline's (PipelineResult::areaNeighbours); without them (sizes that do not match the
+/// graph) they are found here.
 /// @return one index per area; indices past the palette (when neighbours use it up) map to paletteColor shades.
+std::vector<int> colourAreas(const AreaGraph &graph, const AreaNeighbours &neighbours,
+                             const std::vector<Color> &palette);
+/// As above, finding the neighbours first.
 std::vector<int> colourAreas(const AreaGraph &graph, const std::vector<Color> &palette);
 
 /// The style's area palette as it is shown: each colour at the area fill opacity over the map's free colour.
@@ -53,9 +59,12 @@ Color mapClassColor(const Style &s, CellClass k);
 void drawVoronoi(Canvas &c, const VoronoiResult &vor, const Style &s);
 void drawTopology(Canvas &c, const TopologyGraph &graph, const Style &s);
 void drawBoundary(Canvas &c, const std::vector<Ring> &boundary, const Style &s);
-void drawAlphaRooms(Canvas &c, const RoomSet &rooms, const AreaGraph &graph, const Style &s);
-void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &topo, const Style &s);
-void drawAreas(Canvas &c, const AreaGraph &graph, const Style &s);
+/// The area layers colour areas with colourAreas; `neighbours` as there (default: found from the graph).
+void drawAlphaRooms(Canvas &c, const RoomSet &rooms, const AreaGraph &graph, const Style &s,
+                    const AreaNeighbours &neighbours = {});
+void drawAreasUnmerged(Canvas &c, const AreaGraph &graph, const TopologyGraph &topo, const Style &s,
+                       const AreaNeighbours &neighbours = {});
+void drawAreas(Canvas &c, const AreaGraph &graph, const Style &s, const AreaNeighbours &neighbours = {});
 /// Error classes as a raster (merged, split, outside in their style colours) and the GT room outlines.
 void drawErrors(Canvas &c, const SegmentationErrors &errors, const Style &s);
 void drawPassages(Canvas &c, const AreaGraph &graph, const Style &s);

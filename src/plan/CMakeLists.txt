@@ -3,6 +3,12 @@ add_library(ag_plan STATIC
   plan_grid.cpp
   passage_graph.cpp
   plan.cpp
+  query_ends.cpp
+  passage_search.cpp
+  planner_grid.cpp
+  planner_astar.cpp
+  planner_voronoi.cpp
+  shorten.cpp
   planning.cpp
   plan_bench.cpp
   plan_json.cpp)

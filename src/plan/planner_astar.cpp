@@ -1,0 +1,156 @@
+// The astar planner (issue 4): the query ends' grid costs to the passages of their areas, A* over the astar
+// Passage Graph, and each passage crossing re-planned on the grid.
+#include "ag/errors.hpp"
+#include "ag/plan.hpp"
+#include "plan_parts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace ag::plan_detail {
+
+PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, const PlanParams &params,
+                     PlanWorkspace &ws) {
+    PlanResult r;
+    r.planner = PlannerKind::kAStar;
+    const int32_t as = g.labels[ep.s1];
+    const int32_t ag = g.labels[ep.g1];
+    std::vector<int32_t> cells;
+    auto finish = [&](std::vector<Point2> mid) {
+        appendCells(r.path, g, ep.prefix);
+        appendPoints(r.path, mid);
+        appendCells(r.path, g, ep.suffix, true);
+        r.found = true;
+        return r;
+    };
+    const double res = g.meta.resolutionM;
+    // Same area: the direct path inside it. A route out through its passages and back can still be shorter
+    // (an area bent around a wall with a gap), so unless the direct path is about straight, the Passage Graph is
+    // searched as well and the shorter of the two taken.
+    std::vector<Point2> direct;
+    double directM = kInf;
+    if (as == ag) {
+        if (gridPath(
+                g, ep.s1, ep.g1, ws, [&](int32_t u) { return usableInArea(pg, as, g.labels[u], pg.zone[u]); }, cells)) {
+            appendCells(direct, g, cells);
+            directM = polylineLengthPx(direct) * res;
+            if (!worthRouteAround(pg, as, directM / res, cellCentre(g, ep.s1), cellCentre(g, ep.g1),
+                                  params.straightSlack)) {
+                return finish(std::move(direct));
+            }
+        }
+    }
+    auto areaSearch = [&](int32_t from, int32_t area) {
+        searchTargets(g, ws, from, areaNodeCells(pg, area),
+                      [&](int32_t u) { return usableInArea(pg, area, g.labels[u], pg.zone[u]); });
+        return collectGridCosts(pg, area, ws, res, 0.0f);
+    };
+    const bool fields = !pg.fields.empty();
+    const int w = g.meta.width;
+    // With distance fields: the cost from a cell to every node of its area is one lookup each.
+    auto fieldCosts = [&](int32_t cell, int32_t area) {
+        std::vector<NodeCost> out;
+        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+            const int32_t n = pg.areaNodes[k];
+            const float d = pg.fields[2 * static_cast<size_t>(n) + sideOf(pg.nodes[n], area)].at(cell % w, cell / w);
+            if (d < kInf) {
+                out.push_back({n, static_cast<float>(d * res)});
+            }
+        }
+        return out;
+    };
+    // Steepest descent on a node's field from `cell` to the node (each step follows a Dijkstra tree edge).
+    auto descend = [&](int32_t cell, int32_t node, int32_t area, std::vector<int32_t> &out) {
+        return descendField(g, pg.fields[2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area)], cell, out);
+    };
+    const std::vector<NodeCost> fromStart = fields ? fieldCosts(ep.s1, as) : areaSearch(ep.s1, as);
+    const std::vector<NodeCost> toGoal = fields ? fieldCosts(ep.g1, ag) : areaSearch(ep.g1, ag);
+    float routeM = kInf;
+    const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, cellCentre(g, ep.g1), ws, routeM);
+    if (!direct.empty() && (route.empty() || routeM >= directM)) {
+        return finish(std::move(direct));
+    }
+    if (route.empty()) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the astar Passage Graph");
+    }
+    std::vector<Point2> mid;
+    const PassageNode &first = pg.nodes[route.front().node];
+    const PassageNode &last = pg.nodes[route.back().node];
+    auto inArea = [&](int32_t area) {
+        return [&, area](int32_t u) { return usableInArea(pg, area, g.labels[u], pg.zone[u]); };
+    };
+    if (fields ? !descend(ep.s1, route.front().node, as, cells)
+               : !gridPath(g, ep.s1, first.cell, ws, inArea(as), cells)) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: start leg vanished");
+    }
+    appendCells(mid, g, cells);
+    appendRoute(mid, pg, route);
+    if (fields) {
+        if (!descend(ep.g1, route.back().node, ag, cells)) {
+            return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: goal leg vanished");
+        }
+        std::reverse(cells.begin(), cells.end());
+    } else if (!gridPath(g, last.cell, ep.g1, ws, inArea(ag), cells)) {
+        return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: goal leg vanished");
+    }
+    appendCells(mid, g, cells);
+    // The route crosses each passage at its node; the grid path may cross it anywhere along the passage. Around
+    // each node (PlanParams::astarCrossReplanM of path either side) one grid A* inside the passage's two areas, no
+    // longer than the piece it replaces, finds where. Nodes whose pieces overlap (passages close together, where the
+    // grid path may cut across the area between them) are re-planned as one piece inside all their areas.
+    const auto reach = static_cast<size_t>(std::ceil(params.astarCrossReplanM / res));
+    struct Window {
+        size_t a = 0;
+        size_t b = 0;
+        std::vector<int32_t> areas;
+    };
+    std::vector<Window> windows;
+    size_t from = 0;
+    for (const RouteStep &step : route) {
+        const PassageNode &n = pg.nodes[step.node];
+        const auto at = std::find(mid.begin() + static_cast<std::ptrdiff_t>(from), mid.end(), n.p);
+        if (at == mid.end()) {
+            continue;
+        }
+        const auto k = static_cast<size_t>(at - mid.begin());
+        from = k;
+        const size_t a = k > reach ? k - reach : 0;
+        const size_t b = std::min(mid.size() - 1, k + reach);
+        if (windows.empty() || a > windows.back().b) {
+            windows.push_back({a, b, {}});
+        }
+        Window &win = windows.back();
+        win.b = std::max(win.b, b);
+        for (const int32_t area : {n.areaA, n.areaB}) {
+            if (std::find(win.areas.begin(), win.areas.end(), area) == win.areas.end()) {
+                win.areas.push_back(area);
+            }
+        }
+    }
+    for (size_t wi = windows.size(); wi-- > 0;) {
+        const Window &win = windows[wi];
+        double pieceM = 0.0;
+        for (size_t i = win.a + 1; i <= win.b; ++i) {
+            pieceM += dist(mid[i - 1], mid[i]) * res;
+        }
+        const int32_t ca = cellOf(g, mid[win.a]);
+        const int32_t cb = cellOf(g, mid[win.b]);
+        auto inWindow = [&](int32_t u) {
+            return std::find(win.areas.begin(), win.areas.end(), g.labels[u]) != win.areas.end();
+        };
+        if (ca < 0 || cb < 0 || !gridPath(g, ca, cb, ws, inWindow, cells, static_cast<float>(pieceM / res - 1e-3))) {
+            continue;
+        }
+        std::vector<Point2> piece;
+        appendCells(piece, g, cells);
+        mid.erase(mid.begin() + static_cast<std::ptrdiff_t>(win.a),
+                  mid.begin() + static_cast<std::ptrdiff_t>(win.b) + 1);
+        mid.insert(mid.begin() + static_cast<std::ptrdiff_t>(win.a), piece.begin(), piece.end());
+    }
+    return finish(std::move(mid));
+}
+
+} // namespace ag::plan_detail

@@ -123,14 +123,37 @@ CellClasses classifyCells(const OccupancyGrid &grid, const std::vector<Ring> &bo
     }
     const std::vector<uint8_t> inRegion =
         boundary.empty() ? std::vector<uint8_t>(n, 1) : rasterizeRings(boundary, w, h);
+    out.wallBandCells =
+        grid.meta.resolutionM > 0 ? static_cast<int>(std::lround(p.wallBandM / grid.meta.resolutionM)) : 0;
+    std::vector<uint8_t> freeCell(n, 0);
+    std::vector<uint8_t> blocked(n, 0);
+    for (size_t i = 0; i < n; ++i) {
+        freeCell[i] = grid.cells[i] == Cell::kFree ? 1 : 0;
+        blocked[i] = 1 - freeCell[i];
+    }
+    // The building's free space without slivers: free strips at most half the wall band wide (0.1 m by default:
+    // laser rays through a window or into an unmapped block, one or two cells wide) are opened away (erosion, then
+    // dilation, by a square of radius band / 4). A fan of rays through an unmapped block inside the building
+    // (lab_ipa) would otherwise give the whole block a wall band and a small depth, and it would be drawn as a wall
+    // metres thick. The slivers stay free cells; the outside crosses them.
+    const int sliverRadius = out.wallBandCells / 4;
+    std::vector<uint8_t> openFree = freeCell;
+    if (sliverRadius > 0) {
+        openFree = dilateSquare(blocked, w, h, sliverRadius); // 0 = the eroded free space
+        for (size_t i = 0; i < n; ++i) {
+            openFree[i] = openFree[i] == 0 ? 1 : 0;
+        }
+        openFree = dilateSquare(openFree, w, h, sliverRadius);
+        for (size_t i = 0; i < n; ++i) {
+            openFree[i] = openFree[i] != 0 && freeCell[i] != 0 ? 1 : 0;
+        }
+    }
     std::vector<uint8_t> seed(n, 0);
     bool anySeed = false;
     for (size_t i = 0; i < n; ++i) {
-        seed[i] = grid.cells[i] == Cell::kFree && inRegion[i] != 0 ? 1 : 0;
+        seed[i] = openFree[i] != 0 && inRegion[i] != 0 ? 1 : 0;
         anySeed = anySeed || seed[i] != 0;
     }
-    out.wallBandCells =
-        grid.meta.resolutionM > 0 ? static_cast<int>(std::lround(p.wallBandM / grid.meta.resolutionM)) : 0;
     if (anySeed) {
         // Cells beyond the wall band from the building's free space. The band keeps walls the map does not draw
         // (a building cut out of an occupied or unknown sheet) at that thickness, and walls it draws thinner
@@ -144,11 +167,7 @@ CellClasses classifyCells(const OccupancyGrid &grid, const std::vector<Ring> &bo
         // a region with a cell farther than half of it from free space is not an obstacle but space the building
         // surrounds (a courtyard) or space never mapped. Euclidean, so a diagonal strip is as thick as an upright
         // one.
-        std::vector<uint8_t> freeCell(n, 0);
-        for (size_t i = 0; i < n; ++i) {
-            freeCell[i] = grid.cells[i] == Cell::kFree ? 1 : 0;
-        }
-        const std::vector<float> depth = distanceToBlocked(freeCell, w, h);
+        const std::vector<float> depth = distanceToBlocked(openFree, w, h);
         const double coreDepthPx = grid.meta.resolutionM > 0 ? 0.5 * p.thickestObstacleM / grid.meta.resolutionM : 0.0;
         // The outside spreads from the map border and from such deep cells through non-free cells beyond the band
         // that look like the cell it started from in the map image (same class, grey within kSameGrey): a wall's
@@ -160,6 +179,8 @@ CellClasses classifyCells(const OccupancyGrid &grid, const std::vector<Ring> &bo
         std::vector<uint8_t> outside(n, 0);
         // The grey of the cell each flood started from, so it cannot creep along an anti-aliased gradient.
         std::vector<uint8_t> sheetGrey = haveGrey ? grid.grey : std::vector<uint8_t>(n, 0);
+        // And its map class: the outside crosses slivers (free, left free) into the sheet beyond them.
+        std::vector<Cell> sheetClass = grid.cells;
         std::vector<size_t> queue;
         queue.reserve(n / 2);
         for (int r = 0; r < h; ++r) {
@@ -188,10 +209,13 @@ CellClasses classifyCells(const OccupancyGrid &grid, const std::vector<Ring> &bo
                 const size_t r = i / static_cast<size_t>(w);
                 const size_t c = i % static_cast<size_t>(w);
                 auto visit = [&](size_t j) {
-                    if (far[j] == 0 || outside[j] != 0 || grid.cells[j] != grid.cells[i] ||
-                        (haveGrey && std::abs(int(grid.grey[j]) - int(sheetGrey[i])) > kSameGrey)) {
+                    const bool sliver = freeCell[j] != 0 && openFree[j] == 0;
+                    if (far[j] == 0 || outside[j] != 0 ||
+                        (!sliver && (grid.cells[j] != sheetClass[i] ||
+                                     (haveGrey && std::abs(int(grid.grey[j]) - int(sheetGrey[i])) > kSameGrey)))) {
                         return;
                     }
+                    sheetClass[j] = sheetClass[i];
                     if (open && static_cast<double>(depth[j]) < openDepth) {
                         // Where pass 2 starts: one step into the thinner rest.
                         if (stepLimit > 0) {
@@ -229,7 +253,7 @@ CellClasses classifyCells(const OccupancyGrid &grid, const std::vector<Ring> &bo
         queue.swap(frontier);
         spread(false);
         for (size_t i = 0; i < n; ++i) {
-            if (outside[i] != 0) {
+            if (outside[i] != 0 && freeCell[i] == 0) {
                 out.cells[i] = CellClass::kOutside;
             }
         }

@@ -112,6 +112,54 @@ TEST(CellClasses, EnclosedRegionsThickerThanAnyObstacleAreOutsideThinnerOnesAreN
     EXPECT_EQ(classifyCells(g, {}, band(1.0)).of(CellClass::kOutside), 0);
 }
 
+TEST(CellClasses, LaserRaysThroughAnUnmappedBlockDoNotMakeItAWall) {
+    // lab_ipa's dark strip: an unmapped block inside the building (3 x 2.5 m, deeper than half the thickest
+    // obstacle) with a fan of one-cell laser rays through it. The rays are free space, but no wall band grows
+    // around them and they do not make the block shallow: it is outside, the rays stay free, its rim is a wall.
+    const int w = 110;
+    const int h = 100;
+    std::vector<std::string> rows(static_cast<size_t>(h), std::string(static_cast<size_t>(w), '.'));
+    auto set = [&](int x, int y, char ch) { rows[static_cast<size_t>(y)][static_cast<size_t>(x)] = ch; };
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const bool sheet = x < 12 || y < 12 || x >= w - 12 || y >= h - 12;
+            const bool block = x >= 20 && x < 80 && y >= 20 && y < 70;
+            set(x, y, sheet || block ? '#' : '.');
+        }
+    }
+    // Rays from the block's top-left corner to its right and bottom sides (8-connected digital lines).
+    for (const auto &[tx, ty] : std::vector<std::pair<int, int>>{{79, 35}, {79, 55}, {79, 69}, {60, 69}, {40, 69}}) {
+        const int steps = std::max(tx - 20, ty - 20);
+        for (int k = 0; k <= steps; ++k) {
+            set(20 + (tx - 20) * k / steps, 20 + (ty - 20) * k / steps, '.');
+        }
+    }
+    const OccupancyGrid g = gridOf(rows);
+    const CellClasses k = classifyCells(g, {}, band(4.0)); // 0.2 m band, default 2 m thickest obstacle
+    auto at = [&](int x, int y) { return k.cells[static_cast<size_t>(y) * w + x]; };
+    long blockCells = 0;
+    long blockOutside = 0;
+    for (int y = 25; y < 65; ++y) {
+        for (int x = 25; x < 75; ++x) {
+            if (g.cells[static_cast<size_t>(y) * w + x] == Cell::kFree) {
+                EXPECT_EQ(at(x, y), CellClass::kFree) << "a ray cell stays free: " << x << ", " << y;
+                continue;
+            }
+            ++blockCells;
+            blockOutside += at(x, y) == CellClass::kOutside ? 1 : 0;
+        }
+    }
+    EXPECT_EQ(blockOutside, blockCells) << "every non-ray cell of the block's inside is outside";
+    EXPECT_EQ(at(22, 45), CellClass::kOccupied) << "the block's rim next to the corridor is a wall";
+    EXPECT_EQ(at(50, 68), CellClass::kOccupied);
+    EXPECT_EQ(at(2, 2), CellClass::kOutside) << "the sheet around the building";
+    EXPECT_EQ(at(15, 15), CellClass::kFree);
+    // Rays as wide as half the band or wider are the building's free space: with a 2-cell band nothing is opened,
+    // and the rays keep the block shallow, as before the fix.
+    const CellClasses narrow = classifyCells(g, {}, band(2.0));
+    EXPECT_EQ(narrow.cells[static_cast<size_t>(50) * w + 60], CellClass::kOccupied);
+}
+
 TEST(CellClasses, OnlyTheMappedRegionHasWallsFreeCellsBeyondItStayFree) {
     // A laser ray through a window, beyond the mapped region: free cells, drawn free, with no wall band of their own.
     const OccupancyGrid g =

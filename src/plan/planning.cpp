@@ -85,12 +85,23 @@ Planning buildPlanning(const PipelineResult &r, const PlanParams &params, BuildC
 PlanResult planPath(PlannerKind kind, const Planning &planning, Point2 startPx, Point2 goalPx, const PlanParams &params,
                     PlanWorkspace &ws) {
     if (!(params == planning.params)) {
-        throw InternalError("plan: the query's planning parameters (robot radius " + fmt3(params.robotRadiusM) +
-                            " m, min clearance " + fmt3(params.minClearanceM) + " m, shorten " +
-                            (params.shorten ? "on" : "off") + ") differ from the ones its grid and Passage Graph " +
-                            "were built with (" + fmt3(planning.params.robotRadiusM) + " m, " +
-                            fmt3(planning.params.minClearanceM) + " m, " + (planning.params.shorten ? "on" : "off") +
-                            ")");
+        // Name every plan.* key whose value differs, with both values.
+        Params query;
+        query.plan = params;
+        Params built;
+        built.plan = planning.params;
+        const auto q = paramValues(query);
+        const auto b = paramValues(built);
+        std::string diff;
+        for (size_t i = 0; i < q.size() && i < b.size(); ++i) {
+            if (q[i].second != b[i].second) {
+                diff +=
+                    (diff.empty() ? "" : ", ") + q[i].first + " " + q[i].second + " (built with " + b[i].second + ")";
+            }
+        }
+        throw InternalError("plan: the query's planning parameters differ from the ones its grid and Passage Graph "
+                            "were built with: " +
+                            diff);
     }
     return planPath(kind, planning.grid, planning.graph(kind), startPx, goalPx, params, ws);
 }

@@ -573,6 +573,17 @@ TEST(Planning, AQueryWithOtherParametersThanTheBuildIsAnError) {
         other = {};
         other.shorten = false;
         EXPECT_THROW(ag::planPath(k, pl, {5.5, 12.5}, {55.5, 5.5}, other, ws), ag::InternalError);
+        // Any planning parameter counts, and the error names the keys that differ with both values.
+        other = {};
+        other.linkCandidates = 12;
+        try {
+            ag::planPath(k, pl, {5.5, 12.5}, {55.5, 5.5}, other, ws);
+            ADD_FAILURE() << "no error for plan.link_candidates";
+        } catch (const ag::InternalError &e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("plan.link_candidates 12 (built with 8)"), std::string::npos) << what;
+            EXPECT_EQ(what.find("plan.min_clearance_m"), std::string::npos) << what;
+        }
         EXPECT_TRUE(ag::planPath(k, pl, {5.5, 12.5}, {55.5, 5.5}, ag::PlanParams{}, ws).found);
     }
     // A graph the stage did not build is an error too, not a silent empty graph.

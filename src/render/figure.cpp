@@ -253,35 +253,69 @@ View figureView(const PipelineResult &r, const FigureOptions &opt, const PlanOve
     return v;
 }
 
-std::string renderFigure(Format format, const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt) {
+namespace {
+
+/// A figure's frame and the overlay it is drawn with: where the labels layer leaves crowded numbers out in that
+/// frame, a copy of the overlay that says how many (the legend gives the count; its row can change the frame, so
+/// the two are settled in a few rounds).
+struct Framed {
+    View view;
+    std::optional<PlanOverlay> counted; ///< set when labelsOmitted differs from the caller's overlay
+    [[nodiscard]] const PlanOverlay &plan(const PlanOverlay &given) const { return counted ? *counted : given; }
+};
+
+Framed frame(const PipelineResult &r, const FigureOptions &opt, const PlanOverlay &plan) {
+    Framed f;
+    f.view = figureView(r, opt, plan);
+    if (!has(effectiveLayers(opt), "labels")) {
+        return f;
+    }
+    size_t omitted = labelsOmitted(f.view, r.areaGraph, opt.style);
+    for (int round = 0; round < 3 && omitted != f.plan(plan).labelsOmitted; ++round) {
+        if (!f.counted) {
+            f.counted = plan;
+        }
+        f.counted->labelsOmitted = omitted;
+        f.view = figureView(r, opt, *f.counted);
+        omitted = labelsOmitted(f.view, r.areaGraph, opt.style);
+    }
+    return f;
+}
+
+} // namespace
+
+std::string renderFigure(Format format, const PipelineResult &r, const PlanOverlay &given, const FigureOptions &opt) {
     validateFigureOptions(opt);
-    const View v = figureView(r, opt, plan);
+    const Framed f = frame(r, opt, given);
+    const PlanOverlay &plan = f.plan(given);
     const std::vector<std::string> layers = effectiveLayers(opt);
-    auto canvas = makeCanvas(format, v, opt.style.background);
+    auto canvas = makeCanvas(format, f.view, opt.style.background);
     for (const std::string &l : layers) {
         drawLayer(*canvas, l, r, plan, layers, opt.style);
     }
     return canvas->finish();
 }
 
-std::string renderLayerPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &plan,
+std::string renderLayerPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &given,
                            const FigureOptions &opt) {
     validateFigureOptions(opt);
-    const View v = figureView(r, opt, plan);
+    const Framed f = frame(r, opt, given);
     const std::vector<std::string> layers = effectiveLayers(opt);
-    auto canvas = makeCanvas(Format::kPng, v, Color{0, 0, 0, 0});
-    drawLayer(*canvas, layer, r, plan, layers, opt.style);
+    auto canvas = makeCanvas(Format::kPng, f.view, Color{0, 0, 0, 0});
+    drawLayer(*canvas, layer, r, f.plan(given), layers, opt.style);
     return canvas->finish();
 }
 
-std::string renderLayerLegendPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &plan,
+std::string renderLayerLegendPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &given,
                                  const FigureOptions &opt) {
     validateFigureOptions(opt);
     Style s = opt.style;
     s.legendPosition = "below";
     const std::vector<std::string> shown = {layer, "legend"};
+    const Framed f = frame(r, opt, given);
+    const PlanOverlay &plan = f.plan(given);
     const double width = legendRowWidth(r, plan, layer, s);
-    View v = figureView(r, opt, plan);
+    View v = f.view;
     v.width = static_cast<int>(std::ceil(width));
     const double strip = belowStripHeight(r, plan, shown, s, v.width);
     if (strip <= 0.0 || !layerHasContent(layer, r, plan)) {

@@ -599,7 +599,7 @@ void drawIds(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const 
     }
 }
 
-void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
+size_t drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
     // Largest areas first: they get their own point, small ones move aside. Where numbers crowd (a column-wide
     // figure of a large map) a number with no free place nearby is set at 6 pt, the smallest print size, and
     // failing that left out: numbers never overlap (render_unit_tests). Every area keeps its id in the SVG
@@ -619,7 +619,12 @@ void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s) {
     Crowding crowding;
     crowding.shrinkTo = kSmallestLabelPt * 96.0 / 72.0;
     crowding.dropCrowded = true;
-    placeTexts(c, items, s.label, leaderStroke(s.label), placed, crowding);
+    return placeTexts(c, items, s.label, leaderStroke(s.label), placed, crowding);
+}
+
+size_t labelsOmitted(const View &v, const AreaGraph &graph, const Style &s) {
+    RecordingCanvas c(v);
+    return drawLabels(c, graph, s);
 }
 
 namespace {
@@ -764,6 +769,16 @@ std::vector<LegendEntry> legendEntries(const PipelineResult &r, const PlanOverla
             entries.push_back({Sym::kDisc, "start", endOutline(s), {}, mark, {}});
             entries.push_back({Sym::kSquare, "goal", endOutline(s), {}, mark, {}});
         }
+    }
+    if (on("labels") && plan.labelsOmitted > 0) {
+        // Crowded numbers left out: say how many (no symbol; every area keeps its id in the SVG and the exports).
+        const size_t k = plan.labelsOmitted;
+        entries.push_back({Sym::kLine,
+                           std::to_string(k) + (k == 1 ? " area number" : " area numbers") + " omitted (crowded)",
+                           Stroke{Color{0, 0, 0, 0}, 0.0, {}},
+                           {},
+                           {},
+                           {}});
     }
     return entries;
 }

@@ -428,6 +428,41 @@ TEST(RenderLayers, CrowdedAreaNumbersNeverOverlapAndStayPrintable) {
     EXPECT_EQ(texts, 200U);
 }
 
+TEST(RenderLayers, TheLegendSaysHowManyCrowdedNumbersAreLeftOut) {
+    const PipelineResult r = manySmallRooms();
+    FigureOptions o = optionsFor("paper");
+    o.width = parseLength("3.5in", "--width");
+    o.layers = {"areas", "labels", "legend"};
+    const View v = figureView(r, o);
+    RecordingCanvas c(v);
+    const size_t dropped = drawLabels(c, r.areaGraph, o.style);
+    size_t texts = 0;
+    for (const DrawOp &op : c.ops) {
+        texts += op.kind == DrawOp::Kind::kText ? 1 : 0;
+    }
+    EXPECT_GT(dropped, 0U);
+    EXPECT_EQ(dropped + texts, 200U) << "every number is drawn or counted as left out";
+    EXPECT_EQ(labelsOmitted(v, r.areaGraph, o.style), dropped);
+    // The figure's legend gives the count of its own frame (its row can change the frame: settled in rounds).
+    const std::string svg = renderFigure(Format::kSvg, r, PlanOverlay{}, o);
+    const size_t at = svg.find(" area numbers omitted (crowded)");
+    ASSERT_NE(at, std::string::npos) << "the legend says numbers are left out";
+    const size_t start = svg.rfind('>', at) + 1;
+    const long said = std::stol(svg.substr(start, at - start));
+    EXPECT_GT(said, 0);
+    EXPECT_LE(said, 200);
+    PlanOverlay told;
+    told.labelsOmitted = static_cast<size_t>(said);
+    EXPECT_EQ(labelsOmitted(figureView(r, o, told), r.areaGraph, o.style), static_cast<size_t>(said))
+        << "the count is the one of the frame the figure is drawn in";
+    // Room to spare: nothing left out, no such entry; nor without the labels layer.
+    FigureOptions wide = optionsFor("paper");
+    wide.layers = o.layers;
+    EXPECT_EQ(renderFigure(Format::kSvg, r, PlanOverlay{}, wide).find("omitted"), std::string::npos);
+    o.layers = {"areas", "legend"};
+    EXPECT_EQ(renderFigure(Format::kSvg, r, PlanOverlay{}, o).find("omitted"), std::string::npos);
+}
+
 TEST(RenderLayers, TopologyTellsDeadEndsFromJunctionEdges) {
     const PipelineResult r = twoRooms();
     const Style s = loadStyle("paper");

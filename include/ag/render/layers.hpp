@@ -32,6 +32,9 @@ struct PlanOverlay {
     std::vector<Point2> passageVertices;    ///< Passage Graph vertices [map px]
     std::vector<Segment> passageEdges;      ///< Passage Graph edges as straight segments [map px]
     SegmentationErrors errors;              ///< the `errors` layer; empty = no ground truth
+    /// Area numbers the `labels` layer leaves out in this figure's frame (too crowded even at 6 pt); the legend
+    /// says how many. Set by the figure functions (figure.hpp) from labelsOmitted.
+    size_t labelsOmitted = 0;
 };
 
 /// Greedy colouring of the Area Graph: colour index per area such that areas that are neighbours (by
@@ -70,7 +73,10 @@ void drawErrors(Canvas &c, const SegmentationErrors &errors, const Style &s);
 void drawPassages(Canvas &c, const AreaGraph &graph, const Style &s);
 void drawPassageGraph(Canvas &c, const PlanOverlay &plan, const Style &s);
 void drawPaths(Canvas &c, const PlanOverlay &plan, const Style &s);
-void drawLabels(Canvas &c, const AreaGraph &graph, const Style &s);
+/// Area numbers; where they crowd, set at 6 pt or left out. @return how many were left out.
+size_t drawLabels(Canvas &c, const AreaGraph &graph, const Style &s);
+/// How many area numbers drawLabels leaves out in the frame `v` (placement only, nothing drawn).
+size_t labelsOmitted(const View &v, const AreaGraph &graph, const Style &s);
 /// Debug ids (v = Topology Graph vertex, e = edge, R = alpha room, p = passage, n = Passage Graph vertex) of the
 /// `shown` layers, in a layer of their own above the geometry, placed so that none overlaps another.
 void drawIds(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const std::vector<std::string> &shown,

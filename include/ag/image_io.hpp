@@ -32,6 +32,11 @@ Image decodePng(const std::string &bytes, const std::string &name,
 /// every row instead of the adaptive choice (fast for flat figures) @throws InternalError on a malformed image.
 std::string encodePng(const Image &img, int compressionLevel = 6, bool filterUp = false);
 
+/// Encodes an 8-bit image of `channels` (1-4 as Image) row by row, never holding it whole: row(y, dst) fills row y
+/// (width * channels bytes). Same bytes as encodePng of the whole image. @throws InternalError on a bad shape.
+std::string encodePngRows(int width, int height, int channels, const std::function<void(int, uint8_t *)> &row,
+                          int compressionLevel = 6, bool filterUp = false);
+
 /// Encodes an indexed PNG: `img` (1 channel, 8 bit) holds indices into `paletteRgba` (4 bytes an entry, RGBA, at
 /// most 256 entries; a tRNS chunk is written when an entry is not opaque). Parameters as encodePng.
 /// @throws InternalError on a malformed image or palette, or an index past the palette.

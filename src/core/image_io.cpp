@@ -203,11 +203,14 @@ Image decodePng(const std::string &bytes, const std::string &name,
 
 namespace {
 
-std::string encodeWith(const Image &img, int compressionLevel, bool filterUp, const std::vector<uint8_t> *palette) {
+/// `img`'s pixels, or with `rows` (img.data empty) each row as rows(y, dst) fills it, encoded progressively.
+std::string encodeWith(const Image &img, int compressionLevel, bool filterUp, const std::vector<uint8_t> *palette,
+                       const std::function<void(int, uint8_t *)> *rows = nullptr) {
     const size_t bps = img.bitDepth == 16 ? 2 : 1;
+    const size_t rowBytes = static_cast<size_t>(std::max(0, img.width)) * static_cast<size_t>(img.channels) * bps;
     if (img.width <= 0 || img.height <= 0 || img.channels < 1 || img.channels > 4 ||
         (img.bitDepth != 8 && img.bitDepth != 16) ||
-        img.data.size() != static_cast<size_t>(img.width) * static_cast<size_t>(img.height) * img.channels * bps) {
+        (rows == nullptr && img.data.size() != rowBytes * static_cast<size_t>(img.height))) {
         throw InternalError("image_io: encodePng: malformed " + std::to_string(img.width) + " x " +
                             std::to_string(img.height) + " image");
     }
@@ -250,7 +253,21 @@ std::string encodeWith(const Image &img, int compressionLevel, bool filterUp, co
         }
     }
     // SPNG_FMT_PNG takes the samples as the IHDR says, 16-bit ones host-endian.
-    int rc = spng_encode_image(ctx.get(), img.data.data(), img.data.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
+    int rc = 0;
+    if (rows == nullptr) {
+        rc = spng_encode_image(ctx.get(), img.data.data(), img.data.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
+    } else {
+        // Row by row: the image is never held whole (a figure's layer is 10+ MB as RGBA).
+        rc = spng_encode_image(ctx.get(), nullptr, 0, SPNG_FMT_PNG, SPNG_ENCODE_PROGRESSIVE | SPNG_ENCODE_FINALIZE);
+        std::vector<uint8_t> line(rowBytes);
+        for (int y = 0; y < img.height && rc == 0; ++y) {
+            (*rows)(y, line.data());
+            rc = spng_encode_row(ctx.get(), line.data(), line.size());
+            if (rc == SPNG_EOI && y + 1 == img.height) {
+                rc = 0;
+            }
+        }
+    }
     if (rc != 0) {
         throw InternalError(std::string("image_io: PNG encoding failed: ") + spng_strerror(rc));
     }
@@ -268,6 +285,15 @@ std::string encodeWith(const Image &img, int compressionLevel, bool filterUp, co
 
 std::string encodePng(const Image &img, int compressionLevel, bool filterUp) {
     return encodeWith(img, compressionLevel, filterUp, nullptr);
+}
+
+std::string encodePngRows(int width, int height, int channels, const std::function<void(int, uint8_t *)> &row,
+                          int compressionLevel, bool filterUp) {
+    Image shape;
+    shape.width = width;
+    shape.height = height;
+    shape.channels = channels;
+    return encodeWith(shape, compressionLevel, filterUp, nullptr, &row);
 }
 
 std::string encodeIndexedPng(const Image &img, const std::vector<uint8_t> &paletteRgba, int compressionLevel,

@@ -273,16 +273,8 @@ RasterImage fromSurface(cairo_surface_t *s) {
 std::string encodeRows(int width, int height, bool alpha, const std::function<void(int, uint8_t *)> &row) {
     // Figures are flat colours, which a fast zlib level with the "up" filter compresses about as well as the
     // default at a fraction of the time (see tests/bench). The encoder is the tool's one (ag/image_io.hpp).
-    Image img;
-    img.width = width;
-    img.height = height;
-    img.channels = alpha ? 4 : 3;
-    img.data.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * static_cast<size_t>(img.channels));
-    const size_t rowBytes = static_cast<size_t>(width) * static_cast<size_t>(img.channels);
-    for (int y = 0; y < height; ++y) {
-        row(y, img.data.data() + rowBytes * static_cast<size_t>(y));
-    }
-    return ag::encodePng(img, 2, true);
+    // Row by row, so a layer is never copied whole.
+    return ag::encodePngRows(width, height, alpha ? 4 : 3, row, 2, true);
 }
 
 std::string surfaceToPng(cairo_surface_t *s) {

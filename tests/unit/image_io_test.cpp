@@ -65,6 +65,22 @@ TEST(ImageIo, SizeIsCheckedBeforeDecoding) {
     EXPECT_EQ(seenH, 20);
 }
 
+TEST(ImageIo, RowByRowEncodingGivesTheSameBytes) {
+    for (int channels = 1; channels <= 4; ++channels) {
+        const Image img = pattern(17, 9, channels, 8);
+        const size_t rowBytes = static_cast<size_t>(17 * channels);
+        const std::string rows = encodePngRows(
+            17, 9, channels,
+            [&](int y, uint8_t *dst) {
+                std::memcpy(dst, img.data.data() + rowBytes * static_cast<size_t>(y), rowBytes);
+            },
+            2, true);
+        EXPECT_EQ(rows, encodePng(img, 2, true)) << channels << " channels";
+        EXPECT_EQ(decodePng(rows, "x.png"), img);
+    }
+    EXPECT_THROW(encodePngRows(0, 4, 3, [](int, uint8_t *) {}), InternalError);
+}
+
 TEST(ImageIo, IndexedPngDecodesToItsPaletteColours) {
     Image idx = pattern(11, 5, 1, 8);
     for (uint8_t &v : idx.data) {

@@ -107,17 +107,23 @@ nlohmann::json timingsObject(const std::vector<StageTiming> &timings) {
     return out;
 }
 
-/// The log's timing line: every stage and output, the pipeline's share (steps 1-5) and the total.
-void logTimings(const std::vector<StageTiming> &timings, size_t pipelineStages) {
+/// The log's timing line: every stage and output, then the pipeline's share (load and steps 1-5), the planning
+/// stage's (step 6, built only when an output reads it: timings [planningBegin, planningEnd)), the outputs' (all
+/// the rest: labels, figures, exports, areagraph.json, report) and the total.
+void logTimings(const std::vector<StageTiming> &timings, size_t pipelineStages, size_t planningBegin,
+                size_t planningEnd) {
     std::string t = "timings:";
     double total = 0.0;
     double pipeline = 0.0;
+    double planning = 0.0;
     for (size_t i = 0; i < timings.size(); ++i) {
         t += " " + timings[i].stage + " " + fmt(timings[i].ms, 1) + " ms,";
         total += timings[i].ms;
         pipeline += i < pipelineStages ? timings[i].ms : 0.0;
+        planning += i >= planningBegin && i < planningEnd ? timings[i].ms : 0.0;
     }
-    logLine(t + " pipeline " + fmt(pipeline, 1) + " ms, total " + fmt(total, 1) + " ms");
+    logLine(t + " pipeline " + fmt(pipeline, 1) + " ms, planning " + fmt(planning, 1) + " ms, outputs " +
+            fmt(total - pipeline - planning, 1) + " ms, total " + fmt(total, 1) + " ms");
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -201,12 +207,14 @@ void runCommand(const RunOptions &opt) {
     // written).
     Planning planning;
     render::PlanOverlay planOverlay;
+    const size_t planningBegin = timings.size();
     if (figureNeedsPlanning || exportNeedsPlanning) {
         const size_t before = ctx.timings.size();
         planning = buildPlanning(st.result, st.params.plan, ctx);
         timings.insert(timings.end(), ctx.timings.begin() + static_cast<std::ptrdiff_t>(before), ctx.timings.end());
         planOverlay = passageGraphOverlay(planning.voronoi);
     }
+    const size_t planningEnd = timings.size();
     planOverlay.errors = std::move(errors);
 
     // The core outputs; each file is written to a temporary name and renamed (fs_util.hpp).
@@ -268,7 +276,7 @@ void runCommand(const RunOptions &opt) {
     } catch (const OutputError &e) {
         throw OutputError("run: " + std::string(e.what()));
     }
-    logTimings(timings, pipelineStages);
+    logTimings(timings, pipelineStages, planningBegin, planningEnd);
     if (st.score) {
         std::cout << scoreText(*st.score);
     }

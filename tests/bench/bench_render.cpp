@@ -40,13 +40,20 @@ OccupancyGrid scaled(const OccupancyGrid &g, int k) {
     return out;
 }
 
+const OccupancyGrid &bigGrid() {
+    static const OccupancyGrid g = [] {
+        Params p;
+        const std::string shared = AG_SOURCE_DIR "/../shared/maps/bormann/Freiburg101_scan.png";
+        return std::filesystem::exists(shared) ? scaled(loadMap(shared, p.map), 2)
+                                               : scaled(loadMap(AG_SOURCE_DIR "/maps/office.yaml", p.map), 3);
+    }();
+    return g;
+}
+
 const PipelineResult &bigMap() {
     static const PipelineResult r = [] {
         Params p;
-        const std::string shared = AG_SOURCE_DIR "/../shared/maps/bormann/Freiburg101_scan.png";
-        OccupancyGrid g = std::filesystem::exists(shared)
-                              ? scaled(loadMap(shared, p.map), 2)
-                              : scaled(loadMap(AG_SOURCE_DIR "/maps/office.yaml", p.map), 3);
+        const OccupancyGrid &g = bigGrid();
         BuildContext ctx;
         PipelineResult res = runPipeline(g, p, ctx);
         std::fprintf(stderr,
@@ -113,6 +120,35 @@ void BM_WriteFiguresAndOverview(benchmark::State &state) {
     std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_WriteFiguresAndOverview)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// ---- the default run's outputs on the 4.3 MP map against its pipeline (issue 15: writing outputs takes no more
+// time than computing the Area Graph). The figures of `run` with the paper style's layers, the overview,
+// areagraph.json and report.html, each to disk, next to the pipeline (steps 1-5) on the same map in the same run.
+
+void BM_Big_Pipeline(benchmark::State &state) {
+    for (auto _ : state) {
+        BuildContext ctx;
+        benchmark::DoNotOptimize(runPipeline(bigGrid(), Params{}, ctx));
+    }
+}
+BENCHMARK(BM_Big_Pipeline)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_Big_DefaultOutputs(benchmark::State &state) {
+    const PipelineResult &r = bigMap();
+    FigureOptions o;
+    o.style = loadStyle("paper");
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / ("ag_bench_big_" + std::to_string(::getpid()))).string();
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(writeFigures(r, PlanOverlay{}, o, dir));
+        benchmark::DoNotOptimize(writeOverview(r, o, dir));
+        const nlohmann::json doc = areaGraphJson(r, nullptr);
+        benchmark::DoNotOptimize(dumpJson(doc));
+        benchmark::DoNotOptimize(report::runReportHtml(doc, report::scanFigures(dir)));
+    }
+    std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_Big_DefaultOutputs)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // ---- fixed costs of a small run (issue 15): where `run` spends its time on a small plan ----
 // Map: Freiburg52_scan_furnitures (643 x 354) from ../shared, else maps/office.yaml (800 x 500). Each item is
@@ -247,6 +283,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
         const auto base = ms_.find("BM_Baseline_EncodeMapPng");
         if (base == ms_.end() || base->second <= 0.0) {
             return;
+        }
+        const auto pipe = ms_.find("BM_Big_Pipeline/iterations:3");
+        const auto outs = ms_.find("BM_Big_DefaultOutputs/iterations:3");
+        if (pipe != ms_.end() && outs != ms_.end() && pipe->second > 0.0) {
+            std::printf("\n4.3 MP default outputs / pipeline: %.1f / %.1f ms = %.2f (issue 15: at most 1)\n",
+                        outs->second, pipe->second, outs->second / pipe->second);
         }
         std::printf("\nratio vs baseline (PNG encoding of the bare map, %.1f ms):\n", base->second);
         for (const auto &[name, ms] : ms_) {

@@ -6,6 +6,7 @@
 // transform of the same grid (the machine's speed right now). Issue 13's target: no map under 2 MP takes more
 // than 3 s for the whole run.
 //   build/tests/bench/ag_bench_run --benchmark_counters_tabular=true
+// AG_BENCH_CLI=PATH runs that areagraph binary instead of this build's (to time an older build the same way).
 #include "ag/map_io.hpp"
 
 #include <algorithm>
@@ -52,8 +53,9 @@ std::vector<std::pair<std::string, std::string>> benchMaps() {
 
 void wholeRun(benchmark::State &state, const std::string &name, const std::string &map) {
     const fs::path out = workDir() / name;
+    const char *cli = std::getenv("AG_BENCH_CLI") != nullptr ? std::getenv("AG_BENCH_CLI") : AG_CLI;
     const std::string cmd =
-        std::string(AG_CLI) + " run '" + map + "' -o '" + out.string() + "' >/dev/null 2>'" + out.string() + ".log'";
+        std::string(cli) + " run '" + map + "' -o '" + out.string() + "' >/dev/null 2>'" + out.string() + ".log'";
     double pipelineMs = 0;
     double totalMs = 0;
     for (auto _ : state) {

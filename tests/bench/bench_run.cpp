@@ -1,7 +1,7 @@
 // Whole-command benchmark (issues 13 and 14): `areagraph run MAP` with its default outputs, as a user runs it, in
 // its own process, on the public SLAM maps of ../shared/maps/ros (each map is skipped when absent) and on the
 // embedded office map. Per map it reports the command's wall time, the pipeline stages' logged total and the
-// command's logged total (areagraph.json "timings"), wall / pipeline (issue 14: at most 1.5) and the share of the
+// command's logged total (its log's timing line), wall / pipeline (issue 14: at most 1.5) and the share of the
 // wall time the log accounts for, and next to it a baseline measured in the same run: one OpenCV distance
 // transform of the same grid (the machine's speed right now). Issue 13's target: no map under 2 MP takes more
 // than 3 s for the whole run.
@@ -17,8 +17,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <regex>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -55,7 +55,7 @@ void wholeRun(benchmark::State &state, const std::string &name, const std::strin
     const fs::path out = workDir() / name;
     const char *cli = std::getenv("AG_BENCH_CLI") != nullptr ? std::getenv("AG_BENCH_CLI") : AG_CLI;
     const std::string cmd =
-        std::string(cli) + " run '" + map + "' -o '" + out.string() + "' >/dev/null 2>'" + out.string() + ".log'";
+        std::string(cli) + " run '" + map + "' -o '" + out.string() + "' >'" + out.string() + ".log' 2>&1";
     double pipelineMs = 0;
     double totalMs = 0;
     for (auto _ : state) {
@@ -71,14 +71,24 @@ void wholeRun(benchmark::State &state, const std::string &name, const std::strin
             return;
         }
         state.PauseTiming();
-        std::ifstream in(out / "areagraph.json");
-        const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
-        if (doc.is_discarded() || !doc.contains("timings")) {
-            state.SkipWithError(("no timings in " + (out / "areagraph.json").string()).c_str());
+        // The log's timing line: "timings: <stage> <ms> ms, ... pipeline <ms> ms, ... total <ms> ms".
+        std::ifstream in(out.string() + ".log");
+        std::string line;
+        std::string timings;
+        while (std::getline(in, line)) {
+            if (line.find("timings:") != std::string::npos) {
+                timings = line;
+            }
+        }
+        std::smatch mp;
+        std::smatch mt;
+        if (!std::regex_search(timings, mp, std::regex(R"( pipeline ([0-9.]+) ms)")) ||
+            !std::regex_search(timings, mt, std::regex(R"( total ([0-9.]+) ms)"))) {
+            state.SkipWithError(("no timing line in " + out.string() + ".log").c_str());
             return;
         }
-        pipelineMs += doc["timings"].value("pipeline", 0.0);
-        totalMs += doc["timings"].value("total", 0.0);
+        pipelineMs += std::stod(mp[1].str());
+        totalMs += std::stod(mt[1].str());
         state.ResumeTiming();
     }
     const ag::OccupancyGrid g = ag::loadMap(map, ag::MapParams{});

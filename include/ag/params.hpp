@@ -104,6 +104,9 @@ struct PlanParams {
     double contactCoveredPx = 12.0; ///< a contact cell this close to a passage line of its pair is covered [px] [>= 0]
     double contactSpanPx = 40.0;    ///< an uncovered contact stretch is split into pieces of at most this span [px]
                                     ///< (2 m at 5 cm) [> 0]
+    double contactNodePx = 0.0;     ///< ... and covered only within this distance of the passage's centre (its node),
+                                    ///< so the ends of a wide passage get contact passages of their own; 0 = no
+                                    ///< limit (README Planning: what 20 px with contact_covered_px 4 does) [px] [>= 0]
     int linkCandidates = 8;      ///< joining a cell (port or query end) to the Topology Graph tries this many nearest
                                  ///< points of its area in order [1, 64]
     double topoSimplifyPx = 0.5; ///< voronoi: Topology polylines simplified by chords straying at most this [px] [>= 0]

@@ -141,6 +141,8 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "a contact cell this close to a passage line of its pair is covered [px]"),
         dbl("plan.contact_span_px", &p.plan.contactSpanPx, 0, kInf, true,
             "an uncovered contact is split into pieces of at most this span [px]"),
+        dbl("plan.contact_node_px", &p.plan.contactNodePx, 0, kInf, false,
+            "a contact cell is covered only this close to the passage's centre, 0 = no limit [px]"),
         integer("plan.link_candidates", &p.plan.linkCandidates, 1, 64,
                 "nearest Topology points tried when joining a cell to the graph"),
         dbl("plan.topo_simplify_px", &p.plan.topoSimplifyPx, 0, kInf, false,

@@ -98,12 +98,12 @@ double segmentDistance(Point2 q, Point2 a, Point2 b) {
 
 /// Places where two areas touch (4-adjacent traversable cells with different areas) that no passage of that
 /// pair covers, as extra passages (id -1): the contact cells farther than coveredPx from every passage line of
-/// their pair, one passage per connected stretch of them, and a stretch longer than spanPx split along
-/// its length into pieces of at most that span. The Area Graph may miss a door, or two areas may touch along a
-/// border much longer than their passage; without these the planners would detour (or fall back) where the grid
-/// walks straight through.
+/// their pair or (nodePx > 0) farther than nodePx from its centre, one passage per connected stretch of them, and a
+/// stretch longer than spanPx split along its length into pieces of at most that span. The Area Graph may miss a door,
+/// or two areas may touch along a border much longer than their passage; without these the planners would detour (or
+/// fall back) where the grid walks straight through.
 std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Passage> &passages, double coveredPx,
-                                       double spanPx) {
+                                       double nodePx, double spanPx) {
     const int w = g.meta.width;
     const int h = g.meta.height;
     const size_t n = g.traversable.size();
@@ -148,7 +148,8 @@ std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Pass
         const auto b = static_cast<int32_t>(code[k] % ac);
         for (const Passage &p : passages) {
             if (((p.areaA == a && p.areaB == b) || (p.areaA == b && p.areaB == a)) &&
-                segmentDistance(cellCentre(g, k), p.line.a, p.line.b) <= coveredPx) {
+                segmentDistance(cellCentre(g, k), p.line.a, p.line.b) <= coveredPx &&
+                (nodePx <= 0.0 || dist(cellCentre(g, k), p.center) <= nodePx)) {
                 done[k] = 1; // covered: never a seed nor part of a stretch
                 break;
             }
@@ -1018,8 +1019,8 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
     for (Passage &p : passages) {
         p.id = static_cast<int32_t>(&p - passages.data());
     }
-    const std::vector<Passage> extra =
-        uncoveredContacts(grid, areaGraph.passages, params.contactCoveredPx, params.contactSpanPx);
+    const std::vector<Passage> extra = uncoveredContacts(grid, areaGraph.passages, params.contactCoveredPx,
+                                                         params.contactNodePx, params.contactSpanPx);
     passages.insert(passages.end(), extra.begin(), extra.end());
     pg.nodes.resize(passages.size());
     for (size_t i = 0; i < passages.size(); ++i) {

@@ -329,6 +329,25 @@ TEST(PassageGraph, TuningParametersReachTheBuild) {
     EXPECT_GT(dense.topo.points.size(), voronoi.topo.points.size());
 }
 
+TEST(PassageGraph, ContactsFarFromAWidePassagesNodeGetPassagesWithContactNodePx) {
+    // Two areas open to each other along their whole 22-cell border, whose one passage line spans all of it: with
+    // no node limit the passage covers the whole contact; with contact_node_px its ends are contacts of their own.
+    const std::vector<std::string> rows = walledRows(60, 24, [](int c, int) { return c < 30 ? '0' : '1'; });
+    const ThreeRooms t = scene(rows, {door(0, {30.0, 1.0}, {30.0, 23.0}, 0, 1)},
+                               {{10.5, 12.0}, {30.0, 12.0}, {50.5, 12.0}}, {{0, 1}, {1, 2}});
+    const ag::PlanGrid grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, 0.0);
+    ag::PlanParams params;
+    const ag::PassageGraph whole = ag::buildPassageGraph(PlannerKind::kAStar, grid, t.areas, t.topo, -1.0, {}, params);
+    EXPECT_EQ(whole.nodes.size(), 1u);
+    params.contactNodePx = 5.0;
+    const ag::PassageGraph ends = ag::buildPassageGraph(PlannerKind::kAStar, grid, t.areas, t.topo, -1.0, {}, params);
+    ASSERT_GE(ends.nodes.size(), 3u); // the door and at least one contact passage at each end of it
+    for (size_t i = 1; i < ends.nodes.size(); ++i) {
+        EXPECT_EQ(ends.nodes[i].passage, -1);
+        EXPECT_GT(std::abs(ends.nodes[i].p.y - 12.0), 5.0) << i;
+    }
+}
+
 TEST(Plan, AllPlannersCrossThreeRoomsCollisionFree) {
     const ThreeRooms t = threeRooms();
     const Planners p = makePlanners(t);

@@ -797,8 +797,9 @@ LegendMetrics legendMetrics(const Style &s) {
 /// hide map content; the figure frame grows by `stripHeight`.
 struct Layout {
     double stripHeight = 0.0;
-    std::vector<Point2> entryOrigin; ///< top-left of each entry's row cell
-    double legendWidth = 0.0;        ///< inside corner boxes
+    std::vector<Point2> entryOrigin;             ///< top-left of each entry's row cell
+    std::vector<std::vector<std::string>> lines; ///< each entry's text, one line per row (wrapped to fit)
+    double legendWidth = 0.0;                    ///< inside corner boxes
     double legendHeight = 0.0;
     double scalebarX = 0.0; ///< strip: left end of the bar
     bool barOnTop = false;  ///< strip: the entries are in rows under the bar (they do not fit beside it)
@@ -811,6 +812,41 @@ double scalebarBlockWidth(const Style &s, double figureWidth) {
 double scalebarBlockHeight(const Style &s) {
     const double tick = std::max(4.0, s.scalebarText.size * 0.5);
     return s.scalebarText.size * 1.3 + tick + s.scalebar.width;
+}
+
+/// `text` broken at spaces into lines no wider than `maxW` (a word wider than that keeps a line of its own).
+std::vector<std::string> wrapText(const std::string &text, const TextStyle &style, double maxW) {
+    std::vector<std::string> lines;
+    if (measureText(text, style).width <= maxW) {
+        lines.push_back(text);
+        return lines;
+    }
+    std::string line;
+    size_t pos = 0;
+    while (pos <= text.size()) {
+        const size_t sp = std::min(text.find(' ', pos), text.size());
+        const std::string word = text.substr(pos, sp - pos);
+        const std::string joined = line.empty() ? word : line + " " + word;
+        if (!line.empty() && measureText(joined, style).width > maxW) {
+            lines.push_back(line);
+            line = word;
+        } else {
+            line = joined;
+        }
+        pos = sp + 1;
+    }
+    if (!line.empty() || lines.empty()) {
+        lines.push_back(line);
+    }
+    return lines;
+}
+
+double widestLine(const std::vector<std::string> &lines, const TextStyle &style) {
+    double w = 0.0;
+    for (const std::string &l : lines) {
+        w = std::max(w, measureText(l, style).width);
+    }
+    return w;
 }
 
 Layout layout(const std::vector<LegendEntry> &entries, bool legendShown, bool scalebarShown, const Style &s,
@@ -836,26 +872,43 @@ Layout layout(const std::vector<LegendEntry> &entries, bool legendShown, bool sc
             y = scalebarBlockHeight(s) + 2.0 * m.pad;
             L.barOnTop = true;
         }
+        // An entry wider than the figure (a fixed --width) wraps onto more rows instead of being cut.
+        const double frame = m.symW + m.pad + m.pad * 2.5;
         double x = x0;
-        for (const double w : widths) {
+        double rowHeight = m.rowH;
+        for (size_t i = 0; i < entries.size(); ++i) {
+            std::vector<std::string> lines = {entries[i].text};
+            double w = widths[i];
+            if (x0 + w > figureWidth) {
+                lines = wrapText(entries[i].text, s.legendText, std::max(1.0, figureWidth - x0 - frame));
+                w = frame + widestLine(lines, s.legendText);
+            }
+            const double h = m.rowH * static_cast<double>(lines.size());
             if (x > x0 && x + w > figureWidth) {
                 x = x0;
-                y += m.rowH;
+                y += rowHeight;
+                rowHeight = m.rowH;
             }
             L.entryOrigin.push_back({x, y});
+            L.lines.push_back(std::move(lines));
+            rowHeight = std::max(rowHeight, h);
             x += w;
         }
-        L.stripHeight = y + m.rowH + m.pad;
+        L.stripHeight = y + rowHeight + m.pad;
     } else if (legendShown && !entries.empty()) {
+        // A corner box: entries wrap to the figure's width less the margins (a narrow fixed --width).
+        const double maxText = std::max(1.0, figureWidth - 2.0 * std::max(6.0, m.pad) - m.pad * 3 - m.symW);
         double textW = 0.0;
+        double y = m.pad;
         for (const LegendEntry &e : entries) {
-            textW = std::max(textW, measureText(e.text, s.legendText).width);
+            std::vector<std::string> lines = wrapText(e.text, s.legendText, maxText);
+            textW = std::max(textW, widestLine(lines, s.legendText));
+            L.entryOrigin.push_back({m.pad, y});
+            y += m.rowH * static_cast<double>(lines.size());
+            L.lines.push_back(std::move(lines));
         }
         L.legendWidth = m.pad * 3 + m.symW + textW;
-        L.legendHeight = m.pad * 2 + m.rowH * static_cast<double>(entries.size());
-        for (size_t i = 0; i < entries.size(); ++i) {
-            L.entryOrigin.push_back({m.pad, m.pad + m.rowH * static_cast<double>(i)});
-        }
+        L.legendHeight = y + m.pad;
     }
     if (barBelow) {
         L.stripHeight = std::max(L.stripHeight, scalebarBlockHeight(s) + 2.0 * m.pad);
@@ -869,7 +922,7 @@ Point2 cornerOrigin(const std::string &pos, double w, double h, const View &v, d
     return {right ? v.width - margin - w : margin, bottom ? mapBottom - margin - h : margin};
 }
 
-void drawLegendEntry(Canvas &c, const LegendEntry &e, Point2 o, const Style &s) {
+void drawLegendEntry(Canvas &c, const LegendEntry &e, const std::vector<std::string> &lines, Point2 o, const Style &s) {
     using Sym = LegendEntry::Symbol;
     const View &v = c.view();
     const LegendMetrics m = legendMetrics(s);
@@ -920,7 +973,9 @@ void drawLegendEntry(Canvas &c, const LegendEntry &e, Point2 o, const Style &s) 
     }
     TextStyle left = s.legendText;
     left.anchor = Anchor::kLeft;
-    c.text(v.fromFigure({x1 + m.pad, cy}), e.text, left);
+    for (size_t k = 0; k < lines.size(); ++k) {
+        c.text(v.fromFigure({x1 + m.pad, cy + m.rowH * static_cast<double>(k)}), lines[k], left);
+    }
 }
 
 } // namespace
@@ -973,7 +1028,7 @@ void drawLegend(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, con
         c.polygon(rectPolygon(v, o.x, o.y, o.x + L.legendWidth, o.y + L.legendHeight), s.legendBox, s.legendFrame);
     }
     for (size_t i = 0; i < entries.size(); ++i) {
-        drawLegendEntry(c, entries[i], {o.x + L.entryOrigin[i].x, o.y + L.entryOrigin[i].y}, s);
+        drawLegendEntry(c, entries[i], L.lines[i], {o.x + L.entryOrigin[i].x, o.y + L.entryOrigin[i].y}, s);
     }
 }
 

@@ -463,6 +463,34 @@ TEST(RenderLayers, TheLegendSaysHowManyCrowdedNumbersAreLeftOut) {
     EXPECT_EQ(renderFigure(Format::kSvg, r, PlanOverlay{}, o).find("omitted"), std::string::npos);
 }
 
+TEST(RenderLayers, TheLegendWrapsAtANarrowFixedWidthInsteadOfBeingCut) {
+    const PipelineResult r = manySmallRooms();
+    for (const char *position : {"below", "top-right"}) {
+        SCOPED_TRACE(position);
+        FigureOptions o = optionsFor("paper");
+        o.width = parseLength("1.2in", "--width");
+        o.layers = {"areas", "labels", "legend", "scalebar"};
+        o.style.legendPosition = position;
+        const View v = figureView(r, o);
+        RecordingCanvas c(v);
+        drawLegend(c, r, PlanOverlay{}, o.layers, o.style);
+        int texts = 0;
+        bool wrapped = false;
+        for (const DrawOp &op : c.ops) {
+            if (op.kind != DrawOp::Kind::kText) {
+                continue;
+            }
+            ++texts;
+            const double x = v.toFigure(op.points.at(0)).x;
+            EXPECT_GE(x, 0.0) << op.text;
+            EXPECT_LE(x + measureText(op.text, op.textStyle).width, v.width + 0.5) << "cut: " << op.text;
+            wrapped = wrapped || (op.text.rfind("areas (", 0) == 0 && op.text.find(')') == std::string::npos);
+        }
+        EXPECT_GT(texts, 1);
+        EXPECT_TRUE(wrapped) << "the areas entry is wider than 1.2 in and wraps";
+    }
+}
+
 TEST(RenderLayers, TopologyTellsDeadEndsFromJunctionEdges) {
     const PipelineResult r = twoRooms();
     const Style s = loadStyle("paper");

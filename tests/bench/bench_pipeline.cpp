@@ -4,11 +4,11 @@
 //   build/tests/bench/ag_bench --benchmark_counters_tabular=true
 #include "ag/map_io.hpp"
 #include "ag/pipeline.hpp"
+#include "bench_baseline.hpp"
 
 #include <benchmark/benchmark.h>
 #include <filesystem>
 #include <map>
-#include <opencv2/imgproc.hpp>
 #include <string>
 #include <sys/resource.h>
 
@@ -83,17 +83,7 @@ void pipeline(benchmark::State &state, const std::string &which) {
 }
 
 void baselineDistanceTransform(benchmark::State &state, const std::string &which) {
-    const ag::OccupancyGrid &g = benchMap(which);
-    cv::Mat mask(g.meta.height, g.meta.width, CV_8U);
-    for (size_t i = 0; i < g.cells.size(); ++i) {
-        mask.data[i] = g.cells[i] == ag::Cell::kFree ? 255 : 0;
-    }
-    for (auto _ : state) {
-        cv::Mat dt;
-        cv::distanceTransform(mask, dt, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-        benchmark::DoNotOptimize(dt.data);
-    }
-    state.counters["megapixels"] = static_cast<double>(g.cells.size()) / 1e6;
+    ag::bench::distanceTransformBaseline(state, benchMap(which));
 }
 
 BENCHMARK_CAPTURE(baselineDistanceTransform, small, std::string("small"))->Unit(benchmark::kMillisecond);

@@ -8,6 +8,7 @@
 //   build/tests/bench/ag_bench_run --benchmark_counters_tabular=true
 // AG_BENCH_CLI=PATH runs that areagraph binary instead of this build's (to time an older build the same way).
 #include "ag/map_io.hpp"
+#include "bench_baseline.hpp"
 
 #include <algorithm>
 #include <benchmark/benchmark.h>
@@ -17,7 +18,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <opencv2/imgproc.hpp>
 #include <regex>
 #include <string>
 #include <unistd.h>
@@ -99,17 +99,7 @@ void wholeRun(benchmark::State &state, const std::string &name, const std::strin
 }
 
 void baselineDistanceTransform(benchmark::State &state, const std::string &map) {
-    const ag::OccupancyGrid g = ag::loadMap(map, ag::MapParams{});
-    cv::Mat mask(g.meta.height, g.meta.width, CV_8U);
-    for (size_t i = 0; i < g.cells.size(); ++i) {
-        mask.data[i] = g.cells[i] == ag::Cell::kFree ? 255 : 0;
-    }
-    for (auto _ : state) {
-        cv::Mat dt;
-        cv::distanceTransform(mask, dt, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-        benchmark::DoNotOptimize(dt.data);
-    }
-    state.counters["megapixels"] = static_cast<double>(g.cells.size()) / 1e6;
+    ag::bench::distanceTransformBaseline(state, ag::loadMap(map, ag::MapParams{}));
 }
 
 /// Console output, then one summary line per map: wall time, wall / pipeline, the logged share of the wall time

@@ -80,6 +80,13 @@ struct AreaParams {
     double corridorWidestElongation = 3.0; ///< ... and at least this times its widest empty circle's diameter
                                            ///< squared (a hall with pillars or furniture is no corridor) [>= 0]
     bool splitCorridors = false;           ///< give every non-room Topology Graph edge its own area (paper behaviour)
+    // Contact passages (PassageKind::kContact): where two areas touch along a border that no door line covers.
+    double contactCoveredPx = 12.0; ///< a border cell this close to a door line of its pair is covered [px] [>= 0]
+    double contactSpanPx = 40.0;    ///< an uncovered border stretch is split into contact passages of at most this
+                                    ///< span [px] (2 m at 5 cm) [> 0]
+    double contactNodePx = 0.0;     ///< ... and covered only within this distance of the door's centre, so the ends
+                                    ///< of a wide door get contact passages of their own; 0 = no limit
+                                    ///< (README Planning: what 20 px with contact_covered_px 4 does) [px] [>= 0]
 };
 
 /// Step 6: Passage Graph and planning.
@@ -100,13 +107,7 @@ struct PlanParams {
     int fieldCacheCells = 32 << 20;
     double shortPathM = 10.0; ///< a joined path up to this long gets the full shortening effort [m] [>= 0]
 
-    // Passage Graph build (buildPassageGraph). Contacts: where two areas touch without a passage of theirs.
-    double contactCoveredPx = 12.0; ///< a contact cell this close to a passage line of its pair is covered [px] [>= 0]
-    double contactSpanPx = 40.0;    ///< an uncovered contact stretch is split into pieces of at most this span [px]
-                                    ///< (2 m at 5 cm) [> 0]
-    double contactNodePx = 0.0;     ///< ... and covered only within this distance of the passage's centre (its node),
-                                    ///< so the ends of a wide passage get contact passages of their own; 0 = no
-                                    ///< limit (README Planning: what 20 px with contact_covered_px 4 does) [px] [>= 0]
+    // Passage Graph build (buildPassageGraph).
     int linkCandidates = 8;      ///< joining a cell (port or query end) to the Topology Graph tries this many nearest
                                  ///< points of its area in order [1, 64]
     double topoSimplifyPx = 0.5; ///< voronoi: Topology polylines simplified by chords straying at most this [px] [>= 0]
@@ -163,6 +164,10 @@ struct ParamInfo {
 
 /// The table of all parameters, pointing into `p`. The one place that lists keys.
 std::vector<ParamInfo> paramTable(Params &p);
+
+/// The current name of a parameter key: a key that moved to another stage (plan.contact_covered_px,
+/// plan.contact_span_px, plan.contact_node_px -> areas.*) maps to its new name, any other key to itself.
+std::string currentParamKey(const std::string &key);
 
 /// Sets one parameter from text. Throws UsageError naming the key on unknown key, bad type or range.
 void setParam(Params &p, const std::string &key, const std::string &value);

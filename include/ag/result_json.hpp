@@ -3,10 +3,10 @@
 /// The `areagraph.json` document and the `labels.png` image written by `areagraph run` (issue 2 contract).
 ///
 /// Document layout (keys sorted by nlohmann::json; numbers rounded to 1e-6 m / 1e-4 px so output is stable):
-///   format, version, map{name, source, width, height, resolution, origin[x,y,yaw]},
+///   format, version, minor_version, map{name, source, width, height, resolution, origin[x,y,yaw]},
 ///   areas[{id, kind, room_id, polygons_px, polygons_world, area_m2, cells, neighbours, passages,
 ///          label_point_px, label_point_world}],
-///   passages[{id, line_px, line_world, center_px, center_world, areas[a,b], width_m}],
+///   passages[{id, kind ("door" | "contact"), line_px, line_world, center_px, center_world, areas[a,b], width_m}],
 ///   topology{vertices[{id, p_px, p_world, clearance_px, clearance_m}],
 ///            edges[{id, a, b, polyline_px, polyline_world, length_px, length_m, dead_end}]},
 ///   params{<every dotted key of paramTable>: value, alpha{radius_px, radius_m, alpha_px2, source, reason,
@@ -23,6 +23,11 @@
 #include <vector>
 
 namespace ag {
+
+/// areagraph.json's minor version: version 1 documents gain fields, never lose or change one, so a reader of
+/// version 1 reads every minor. 1: passages[].kind ("door" | "contact"; contacts are the pieces of border where two
+/// areas touch without a door line, width_m their border length), counts.door_passages, counts.contact_passages.
+inline constexpr int kAreaGraphJsonMinorVersion = 1;
 
 /// Builds the whole areagraph.json document. Deterministic: the same result gives the same dump()
 /// except for the "timings" object.

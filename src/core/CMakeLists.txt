@@ -24,6 +24,7 @@ add_library(ag_core STATIC
   voronoi.cpp
   rooms.cpp
   area_graph.cpp
+  contacts.cpp
   area_neighbours.cpp
   polygon_valid.cpp
   grid_ops.cpp

@@ -508,6 +508,10 @@ void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomS
 
 } // namespace
 
+const char *passageKindName(PassageKind k) {
+    return k == PassageKind::kContact ? "contact" : "door";
+}
+
 const char *areaKindName(AreaKind k) {
     switch (k) {
     case AreaKind::kRoom:
@@ -858,6 +862,7 @@ AreaGraph buildAreaGraph(const CleanGrid &clean, const VoronoiResult &vor, const
     }
     contoursOf(ag.labels, w, h, ag.areas);
     classifyAreas(m, grid, rooms, p, ag);
+    addContactPassages(ag, p); // after the kinds, which read door passages only
 
     // Edge polygons before the merge: the same flood seeded with each Topology Graph edge's vertices.
     std::vector<int32_t> edgeLabel(m.faces.size(), -1);

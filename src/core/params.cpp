@@ -126,6 +126,12 @@ std::vector<ParamInfo> paramTable(Params &p) {
         dbl("areas.corridor_widest_elongation", &p.areas.corridorWidestElongation, 0, kInf, false,
             "corridor kind: and area / widest circle diameter^2 at least this"),
         boolean("areas.split_corridors", &p.areas.splitCorridors, "one area per non-room edge"),
+        dbl("areas.contact_covered_px", &p.areas.contactCoveredPx, 0, kInf, false,
+            "contact passages: a border cell this close to a door line of its pair is covered [px]"),
+        dbl("areas.contact_span_px", &p.areas.contactSpanPx, 0, kInf, true,
+            "contact passages: an uncovered border stretch is split into pieces of at most this span [px]"),
+        dbl("areas.contact_node_px", &p.areas.contactNodePx, 0, kInf, false,
+            "contact passages: a border cell is covered only this close to the door's centre, 0 = no limit [px]"),
         dbl("plan.robot_radius_m", &p.plan.robotRadiusM, 0, kInf, false, "obstacle inflation [m]"),
         dbl("plan.min_clearance_m", &p.plan.minClearanceM, 0, kInf, false, "shortened path clearance [m]"),
         boolean("plan.shorten", &p.plan.shorten, "shorten voronoi paths"),
@@ -137,12 +143,6 @@ std::vector<ParamInfo> paramTable(Params &p) {
                 "voronoi: cells of passage distance fields a query workspace keeps"),
         dbl("plan.short_path_m", &p.plan.shortPathM, 0, kInf, false,
             "voronoi: full shortening effort up to this path length [m]"),
-        dbl("plan.contact_covered_px", &p.plan.contactCoveredPx, 0, kInf, false,
-            "a contact cell this close to a passage line of its pair is covered [px]"),
-        dbl("plan.contact_span_px", &p.plan.contactSpanPx, 0, kInf, true,
-            "an uncovered contact is split into pieces of at most this span [px]"),
-        dbl("plan.contact_node_px", &p.plan.contactNodePx, 0, kInf, false,
-            "a contact cell is covered only this close to the passage's centre, 0 = no limit [px]"),
         integer("plan.link_candidates", &p.plan.linkCandidates, 1, 64,
                 "nearest Topology points tried when joining a cell to the graph"),
         dbl("plan.topo_simplify_px", &p.plan.topoSimplifyPx, 0, kInf, false,
@@ -182,7 +182,23 @@ std::vector<ParamInfo> paramTable(Params &p) {
     };
 }
 
-void setParam(Params &p, const std::string &key, const std::string &value) {
+std::string currentParamKey(const std::string &key) {
+    // Keys that moved to another stage keep working (contact passages became part of the Area Graph, step 5).
+    static const std::pair<const char *, const char *> kMoved[] = {
+        {"plan.contact_covered_px", "areas.contact_covered_px"},
+        {"plan.contact_span_px", "areas.contact_span_px"},
+        {"plan.contact_node_px", "areas.contact_node_px"},
+    };
+    for (const auto &[from, to] : kMoved) {
+        if (key == from) {
+            return to;
+        }
+    }
+    return key;
+}
+
+void setParam(Params &p, const std::string &keyIn, const std::string &value) {
+    const std::string key = currentParamKey(keyIn);
     for (ParamInfo &info : paramTable(p)) {
         if (info.key != key) {
             continue;

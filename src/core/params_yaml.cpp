@@ -51,7 +51,8 @@ void loadParamsYaml(Params &p, const std::string &path) {
     auto typeOf = [&](const std::string &key) {
         return std::find_if(table.begin(), table.end(), [&](const ParamInfo &i) { return i.key == key; })->type;
     };
-    auto set = [&](const std::string &key, const YAML::Node &value) {
+    auto set = [&](const std::string &keyIn, const YAML::Node &value) {
+        const std::string key = currentParamKey(keyIn);
         if (keys.count(key) == 0) {
             throw UsageError("config " + path + ": unknown parameter '" + key + "'");
         }

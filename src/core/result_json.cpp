@@ -118,6 +118,7 @@ json passagesJson(const AreaGraph &g) {
                        {"center_px", pointPx(p.center)},
                        {"center_world", pointWorld(g.meta, p.center)},
                        {"areas", json::array({p.areaA, p.areaB})},
+                       {"kind", passageKindName(p.kind)},
                        {"width_m", m(p.widthM)}});
     }
     return out;
@@ -182,6 +183,9 @@ json countsJson(const PipelineResult &r) {
     for (const Area &a : r.areaGraph.areas) {
         ++kinds[a.kind];
     }
+    const auto contacts =
+        static_cast<int64_t>(std::count_if(r.areaGraph.passages.begin(), r.areaGraph.passages.end(),
+                                           [](const Passage &p) { return p.kind == PassageKind::kContact; }));
     return {{"voronoi_sites", s.sites},
             {"voronoi_raw_vertices", s.rawVertices},
             {"voronoi_raw_edges", s.rawEdges},
@@ -202,7 +206,9 @@ json countsJson(const PipelineResult &r) {
             {"pocket_areas", kinds[AreaKind::kPocket]},
             {"sliver_areas", kinds[AreaKind::kSliver]},
             {"unknown_areas", kinds[AreaKind::kUnknown]},
-            {"passages", static_cast<int64_t>(r.areaGraph.passages.size())}};
+            {"passages", static_cast<int64_t>(r.areaGraph.passages.size())},
+            {"door_passages", static_cast<int64_t>(r.areaGraph.passages.size()) - contacts},
+            {"contact_passages", contacts}};
 }
 
 json timingsJson(const std::vector<StageTiming> &timings) {
@@ -271,6 +277,7 @@ nlohmann::json areaGraphJson(const PipelineResult &r, const SegmentationScore *s
     const MapMeta &meta = r.grid.meta;
     json doc = {{"format", "areagraph"},
                 {"version", 1},
+                {"minor_version", kAreaGraphJsonMinorVersion},
                 {"map", mapJson(meta)},
                 {"areas", areasJson(r.areaGraph)},
                 {"passages", passagesJson(r.areaGraph)},

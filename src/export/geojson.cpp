@@ -86,6 +86,7 @@ nlohmann::json areaGraphGeoJson(const AreaGraph &g) {
         json props = {{"feature", "passage"},
                       {"id", p.id},
                       {"kind", "passage"},
+                      {"passage_kind", passageKindName(p.kind)},
                       {"areas", json::array({p.areaA, p.areaB})},
                       {"neighbours", json::array({p.areaA, p.areaB})},
                       {"width_m", roundM(p.widthM)},

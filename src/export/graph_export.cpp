@@ -158,10 +158,20 @@ ExportGraph areaGraphExport(const AreaGraph &g) {
         const double w = dist(ia->second, c) + dist(c, ib->second);
         out.edges.push_back({vertexKey('a', p.areaA),
                              vertexKey('a', p.areaB),
-                             {{"passage", int64_t{p.id}}, {"weight", roundM(w)}, {"width_m", roundM(p.widthM)}}});
+                             {{"passage", int64_t{p.id}},
+                              {"kind", std::string(passageKindName(p.kind))},
+                              {"weight", roundM(w)},
+                              {"width_m", roundM(p.widthM)}}});
     }
     return out;
 }
+
+namespace {
+/// A Passage Graph vertex's `kind`: "passage" (a door line) or "contact" (a piece of border without one).
+const char *vertexKind(const Passage &p) {
+    return p.kind == PassageKind::kContact ? "contact" : "passage";
+}
+} // namespace
 
 ExportGraph passageGraphExport(const AreaGraph &g) {
     ExportGraph out;
@@ -173,7 +183,7 @@ ExportGraph passageGraphExport(const AreaGraph &g) {
         centreM[p.id] = c;
         out.vertices.push_back({vertexKey('p', p.id),
                                 {{"id", int64_t{p.id}},
-                                 {"kind", std::string("passage")},
+                                 {"kind", std::string(vertexKind(p))},
                                  {"area_a", int64_t{p.areaA}},
                                  {"area_b", int64_t{p.areaB}},
                                  {"width_m", roundM(p.widthM)},
@@ -198,7 +208,7 @@ ExportGraph passageGraphExport(const AreaGraph &g) {
 }
 
 ExportGraph passageGraphExport(const AreaGraph &g, const PassageGraph &pg) {
-    if (pg.nodes.size() < g.passages.size()) {
+    if (pg.nodes.size() != g.passages.size()) {
         throw InternalError("export: the Passage Graph has " + std::to_string(pg.nodes.size()) + " vertices for " +
                             std::to_string(g.passages.size()) + " passages");
     }
@@ -209,23 +219,20 @@ ExportGraph passageGraphExport(const AreaGraph &g, const PassageGraph &pg) {
     std::vector<std::string> keys(pg.nodes.size());
     for (size_t i = 0; i < pg.nodes.size(); ++i) {
         const PassageNode &n = pg.nodes[i];
-        const bool isPassage = i < g.passages.size();
-        if (isPassage && n.passage != g.passages[i].id) {
+        const Passage &p = g.passages[i];
+        if (n.passage != p.id) {
             throw InternalError("export: Passage Graph vertex " + std::to_string(i) + " is passage " +
-                                std::to_string(n.passage) + ", expected " + std::to_string(g.passages[i].id));
+                                std::to_string(n.passage) + ", expected " + std::to_string(p.id));
         }
-        // The planner may add vertices where two areas touch without a passage ("contact", passage id -1).
-        const auto node = static_cast<int32_t>(i);
-        keys[i] = isPassage ? vertexKey('p', n.passage) : vertexKey('c', node);
+        // Every vertex is a passage of the Area Graph (node id = passage id), a door line or a contact.
+        keys[i] = vertexKey('p', n.passage);
         posM[i] = g.meta.toWorld(n.p);
         ExportVertex v{keys[i],
-                       {{"id", int64_t{isPassage ? n.passage : node}},
-                        {"kind", std::string(isPassage ? "passage" : "contact")},
+                       {{"id", int64_t{n.passage}},
+                        {"kind", std::string(vertexKind(p))},
                         {"area_a", int64_t{n.areaA}},
-                        {"area_b", int64_t{n.areaB}}}};
-        if (isPassage) {
-            v.attrs.push_back({"width_m", roundM(g.passages[i].widthM)});
-        }
+                        {"area_b", int64_t{n.areaB}},
+                        {"width_m", roundM(p.widthM)}}};
         v.attrs.push_back({"x", roundM(posM[i].x)});
         v.attrs.push_back({"y", roundM(posM[i].y)});
         v.attrs.push_back({"placed", int64_t{n.cell >= 0 ? 1 : 0}});

@@ -418,6 +418,7 @@ std::string osmAgXml(const AreaGraph &g, const OsmAgOptions &o) {
         addTag(w, "level", "0");
         addTag(w, "areagraph:id", std::to_string(p.id));
         addTag(w, "areagraph:width_m", numText(roundM(p.widthM)));
+        addTag(w, "areagraph:passage_kind", passageKindName(p.kind));
     }
 
     bounds.append_attribute("minlat") = fixedText(minLat, 9).c_str();

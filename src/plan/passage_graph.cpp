@@ -87,160 +87,6 @@ int32_t portCell(const PlanGrid &g, const Passage &p) {
     return best >= 0 ? best : bestAny;
 }
 
-/// Distance from q to the segment a-b [px].
-double segmentDistance(Point2 q, Point2 a, Point2 b) {
-    const double dx = b.x - a.x;
-    const double dy = b.y - a.y;
-    const double l2 = dx * dx + dy * dy;
-    const double t = l2 > 0.0 ? std::clamp(((q.x - a.x) * dx + (q.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
-    return dist(q, {a.x + t * dx, a.y + t * dy});
-}
-
-/// Places where two areas touch (4-adjacent traversable cells with different areas) that no passage of that
-/// pair covers, as extra passages (id -1): the contact cells farther than coveredPx from every passage line of
-/// their pair or (nodePx > 0) farther than nodePx from its centre, one passage per connected stretch of them, and a
-/// stretch longer than spanPx split along its length into pieces of at most that span. The Area Graph may miss a door,
-/// or two areas may touch along a border much longer than their passage; without these the planners would detour (or
-/// fall back) where the grid walks straight through.
-std::vector<Passage> uncoveredContacts(const PlanGrid &g, const std::vector<Passage> &passages, double coveredPx,
-                                       double nodePx, double spanPx) {
-    const int w = g.meta.width;
-    const int h = g.meta.height;
-    const size_t n = g.traversable.size();
-    // pair code per contact cell: a * areaCount + b with a < b; -1 = none
-    std::vector<int64_t> code(n, -1);
-    std::vector<int32_t> contactCells;
-    const int64_t ac = g.areaCount;
-    auto mark = [&](int32_t i, int32_t j) {
-        const int32_t a = g.labels[i];
-        const int32_t b = g.labels[j];
-        if (a < 0 || b < 0 || a == b) {
-            return;
-        }
-        const int64_t c = static_cast<int64_t>(std::min(a, b)) * ac + std::max(a, b);
-        for (const int32_t k : {i, j}) {
-            if (code[k] < 0) {
-                code[k] = c;
-                contactCells.push_back(k);
-            }
-        }
-    };
-    for (int r = 0; r < h; ++r) {
-        for (int c = 0; c < w; ++c) {
-            const int32_t i = r * w + c;
-            if (g.labels[i] < 0) {
-                continue;
-            }
-            if (c + 1 < w) {
-                mark(i, i + 1);
-            }
-            if (r + 1 < h) {
-                mark(i, i + w);
-            }
-        }
-    }
-    std::vector<Passage> out;
-    std::vector<uint8_t> done(n, 0);
-    std::vector<int32_t> cluster;
-    std::vector<int32_t> stack;
-    for (const int32_t k : contactCells) {
-        const auto a = static_cast<int32_t>(code[k] / ac);
-        const auto b = static_cast<int32_t>(code[k] % ac);
-        for (const Passage &p : passages) {
-            if (((p.areaA == a && p.areaB == b) || (p.areaA == b && p.areaB == a)) &&
-                segmentDistance(cellCentre(g, k), p.line.a, p.line.b) <= coveredPx &&
-                (nodePx <= 0.0 || dist(cellCentre(g, k), p.center) <= nodePx)) {
-                done[k] = 1; // covered: never a seed nor part of a stretch
-                break;
-            }
-        }
-    }
-    for (const int32_t seed : contactCells) {
-        if (done[seed] != 0) {
-            continue;
-        }
-        const int64_t pc = code[seed];
-        cluster.clear();
-        stack.assign(1, seed);
-        done[seed] = 1;
-        while (!stack.empty()) {
-            const int32_t v = stack.back();
-            stack.pop_back();
-            cluster.push_back(v);
-            const int r = v / w;
-            const int c = v - r * w;
-            for (int dr = -1; dr <= 1; ++dr) {
-                for (int dc = -1; dc <= 1; ++dc) {
-                    if (!g.meta.inside(c + dc, r + dr)) {
-                        continue;
-                    }
-                    const int32_t u = v + dr * w + dc;
-                    if (done[u] == 0 && code[u] == pc) {
-                        done[u] = 1;
-                        stack.push_back(u);
-                    }
-                }
-            }
-        }
-        const auto a = static_cast<int32_t>(pc / ac);
-        const auto b = static_cast<int32_t>(pc % ac);
-        if (cluster.size() < 2) {
-            continue;
-        }
-        // Along the stretch's longer axis of its box, in pieces of at most spanPx; each piece's passage
-        // at its cell nearest the piece's mean.
-        int x0 = w;
-        int x1 = -1;
-        int y0 = h;
-        int y1 = -1;
-        for (const int32_t v : cluster) {
-            x0 = std::min(x0, v % w);
-            x1 = std::max(x1, v % w);
-            y0 = std::min(y0, v / w);
-            y1 = std::max(y1, v / w);
-        }
-        const bool alongX = x1 - x0 >= y1 - y0;
-        auto key = [&](int32_t v) { return alongX ? v % w : v / w; };
-        std::sort(cluster.begin(), cluster.end(), [&](int32_t u, int32_t v) { return key(u) < key(v); });
-        const int span = (alongX ? x1 - x0 : y1 - y0) + 1;
-        const int pieces = std::max(1, static_cast<int>(std::ceil(span / spanPx)));
-        const int lo = alongX ? x0 : y0;
-        size_t i = 0;
-        for (int piece = 0; piece < pieces; ++piece) {
-            const int hi = lo + static_cast<int>(std::ceil(static_cast<double>(span) * (piece + 1) / pieces));
-            const size_t begin = i;
-            while (i < cluster.size() && key(cluster[i]) < hi) {
-                ++i;
-            }
-            if (i - begin < 2) {
-                continue;
-            }
-            Point2 mean{0.0, 0.0};
-            for (size_t j = begin; j < i; ++j) {
-                const Point2 q = cellCentre(g, cluster[j]);
-                mean.x += q.x;
-                mean.y += q.y;
-            }
-            mean.x /= static_cast<double>(i - begin);
-            mean.y /= static_cast<double>(i - begin);
-            int32_t best = cluster[begin];
-            for (size_t j = begin; j < i; ++j) {
-                if (dist(cellCentre(g, cluster[j]), mean) < dist(cellCentre(g, best), mean)) {
-                    best = cluster[j];
-                }
-            }
-            Passage p;
-            p.id = -1;
-            p.areaA = a;
-            p.areaB = b;
-            p.center = cellCentre(g, best);
-            p.line = {p.center, p.center};
-            out.push_back(p);
-        }
-    }
-    return out;
-}
-
 void buildAreaNodeIndex(PassageGraph &pg, int32_t areaCount) {
     std::vector<int32_t> count(static_cast<size_t>(areaCount) + 1, 0);
     auto forAreas = [&](const PassageNode &n, auto &&fn) {
@@ -1015,18 +861,13 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
     if (kind == PlannerKind::kVoronoi) {
         pg.topo = buildPointGraph(grid, topo, params.topoSimplifyPx, params.topoMaxChordM);
     }
-    std::vector<Passage> passages = areaGraph.passages;
-    for (Passage &p : passages) {
-        p.id = static_cast<int32_t>(&p - passages.data());
-    }
-    const std::vector<Passage> extra = uncoveredContacts(grid, areaGraph.passages, params.contactCoveredPx,
-                                                         params.contactNodePx, params.contactSpanPx);
-    passages.insert(passages.end(), extra.begin(), extra.end());
+    // One node per Area Graph passage of either kind (doors and contacts), node id = passage id.
+    const std::vector<Passage> &passages = areaGraph.passages;
     pg.nodes.resize(passages.size());
     for (size_t i = 0; i < passages.size(); ++i) {
         const Passage &p = passages[i];
         PassageNode &n = pg.nodes[i];
-        n.passage = p.id;
+        n.passage = static_cast<int32_t>(i);
         n.areaA = p.areaA;
         n.areaB = p.areaB;
         n.p = p.center;

@@ -447,11 +447,21 @@ void drawErrors(Canvas &c, const SegmentationErrors &errors, const Style &s) {
     }
 }
 
+namespace {
+/// Door passages: the ones figures draw as passage lines (a contact is a piece of border, not a line to draw).
+size_t doorCount(const AreaGraph &graph) {
+    return static_cast<size_t>(std::count_if(graph.passages.begin(), graph.passages.end(),
+                                             [](const Passage &p) { return p.kind == PassageKind::kDoor; }));
+}
+} // namespace
+
 void drawPassages(Canvas &c, const AreaGraph &graph, const Style &s) {
     std::vector<Segment> segs;
     segs.reserve(graph.passages.size());
     for (const Passage &p : graph.passages) {
-        segs.push_back(p.line);
+        if (p.kind == PassageKind::kDoor) {
+            segs.push_back(p.line);
+        }
     }
     // All casings below all lines, so a casing never cuts through a neighbouring passage.
     c.segments(segs, s.passage.casing);
@@ -554,7 +564,9 @@ void drawIds(Canvas &c, const PipelineResult &r, const PlanOverlay &plan, const 
         TextStyle ts = s.idText;
         ts.color = s.passage.line.color;
         for (const Passage &p : graph.passages) {
-            items.push_back({p.center, prefixed('p', p.id), ts});
+            if (p.kind == PassageKind::kDoor) {
+                items.push_back({p.center, prefixed('p', p.id), ts});
+            }
         }
     }
     if (on("alpha-rooms")) {
@@ -749,7 +761,7 @@ std::vector<LegendEntry> legendEntries(const PipelineResult &r, const PlanOverla
     }
     if (on("passages")) {
         entries.push_back({Sym::kCasedLine,
-                           "passages (" + std::to_string(g.passages.size()) + ")",
+                           "passages (" + std::to_string(doorCount(g)) + ")",
                            s.passage.line,
                            s.passage.casing,
                            {},
@@ -1121,7 +1133,7 @@ bool layerHasContent(const std::string &name, const PipelineResult &r, const Pla
                !plan.passageVertices.empty();
     }
     if (name == "passages") {
-        return !g.passages.empty();
+        return doorCount(g) > 0;
     }
     if (name == "errors") {
         return !plan.errors.empty();

@@ -383,7 +383,9 @@ json passagesView(const json &doc) {
     json rows = json::array();
     for (const json &p : passages.is_array() ? passages : json::array()) {
         const json &c = field(p, "center_world");
+        const json &kind = field(p, "kind");
         rows.push_back({{"id", text(field(p, "id"))},
+                        {"kind", kind.is_string() ? kind.get<std::string>() : std::string("door")},
                         {"areas", idList(field(p, "areas"))},
                         {"width_m", num(numOr(field(p, "width_m"), NAN), 2)},
                         {"centre", c.is_array() && c.size() == 2

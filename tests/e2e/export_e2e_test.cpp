@@ -119,6 +119,7 @@ void checkGeoJson(const std::string &dir, const json &doc) {
             ASSERT_EQ(props["feature"], "passage");
             ASSERT_LT(id, passages.size());
             EXPECT_EQ(props["areas"], passages[id]["areas"]);
+            EXPECT_EQ(props["passage_kind"], passages[id]["kind"]);
             EXPECT_EQ(f["geometry"]["coordinates"], passages[id]["line_world"]);
         }
     }
@@ -212,6 +213,7 @@ void checkOsm(const std::string &dir, const json &doc) {
         const size_t pid = std::stoul(tag(w, "areagraph:id"));
         ASSERT_LT(pid, doc["passages"].size());
         const json &p = doc["passages"][pid];
+        EXPECT_EQ(tag(w, "areagraph:passage_kind"), p["kind"].get<std::string>()) << "passage " << pid;
         const std::string from = tag(w, "osmAG:from");
         const std::string to = tag(w, "osmAG:to");
         EXPECT_EQ(from, "area_" + std::to_string(p["areas"][0].get<int>()));
@@ -279,29 +281,26 @@ void checkGraphs(const std::string &dir, const json &doc) {
         const json &p = passages[std::stoul(d.at("passage"))];
         EXPECT_EQ(s, "a" + std::to_string(p["areas"][0].get<int>()));
         EXPECT_EQ(t, "a" + std::to_string(p["areas"][1].get<int>()));
+        EXPECT_EQ(d.at("kind"), p["kind"].get<std::string>());
         EXPECT_GT(std::stod(d.at("weight")), 0.0);
     }
-    // The planner's Passage Graph (issue 4): a vertex per passage (plus "contact" vertices the planner may add where
-    // areas touch without a passage), edges only between vertices of one area, never shorter than the straight line.
+    // The planner's Passage Graph (issue 4): a vertex per passage of either kind with the passage's id ("passage"
+    // for a door line, "contact" for a piece of border without one), edges only between vertices of one area,
+    // never shorter than the straight line.
     const GraphMl pg = readGraphMl(dir + "/passage_graph.graphml");
     ASSERT_EQ(pg.graph.count("planner"), 1u);
     EXPECT_EQ(pg.graph.at("planner"), "voronoi");
-    size_t passageVertices = 0;
+    ASSERT_EQ(pg.nodes.size(), passages.size());
     std::map<int, size_t> perArea;
     for (const auto &[key, d] : pg.nodes) {
         ++perArea[std::stoi(d.at("area_a"))];
         ++perArea[std::stoi(d.at("area_b"))];
-        if (d.at("kind") != "passage") {
-            EXPECT_EQ(d.at("kind"), "contact");
-            continue;
-        }
-        ++passageVertices;
         const json &p = passages[std::stoul(d.at("id"))];
         EXPECT_EQ(key, "p" + d.at("id"));
+        EXPECT_EQ(d.at("kind"), p["kind"] == "contact" ? "contact" : "passage") << key;
         EXPECT_EQ(std::stoi(d.at("area_a")), p["areas"][0].get<int>());
         EXPECT_EQ(std::stoi(d.at("area_b")), p["areas"][1].get<int>());
     }
-    EXPECT_EQ(passageVertices, passages.size());
     size_t pairs = 0;
     for (const auto &[area, n] : perArea) {
         pairs += n * (n - 1) / 2;

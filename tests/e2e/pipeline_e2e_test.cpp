@@ -173,7 +173,12 @@ TEST(PipelineE2E, RosMapsHaveNoCrackPassagesAndKeepWardsOffTheCorridor) {
         const PipelineResult r = runPipeline(g, params, ctx);
         expectSane(r);
         for (const Passage &p : r.areaGraph.passages) {
-            EXPECT_GE(p.widthM, params.rooms.doorMinWidthM - 1e-9) << "passage " << p.id;
+            // A door is at least the narrowest door wide; a contact's width is its border length, at least a cell.
+            if (p.kind == PassageKind::kDoor) {
+                EXPECT_GE(p.widthM, params.rooms.doorMinWidthM - 1e-9) << "passage " << p.id;
+            } else {
+                EXPECT_GE(p.widthM, g.meta.resolutionM - 1e-9) << "contact " << p.id;
+            }
         }
         if (std::string(name) == "hospital") {
             // The corridor and six wards that open onto it through 1.5 m entrances: seven different areas.

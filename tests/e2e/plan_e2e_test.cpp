@@ -5,6 +5,8 @@
 #include "ag/passage_graph.hpp"
 #include "ag/pipeline.hpp"
 #include "ag/plan.hpp"
+#include "ag/planning.hpp"
+#include "ag/result_json.hpp"
 #include "e2e/cli_runner.hpp"
 #include "plan_check.hpp"
 
@@ -13,7 +15,9 @@
 #include <filesystem>
 #include <functional>
 #include <gtest/gtest.h>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <queue>
 #include <random>
 #include <string>
 #include <vector>
@@ -134,6 +138,186 @@ TEST(PlanE2E, ClutteredMapRandomPairs) {
     const Ratios r = checkRandomPairs(pl, 120, 12);
     EXPECT_GT(r.found, 60);
     expectLengths(r, "cluttered");
+}
+
+TEST(PlanE2E, PassageGraphNodeIdsAreTheAreaGraphsPassageIds) {
+    // Issue 14: the passages planning needs (contacts where areas touch without a door line) come from the Area
+    // Graph stage, so the planning stage's Passage Graphs have one node per areagraph.json passage, same id, same
+    // areas, and no others. The cluttered map has contacts (clutter splits open space without door lines).
+    ag::Params p;
+    const ag::OccupancyGrid g = ag::loadMap(ag::test::mapPath("cluttered.yaml"), p.map);
+    ag::BuildContext ctx;
+    const ag::PipelineResult r = ag::runPipeline(g, p, ctx);
+    const nlohmann::json doc = ag::areaGraphJson(r, nullptr);
+    const nlohmann::json &passages = doc.at("passages");
+    size_t contacts = 0;
+    for (const nlohmann::json &jp : passages) {
+        contacts += jp.at("kind") == "contact" ? 1 : 0;
+    }
+    ASSERT_GT(contacts, 0u) << "the test map has no contact passages; the test would be vacuous";
+    EXPECT_EQ(doc.at("counts").at("contact_passages").get<size_t>(), contacts);
+    const ag::Planning pl = ag::buildPlanning(r, p.plan, ctx, {.astar = true, .voronoi = true});
+    for (const ag::PassageGraph *pg : {&pl.astar, &pl.voronoi}) {
+        SCOPED_TRACE(ag::plannerName(pg->kind));
+        ASSERT_EQ(pg->nodes.size(), passages.size());
+        for (size_t i = 0; i < pg->nodes.size(); ++i) {
+            const ag::PassageNode &n = pg->nodes[i];
+            EXPECT_EQ(n.passage, static_cast<int32_t>(i));
+            EXPECT_EQ(n.passage, passages[i].at("id").get<int32_t>());
+            EXPECT_EQ(n.areaA, passages[i].at("areas")[0].get<int32_t>()) << i;
+            EXPECT_EQ(n.areaB, passages[i].at("areas")[1].get<int32_t>()) << i;
+        }
+    }
+}
+
+/// Exact grid distances [px] from `source` (8-connected, no corner cutting, steps 1 / sqrt 2, as the planners'
+/// grid) over the traversable cells labelled `area`; cells in `sinks` are reached but not searched from.
+std::vector<double> areaDistances(const ag::PlanGrid &g, int32_t source, int32_t area,
+                                  const std::vector<uint8_t> &sinks) {
+    const int w = g.meta.width;
+    const int h = g.meta.height;
+    std::vector<double> d(g.traversable.size(), std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, int32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+    d[static_cast<size_t>(source)] = 0.0;
+    open.push({0.0, source});
+    auto ok = [&](int c, int r) { return c >= 0 && r >= 0 && c < w && r < h && g.traversable[r * w + c] != 0; };
+    while (!open.empty()) {
+        const auto [dv, v] = open.top();
+        open.pop();
+        if (dv > d[static_cast<size_t>(v)] || (v != source && g.labels[v] != area)) {
+            continue;
+        }
+        const int r = v / w;
+        const int c = v - r * w;
+        for (int dr = -1; dr <= 1; ++dr) {
+            for (int dc = -1; dc <= 1; ++dc) {
+                if ((dr == 0 && dc == 0) || !ok(c + dc, r + dr) ||
+                    (dr != 0 && dc != 0 && !(ok(c + dc, r) && ok(c, r + dr)))) {
+                    continue;
+                }
+                const int32_t u = (r + dr) * w + c + dc;
+                if (g.labels[u] != area && sinks[static_cast<size_t>(u)] == 0) {
+                    continue;
+                }
+                const double du = dv + ((dr != 0 && dc != 0) ? std::sqrt(2.0) : 1.0);
+                if (du < d[static_cast<size_t>(u)]) {
+                    d[static_cast<size_t>(u)] = du;
+                    open.push({du, u});
+                }
+            }
+        }
+    }
+    return d;
+}
+
+TEST(PlanE2E, LengthGuaranteeOnRandomPairs) {
+    // The one length policy (README method step 6, "Length guarantee"): a route crosses each passage at its node,
+    // and every piece of it inside one area is at most plan.max_detour x the grid distance between its ends inside
+    // that area. So over the whole path: `voronoi` is at most max_detour x D and `astar` at most D, where D is the
+    // shortest path that stays inside the areas and crosses from one to the next only at passage nodes (doors and
+    // contacts alike), or the grid distance inside the area for a same-area pair. Checked here against D computed
+    // independently (a Dijkstra per node and area, then one over the nodes) on 300 random pairs per map.
+    for (const char *mapName : {"office.yaml", "cluttered.yaml"}) {
+        SCOPED_TRACE(mapName);
+        const Planning pl = prepare(ag::test::mapPath(mapName));
+        const ag::PlanGrid &g = pl.grid;
+        ag::PlanParams params;
+        params.refineCells = 1 << 24; // no check may run out of cells here
+        const double maxDetour = params.maxDetour;
+        const ag::PassageGraph &pg = pl.voronoi;
+        ASSERT_EQ(pg.missingPairs, 0) << "every pair of passages of an area is joined";
+        const size_t n = pg.nodes.size();
+        std::vector<uint8_t> sinks(g.traversable.size(), 0);
+        for (const ag::PassageNode &node : pg.nodes) {
+            if (node.cell >= 0) {
+                sinks[static_cast<size_t>(node.cell)] = 1;
+            }
+        }
+        // between[a][b]: grid distance inside a shared area between the node cells of a and b [px].
+        std::vector<std::vector<double>> between(n, std::vector<double>(n, std::numeric_limits<double>::infinity()));
+        for (size_t a = 0; a < n; ++a) {
+            for (const int32_t area : {pg.nodes[a].areaA, pg.nodes[a].areaB}) {
+                if (pg.nodes[a].cell < 0) {
+                    continue;
+                }
+                const std::vector<double> d = areaDistances(g, pg.nodes[a].cell, area, sinks);
+                for (size_t b = 0; b < n; ++b) {
+                    const ag::PassageNode &nb = pg.nodes[b];
+                    if (b != a && nb.cell >= 0 && (nb.areaA == area || nb.areaB == area)) {
+                        between[a][b] = std::min(between[a][b], d[static_cast<size_t>(nb.cell)]);
+                    }
+                }
+            }
+        }
+        std::vector<int32_t> cells;
+        for (int32_t i = 0; i < static_cast<int32_t>(g.traversable.size()); ++i) {
+            if (g.traversable[i] != 0 && g.labels[i] >= 0) {
+                cells.push_back(i);
+            }
+        }
+        std::mt19937 rng(31);
+        ag::PlanWorkspace ws;
+        const double res = g.meta.resolutionM;
+        int checked = 0;
+        double worstV = 0.0;
+        double worstA = 0.0;
+        for (int q = 0; q < 300; ++q) {
+            const int32_t s = cells[rng() % cells.size()];
+            const int32_t t = cells[rng() % cells.size()];
+            const int32_t ls = g.labels[s];
+            const int32_t lt = g.labels[t];
+            const std::vector<double> fromS = areaDistances(g, s, ls, sinks);
+            const std::vector<double> fromT = areaDistances(g, t, lt, sinks);
+            double bound = ls == lt ? fromS[static_cast<size_t>(t)] : std::numeric_limits<double>::infinity();
+            std::vector<double> dn(n, std::numeric_limits<double>::infinity());
+            for (size_t a = 0; a < n; ++a) {
+                const ag::PassageNode &na = pg.nodes[a];
+                if (na.cell >= 0 && (na.areaA == ls || na.areaB == ls)) {
+                    dn[a] = fromS[static_cast<size_t>(na.cell)];
+                }
+            }
+            std::vector<uint8_t> settled(n, 0);
+            for (size_t round = 0; round < n; ++round) {
+                size_t best = n;
+                for (size_t a = 0; a < n; ++a) {
+                    if (settled[a] == 0 && std::isfinite(dn[a]) && (best == n || dn[a] < dn[best])) {
+                        best = a;
+                    }
+                }
+                if (best == n) {
+                    break;
+                }
+                settled[best] = 1;
+                for (size_t b = 0; b < n; ++b) {
+                    dn[b] = std::min(dn[b], dn[best] + between[best][b]);
+                }
+            }
+            for (size_t a = 0; a < n; ++a) {
+                const ag::PassageNode &na = pg.nodes[a];
+                if (na.cell >= 0 && (na.areaA == lt || na.areaB == lt)) {
+                    bound = std::min(bound, dn[a] + fromT[static_cast<size_t>(na.cell)]);
+                }
+            }
+            if (!std::isfinite(bound) || bound <= 0.0) {
+                continue; // not joined inside the areas (another free component)
+            }
+            const Point2 sp{s % g.meta.width + 0.5, s / g.meta.width + 0.5};
+            const Point2 tp{t % g.meta.width + 0.5, t / g.meta.width + 0.5};
+            const ag::PlanResult v = ag::planPath(PlannerKind::kVoronoi, g, &pl.voronoi, sp, tp, params, ws);
+            const ag::PlanResult a = ag::planPath(PlannerKind::kAStar, g, &pl.astar, sp, tp, params, ws);
+            ASSERT_TRUE(v.found && a.found) << "pair " << q;
+            // 2 px: a voronoi node may sit on its Topology point instead of the port cell's centre.
+            EXPECT_LE(v.lengthM / res, maxDetour * bound + 2.0) << "voronoi pair " << q << " D " << bound;
+            EXPECT_LE(a.lengthM / res, bound + 2.0) << "astar pair " << q << " D " << bound;
+            worstV = std::max(worstV, v.lengthM / res / bound);
+            worstA = std::max(worstA, a.lengthM / res / bound);
+            ++checked;
+        }
+        std::printf("[ plan ] %s: %d pairs, worst voronoi / D %.4f, astar / D %.4f (D: through passage nodes)\n",
+                    mapName, checked, worstV, worstA);
+        EXPECT_GT(checked, 200);
+    }
 }
 
 TEST(PlanE2E, RobotRadiusKeepsPathsOnTheInflatedGrid) {

@@ -33,7 +33,12 @@ TEST(GeneratedSet, EightFamiliesSegmentWithDefaultParameters) {
         const PipelineResult r = runPipeline(g, params, ctx);
         // A gap narrower than the narrowest door is a wall, never a passage.
         for (const Passage &p : r.areaGraph.passages) {
-            EXPECT_GE(p.widthM, params.rooms.doorMinWidthM - 1e-9) << "passage " << p.id;
+            // A door is at least the narrowest door wide; a contact's width is its border length, at least a cell.
+            if (p.kind == PassageKind::kDoor) {
+                EXPECT_GE(p.widthM, params.rooms.doorMinWidthM - 1e-9) << "passage " << p.id;
+            } else {
+                EXPECT_GE(p.widthM, g.meta.resolutionM - 1e-9) << "contact " << p.id;
+            }
         }
         std::vector<uint16_t> labels(r.areaGraph.labels.size(), 0);
         for (size_t k = 0; k < labels.size(); ++k) {

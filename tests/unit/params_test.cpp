@@ -66,11 +66,18 @@ TEST(Params, SetParamParsesEachType) {
     EXPECT_DOUBLE_EQ(p.voronoi.clearanceM, 0.25); // failed sets change nothing
     // Planning's tuning constants are parameters too (issue 14), with their ranges.
     setParam(p, "plan.link_candidates", "12");
-    setParam(p, "plan.contact_span_px", "20");
+    setParam(p, "areas.contact_span_px", "20");
     EXPECT_EQ(p.plan.linkCandidates, 12);
-    EXPECT_DOUBLE_EQ(p.plan.contactSpanPx, 20.0);
+    EXPECT_DOUBLE_EQ(p.areas.contactSpanPx, 20.0);
+    // The contact keys moved from plan.* to areas.* (contact passages are part of the Area Graph): the old names
+    // still set them.
+    setParam(p, "plan.contact_span_px", "30");
+    EXPECT_DOUBLE_EQ(p.areas.contactSpanPx, 30.0);
+    EXPECT_EQ(currentParamKey("plan.contact_node_px"), "areas.contact_node_px");
+    EXPECT_EQ(currentParamKey("plan.link_candidates"), "plan.link_candidates");
     expectUsage([&] { setParam(p, "plan.link_candidates", "65"); }, {"plan.link_candidates", "range"});
-    expectUsage([&] { setParam(p, "plan.contact_span_px", "0"); }, {"plan.contact_span_px", "range"});
+    expectUsage([&] { setParam(p, "areas.contact_span_px", "0"); }, {"areas.contact_span_px", "range"});
+    expectUsage([&] { setParam(p, "plan.contact_span_px", "0"); }, {"areas.contact_span_px", "range"});
     expectUsage([&] { setParam(p, "plan.straight_slack", "0.9"); }, {"plan.straight_slack", "range"});
 }
 

@@ -120,6 +120,7 @@ ThreeRooms scene(const std::vector<std::string> &rows, std::vector<ag::Passage> 
     for (const auto &[a, b] : edges) {
         addEdge(t.topo, a, b);
     }
+    ag::addContactPassages(t.areas, ag::AreaParams{}); // as buildAreaGraph does
     return t;
 }
 
@@ -331,21 +332,61 @@ TEST(PassageGraph, TuningParametersReachTheBuild) {
 
 TEST(PassageGraph, ContactsFarFromAWidePassagesNodeGetPassagesWithContactNodePx) {
     // Two areas open to each other along their whole 22-cell border, whose one passage line spans all of it: with
-    // no node limit the passage covers the whole contact; with contact_node_px its ends are contacts of their own.
+    // no node limit the door covers the whole border; with contact_node_px its ends are contact passages of their
+    // own, in the Area Graph, and the Passage Graph has one node per passage of either kind (node id = passage id).
     const std::vector<std::string> rows = walledRows(60, 24, [](int c, int) { return c < 30 ? '0' : '1'; });
-    const ThreeRooms t = scene(rows, {door(0, {30.0, 1.0}, {30.0, 23.0}, 0, 1)},
-                               {{10.5, 12.0}, {30.0, 12.0}, {50.5, 12.0}}, {{0, 1}, {1, 2}});
+    ThreeRooms t = scene(rows, {door(0, {30.0, 1.0}, {30.0, 23.0}, 0, 1)}, {{10.5, 12.0}, {30.0, 12.0}, {50.5, 12.0}},
+                         {{0, 1}, {1, 2}});
     const ag::PlanGrid grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, 0.0);
-    ag::PlanParams params;
+    const ag::PlanParams params;
+    ASSERT_EQ(t.areas.passages.size(), 1u);
     const ag::PassageGraph whole = ag::buildPassageGraph(PlannerKind::kAStar, grid, t.areas, t.topo, -1.0, {}, params);
     EXPECT_EQ(whole.nodes.size(), 1u);
-    params.contactNodePx = 5.0;
+    t.areas.passages.resize(1);
+    ag::AreaParams ap;
+    ap.contactNodePx = 5.0;
+    ag::addContactPassages(t.areas, ap);
+    ASSERT_GE(t.areas.passages.size(), 3u); // the door and at least one contact passage at each end of it
     const ag::PassageGraph ends = ag::buildPassageGraph(PlannerKind::kAStar, grid, t.areas, t.topo, -1.0, {}, params);
-    ASSERT_GE(ends.nodes.size(), 3u); // the door and at least one contact passage at each end of it
-    for (size_t i = 1; i < ends.nodes.size(); ++i) {
-        EXPECT_EQ(ends.nodes[i].passage, -1);
-        EXPECT_GT(std::abs(ends.nodes[i].p.y - 12.0), 5.0) << i;
+    ASSERT_EQ(ends.nodes.size(), t.areas.passages.size());
+    for (size_t i = 0; i < ends.nodes.size(); ++i) {
+        const ag::Passage &p = t.areas.passages[i];
+        EXPECT_EQ(p.id, static_cast<int32_t>(i));
+        EXPECT_EQ(ends.nodes[i].passage, p.id);
+        EXPECT_EQ(p.kind, i == 0 ? ag::PassageKind::kDoor : ag::PassageKind::kContact);
+        if (i > 0) {
+            EXPECT_GT(std::abs(ends.nodes[i].p.y - 12.0), 5.0) << i;
+            // A contact's line is its piece of the border (x = 30), at least one cell long, its width its length.
+            EXPECT_DOUBLE_EQ(p.line.a.x, 30.0);
+            EXPECT_DOUBLE_EQ(p.line.b.x, 30.0);
+            EXPECT_GE(p.widthM, t.areas.meta.resolutionM);
+            EXPECT_NEAR(p.widthM, ag::dist(p.line.a, p.line.b) * t.areas.meta.resolutionM, 1e-12);
+        }
     }
+}
+
+TEST(AreaGraph, ContactPassagesCoverABorderWithoutADoorLine) {
+    // Two areas touching along a 22-cell border with no door line: one stretch, split into pieces of at most
+    // contact_span_px (here 8 px, so 3 pieces), each a contact passage listed by both areas.
+    const std::vector<std::string> rows = walledRows(60, 24, [](int c, int) { return c < 30 ? '0' : '1'; });
+    ThreeRooms t = scene(rows, {}, {}, {});
+    t.areas.passages.clear();
+    for (ag::Area &a : t.areas.areas) {
+        a.passages.clear();
+        a.neighbours.clear();
+    }
+    ag::AreaParams ap;
+    ap.contactSpanPx = 8.0;
+    ag::addContactPassages(t.areas, ap);
+    ASSERT_EQ(t.areas.passages.size(), 3u);
+    for (const ag::Passage &p : t.areas.passages) {
+        EXPECT_EQ(p.kind, ag::PassageKind::kContact);
+        EXPECT_LE(ag::dist(p.line.a, p.line.b), 8.0 + 1e-9);
+    }
+    EXPECT_EQ(t.areas.areas[0].passages, (std::vector<int32_t>{0, 1, 2}));
+    EXPECT_EQ(t.areas.areas[1].neighbours, (std::vector<int32_t>{0}));
+    EXPECT_STREQ(ag::passageKindName(ag::PassageKind::kContact), "contact");
+    EXPECT_STREQ(ag::passageKindName(ag::PassageKind::kDoor), "door");
 }
 
 TEST(Plan, AllPlannersCrossThreeRoomsCollisionFree) {

@@ -35,11 +35,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace ag::cli {
@@ -107,30 +109,45 @@ nlohmann::json timingsObject(const std::vector<StageTiming> &timings) {
     return out;
 }
 
-/// The log's timing line: every stage and output, then the pipeline's share (load and steps 1-5), the planning
-/// stage's (step 6, built only when an output reads it: timings [planningBegin, planningEnd)), the outputs' (all
-/// the rest: labels, figures, exports, areagraph.json, report) and the total.
-void logTimings(const std::vector<StageTiming> &timings, size_t pipelineStages, size_t planningBegin,
-                size_t planningEnd) {
+/// Where each share of the command's timings lies (indices into the timings): startup [0, pipelineBegin), the
+/// pipeline (load and steps 1-5) [pipelineBegin, pipelineEnd), the planning stage (step 6, built only when an output
+/// reads it) [planningBegin, planningEnd), the overlap of the stages that ran at the same time (one entry,
+/// negative, at `overlap`; npos when nothing ran in parallel) and the outputs (all the rest: labels, figures,
+/// exports, areagraph.json, report, the staging folder's commit).
+struct TimingShares {
+    size_t pipelineBegin = 0;
+    size_t pipelineEnd = 0;
+    size_t planningBegin = 0;
+    size_t planningEnd = 0;
+    size_t overlap = std::string::npos;
+};
+
+/// The log's timing line: every stage and output, then each share and the total.
+void logTimings(const std::vector<StageTiming> &timings, const TimingShares &sh) {
     std::string t = "timings:";
     double total = 0.0;
+    double startup = 0.0;
     double pipeline = 0.0;
     double planning = 0.0;
+    double overlap = 0.0;
     for (size_t i = 0; i < timings.size(); ++i) {
         t += " " + timings[i].stage + " " + fmt(timings[i].ms, 1) + " ms,";
         total += timings[i].ms;
-        pipeline += i < pipelineStages ? timings[i].ms : 0.0;
-        planning += i >= planningBegin && i < planningEnd ? timings[i].ms : 0.0;
+        startup += i < sh.pipelineBegin ? timings[i].ms : 0.0;
+        pipeline += i >= sh.pipelineBegin && i < sh.pipelineEnd ? timings[i].ms : 0.0;
+        planning += i >= sh.planningBegin && i < sh.planningEnd ? timings[i].ms : 0.0;
+        overlap += i == sh.overlap ? timings[i].ms : 0.0;
     }
-    logLine(t + " pipeline " + fmt(pipeline, 1) + " ms, planning " + fmt(planning, 1) + " ms, outputs " +
-            fmt(total - pipeline - planning, 1) + " ms, total " + fmt(total, 1) + " ms");
+    logLine(t + " startup " + fmt(startup, 1) + " ms, pipeline " + fmt(pipeline, 1) + " ms, planning " +
+            fmt(planning, 1) + " ms, outputs " + fmt(total - startup - pipeline - planning - overlap, 1) +
+            " ms, in parallel " + fmt(overlap, 1) + " ms, total " + fmt(total, 1) + " ms");
 }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void runCommand(const RunOptions &opt) {
+void runCommand(const RunOptions &opt, const ProcessStart &start) {
     BuildContext ctx;
     ctx.log = logLine;
     RunState st;
@@ -140,6 +157,10 @@ void runCommand(const RunOptions &opt) {
 
     // Input data: the map, then the ground truth (checked before any work is done).
     const auto t0 = std::chrono::steady_clock::now();
+    // Everything before this line: the process's start (loading the shared libraries, static initialisation),
+    // parsing the command line and the parameters.
+    const double startupMs =
+        start.beforeMainMs + std::chrono::duration<double, std::milli>(t0 - start.mainEntry).count();
     OccupancyGrid grid = loadMapWithFlags(opt.map, opt.flags, st.params);
     std::vector<uint8_t> gt;
     if (!opt.gt.empty()) {
@@ -152,7 +173,6 @@ void runCommand(const RunOptions &opt) {
                              std::to_string(grid.meta.height));
         }
     }
-    const double loadMs = msSince(t0);
 
     // Figure and export choices, so the planning stage is built only when an output reads it.
     render::FigureOptions fo = figureOptionsFrom(opt.fig, "png,svg,pdf");
@@ -165,29 +185,38 @@ void runCommand(const RunOptions &opt) {
     const std::vector<std::string> layers = render::effectiveLayers(fo);
     const bool figureNeedsPlanning =
         !fo.formats.empty() && std::find(layers.begin(), layers.end(), std::string("passage-graph")) != layers.end();
-    const bool exportNeedsPlanning = std::any_of(exportFormats.begin(), exportFormats.end(), [](ExportFormat f) {
-        return f == ExportFormat::kGraphMl || f == ExportFormat::kDot;
-    });
+    // The graph exports (GraphML, dot) read the Passage Graph; the others do not wait for it.
+    std::vector<ExportFormat> graphFormats;
+    std::vector<ExportFormat> otherFormats;
+    for (const ExportFormat f : exportFormats) {
+        (f == ExportFormat::kGraphMl || f == ExportFormat::kDot ? graphFormats : otherFormats).push_back(f);
+    }
+    const bool exportNeedsPlanning = !graphFormats.empty();
 
     // Output folder: checked (or refused) before the pipeline runs. Everything is written into a staging folder
     // beside it that replaces it at the end, so a failed run leaves no new folder and an old one as it was.
     StagedDir staged(outputFolder(opt.outDir, grid.meta, "run"));
     st.outDir = staged.path();
+    const double loadMs = msSince(t0); // the map, the ground truth, the output folder's check
 
     st.result = runPipeline(grid, st.params, ctx);
-    st.result.timings.insert(st.result.timings.begin(), StageTiming{"load_map", loadMs});
-    const size_t pipelineStages = st.result.timings.size();
-    // Every later part of the command is timed too, so the logged timings add up to its wall time.
     std::vector<StageTiming> &timings = st.result.timings;
-    auto timed = [&timings, &staged](const char *stage, const auto &work) {
+    timings.insert(timings.begin(), StageTiming{"load_map", loadMs});
+    timings.insert(timings.begin(), StageTiming{"startup", startupMs});
+    TimingShares shares;
+    shares.pipelineBegin = 1;
+    shares.pipelineEnd = timings.size();
+    // Every later part of the command is timed too, so the logged timings add up to its wall time.
+    auto timedInto = [&staged](std::vector<StageTiming> &into, const char *stage, const auto &work) {
         const auto ts = std::chrono::steady_clock::now();
         try {
             work();
         } catch (const OutputError &e) {
             throw OutputError(staged.inTarget(e.what())); // name the folder the user asked for
         }
-        timings.push_back({stage, msSince(ts)});
+        into.push_back({stage, msSince(ts)});
     };
+    auto timed = [&](const char *stage, const auto &work) { timedInto(timings, stage, work); };
 
     std::vector<uint16_t> labels;
     SegmentationErrors errors;
@@ -204,57 +233,131 @@ void runCommand(const RunOptions &opt) {
 
     // HOOK(plan): passage graph
     // Step 6, the planning stage, for the passage-graph layer and the passage_graph.* exports (only if one is
-    // written).
+    // written). It runs on its own thread, with the graph exports after it, while this one writes the outputs
+    // that do not read it (the machine's other core; the files are independent). The stages' own times are
+    // logged as they are, and the time they ran at the same time as one negative `overlap` entry, so the timings
+    // still add up to the command's wall time.
+    const auto sectionStart = std::chrono::steady_clock::now();
     Planning planning;
+    std::vector<StageTiming> planTimings; // plan_grid, passage_graph_voronoi, then the graph exports' "export"
+    size_t planStages = 0;
+    std::vector<std::string> graphFiles;
+    std::exception_ptr planFailed;
+    auto planWork = [&] {
+        try {
+            BuildContext pctx;
+            pctx.log = logLine;
+            planning = buildPlanning(st.result, st.params.plan, pctx);
+            planTimings = std::move(pctx.timings);
+            planStages = planTimings.size();
+            if (!graphFormats.empty()) {
+                timedInto(planTimings, "export", [&] {
+                    ExportOptions ex;
+                    ex.formats = graphFormats;
+                    ex.passageGraph = planning.hasVoronoi ? &planning.voronoi : nullptr;
+                    ex.planPassageGraph = false; // the planning stage above is the only build
+                    graphFiles = writeExports(st.result, st.outDir, ex);
+                });
+            }
+        } catch (...) {
+            planFailed = std::current_exception();
+        }
+    };
+    std::vector<StageTiming> mainTimings;
+    std::vector<std::string> otherFiles;
+    std::vector<std::string> figureFiles;
     render::PlanOverlay planOverlay;
-    const size_t planningBegin = timings.size();
-    if (figureNeedsPlanning || exportNeedsPlanning) {
-        const size_t before = ctx.timings.size();
-        planning = buildPlanning(st.result, st.params.plan, ctx);
-        timings.insert(timings.end(), ctx.timings.begin() + static_cast<std::ptrdiff_t>(before), ctx.timings.end());
-        planOverlay = passageGraphOverlay(planning.voronoi);
+    {
+        // Declared last, so it is joined (also when this thread throws) before what it writes to goes away.
+        std::jthread planThread;
+        auto joinPlanning = [&] {
+            if (planThread.joinable()) {
+                planThread.join();
+                if (planFailed) {
+                    std::rethrow_exception(planFailed);
+                }
+                planOverlay = passageGraphOverlay(planning.voronoi);
+            }
+        };
+        if (figureNeedsPlanning || exportNeedsPlanning) {
+            planThread = std::jthread(planWork);
+        }
+
+        // The core outputs; each file is written to a temporary name and renamed (fs_util.hpp).
+        timedInto(mainTimings, "write",
+                  [&] { st.writeFile("labels.png", encodeLabelPng(labels, grid.meta.width, grid.meta.height)); });
+
+        // HOOK(export): exports (those that do not read the Passage Graph; the graph exports follow planning)
+        timedInto(mainTimings, "export", [&] {
+            ExportOptions ex;
+            ex.formats = otherFormats;
+            ex.planPassageGraph = false;
+            if (!opt.osmOrigin.empty()) {
+                ex.osm = parseOsmOrigin(opt.osmOrigin);
+            }
+            otherFiles = writeExports(st.result, st.outDir, ex);
+        });
+
+        // HOOK(render): figures
+        if (figureNeedsPlanning) {
+            joinPlanning();
+        }
+        planOverlay.errors = errors;
+        timedInto(mainTimings, "figures", [&] {
+            figureFiles.push_back(render::writeOverview(st.result, fo, st.outDir));
+            size_t layerPngs = 0;
+            size_t legendPngs = 0;
+            for (const std::string &name : render::writeFigures(st.result, planOverlay, fo, st.outDir)) {
+                if (name.rfind("layers/", 0) == 0) {
+                    ++layerPngs;
+                } else if (name.rfind("legend/", 0) == 0) {
+                    ++legendPngs;
+                } else {
+                    figureFiles.push_back(name);
+                }
+            }
+            if (layerPngs > 0) {
+                figureFiles.push_back("layers/*.png (" + std::to_string(layerPngs) + ")");
+            }
+            if (legendPngs > 0) {
+                figureFiles.push_back("legend/*.png (" + std::to_string(legendPngs) + ")");
+            }
+        });
+        joinPlanning(); // its errors name the target folder already (timedInto)
     }
-    const size_t planningEnd = timings.size();
     planOverlay.errors = std::move(errors);
+    const double sectionMs = msSince(sectionStart);
 
-    // The core outputs; each file is written to a temporary name and renamed (fs_util.hpp).
-    timed("write", [&] { st.writeFile("labels.png", encodeLabelPng(labels, grid.meta.width, grid.meta.height)); });
-
-    // HOOK(render): figures
-    timed("figures", [&] {
-        st.written.push_back(render::writeOverview(st.result, fo, st.outDir));
-        size_t layerPngs = 0;
-        size_t legendPngs = 0;
-        for (const std::string &name : render::writeFigures(st.result, planOverlay, fo, st.outDir)) {
-            if (name.rfind("layers/", 0) == 0) {
-                ++layerPngs;
-            } else if (name.rfind("legend/", 0) == 0) {
-                ++legendPngs;
-            } else {
+    // The timings in the order the outputs were written before they ran in parallel: labels.png, planning,
+    // figures, exports.
+    double sectionSum = 0.0;
+    for (const StageTiming &t : mainTimings) {
+        sectionSum += t.ms;
+    }
+    for (const StageTiming &t : planTimings) {
+        sectionSum += t.ms;
+    }
+    timings.push_back(mainTimings[0]); // write (labels.png)
+    shares.planningBegin = timings.size();
+    timings.insert(timings.end(), planTimings.begin(), planTimings.begin() + static_cast<std::ptrdiff_t>(planStages));
+    shares.planningEnd = timings.size();
+    timings.push_back(mainTimings[2]); // figures
+    timings.push_back(mainTimings[1]); // export (not reading the Passage Graph)
+    timings.insert(timings.end(), planTimings.begin() + static_cast<std::ptrdiff_t>(planStages), planTimings.end());
+    if (!planTimings.empty()) {
+        shares.overlap = timings.size();
+        timings.push_back({"overlap", sectionMs - sectionSum});
+    }
+    st.written.insert(st.written.end(), figureFiles.begin(), figureFiles.end());
+    // Export files in the order of --export, as one call wrote them.
+    for (const ExportFormat f : exportFormats) {
+        for (const std::string &name : exportFileNames(f)) {
+            if (std::find(otherFiles.begin(), otherFiles.end(), name) != otherFiles.end() ||
+                std::find(graphFiles.begin(), graphFiles.end(), name) != graphFiles.end()) {
                 st.written.push_back(name);
             }
         }
-        if (layerPngs > 0) {
-            st.written.push_back("layers/*.png (" + std::to_string(layerPngs) + ")");
-        }
-        if (legendPngs > 0) {
-            st.written.push_back("legend/*.png (" + std::to_string(legendPngs) + ")");
-        }
-    });
-
-    // HOOK(export): exports
-    timed("export", [&] {
-        ExportOptions ex;
-        ex.formats = exportFormats;
-        ex.passageGraph = planning.hasVoronoi ? &planning.voronoi : nullptr;
-        ex.planPassageGraph = false; // the planning stage above is the only build
-        if (!opt.osmOrigin.empty()) {
-            ex.osm = parseOsmOrigin(opt.osmOrigin);
-        }
-        for (const std::string &name : writeExports(st.result, st.outDir, ex)) {
-            st.written.push_back(name);
-        }
-    });
+    }
 
     // areagraph.json after the outputs, so its timings hold them; its own writing goes to the log line.
     timed("write", [&] {
@@ -271,12 +374,14 @@ void runCommand(const RunOptions &opt) {
     timed("report",
           [&] { st.writeFile("report.html", report::runReportHtml(st.doc, report::scanFigures(st.outDir))); });
 
+    const auto tc = std::chrono::steady_clock::now();
     try {
         staged.commit();
     } catch (const OutputError &e) {
         throw OutputError("run: " + std::string(e.what()));
     }
-    logTimings(timings, pipelineStages, planningBegin, planningEnd);
+    timings.push_back({"commit", msSince(tc)});
+    logTimings(timings, shares);
     if (st.score) {
         std::cout << scoreText(*st.score);
     }
@@ -289,7 +394,7 @@ void runCommand(const RunOptions &opt) {
 
 } // namespace
 
-void registerRun(CLI::App &app) {
+void registerRun(CLI::App &app, const ProcessStart &start) {
     auto opt = std::make_shared<RunOptions>();
     CLI::App *cmd = app.add_subcommand("run", "Build the Area Graph of a map and write areagraph.json, labels.png, "
                                               "overview.png (and figures, exports, report) into DIR");
@@ -311,7 +416,7 @@ void registerRun(CLI::App &app) {
                     "LAT,LON [deg] of the world-frame origin in areagraph.osm (default 0,0)")
         ->each([](const std::string &v) { parseOsmOrigin(v); });
     // HOOK-OPTIONS(report)
-    cmd->callback([opt]() { runCommand(*opt); });
+    cmd->callback([opt, start]() { runCommand(*opt, start); });
 }
 
 } // namespace ag::cli

@@ -1,5 +1,6 @@
 // areagraph command line: argument parsing and exit codes only.
 #include "ag/errors.hpp"
+#include "cli_util.hpp"
 #include "commands.hpp"
 
 #include <exception>
@@ -8,10 +9,11 @@
 #include <vector>
 
 int main(int argc, char **argv) {
+    const ag::cli::ProcessStart start = ag::cli::measureProcessStart(); // for run's `startup` timing
     CLI::App app{"areagraph: occupancy grid map -> Area Graph, Passage Graph, figures and reports"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "areagraph 0.1.0");
-    ag::cli::registerRun(app);
+    ag::cli::registerRun(app, start);
     ag::cli::registerEval(app);
     ag::cli::registerPlan(app);
     ag::cli::registerSweep(app);

@@ -7,6 +7,10 @@
 // than 3 s for the whole run.
 //   build/tests/bench/ag_bench_run --benchmark_counters_tabular=true
 // AG_BENCH_CLI=PATH runs that areagraph binary instead of this build's (to time an older build the same way).
+// AG_BENCH_RUN_MAPS=all (issue 14) runs it on every map of ../shared/maps as well: bormann (plain and furnished,
+// not the *_gt ground truths; benchmark names run/bormann.NAME), areagraph/input (run/areagraph.NAME) and ros
+// (run/NAME, as by default), and ends with each family's median and worst wall / pipeline.
+// AG_BENCH_RUN_ITERS=N runs each map N times (default 3).
 #include "ag/map_io.hpp"
 #include "bench_baseline.hpp"
 
@@ -32,21 +36,48 @@ fs::path workDir() {
     return d;
 }
 
-/// The maps: the embedded office map, then every YAML map of ../shared/maps/ros.
-std::vector<std::pair<std::string, std::string>> benchMaps() {
-    std::vector<std::pair<std::string, std::string>> maps{{"office", std::string(AG_SOURCE_DIR) + "/maps/office.yaml"}};
-    const fs::path ros = fs::path(AG_SOURCE_DIR) / "../shared/maps/ros";
-    if (fs::is_directory(ros)) {
-        std::vector<fs::path> found;
-        for (const auto &e : fs::directory_iterator(ros)) {
-            if (e.path().extension() == ".yaml") {
-                found.push_back(e.path());
-            }
+fs::path sharedMaps() {
+    return fs::path(AG_SOURCE_DIR) / "../shared/maps";
+}
+
+/// The map files of a folder with one of the extensions, sorted, without ground truths (*_gt).
+std::vector<fs::path> mapFiles(const fs::path &dir, const std::vector<std::string> &extensions) {
+    std::vector<fs::path> found;
+    if (!fs::is_directory(dir)) {
+        return found;
+    }
+    for (const auto &e : fs::directory_iterator(dir)) {
+        const std::string stem = e.path().stem().string();
+        const bool gt = stem.size() > 3 && stem.compare(stem.size() - 3, 3, "_gt") == 0;
+        if (!gt && std::find(extensions.begin(), extensions.end(), e.path().extension().string()) != extensions.end()) {
+            found.push_back(e.path());
         }
-        std::sort(found.begin(), found.end());
-        for (const fs::path &p : found) {
-            maps.emplace_back(p.stem().string(), fs::weakly_canonical(p).string());
+    }
+    std::sort(found.begin(), found.end());
+    return found;
+}
+
+struct BenchMap {
+    std::string name;   ///< benchmark name after run/ and baseline/
+    std::string family; ///< office, bormann, areagraph, ros
+    std::string path;
+};
+
+/// The maps: the embedded office map, then every YAML map of ../shared/maps/ros; with AG_BENCH_RUN_MAPS=all also
+/// the bormann and areagraph maps (bare PNGs at the default 0.05 m/cell, as their READMEs give).
+std::vector<BenchMap> benchMaps() {
+    std::vector<BenchMap> maps{{"office", "office", std::string(AG_SOURCE_DIR) + "/maps/office.yaml"}};
+    const char *which = std::getenv("AG_BENCH_RUN_MAPS");
+    if (which != nullptr && std::string(which) == "all") {
+        for (const fs::path &p : mapFiles(sharedMaps() / "bormann", {".png"})) {
+            maps.push_back({"bormann." + p.stem().string(), "bormann", fs::weakly_canonical(p).string()});
         }
+        for (const fs::path &p : mapFiles(sharedMaps() / "areagraph" / "input", {".png"})) {
+            maps.push_back({"areagraph." + p.stem().string(), "areagraph", fs::weakly_canonical(p).string()});
+        }
+    }
+    for (const fs::path &p : mapFiles(sharedMaps() / "ros", {".yaml"})) {
+        maps.push_back({p.stem().string(), "ros", fs::weakly_canonical(p).string()});
     }
     return maps;
 }
@@ -128,17 +159,47 @@ class SummaryReporter : public benchmark::ConsoleReporter {
         }
         ConsoleReporter::ReportRuns(runs);
     }
+    explicit SummaryReporter(std::map<std::string, std::string> family) : family_(std::move(family)) {}
     void Finalize() override {
         ConsoleReporter::Finalize();
         std::printf("\nwhole `areagraph run` per map (wall = the command as a user waits for it):\n");
-        std::printf("%-20s %6s %9s %9s %8s %10s %12s\n", "map", "MP", "wall_ms", "pipe_ms", "wall/pipe", "logged/wall",
+        std::printf("%-40s %6s %9s %9s %8s %10s %12s\n", "map", "MP", "wall_ms", "pipe_ms", "wall/pipe", "logged/wall",
                     "wall/baseline");
         for (const Row &row : rows_) {
             const auto b = baselineMs_.find(row.map);
-            std::printf("%-20s %6.2f %9.0f %9.0f %8.2f %10.2f %12.0f\n", row.map.c_str(), row.megapixels, row.wallMs,
+            std::printf("%-40s %6.2f %9.0f %9.0f %8.2f %10.2f %12.0f\n", row.map.c_str(), row.megapixels, row.wallMs,
                         row.pipelineMs, row.pipelineMs > 0 ? row.wallMs / row.pipelineMs : 0.0,
                         row.wallMs > 0 ? row.loggedMs / row.wallMs : 0.0,
                         b != baselineMs_.end() && b->second > 0 ? row.wallMs / b->second : 0.0);
+        }
+        // Per family: median and worst wall / pipeline (issue 14: at most 1.5 on every map) and logged / wall.
+        std::map<std::string, std::vector<const Row *>> byFamily;
+        for (const Row &row : rows_) {
+            const auto f = family_.find(row.map);
+            byFamily[f != family_.end() ? f->second : "other"].push_back(&row);
+        }
+        std::printf("\nper map family (wall / pipeline: issue 14 asks at most 1.5 on every map):\n");
+        std::printf("%-10s %4s %10s %10s %-28s %12s %12s\n", "family", "maps", "median", "worst", "worst map",
+                    "logged/wall", "(min)");
+        for (const auto &[family, rows] : byFamily) {
+            std::vector<double> ratio;
+            std::vector<double> logged;
+            const Row *worst = nullptr;
+            for (const Row *row : rows) {
+                const double q = row->pipelineMs > 0 ? row->wallMs / row->pipelineMs : 0.0;
+                ratio.push_back(q);
+                logged.push_back(row->wallMs > 0 ? row->loggedMs / row->wallMs : 0.0);
+                if (worst == nullptr || q > worst->wallMs / worst->pipelineMs) {
+                    worst = row;
+                }
+            }
+            auto median = [](std::vector<double> v) {
+                std::sort(v.begin(), v.end());
+                return v.size() % 2 == 1 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2.0;
+            };
+            std::printf("%-10s %4zu %10.2f %10.2f %-28s %12.2f %12.2f\n", family.c_str(), rows.size(), median(ratio),
+                        *std::max_element(ratio.begin(), ratio.end()), worst->map.c_str(), median(logged),
+                        *std::min_element(logged.begin(), logged.end()));
         }
     }
 
@@ -149,25 +210,30 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     };
     std::vector<Row> rows_;
     std::map<std::string, double> baselineMs_;
+    std::map<std::string, std::string> family_; ///< benchmark map name -> map family
 };
 
 } // namespace
 
 int main(int argc, char **argv) {
     fs::create_directories(workDir());
-    for (const auto &[name, map] : benchMaps()) {
-        benchmark::RegisterBenchmark(("baseline/" + name).c_str(), baselineDistanceTransform, map)
+    const char *iters = std::getenv("AG_BENCH_RUN_ITERS");
+    const int iterations = iters != nullptr && std::atoi(iters) > 0 ? std::atoi(iters) : 3;
+    std::map<std::string, std::string> family;
+    for (const BenchMap &m : benchMaps()) {
+        family[m.name] = m.family;
+        benchmark::RegisterBenchmark(("baseline/" + m.name).c_str(), baselineDistanceTransform, m.path)
             ->Unit(benchmark::kMillisecond);
-        benchmark::RegisterBenchmark(("run/" + name).c_str(), wholeRun, name, map)
+        benchmark::RegisterBenchmark(("run/" + m.name).c_str(), wholeRun, m.name, m.path)
             ->Unit(benchmark::kMillisecond)
             ->UseManualTime()
-            ->Iterations(3);
+            ->Iterations(iterations);
     }
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
         return 1;
     }
-    SummaryReporter reporter;
+    SummaryReporter reporter(family);
     benchmark::RunSpecifiedBenchmarks(&reporter);
     benchmark::Shutdown();
     fs::remove_all(workDir());

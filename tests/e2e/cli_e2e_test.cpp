@@ -154,6 +154,50 @@ TEST(CliRun, OfficeWritesTheContractOutputs) {
     EXPECT_EQ(doc["params"]["alpha"]["source"], "auto");
 }
 
+/// The number before " ms" after `key` in the log's timing line (NAN when absent).
+double loggedShare(const std::string &log, const std::string &key) {
+    const size_t line = log.find("timings:");
+    const size_t at = line == std::string::npos ? line : log.find(" " + key + " ", line);
+    return at == std::string::npos ? NAN : std::stod(log.substr(at + key.size() + 2));
+}
+
+// Issue 14: every part of the command's wall time is in its timings, start-up before main included, and the
+// planning stage that runs while the figures are written shows as a negative overlap, so the entries still add up
+// to the total (and the log's shares to the log's total).
+TEST(CliRun, TimingsAddUpWithStartupAndOverlap) {
+    TempDir tmp;
+    const std::string out = tmp / "office";
+    const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", out});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json t = readJson(out + "/areagraph.json")["timings"];
+    for (const char *key : {"startup", "load_map", "plan_grid", "passage_graph_voronoi", "figures", "export", "overlap",
+                            "write", "total"}) {
+        EXPECT_TRUE(t.contains(key)) << "timings has no '" << key << "': " << t.dump();
+    }
+    ASSERT_FALSE(HasFailure());
+    EXPECT_GT(t["startup"].get<double>(), 0.0) << "the time before main (loading the libraries) is measured";
+    EXPECT_LE(t["overlap"].get<double>(), 0.0);
+    double sum = 0.0;
+    for (const auto &[k, v] : t.items()) {
+        sum += k == "total" ? 0.0 : v.get<double>();
+    }
+    EXPECT_NEAR(sum, t["total"].get<double>(), 0.05) << t.dump();
+    // The log line: startup + pipeline + planning + outputs + in parallel = total (each rounded to 0.1 ms).
+    const double shares = loggedShare(r.err, "startup") + loggedShare(r.err, "pipeline") +
+                          loggedShare(r.err, "planning") + loggedShare(r.err, "outputs") +
+                          loggedShare(r.err, "parallel");
+    EXPECT_NEAR(shares, loggedShare(r.err, "total"), 0.3) << r.err;
+    EXPECT_LE(loggedShare(r.err, "parallel"), 0.0) << r.err;
+    // Without the graph exports nothing runs in parallel and the planning stage is not built.
+    const std::string none = tmp / "none";
+    const CliResult n = runCli({"run", mapPath("office.yaml"), "-o", none, "--export", "geojson"});
+    ASSERT_EQ(n.code, 0) << describe(n);
+    const json tn = readJson(none + "/areagraph.json")["timings"];
+    EXPECT_FALSE(tn.contains("overlap")) << tn.dump();
+    EXPECT_FALSE(tn.contains("passage_graph_voronoi")) << tn.dump();
+    EXPECT_TRUE(tn.contains("startup")) << tn.dump();
+}
+
 TEST(CliRun, ClutteredWithGroundTruthPutsScoresIntoJson) {
     TempDir tmp;
     const std::string out = tmp / "cluttered";

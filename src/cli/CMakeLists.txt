@@ -6,4 +6,4 @@ add_executable(areagraph
   cmd_sweep.cpp
   figure_flags.cpp
   map_flags.cpp)
-target_link_libraries(areagraph PRIVATE ag_warnings ag_core ag_plan ag_render ag_export ag_report CLI11::CLI11)
+target_link_libraries(areagraph PRIVATE ag_warnings ag_core ag_plan ag_render ag_export ag_report CLI11::CLI11 TBB::tbb)

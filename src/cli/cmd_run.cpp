@@ -41,7 +41,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_group.h>
 #include <vector>
 
 namespace ag::cli {
@@ -233,8 +234,8 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
 
     // HOOK(plan): passage graph
     // Step 6, the planning stage, for the passage-graph layer and the passage_graph.* exports (only if one is
-    // written). It runs on its own thread, with the graph exports after it, while this one writes the outputs
-    // that do not read it (the machine's other core; the files are independent). The stages' own times are
+    // written). It runs as a task, with the graph exports after it, while this thread writes the outputs that do
+    // not read it (on the machine's other core; the files are independent). The stages' own times are
     // logged as they are, and the time they ran at the same time as one negative `overlap` entry, so the timings
     // still add up to the command's wall time.
     const auto sectionStart = std::chrono::steady_clock::now();
@@ -268,11 +269,14 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     std::vector<std::string> figureFiles;
     render::PlanOverlay planOverlay;
     {
-        // Declared last, so it is joined (also when this thread throws) before what it writes to goes away.
-        std::jthread planThread;
+        // A TBB task, so the figures' files (TBB tasks too) take both cores when it is done and one while it runs.
+        // Declared last, so it is waited for (also when this thread throws) before what it writes to goes away.
+        tbb::task_group planTask;
+        bool planRunning = false;
         auto joinPlanning = [&] {
-            if (planThread.joinable()) {
-                planThread.join();
+            if (planRunning) {
+                planTask.wait();
+                planRunning = false;
                 if (planFailed) {
                     std::rethrow_exception(planFailed);
                 }
@@ -280,7 +284,8 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
             }
         };
         if (figureNeedsPlanning || exportNeedsPlanning) {
-            planThread = std::jthread(planWork);
+            planTask.run(planWork);
+            planRunning = true;
         }
 
         // The core outputs; each file is written to a temporary name and renamed (fs_util.hpp).
@@ -304,10 +309,14 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
         }
         planOverlay.errors = errors;
         timedInto(mainTimings, "figures", [&] {
-            figureFiles.push_back(render::writeOverview(st.result, fo, st.outDir));
+            std::string overview;
+            std::vector<std::string> names;
+            tbb::parallel_invoke([&] { overview = render::writeOverview(st.result, fo, st.outDir); },
+                                 [&] { names = render::writeFigures(st.result, planOverlay, fo, st.outDir); });
+            figureFiles.push_back(overview);
             size_t layerPngs = 0;
             size_t legendPngs = 0;
-            for (const std::string &name : render::writeFigures(st.result, planOverlay, fo, st.outDir)) {
+            for (const std::string &name : names) {
                 if (name.rfind("layers/", 0) == 0) {
                     ++layerPngs;
                 } else if (name.rfind("legend/", 0) == 0) {

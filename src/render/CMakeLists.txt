@@ -18,7 +18,6 @@ add_library(ag_render STATIC
   figure.cpp
   ${_styles_cpp})
 target_include_directories(ag_render PUBLIC $<BUILD_INTERFACE:${AG_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-find_package(Threads REQUIRED) # the figure files are rendered on several threads (figure.cpp)
 target_link_libraries(ag_render
   PUBLIC ag_core
-  PRIVATE ag_warnings PkgConfig::CAIRO PkgConfig::PANGOCAIRO yaml-cpp Threads::Threads)
+  PRIVATE ag_warnings PkgConfig::CAIRO PkgConfig::PANGOCAIRO yaml-cpp TBB::tbb) # TBB: the figure files are rendered at once (figure.cpp)

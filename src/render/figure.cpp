@@ -6,12 +6,12 @@
 #include "ag/pipeline.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <exception>
 #include <filesystem>
 #include <functional>
-#include <thread>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 namespace ag::render {
 
@@ -372,25 +372,20 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
     }
     std::vector<std::string> bytes(jobs.size());
     std::vector<std::exception_ptr> failed(jobs.size());
-    std::atomic<size_t> next{0};
-    auto work = [&] {
-        for (size_t k = next++; k < jobs.size(); k = next++) {
-            try {
-                bytes[k] = jobs[k].render();
-            } catch (...) {
-                failed[k] = std::current_exception();
+    // TBB's threads (the machine's cores), shared with whatever else the command runs at the time (run builds the
+    // planning stage as a TBB task meanwhile): a thread that finishes its work takes the next file.
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, jobs.size(), 1),
+        [&](const tbb::blocked_range<size_t> &range) {
+            for (size_t k = range.begin(); k < range.end(); ++k) {
+                try {
+                    bytes[k] = jobs[k].render();
+                } catch (...) {
+                    failed[k] = std::current_exception();
+                }
             }
-        }
-    };
-    const size_t threads = std::min<size_t>({jobs.size(), std::max(1U, std::thread::hardware_concurrency()), 8});
-    std::vector<std::thread> pool;
-    for (size_t t = 1; t < threads; ++t) {
-        pool.emplace_back(work);
-    }
-    work();
-    for (std::thread &t : pool) {
-        t.join();
-    }
+        },
+        tbb::simple_partitioner());
     for (const std::exception_ptr &e : failed) {
         if (e) {
             std::rethrow_exception(e);

@@ -37,6 +37,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <malloc.h>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -112,15 +113,14 @@ nlohmann::json timingsObject(const std::vector<StageTiming> &timings) {
 
 /// Where each share of the command's timings lies (indices into the timings): startup [0, pipelineBegin), the
 /// pipeline (load and steps 1-5) [pipelineBegin, pipelineEnd), the planning stage (step 6, built only when an output
-/// reads it) [planningBegin, planningEnd), the overlap of the stages that ran at the same time (one entry,
-/// negative, at `overlap`; npos when nothing ran in parallel) and the outputs (all the rest: labels, figures,
-/// exports, areagraph.json, report, the staging folder's commit).
+/// reads it) [planningBegin, planningEnd), the overlap of the stages that ran at the same time (the entries named
+/// `overlap`, negative) and the outputs (all the rest: labels, figures, exports, areagraph.json, report, freeing
+/// the results, the staging folder's commit).
 struct TimingShares {
     size_t pipelineBegin = 0;
     size_t pipelineEnd = 0;
     size_t planningBegin = 0;
     size_t planningEnd = 0;
-    size_t overlap = std::string::npos;
 };
 
 /// The log's timing line: every stage and output, then each share and the total.
@@ -137,7 +137,7 @@ void logTimings(const std::vector<StageTiming> &timings, const TimingShares &sh)
         startup += i < sh.pipelineBegin ? timings[i].ms : 0.0;
         pipeline += i >= sh.pipelineBegin && i < sh.pipelineEnd ? timings[i].ms : 0.0;
         planning += i >= sh.planningBegin && i < sh.planningEnd ? timings[i].ms : 0.0;
-        overlap += i == sh.overlap ? timings[i].ms : 0.0;
+        overlap += timings[i].stage == "overlap" ? timings[i].ms : 0.0;
     }
     logLine(t + " startup " + fmt(startup, 1) + " ms, pipeline " + fmt(pipeline, 1) + " ms, planning " +
             fmt(planning, 1) + " ms, outputs " + fmt(total - startup - pipeline - planning - overlap, 1) +
@@ -354,7 +354,6 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     timings.push_back(mainTimings[1]); // export (not reading the Passage Graph)
     timings.insert(timings.end(), planTimings.begin() + static_cast<std::ptrdiff_t>(planStages), planTimings.end());
     if (!planTimings.empty()) {
-        shares.overlap = timings.size();
         timings.push_back({"overlap", sectionMs - sectionSum});
     }
     st.written.insert(st.written.end(), figureFiles.begin(), figureFiles.end());
@@ -379,9 +378,36 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     });
 
     // HOOK(report): report.html
-    // Written last, so it finds every figure; rebuilt any time by `areagraph report DIR`.
-    timed("report",
-          [&] { st.writeFile("report.html", report::runReportHtml(st.doc, report::scanFigures(st.outDir))); });
+    // Written last, so it finds every figure; rebuilt any time by `areagraph report DIR`. Nothing reads the pipeline
+    // result or the planning stage after areagraph.json: they are freed, and the memory given back to the system,
+    // on the other core while the report is written, instead of at exit, where that took 5-35 ms of wall time
+    // (strace: last log line to the end of the process) that no timing showed.
+    std::vector<StageTiming> log = std::move(timings);
+    {
+        struct Done {
+            PipelineResult result;
+            Planning planning;
+            OccupancyGrid grid;
+            std::vector<uint16_t> labels;
+        };
+        auto done =
+            std::make_unique<Done>(Done{std::move(st.result), std::move(planning), std::move(grid), std::move(labels)});
+        const auto ts = std::chrono::steady_clock::now();
+        double freeMs = 0.0;
+        tbb::task_group freeTask; // waited for before `done` goes (declared after it), also when the report throws
+        freeTask.run([&done, &freeMs] {
+            const auto tf = std::chrono::steady_clock::now();
+            done.reset();
+            malloc_trim(0);
+            freeMs = msSince(tf);
+        });
+        timedInto(log, "report",
+                  [&] { st.writeFile("report.html", report::runReportHtml(st.doc, report::scanFigures(st.outDir))); });
+        freeTask.wait();
+        const double reportMs = log.back().ms;
+        log.push_back({"free", freeMs});
+        log.push_back({"overlap", msSince(ts) - reportMs - freeMs});
+    }
 
     const auto tc = std::chrono::steady_clock::now();
     try {
@@ -389,8 +415,8 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     } catch (const OutputError &e) {
         throw OutputError("run: " + std::string(e.what()));
     }
-    timings.push_back({"commit", msSince(tc)});
-    logTimings(timings, shares);
+    log.push_back({"commit", msSince(tc)});
+    logTimings(log, shares);
     if (st.score) {
         std::cout << scoreText(*st.score);
     }

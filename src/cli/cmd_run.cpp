@@ -265,6 +265,7 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
         }
     };
     std::vector<StageTiming> mainTimings;
+    std::vector<StageTiming> docTimings;
     std::vector<std::string> otherFiles;
     std::vector<std::string> figureFiles;
     render::PlanOverlay planOverlay;
@@ -287,6 +288,16 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
             planTask.run(planWork);
             planRunning = true;
         }
+        // areagraph.json's document (all but its timings) reads only the pipeline result: built meanwhile too.
+        tbb::task_group docTask;
+        docTask.run([&] {
+            timedInto(docTimings, "write", [&] {
+                st.doc = areaGraphJson(st.result, st.score ? &*st.score : nullptr);
+                if (!errors.empty()) {
+                    st.doc["room_errors"] = roomErrorsJson(errors);
+                }
+            });
+        });
 
         // The core outputs; each file is written to a temporary name and renamed (fs_util.hpp).
         timedInto(mainTimings, "write",
@@ -333,6 +344,7 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
             }
         });
         joinPlanning(); // its errors name the target folder already (timedInto)
+        docTask.wait();
     }
     planOverlay.errors = std::move(errors);
     const double sectionMs = msSince(sectionStart);
@@ -346,6 +358,9 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     for (const StageTiming &t : planTimings) {
         sectionSum += t.ms;
     }
+    for (const StageTiming &t : docTimings) {
+        sectionSum += t.ms;
+    }
     timings.push_back(mainTimings[0]); // write (labels.png)
     shares.planningBegin = timings.size();
     timings.insert(timings.end(), planTimings.begin(), planTimings.begin() + static_cast<std::ptrdiff_t>(planStages));
@@ -353,9 +368,8 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     timings.push_back(mainTimings[2]); // figures
     timings.push_back(mainTimings[1]); // export (not reading the Passage Graph)
     timings.insert(timings.end(), planTimings.begin() + static_cast<std::ptrdiff_t>(planStages), planTimings.end());
-    if (!planTimings.empty()) {
-        timings.push_back({"overlap", sectionMs - sectionSum});
-    }
+    timings.insert(timings.end(), docTimings.begin(), docTimings.end()); // write (areagraph.json's document)
+    timings.push_back({"overlap", sectionMs - sectionSum});
     st.written.insert(st.written.end(), figureFiles.begin(), figureFiles.end());
     // Export files in the order of --export, as one call wrote them.
     for (const ExportFormat f : exportFormats) {
@@ -368,20 +382,12 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     }
 
     // areagraph.json after the outputs, so its timings hold them; its own writing goes to the log line.
-    timed("write", [&] {
-        st.doc = areaGraphJson(st.result, st.score ? &*st.score : nullptr);
-        if (!planOverlay.errors.empty()) {
-            st.doc["room_errors"] = roomErrorsJson(planOverlay.errors);
-        }
-        st.doc["timings"] = timingsObject(timings);
-        st.writeFile("areagraph.json", dumpJson(st.doc));
-    });
-
     // HOOK(report): report.html
-    // Written last, so it finds every figure; rebuilt any time by `areagraph report DIR`. Nothing reads the pipeline
-    // result or the planning stage after areagraph.json: they are freed, and the memory given back to the system,
-    // on the other core while the report is written, instead of at exit, where that took 5-35 ms of wall time
-    // (strace: last log line to the end of the process) that no timing showed.
+    // Written last, so it finds every figure; rebuilt any time by `areagraph report DIR`. The two files read only
+    // the document, so they are written at once; and nothing reads the pipeline result or the planning stage any
+    // more: they are freed, and the memory given back to the system, meanwhile instead of at exit, where that took
+    // 5-35 ms of wall time (strace: last log line to the end of the process) that no timing showed.
+    st.doc["timings"] = timingsObject(timings);
     std::vector<StageTiming> log = std::move(timings);
     {
         struct Done {
@@ -393,20 +399,31 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
         auto done =
             std::make_unique<Done>(Done{std::move(st.result), std::move(planning), std::move(grid), std::move(labels)});
         const auto ts = std::chrono::steady_clock::now();
-        double freeMs = 0.0;
-        tbb::task_group freeTask; // waited for before `done` goes (declared after it), also when the report throws
-        freeTask.run([&done, &freeMs] {
-            const auto tf = std::chrono::steady_clock::now();
-            done.reset();
-            malloc_trim(0);
-            freeMs = msSince(tf);
+        std::vector<StageTiming> jsonTiming;
+        std::vector<StageTiming> freeTiming;
+        tbb::task_group tail; // waited for before `done` goes (declared after it), also when the report throws
+        tail.run([&] {
+            timedInto(jsonTiming, "write", [&] { writeFileAtomic(st.outDir + "/areagraph.json", dumpJson(st.doc)); });
         });
-        timedInto(log, "report",
-                  [&] { st.writeFile("report.html", report::runReportHtml(st.doc, report::scanFigures(st.outDir))); });
-        freeTask.wait();
-        const double reportMs = log.back().ms;
-        log.push_back({"free", freeMs});
-        log.push_back({"overlap", msSince(ts) - reportMs - freeMs});
+        tail.run([&] {
+            timedInto(freeTiming, "free", [&] {
+                done.reset();
+                malloc_trim(0);
+            });
+        });
+        std::vector<StageTiming> reportTiming;
+        timedInto(reportTiming, "report", [&] {
+            writeFileAtomic(st.outDir + "/report.html", report::runReportHtml(st.doc, report::scanFigures(st.outDir)));
+        });
+        tail.wait();
+        double sum = 0.0;
+        for (const auto *part : {&jsonTiming, &reportTiming, &freeTiming}) {
+            log.insert(log.end(), part->begin(), part->end());
+            sum += part->front().ms;
+        }
+        log.push_back({"overlap", msSince(ts) - sum});
+        st.written.push_back("areagraph.json");
+        st.written.push_back("report.html");
     }
 
     const auto tc = std::chrono::steady_clock::now();

@@ -188,12 +188,12 @@ TEST(CliRun, TimingsAddUpWithStartupAndOverlap) {
                           loggedShare(r.err, "parallel");
     EXPECT_NEAR(shares, loggedShare(r.err, "total"), 0.3) << r.err;
     EXPECT_LE(loggedShare(r.err, "parallel"), 0.0) << r.err;
-    // Without the graph exports nothing runs in parallel and the planning stage is not built.
+    // Without the graph exports the planning stage is not built (the other outputs still overlap).
     const std::string none = tmp / "none";
     const CliResult n = runCli({"run", mapPath("office.yaml"), "-o", none, "--export", "geojson"});
     ASSERT_EQ(n.code, 0) << describe(n);
     const json tn = readJson(none + "/areagraph.json")["timings"];
-    EXPECT_FALSE(tn.contains("overlap")) << tn.dump();
+    EXPECT_LE(tn["overlap"].get<double>(), 0.0) << tn.dump();
     EXPECT_FALSE(tn.contains("passage_graph_voronoi")) << tn.dump();
     EXPECT_TRUE(tn.contains("startup")) << tn.dump();
 }

@@ -282,11 +282,9 @@ Framed frame(const PipelineResult &r, const FigureOptions &opt, const PlanOverla
     return f;
 }
 
-} // namespace
-
-std::string renderFigure(Format format, const PipelineResult &r, const PlanOverlay &given, const FigureOptions &opt) {
-    validateFigureOptions(opt);
-    const Framed f = frame(r, opt, given);
+/// The figure in `format`, in a frame already settled (frame()).
+std::string renderFramed(Format format, const PipelineResult &r, const PlanOverlay &given, const FigureOptions &opt,
+                         const Framed &f) {
     const PlanOverlay &plan = f.plan(given);
     const std::vector<std::string> layers = effectiveLayers(opt);
     auto canvas = makeCanvas(format, f.view, opt.style.background);
@@ -296,23 +294,21 @@ std::string renderFigure(Format format, const PipelineResult &r, const PlanOverl
     return canvas->finish();
 }
 
-std::string renderLayerPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &given,
-                           const FigureOptions &opt) {
-    validateFigureOptions(opt);
-    const Framed f = frame(r, opt, given);
+/// One layer alone as a transparent PNG, in a frame already settled.
+std::string layerPngFramed(const std::string &layer, const PipelineResult &r, const PlanOverlay &given,
+                           const FigureOptions &opt, const Framed &f) {
     const std::vector<std::string> layers = effectiveLayers(opt);
     auto canvas = makeCanvas(Format::kPng, f.view, Color{0, 0, 0, 0});
     drawLayer(*canvas, layer, r, f.plan(given), layers, opt.style);
     return canvas->finish();
 }
 
-std::string renderLayerLegendPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &given,
-                                 const FigureOptions &opt) {
-    validateFigureOptions(opt);
+/// A layer's legend entries alone, in a frame already settled ("" when the layer has none).
+std::string layerLegendPngFramed(const std::string &layer, const PipelineResult &r, const PlanOverlay &given,
+                                 const FigureOptions &opt, const Framed &f) {
     Style s = opt.style;
     s.legendPosition = "below";
     const std::vector<std::string> shown = {layer, "legend"};
-    const Framed f = frame(r, opt, given);
     const PlanOverlay &plan = f.plan(given);
     const double width = legendRowWidth(r, plan, layer, s);
     View v = f.view;
@@ -330,6 +326,25 @@ std::string renderLayerLegendPng(const std::string &layer, const PipelineResult 
     return canvas->finish();
 }
 
+} // namespace
+
+std::string renderFigure(Format format, const PipelineResult &r, const PlanOverlay &given, const FigureOptions &opt) {
+    validateFigureOptions(opt);
+    return renderFramed(format, r, given, opt, frame(r, opt, given));
+}
+
+std::string renderLayerPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &given,
+                           const FigureOptions &opt) {
+    validateFigureOptions(opt);
+    return layerPngFramed(layer, r, given, opt, frame(r, opt, given));
+}
+
+std::string renderLayerLegendPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &given,
+                                 const FigureOptions &opt) {
+    validateFigureOptions(opt);
+    return layerLegendPngFramed(layer, r, given, opt, frame(r, opt, given));
+}
+
 std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt,
                                       const std::string &outDir) {
     validateFigureOptions(opt);
@@ -343,10 +358,13 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
     };
     std::vector<Job> jobs;
     std::vector<std::string> stale;
+    // Every file shares one frame (its label placement and legend are settled once, not per file).
+    const Framed framed = frame(r, opt, plan);
+    const Framed *fr = &framed;
     for (const std::string &f : kFormats) {
         if (has(opt.formats, f)) {
             jobs.push_back({"figure." + formatExt(parseFormat(f)),
-                            [&r, &plan, &opt, f] { return renderFigure(parseFormat(f), r, plan, opt); }});
+                            [&r, &plan, &opt, fr, f] { return renderFramed(parseFormat(f), r, plan, opt, *fr); }});
         }
     }
     if (opt.layerPngs && has(opt.formats, "png")) {
@@ -356,7 +374,7 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
         for (const std::string &l : layerNames()) {
             const std::string name = "layers/" + l + ".png";
             if (has(layers, l) && layerHasContent(l, r, plan)) {
-                jobs.push_back({name, [&r, &plan, &opt, l] { return renderLayerPng(l, r, plan, opt); }});
+                jobs.push_back({name, [&r, &plan, &opt, fr, l] { return layerPngFramed(l, r, plan, opt, *fr); }});
             } else {
                 // A layer PNG of an earlier run in this folder would describe other data.
                 stale.push_back(name);
@@ -364,7 +382,8 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
             const std::string legendName = "legend/" + l + ".png";
             if (has(layers, l) && has(layers, "legend") && l != "legend" && l != "scalebar") {
                 // Empty when the layer has no legend entry: then no file (and an old one goes).
-                jobs.push_back({legendName, [&r, &plan, &opt, l] { return renderLayerLegendPng(l, r, plan, opt); }});
+                jobs.push_back(
+                    {legendName, [&r, &plan, &opt, fr, l] { return layerLegendPngFramed(l, r, plan, opt, *fr); }});
             } else {
                 stale.push_back(legendName);
             }

@@ -51,15 +51,18 @@ struct RoomParams {
     double neckRatio = 0.6;         ///< auto mode: a neck is a door if at most this times the wider side's widest empty
                                     ///< circle (radius) [0..1]
     double neckRatioNarrowSide = 0.7; ///< auto mode: ... and at most this times the narrower side's [0..1]
-    double wallGapReachM = 0.25; ///< auto mode: a neck whose jambs are wall ends, the wall running on along its line
-                                 ///< at least this far beyond both, is a door whatever the ratios; 0 = off [m] [>= 0]
-    double wallGapFaceM = 0.4;   ///< auto mode: thickest wall for that test (both faces free within this) [m] [> 0]
-    double tubeRatio = 0.4;      ///< auto mode: a door neck at most this times both sides' widest circles that lies
-                                 ///< in a strip of about its width (a corridor between halls) makes the strip its
-                                 ///< own region, cut where it opens out; 0 = off [0..1]
-    double tubeMinLength = 3.0;  ///< auto mode: ... when the strip is at least this many times as long as wide [>= 0]
-    int porousMinGaps = 3;       ///< auto mode: two regions apart at this many door necks or more are one (a porous
-                                 ///< partition: racking, screens); 0 = never [>= 0]
+    double wallGapReachM = 0.25;  ///< auto mode: a neck whose jambs are wall ends, the wall running on along its line
+                                  ///< at least this far beyond both, is a door whatever the ratios; 0 = off [m] [>= 0]
+    double wallGapFaceM = 0.4;    ///< auto mode: thickest wall for that test (both faces free within this) [m] [> 0]
+    double wallGapMaxSlant = 0.6; ///< auto mode: ... and the wall's faces run along the line: their distances from it
+                                  ///< change by at most this much per unit length (tangent of the angle; a line that
+                                  ///< crosses a wall's end at a slant is no gap in it); 0 = not tested [>= 0]
+    double tubeRatio = 0.4;       ///< auto mode: a door neck at most this times both sides' widest circles that lies
+                                  ///< in a strip of about its width (a corridor between halls) makes the strip its
+                                  ///< own region, cut where it opens out; 0 = off [0..1]
+    double tubeMinLength = 3.0;   ///< auto mode: ... when the strip is at least this many times as long as wide [>= 0]
+    int porousMinGaps = 3;        ///< auto mode: two regions apart at this many door necks or more are one (a porous
+                                  ///< partition: racking, screens); 0 = never [>= 0]
 };
 
 /// Step 5: areas and passages.

@@ -105,6 +105,8 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "auto: a gap whose wall runs on this far along its line beyond both jambs is a door, 0 = off [m]"),
         dbl("rooms.wall_gap_face_m", &p.rooms.wallGapFaceM, 0, kInf, true,
             "auto: thickest wall for the wall-gap test [m]"),
+        dbl("rooms.wall_gap_max_slant", &p.rooms.wallGapMaxSlant, 0, kInf, false,
+            "auto: a wall gap's wall faces may drift off its line by this much per unit length, 0 = not tested"),
         dbl("rooms.tube_ratio", &p.rooms.tubeRatio, 0, 1, false,
             "auto: a neck this much narrower than both sides, in a strip, makes the strip a region, 0 = off"),
         dbl("rooms.tube_min_length", &p.rooms.tubeMinLength, 0, kInf, false,

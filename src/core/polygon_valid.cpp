@@ -104,9 +104,92 @@ void readPolygons(GEOSContextHandle_t ctx, const GEOSGeometry *g, bool outerCcw,
     } // points and lines left by collapsed parts carry no area
 }
 
+/// Where a vertex of one ring lies inside an edge of another (or of its own ring elsewhere), the edge gets that
+/// vertex too. The touch is valid as it is, but only exactly: the writers scale and shift the coordinates into
+/// the map frame, and a point in the middle of an edge then lands a rounding error off it, on either side. Two
+/// rings that share a vertex still share it after any such transform. Coordinates lie on a 1/16 px grid, so
+/// the collinearity test is exact.
+void shareTouchingVertices(std::vector<Polygon> &polys) {
+    std::vector<Ring *> rings;
+    for (Polygon &p : polys) {
+        rings.push_back(&p.outer);
+        for (Ring &h : p.holes) {
+            rings.push_back(&h);
+        }
+    }
+    struct Insert {
+        size_t edge;
+        double t;
+        Point2 v;
+    };
+    std::vector<std::vector<Insert>> inserts(rings.size());
+    bool any = false;
+    for (size_t i = 0; i < rings.size(); ++i) {
+        const Ring &ri = *rings[i];
+        for (size_t e = 0; e < ri.size(); ++e) {
+            const Point2 a = ri[e];
+            const Point2 b = ri[(e + 1) % ri.size()];
+            const double minX = std::min(a.x, b.x);
+            const double maxX = std::max(a.x, b.x);
+            const double minY = std::min(a.y, b.y);
+            const double maxY = std::max(a.y, b.y);
+            const double dx = b.x - a.x;
+            const double dy = b.y - a.y;
+            const double len2 = dx * dx + dy * dy;
+            for (const Ring *rj : rings) {
+                for (const Point2 &v : *rj) {
+                    if (v.x < minX || v.x > maxX || v.y < minY || v.y > maxY || v == a || v == b) {
+                        continue;
+                    }
+                    const double cross = dx * (v.y - a.y) - dy * (v.x - a.x);
+                    const double dot = dx * (v.x - a.x) + dy * (v.y - a.y);
+                    if (cross == 0.0 && dot > 0.0 && dot < len2) {
+                        inserts[i].push_back({e, dot / len2, v});
+                        any = true;
+                    }
+                }
+            }
+        }
+    }
+    if (!any) {
+        return;
+    }
+    for (size_t i = 0; i < rings.size(); ++i) {
+        auto &ins = inserts[i];
+        if (ins.empty()) {
+            continue;
+        }
+        std::sort(ins.begin(), ins.end(),
+                  [](const Insert &x, const Insert &y) { return x.edge != y.edge ? x.edge < y.edge : x.t < y.t; });
+        const Ring &old = *rings[i];
+        Ring ring;
+        ring.reserve(old.size() + ins.size());
+        size_t k = 0;
+        for (size_t e = 0; e < old.size(); ++e) {
+            ring.push_back(old[e]);
+            for (; k < ins.size() && ins[k].edge == e; ++k) {
+                if (!(ins[k].v == ring.back())) {
+                    ring.push_back(ins[k].v);
+                }
+            }
+        }
+        *rings[i] = std::move(ring);
+    }
+}
+
+std::vector<Polygon> validPolygonsExact(std::vector<Polygon> polys);
+
 } // namespace
 
 std::vector<Polygon> validPolygons(std::vector<Polygon> polys) {
+    std::vector<Polygon> out = validPolygonsExact(std::move(polys));
+    shareTouchingVertices(out);
+    return out;
+}
+
+namespace {
+
+std::vector<Polygon> validPolygonsExact(std::vector<Polygon> polys) {
     std::vector<Polygon> kept;
     double orientation = 0.0;
     for (Polygon &p : polys) {
@@ -143,5 +226,7 @@ std::vector<Polygon> validPolygons(std::vector<Polygon> polys) {
     readPolygons(ctx, snapped ? snapped.get() : repaired.get(), orientation > 0.0, out);
     return out;
 }
+
+} // namespace
 
 } // namespace ag

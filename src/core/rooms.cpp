@@ -13,6 +13,8 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 namespace ag {
 
@@ -51,13 +53,15 @@ std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
 /// - just inside the gap the line has open space on both sides (not a room's corner, not a wall met at a slant);
 /// - beyond the end the wall runs on along the line as a thin strip: for at least `minFraction` of the first
 ///   `reachPx` steps there is an occupied cell within `bandPx` of the line and a cell that is not occupied within
-///   `faceReachPx` on either side of it (both faces of the wall).
-/// And the space on one side of the line reaches past both jambs (the room or corridor along the wall). A cut
-/// across a corridor is not a wall gap: past its ends the line runs into the walls, which go on beside it on
-/// both sides; nor is a cut along a door's edge to the opposite wall (the wall runs on beside the line). Unknown
-/// cells are not wall.
+///   `faceReachPx` on either side of it (both faces of the wall), and the distances to those faces stay level
+///   along it (they change by at most `maxSlant` per step; 0 = not tested).
+/// One of the two ends may instead be the end of a wall that runs away from the line (a partition's end on a
+/// cubicle row's front line, a room's corner). And the space on one side of the line reaches past both jambs (the room
+/// or corridor along the wall). A cut across a corridor is not a wall gap: past its ends the line runs into the walls,
+/// which go on beside it on both sides; nor is a cut along a door's edge to the opposite wall (the wall runs on beside
+/// the line). Unknown cells are not wall.
 bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, double bandPx, double faceReachPx,
-               double minFraction) {
+               double minFraction, double maxSlant) {
     const double len = dist(s0, s1);
     if (len <= 0) {
         return false;
@@ -85,7 +89,20 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
     // Per side of the line (-n, +n): does the space on that side reach past both jambs (a room or corridor
     // along the wall)? Walks from just inside the gap, off the line by `face`, on past the jamb's position.
     std::array<bool, 2> sideReaches{true, true};
+    int wallEnds = 0;
     const int lateral = std::max(2, static_cast<int>(std::lround(faceReachPx * 0.75)));
+    // The cheapest part of the jamb test below first, at both ends: most edges are not between jambs.
+    for (int end = 0; end < 2; ++end) {
+        const Point2 s = end == 0 ? s0 : s1;
+        const Point2 o = end == 0 ? s1 : s0;
+        const double ux = (s.x - o.x) / len;
+        const double uy = (s.y - o.y) / len;
+        for (int side : {-1, 1}) {
+            if (anyAlong(s.x - ux, s.y - uy, -side * uy, side * ux, 1, mouthPx, true)) {
+                return false;
+            }
+        }
+    }
     for (int end = 0; end < 2; ++end) {
         const Point2 s = end == 0 ? s0 : s1;
         const Point2 o = end == 0 ? s1 : s0;
@@ -109,16 +126,69 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
             reach = reach && !anyAlong(x, y, side * nx, side * ny, 1, face, true) &&
                     !anyAlong(x + side * face * nx, y + side * face * ny, ux, uy, 1, lateral + 2, true);
         }
-        // Beyond the jamb: a thin wall along the line (occupied within `band` of it, both faces free).
+        // Beyond the jamb: a thin wall along the line (occupied within `band` of it, both faces free). Its faces
+        // run parallel to the line: the distances from the line to the first free cell on either side stay level.
+        // A line that crosses the end of a wall at a slant (from a partition's tip to a door jamb across the
+        // room, from a bed's corner to the wall) also runs through occupied cells there, but one face comes
+        // nearer and the other recedes, by the tangent of the angle per step.
+        auto firstFree = [&](double px, double py, double dx, double dy) {
+            for (int k = 1; k <= face; ++k) {
+                if (!occupied(px + k * dx, py + k * dy)) {
+                    return k;
+                }
+            }
+            return face + 1;
+        };
         int hits = 0;
+        double st = 0;
+        double stt = 0;
+        std::array<double, 2> dSum{0, 0};
+        std::array<double, 2> tdSum{0, 0};
         for (int t = 1; t <= steps; ++t) {
             const double wx = s.x + t * ux;
             const double wy = s.y + t * uy;
-            hits += anyAlong(wx, wy, nx, ny, -band, band, true) && anyAlong(wx, wy, -nx, -ny, 1, face, false) &&
-                    anyAlong(wx, wy, nx, ny, 1, face, false);
+            const bool hit = anyAlong(wx, wy, nx, ny, -band, band, true) &&
+                             anyAlong(wx, wy, -nx, -ny, 1, face, false) && anyAlong(wx, wy, nx, ny, 1, face, false);
+            if (hit) {
+                ++hits;
+                st += t;
+                stt += t * t;
+                for (int side = 0; side < 2; ++side) {
+                    const double d = side == 0 ? firstFree(wx, wy, nx, ny) : firstFree(wx, wy, -nx, -ny);
+                    dSum[side] += d;
+                    tdSum[side] += t * d;
+                }
+            }
         }
         if (hits < minFraction * steps) {
-            return false;
+            // Or the line ends at the end of a wall that runs away from it on one side (a partition's end, a
+            // corner): occupied from the end for `steps` cells on one side of the line, free at once on the
+            // other, and the wall is thin along the line. At most one end may be such an end.
+            auto run = [&](double dx, double dy) {
+                int k = 0;
+                while (k <= steps && occupied(s.x + k * dx, s.y + k * dy)) {
+                    ++k;
+                }
+                return k;
+            };
+            const int along = run(ux, uy);
+            const int up = run(nx, ny);
+            const int down = run(-nx, -ny);
+            const bool perpEnd = along <= face && anyAlong(s.x, s.y, ux, uy, 1, face, false) &&
+                                 ((up > steps && down <= band + 1) || (down > steps && up <= band + 1));
+            if (!perpEnd || ++wallEnds > 1) {
+                return false;
+            }
+            continue;
+        }
+        // Least-squares slopes of the two face distances against the distance along the line.
+        const double den = hits * stt - st * st;
+        if (maxSlant > 0 && hits >= 3 && den > 0) {
+            const double slant =
+                (std::abs(hits * tdSum[0] - st * dSum[0]) + std::abs(hits * tdSum[1] - st * dSum[1])) / (2 * den);
+            if (slant > maxSlant) {
+                return false;
+            }
         }
     }
     return sideReaches[0] || sideReaches[1];
@@ -143,8 +213,8 @@ struct NeckSplit {
 
 NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, std::vector<MeshEdge> edges,
                        double doorMinPx, double doorMaxPx, double minAreaPx, double wideRatio, double narrowRatio,
-                       int porousGaps, double gapReachPx, double gapBandPx, double gapFacePx, double tubeRatio,
-                       double tubeMinLength) {
+                       int porousGaps, double gapReachPx, double gapBandPx, double gapFacePx, double gapMaxSlant,
+                       double tubeRatio, double tubeMinLength) {
     std::erase_if(edges, [&](const MeshEdge &e) { return e.clearance < doorMinPx; });
     std::sort(edges.begin(), edges.end(), [](const MeshEdge &a, const MeshEdge &b) {
         return a.clearance != b.clearance ? a.clearance > b.clearance : (a.f != b.f ? a.f < b.f : a.g < b.g);
@@ -153,9 +223,45 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
     UnionFind uf(m.faces.size());
     std::vector<double> area(m.faces.size());
     std::vector<double> maxR(m.faces.size());
+    // Wall gaps depend on the walls alone, not on the order of the filtration: every edge that could be a door is
+    // tested first (in parallel). A face whose empty circle reaches across a wall gap's line spans that doorway:
+    // in the region it joins it counts only with the part of its circle on its own side (its distance to the
+    // line). Otherwise where a room opens onto a corridor through a wide gap the corridor takes the gap's circle
+    // for its width, and every plain stretch of the corridor looks like a neck between two wide spaces.
+    std::vector<char> gapEdge(edges.size(), 0);
+    cv::Mat gapDist;
+    if (gapReachPx > 0) {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 4096), [&](const tbb::blocked_range<size_t> &rg) {
+            for (size_t k = rg.begin(); k < rg.end(); ++k) {
+                const MeshEdge &e = edges[k];
+                gapEdge[k] = e.clearance <= doorMaxPx && isWallGap(structure, m.sites[m.faces[e.f].v[(e.i + 1) % 3]],
+                                                                   m.sites[m.faces[e.f].v[(e.i + 2) % 3]], gapReachPx,
+                                                                   gapBandPx, gapFacePx, 0.8, gapMaxSlant);
+            }
+        });
+        if (std::find(gapEdge.begin(), gapEdge.end(), 1) != gapEdge.end()) {
+            cv::Mat lines(structure.meta.height, structure.meta.width, CV_8U, cv::Scalar(255));
+            for (size_t k = 0; k < edges.size(); ++k) {
+                if (gapEdge[k] != 0) {
+                    const MeshEdge &e = edges[k];
+                    const Point2 a = m.sites[m.faces[e.f].v[(e.i + 1) % 3]];
+                    const Point2 b = m.sites[m.faces[e.f].v[(e.i + 2) % 3]];
+                    cv::line(lines, cv::Point(static_cast<int>(a.x), static_cast<int>(a.y)),
+                             cv::Point(static_cast<int>(b.x), static_cast<int>(b.y)), cv::Scalar(0), 1);
+                }
+            }
+            cv::distanceTransform(lines, gapDist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+        }
+    }
     for (int32_t fi = 0; fi < nf; ++fi) {
         area[fi] = mesh::faceArea(m, fi);
         maxR[fi] = m.faces[fi].radiusPx;
+        const Point2 cc = m.faces[fi].circumcenter;
+        const int c = static_cast<int>(std::floor(cc.x));
+        const int r = static_cast<int>(std::floor(cc.y));
+        if (!gapDist.empty() && c >= 0 && r >= 0 && c < gapDist.cols && r < gapDist.rows) {
+            maxR[fi] = std::min(maxR[fi], static_cast<double>(gapDist.at<float>(r, c)) + 0.5);
+        }
     }
     // Joins two regions (roots); the smaller id stays the root, as in UnionFind::unite.
     auto join = [&](int32_t a, int32_t b) {
@@ -168,7 +274,8 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
     };
     NeckSplit out;
     std::vector<MeshEdge> doors;
-    for (const MeshEdge &e : edges) {
+    for (size_t k = 0; k < edges.size(); ++k) {
+        const MeshEdge &e = edges[k];
         int32_t a = uf.find(e.f);
         int32_t b = uf.find(e.g);
         if (a == b) {
@@ -179,9 +286,7 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
         const double c = e.clearance;
         if (c <= doorMaxPx && ((c <= wideRatio * maxR[wide] && c <= narrowRatio * maxR[narrow] &&
                                 area[wide] >= minAreaPx && area[narrow] >= minAreaPx) ||
-                               (gapReachPx > 0 && isWallGap(structure, m.sites[m.faces[e.f].v[(e.i + 1) % 3]],
-                                                            m.sites[m.faces[e.f].v[(e.i + 2) % 3]], gapReachPx,
-                                                            gapBandPx, gapFacePx, 0.8)))) {
+                               gapEdge[k] != 0)) {
             doors.push_back({e.f, e.g, c, e.i});
             continue;
         }
@@ -422,10 +527,11 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     std::vector<int32_t> faceRoom;
     if (rs.alphaSource.empty()) {
         const double doorMinPx = rs.doorMinPx / 2; // a clearance: half the width
-        NeckSplit ns = splitAtNecks(
-            m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx, p.neckRatio,
-            p.neckRatioNarrowSide, p.porousMinGaps, p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
-            std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM, p.tubeRatio, p.tubeMinLength);
+        NeckSplit ns = splitAtNecks(m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx,
+                                    p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps,
+                                    p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
+                                    std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM,
+                                    p.wallGapMaxSlant, p.tubeRatio, p.tubeMinLength);
         rs.perNeck = true;
         rs.alphaSource = "auto";
         rs.neckClearancesPx = ns.necks;

@@ -154,6 +154,71 @@ TEST(AreaGraph, ACorridorBetweenTwoHallsIsItsOwnArea) {
     EXPECT_EQ(r2.areaGraph.areas.size(), 2u);
 }
 
+TEST(AreaGraph, ALineFromAPartitionsTipToADoorJambIsNoWallGap) {
+    // Two rooms above a corridor (y 4.15..6). The 0.25 m partition between them stops 0.7 m short of the
+    // corridor wall, and the left room's 0.9 m door ends 0.2 m left of it. A line from the partition's tip to
+    // the door's far jamb crosses the end of the partition at a slant: it runs through occupied cells there,
+    // as a wall gap's line does, but the partition's faces do not run along it. Taken for a wall gap it would
+    // leave the left room no door to the corridor.
+    test::FloorPlan p(8.15, 6.0);
+    p.wall(0, 4.0, 8.15, 4.15).wall(4.0, 0, 4.25, 3.3);
+    p.open(2.9, 4.0, 3.8, 4.15).open(6.0, 4.0, 6.9, 4.15);
+    const PipelineResult r = run(p.g);
+    const Area &left = areaAt(r, 2.0, 2.0);
+    const Area &right = areaAt(r, 6.0, 2.0);
+    const Area &corridor = areaAt(r, 4.0, 5.2);
+    ASSERT_EQ(r.areaGraph.areas.size(), 3u);
+    EXPECT_EQ(left.neighbours, (std::vector<int32_t>{right.id, corridor.id}));
+    EXPECT_EQ(areaAt(r, 3.35, 3.8).id, left.id); // in front of its door
+    EXPECT_EQ(corridor.kind, AreaKind::kCorridor);
+    // Without the test of the wall's faces the slanted line is a wall gap, and the left room's only neighbour
+    // is the right room.
+    Params off;
+    off.rooms.wallGapMaxSlant = 0.0;
+    const PipelineResult r2 = run(p.g, off);
+    EXPECT_EQ(areaAt(r2, 2.0, 2.0).neighbours, std::vector<int32_t>{areaAt(r2, 6.0, 2.0).id});
+}
+
+TEST(AreaGraph, RoomsOpenWiderThanTheCorridorDoNotCutIt) {
+    // A 1.3 m corridor (y 3.1..4.4) with four 4 m rooms above it, each open onto it through 2.6 m between wall
+    // stubs, and four below with 0.9 m doors. The empty circles that fill a wide opening are wider than the
+    // corridor; counted as the corridor's width they make every plain stretch of it a neck between two wide
+    // spaces. They span the wall gap's line, and count only with their part on one side of it.
+    test::FloorPlan p(16.1, 7.5);
+    p.wall(0, 3.0, 16.1, 3.1).wall(0, 4.4, 16.1, 4.5);
+    for (const double x : {4.0, 8.0, 12.0}) {
+        p.wall(x, 0, x + 0.1, 3.0).wall(x, 4.5, x + 0.1, 7.5);
+    }
+    for (const double x : {0.0, 4.0, 8.0, 12.0}) {
+        p.open(x + 0.75, 3.0, x + 3.35, 3.1).open(x + 2.6, 4.4, x + 3.5, 4.5);
+    }
+    const PipelineResult r = run(p.g);
+    const Area &corridor = areaAt(r, 8.0, 3.75);
+    for (double x = 0.5; x < 15.6; x += 0.5) {
+        EXPECT_EQ(areaAt(r, x, 3.75).id, corridor.id) << x;
+    }
+    EXPECT_EQ(corridor.kind, AreaKind::kCorridor);
+    EXPECT_EQ(corridor.neighbours.size(), 8u);
+    EXPECT_EQ(r.areaGraph.areas.size(), 9u);
+}
+
+TEST(AreaGraph, AnOpeningFromAWallStubToAPartitionsEndIsAWallGap) {
+    // Two 3 m wide cubicles below a 2 m corridor (y 0..2). Their front wall is only a 0.8 m stub at each outer
+    // corner; the partition between them (x 3.05..3.15) ends on the front line. Each cubicle's opening runs
+    // from a stub's tip, where the wall runs on along the opening's line, to the partition's end, where the
+    // wall runs away from it: a gap in the front wall all the same, and each cubicle its own area.
+    test::FloorPlan p(6.2, 5.0);
+    p.wall(0, 2.0, 0.8, 2.1).wall(5.4, 2.0, 6.2, 2.1).wall(3.05, 2.0, 3.15, 5.0);
+    const PipelineResult r = run(p.g);
+    const int32_t corridor = areaAt(r, 3.1, 1.0).id;
+    const int32_t left = areaAt(r, 1.5, 3.5).id;
+    const int32_t right = areaAt(r, 4.6, 3.5).id;
+    EXPECT_NE(left, corridor);
+    EXPECT_NE(right, corridor);
+    EXPECT_NE(left, right);
+    EXPECT_EQ(r.areaGraph.areas.size(), 3u);
+}
+
 TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {
     const PipelineResult r = run(test::corridorWithRooms());
     EXPECT_EQ(r.areaGraph.unmerged.size(), r.voronoi.graph.edges.size());

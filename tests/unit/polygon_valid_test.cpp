@@ -2,6 +2,7 @@
 // MultiPolygons of the same area; valid ones pass unchanged. Checked with GEOS's own validity test.
 #include "core/polygon_valid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <geos_c.h>
 #include <gtest/gtest.h>
@@ -70,6 +71,34 @@ TEST(PolygonValid, ValidOutlinesPassUnchanged) {
     const std::vector<Polygon> in{square, other};
     EXPECT_EQ(geosInvalidReason(in), "");
     EXPECT_EQ(validPolygons(in), in);
+}
+
+TEST(PolygonValid, AVertexTouchingAnotherRingsEdgeBecomesAVertexOfBoth) {
+    // freiburg_building52: a hole's vertex (226.5, 55.5) lies in the middle of another hole's edge. Valid as it
+    // is, but scaled into the map frame (x 0.05 m, shifted) the vertex lands a rounding error off the edge and
+    // the holes cross. Shared as a vertex of both, the touch survives the transform.
+    const Polygon area{{{150.5, 30.5}, {260.5, 30.5}, {260.5, 80.5}, {150.5, 80.5}},
+                       {{{225.5, 54.5}, {224.5, 56.5}, {226.5, 59.5}, {227.5, 56.5}},
+                        {{225.5, 48.5}, {223.5, 50.5}, {226.5, 55.5}, {229.5, 52.5}, {229.5, 50.5}, {227.5, 48.5}}}};
+    const std::vector<Polygon> in{area};
+    ASSERT_EQ(geosInvalidReason(in), "");
+    const std::vector<Polygon> out = validPolygons(in);
+    ASSERT_EQ(out.size(), 1u);
+    const Ring &first = out[0].holes.at(0);
+    EXPECT_EQ(first.size(), 5u);
+    EXPECT_NE(std::find(first.begin(), first.end(), Point2{226.5, 55.5}), first.end());
+    EXPECT_NEAR(totalArea(out), totalArea(in), 1e-9);
+    for (const double res : {0.05, 0.025, 0.1, 0.03}) {
+        std::vector<Polygon> world = out;
+        for (Polygon &p : world) {
+            for (Ring *r : {&p.outer, &p.holes[0], &p.holes[1]}) {
+                for (Point2 &q : *r) {
+                    q = {q.x * res - 12.3456789, (100.0 - q.y) * res + 7.654321};
+                }
+            }
+        }
+        EXPECT_EQ(geosInvalidReason(world), "") << res;
+    }
 }
 
 TEST(PolygonValid, APinchBecomesTwoPolygons) {

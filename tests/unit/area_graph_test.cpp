@@ -171,12 +171,19 @@ TEST(AreaGraph, ALineFromAPartitionsTipToADoorJambIsNoWallGap) {
     EXPECT_EQ(left.neighbours, (std::vector<int32_t>{right.id, corridor.id}));
     EXPECT_EQ(areaAt(r, 3.35, 3.8).id, left.id); // in front of its door
     EXPECT_EQ(corridor.kind, AreaKind::kCorridor);
-    // Without the test of the wall's faces the slanted line is a wall gap, and the left room's only neighbour
-    // is the right room.
+    auto doorsBetween = [](const PipelineResult &res, int32_t a, int32_t b) {
+        return std::count_if(res.areaGraph.passages.begin(), res.areaGraph.passages.end(), [&](const Passage &ps) {
+            return ps.kind == PassageKind::kDoor &&
+                   ((ps.areaA == a && ps.areaB == b) || (ps.areaA == b && ps.areaB == a));
+        });
+    };
+    EXPECT_EQ(doorsBetween(r, left.id, corridor.id), 1);
+    // Without the test of the wall's faces the slanted line is a wall gap, and the left room has no door to the
+    // corridor (only a contact along the doorway's edge).
     Params off;
     off.rooms.wallGapMaxSlant = 0.0;
     const PipelineResult r2 = run(p.g, off);
-    EXPECT_EQ(areaAt(r2, 2.0, 2.0).neighbours, std::vector<int32_t>{areaAt(r2, 6.0, 2.0).id});
+    EXPECT_EQ(doorsBetween(r2, areaAt(r2, 2.0, 2.0).id, areaAt(r2, 4.0, 5.2).id), 0);
 }
 
 TEST(AreaGraph, RoomsOpenWiderThanTheCorridorDoNotCutIt) {

@@ -51,13 +51,15 @@ bench_job() {
         return 0
     fi
     if [[ "$gt" == "-" ]]; then
-        # counts.areas / counts.passages and the narrowest passages[].width_m of areagraph.json (one key a line).
+        # counts.areas / counts.passages and the narrowest door passage's width_m of areagraph.json (one key a line;
+        # a contact passage's width_m is the length of a shared border, not a door's width).
         awk -v name="$name" -v wall="$wall" '
             /^ "counts": \{/ {inCounts = 1; next}
             inCounts && /^ \}/ {inCounts = 0}
             inCounts && /^  "areas":/ {gsub(/[ ,]/, "", $2); areas = $2}
             inCounts && /^  "passages":/ {gsub(/[ ,]/, "", $2); passages = $2}
-            /^ *"width_m":/ {v = $2; gsub(/[ ,]/, "", v); v += 0; if (n == 0 || v < narrow) narrow = v; n++}
+            /^ *"kind": "(door|contact)"/ {kind = $2}
+            /^ *"width_m":/ {v = $2; gsub(/[ ,]/, "", v); v += 0; if (kind !~ /contact/ && (n == 0 || v < narrow)) narrow = v; if (kind !~ /contact/) n++; kind = ""}
             END {printf "name=%s status=ok wall_s=%s areas=%s passages=%s narrowest_passage_m=%s\n",
                  name, wall, areas, passages, n ? sprintf("%.3f", narrow) : "n/a"}' "$dir/areagraph.json" >"$dir.res"
         return 0

@@ -124,13 +124,21 @@ struct PlanParams {
                                     ///< many cells (4 bytes each), else queries search the area [cells] [>= 0]
 
     // Queries (planPath).
-    double straightSlack = 1.02;    ///< a path inside one area no longer than this x its straight distance is not
-                                    ///< worth routing around, and a leg is checked only beyond it [>= 1]
-    double legEstimate = 1.15;      ///< voronoi: an unchecked leg's cost estimate, this x its straight length [>= 1]
-    double astarCrossReplanM = 1.5; ///< astar: path re-planned by grid A* this far either side of each passage [m]
-                                    ///< [>= 0]
-    int climbSteps = 16; ///< voronoi: a query end that sees no Topology point climbs the clearance field at most
-                         ///< this many cells [cells] [>= 0]
+    double straightSlack = 1.02;      ///< a path inside one area no longer than this x its straight distance is not
+                                      ///< worth routing around, and a leg is checked only beyond it [>= 1]
+    double legEstimate = 1.15;        ///< voronoi: an unchecked leg's cost estimate, this x its straight length [>= 1]
+    double astarCrossReplanM = 1.5;   ///< astar: path re-planned by grid A* this far either side of each passage [m]
+                                      ///< [>= 0]
+    double voronoiCrossReplanM = 0.0; ///< voronoi: a path piece this far either side of a passage crossing that is
+                                      ///< bent more than max_detour over its chord is re-planned by one grid A*
+                                      ///< inside the passage's two areas; 0 = never (1.5 m: shorter worst cases,
+                                      ///< about 2x the median query time; README Planning) [m] [>= 0]
+    double shortQueryM = 1.5;   ///< astar, voronoi: a query whose ends are at most this far apart first tries grid
+                                ///< A* within shortQueryCells (a short pair is planned as fast as grid A* plans
+                                ///< it) [m] [>= 0]
+    int shortQueryCells = 1024; ///< ... settling at most this many cells; 0 = never [cells] [>= 0]
+    int climbSteps = 16;        ///< voronoi: a query end that sees no Topology point climbs the clearance field at most
+                                ///< this many cells [cells] [>= 0]
     int queryPasses = 0; ///< voronoi: string-pulling passes (after the first) on query pieces and joined paths [>= 0]
     int legPasses = 0;   ///< voronoi: ... on a leg along a sight tree [>= 0]
     int queryCornerRounds = 2;  ///< voronoi: corner-cutting rounds on query pieces and legs [>= 0]

@@ -32,6 +32,14 @@ PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *
     const auto t0 = std::chrono::steady_clock::now();
     PlanResult r;
     r.planner = kind;
+    // A short pair (ends at most plan.short_query_m apart) first tries grid A* within plan.short_query_cells.
+    std::vector<int32_t> shortCells;
+    auto shortPair = [&] {
+        return params.shortQueryCells > 0 && dist(startPx, goalPx) * grid.meta.resolutionM <= params.shortQueryM &&
+               gridPath(
+                   grid, s, t, ws, [](int32_t) { return true; }, shortCells, kInf,
+                   static_cast<int64_t>(params.shortQueryCells));
+    };
     if (kind == PlannerKind::kGrid) {
         r.path = gridAStar(grid, s, t, ws);
         r.found = !r.path.empty();
@@ -40,6 +48,10 @@ PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *
         }
     } else if (grid.component[s] != grid.component[t]) {
         r.note = "goal unreachable from start (different connected components of free space)";
+    } else if (shortPair()) {
+        // Grid A* found the goal within a few cells: faster than joining the Passage Graph would be.
+        appendCells(r.path, grid, shortCells);
+        r.found = true;
     } else {
         Endpoints ep;
         ep.s = s;

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <gtest/gtest.h>
@@ -218,15 +219,27 @@ TEST(PlanE2E, LengthGuaranteeOnRandomPairs) {
     // shortest path that stays inside the areas and crosses from one to the next only at passage nodes (doors and
     // contacts alike), or the grid distance inside the area for a same-area pair. Checked here against D computed
     // independently (a Dijkstra per node and area, then one over the nodes) on 300 random pairs per map.
-    for (const char *mapName : {"office.yaml", "cluttered.yaml"}) {
+    // AG_LENGTH_MAPS=PATH[:PATH...] checks other maps instead (e.g. ../shared/maps), reporting the same numbers.
+    std::vector<std::string> maps = {ag::test::mapPath("office.yaml"), ag::test::mapPath("cluttered.yaml")};
+    if (const char *env = std::getenv("AG_LENGTH_MAPS"); env != nullptr && *env != '\0') {
+        maps.clear();
+        std::string list = env;
+        for (size_t at = 0; at <= list.size();) {
+            const size_t end = std::min(list.find(':', at), list.size());
+            maps.push_back(list.substr(at, end - at));
+            at = end + 1;
+        }
+    }
+    for (const std::string &mapPath : maps) {
+        const char *mapName = mapPath.c_str();
         SCOPED_TRACE(mapName);
-        const Planning pl = prepare(ag::test::mapPath(mapName));
+        const Planning pl = prepare(mapPath);
         const ag::PlanGrid &g = pl.grid;
         ag::PlanParams params;
         params.refineCells = 1 << 24; // no check may run out of cells here
         const double maxDetour = params.maxDetour;
         const ag::PassageGraph &pg = pl.voronoi;
-        ASSERT_EQ(pg.missingPairs, 0) << "every pair of passages of an area is joined";
+        EXPECT_EQ(pg.missingPairs, 0) << "every pair of passages of an area is joined";
         const size_t n = pg.nodes.size();
         std::vector<uint8_t> sinks(g.traversable.size(), 0);
         for (const ag::PassageNode &node : pg.nodes) {
@@ -262,6 +275,7 @@ TEST(PlanE2E, LengthGuaranteeOnRandomPairs) {
         int checked = 0;
         double worstV = 0.0;
         double worstA = 0.0;
+        double worstD = 0.0;
         for (int q = 0; q < 300; ++q) {
             const int32_t s = cells[rng() % cells.size()];
             const int32_t t = cells[rng() % cells.size()];
@@ -312,10 +326,15 @@ TEST(PlanE2E, LengthGuaranteeOnRandomPairs) {
             EXPECT_LE(a.lengthM / res, bound + 2.0) << "astar pair " << q << " D " << bound;
             worstV = std::max(worstV, v.lengthM / res / bound);
             worstA = std::max(worstA, a.lengthM / res / bound);
+            const ag::PlanResult gr = ag::planPath(PlannerKind::kGrid, g, nullptr, sp, tp, params, ws);
+            if (gr.found && gr.lengthM > 0.0) {
+                worstD = std::max(worstD, bound * res / gr.lengthM);
+            }
             ++checked;
         }
-        std::printf("[ plan ] %s: %d pairs, worst voronoi / D %.4f, astar / D %.4f (D: through passage nodes)\n",
-                    mapName, checked, worstV, worstA);
+        std::printf("[ plan ] %s: %d pairs, %d missing pairs, worst voronoi / D %.4f, astar / D %.4f, D / grid A* "
+                    "%.4f (D: through passage nodes)\n",
+                    mapName, checked, pg.missingPairs, worstV, worstA, worstD);
         EXPECT_GT(checked, 200);
     }
 }

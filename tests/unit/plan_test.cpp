@@ -1084,6 +1084,65 @@ ThreeRooms clutteredRingRooms(unsigned seed) {
     return scene(rows, {door(0, {40.5, 17.5}, {40.5, 22.5}, 0, 1)}, v, edges);
 }
 
+TEST(Plan, ShortPairsAreGridAStarWithinTheirCellBudget) {
+    // Ends 1 m apart across the door of rooms 0 and 1: plan.short_query_m (1.5 m) makes both Passage Graph planners
+    // try grid A* within plan.short_query_cells first, so they return grid A*'s path; with 0 cells they plan
+    // through the Passage Graph (and the voronoi path is shortened, so it differs).
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanParams params;
+    ag::PlanWorkspace ws;
+    const Point2 s{18.5, 11.5};
+    const Point2 g{22.5, 12.5};
+    const ag::PlanResult grid = ag::planPath(PlannerKind::kGrid, p.grid, nullptr, s, g, params, ws);
+    ASSERT_TRUE(grid.found);
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PassageGraph *pg = k == PlannerKind::kAStar ? &p.astar : &p.voronoi;
+        const ag::PlanResult r = ag::planPath(k, p.grid, pg, s, g, params, ws);
+        ASSERT_TRUE(r.found) << ag::plannerName(k);
+        EXPECT_EQ(r.path, grid.path) << ag::plannerName(k);
+        EXPECT_FALSE(r.fallback);
+    }
+    params.shortQueryCells = 0;
+    const ag::PlanResult v = ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws);
+    ASSERT_TRUE(v.found);
+    EXPECT_NE(v.path, grid.path);
+    params.shortQueryCells = 1024;
+    params.shortQueryM = 0.1;
+    EXPECT_NE(ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws).path, grid.path);
+}
+
+TEST(Plan, VoronoiCrossingRepairFindsTheCrossingAwayFromTheNode) {
+    // Two rooms open to each other along one wide door (rows 1-22 of column 30) with a pillar in it (rows 5-9):
+    // from just left of the door's top to just right of it the route crosses at the door's node (row 12), below
+    // the pillar, while grid A* passes above it. plan.voronoi_cross_replan_m re-plans the crossing on the grid.
+    std::vector<std::string> rows = walledRows(60, 24, [](int c, int) { return c < 30 ? '0' : '1'; });
+    for (int r = 5; r <= 9; ++r) {
+        rows[static_cast<size_t>(r)][30] = '#';
+    }
+    const ThreeRooms t = scene(rows, {door(0, {30.5, 1.0}, {30.5, 23.0}, 0, 1)},
+                               {{10.5, 12.0}, {30.5, 12.0}, {50.5, 12.0}}, {{0, 1}, {1, 2}});
+    ag::PlanParams params;
+    params.shortQueryCells = 0; // not the short-pair grid A*: the Passage Graph's route
+    params.voronoiCrossReplanM = 1.5;
+    Planners p;
+    p.grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, 0.0);
+    p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0, {}, params);
+    ag::PlanWorkspace ws;
+    const Point2 s{27.5, 3.5};
+    const Point2 g{33.5, 3.5};
+    const ag::PlanResult grid = ag::planPath(PlannerKind::kGrid, p.grid, nullptr, s, g, params, ws);
+    ASSERT_TRUE(grid.found);
+    const ag::PlanResult repaired = ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws);
+    params.voronoiCrossReplanM = 0.0;
+    const ag::PlanResult atNode = ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws);
+    ASSERT_TRUE(repaired.found && atNode.found);
+    std::string why;
+    EXPECT_TRUE(collisionFree(p.grid, repaired.path, why)) << why;
+    EXPECT_GT(atNode.lengthM, 1.5 * grid.lengthM) << "without the repair the path crosses below the pillar";
+    EXPECT_LE(repaired.lengthM, params.maxDetour * grid.lengthM) << "the repaired crossing passes above the pillar";
+}
+
 TEST(Plan, VoronoiPiecesKeepTheLengthGuaranteeOnRandomPairs) {
     // The guarantee (PlanParams::maxDetour): every Passage Graph edge, and every piece of a path inside one area
     // (a same-area path, a leg from a query end to the door), is at most maxDetour x the grid distance between its

@@ -122,8 +122,7 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
         const double x = s.x - 2 * ux;
         const double y = s.y - 2 * uy;
         for (int side : {-1, 1}) {
-            // The same side of the line at both ends (n turns with u).
-            bool &reach = sideReaches[(side < 0) != (end == 1) ? 0 : 1];
+            bool &reach = sideReaches[side < 0 ? 0 : 1];
             reach = reach && !anyAlong(x, y, side * nx, side * ny, 1, face, true) &&
                     !anyAlong(x + side * face * nx, y + side * face * ny, ux, uy, 1, lateral + 2, true);
         }

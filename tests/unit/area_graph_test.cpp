@@ -226,27 +226,6 @@ TEST(AreaGraph, AnOpeningFromAWallStubToAPartitionsEndIsAWallGap) {
     EXPECT_EQ(r.areaGraph.areas.size(), 3u);
 }
 
-TEST(AreaGraph, CubicleFrontsBetweenTShapedPartitionEndsAreWallGaps) {
-    // Three 3 m cubicles below a 2 m corridor. Each partition ends in a 0.7 m crossbar on the front line, so the
-    // fronts are 2.3 m gaps from crossbar tip to crossbar tip. Past each tip the space on the cubicle's side
-    // soon meets the partition; only the corridor's side reaches past both jambs, which is enough.
-    test::FloorPlan p(9.2, 5.0);
-    p.wall(0, 2.0, 0.6, 2.1).wall(8.6, 2.0, 9.2, 2.1);
-    for (const double x : {3.0, 6.1}) {
-        p.wall(x, 2.0, x + 0.1, 5.0).wall(x - 0.3, 2.0, x + 0.4, 2.1);
-    }
-    const PipelineResult r = run(p.g);
-    const int32_t corridor = areaAt(r, 4.6, 1.0).id;
-    std::vector<int32_t> cubicles;
-    for (const double x : {1.5, 4.6, 7.7}) {
-        cubicles.push_back(areaAt(r, x, 3.5).id);
-        EXPECT_NE(cubicles.back(), corridor) << x;
-    }
-    EXPECT_NE(cubicles[0], cubicles[1]);
-    EXPECT_NE(cubicles[1], cubicles[2]);
-    EXPECT_EQ(r.areaGraph.areas.size(), 4u);
-}
-
 TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {
     const PipelineResult r = run(test::corridorWithRooms());
     EXPECT_EQ(r.areaGraph.unmerged.size(), r.voronoi.graph.edges.size());

@@ -122,6 +122,12 @@ void shareTouchingVertices(std::vector<Polygon> &polys) {
         double t;
         Point2 v;
     };
+    // Every vertex, by x: an edge looks only at those within its x range.
+    std::vector<Point2> byX;
+    for (const Ring *r : rings) {
+        byX.insert(byX.end(), r->begin(), r->end());
+    }
+    std::sort(byX.begin(), byX.end(), [](const Point2 &p, const Point2 &q) { return p.x < q.x; });
     std::vector<std::vector<Insert>> inserts(rings.size());
     bool any = false;
     for (size_t i = 0; i < rings.size(); ++i) {
@@ -136,17 +142,17 @@ void shareTouchingVertices(std::vector<Polygon> &polys) {
             const double dx = b.x - a.x;
             const double dy = b.y - a.y;
             const double len2 = dx * dx + dy * dy;
-            for (const Ring *rj : rings) {
-                for (const Point2 &v : *rj) {
-                    if (v.x < minX || v.x > maxX || v.y < minY || v.y > maxY || v == a || v == b) {
-                        continue;
-                    }
-                    const double cross = dx * (v.y - a.y) - dy * (v.x - a.x);
-                    const double dot = dx * (v.x - a.x) + dy * (v.y - a.y);
-                    if (cross == 0.0 && dot > 0.0 && dot < len2) {
-                        inserts[i].push_back({e, dot / len2, v});
-                        any = true;
-                    }
+            auto it = std::lower_bound(byX.begin(), byX.end(), minX, [](const Point2 &p, double x) { return p.x < x; });
+            for (; it != byX.end() && it->x <= maxX; ++it) {
+                const Point2 &v = *it;
+                if (v.y < minY || v.y > maxY || v == a || v == b) {
+                    continue;
+                }
+                const double cross = dx * (v.y - a.y) - dy * (v.x - a.x);
+                const double dot = dx * (v.x - a.x) + dy * (v.y - a.y);
+                if (cross == 0.0 && dot > 0.0 && dot < len2) {
+                    inserts[i].push_back({e, dot / len2, v});
+                    any = true;
                 }
             }
         }
@@ -177,18 +183,7 @@ void shareTouchingVertices(std::vector<Polygon> &polys) {
     }
 }
 
-std::vector<Polygon> validPolygonsExact(std::vector<Polygon> polys);
-
-} // namespace
-
-std::vector<Polygon> validPolygons(std::vector<Polygon> polys) {
-    std::vector<Polygon> out = validPolygonsExact(std::move(polys));
-    shareTouchingVertices(out);
-    return out;
-}
-
-namespace {
-
+/// The repair: validPolygons before touching vertices are shared.
 std::vector<Polygon> validPolygonsExact(std::vector<Polygon> polys) {
     std::vector<Polygon> kept;
     double orientation = 0.0;
@@ -228,5 +223,11 @@ std::vector<Polygon> validPolygonsExact(std::vector<Polygon> polys) {
 }
 
 } // namespace
+
+std::vector<Polygon> validPolygons(std::vector<Polygon> polys) {
+    std::vector<Polygon> out = validPolygonsExact(std::move(polys));
+    shareTouchingVertices(out);
+    return out;
+}
 
 } // namespace ag

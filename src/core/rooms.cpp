@@ -91,18 +91,30 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
     std::array<bool, 2> sideReaches{true, true};
     int wallEnds = 0;
     const int lateral = std::max(2, static_cast<int>(std::lround(faceReachPx * 0.75)));
-    // The cheapest part of the jamb test below first, at both ends: most edges are not between jambs.
+    // Both ends are jambs: just inside the gap the line has open space on both sides (not the corner of a room,
+    // nor a wall the line meets at a slant). Tested first, at both ends: it is cheap and most edges fail it.
     for (int end = 0; end < 2; ++end) {
         const Point2 s = end == 0 ? s0 : s1;
         const Point2 o = end == 0 ? s1 : s0;
         const double ux = (s.x - o.x) / len;
         const double uy = (s.y - o.y) / len;
-        for (int side : {-1, 1}) {
-            if (anyAlong(s.x - ux, s.y - uy, -side * uy, side * ux, 1, mouthPx, true)) {
-                return false;
+        for (int d = 1; d <= 2; ++d) {
+            for (int side : {-1, 1}) {
+                if (anyAlong(s.x - d * ux, s.y - d * uy, -side * uy, side * ux, 1, mouthPx, true)) {
+                    return false;
+                }
             }
         }
     }
+    // The first cell from (x, y) along (dx, dy) that is not occupied, within `face` (face + 1: none).
+    auto firstFree = [&](double x, double y, double dx, double dy) {
+        for (int k = 1; k <= face; ++k) {
+            if (!occupied(x + k * dx, y + k * dy)) {
+                return k;
+            }
+        }
+        return face + 1;
+    };
     for (int end = 0; end < 2; ++end) {
         const Point2 s = end == 0 ? s0 : s1;
         const Point2 o = end == 0 ? s1 : s0;
@@ -110,15 +122,6 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
         const double uy = (s.y - o.y) / len;
         const double nx = -uy;
         const double ny = ux;
-        // The end is a jamb: just inside the gap the line has open space on both sides (not the corner of
-        // a room, nor a wall the line meets at a slant).
-        for (int d = 1; d <= 2; ++d) {
-            for (int side : {-1, 1}) {
-                if (anyAlong(s.x - d * ux, s.y - d * uy, side * nx, side * ny, 1, mouthPx, true)) {
-                    return false;
-                }
-            }
-        }
         const double x = s.x - 2 * ux;
         const double y = s.y - 2 * uy;
         for (int side : {-1, 1}) {
@@ -131,14 +134,6 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
         // A line that crosses the end of a wall at a slant (from a partition's tip to a door jamb across the
         // room, from a bed's corner to the wall) also runs through occupied cells there, but one face comes
         // nearer and the other recedes, by the tangent of the angle per step.
-        auto firstFree = [&](double px, double py, double dx, double dy) {
-            for (int k = 1; k <= face; ++k) {
-                if (!occupied(px + k * dx, py + k * dy)) {
-                    return k;
-                }
-            }
-            return face + 1;
-        };
         int hits = 0;
         double st = 0;
         double stt = 0;
@@ -147,17 +142,19 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
         for (int t = 1; t <= steps; ++t) {
             const double wx = s.x + t * ux;
             const double wy = s.y + t * uy;
-            const bool hit = anyAlong(wx, wy, nx, ny, -band, band, true) &&
-                             anyAlong(wx, wy, -nx, -ny, 1, face, false) && anyAlong(wx, wy, nx, ny, 1, face, false);
-            if (hit) {
-                ++hits;
-                st += t;
-                stt += t * t;
-                for (int side = 0; side < 2; ++side) {
-                    const double d = side == 0 ? firstFree(wx, wy, nx, ny) : firstFree(wx, wy, -nx, -ny);
-                    dSum[side] += d;
-                    tdSum[side] += t * d;
-                }
+            if (!anyAlong(wx, wy, nx, ny, -band, band, true)) {
+                continue;
+            }
+            const std::array<int, 2> d{firstFree(wx, wy, nx, ny), firstFree(wx, wy, -nx, -ny)};
+            if (d[0] > face || d[1] > face) {
+                continue;
+            }
+            ++hits;
+            st += t;
+            stt += t * t;
+            for (int side = 0; side < 2; ++side) {
+                dSum[side] += d[side];
+                tdSum[side] += t * d[side];
             }
         }
         if (hits < minFraction * steps) {
@@ -228,24 +225,26 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
     // in the region it joins it counts only with the part of its circle on its own side (its distance to the
     // line). Otherwise where a room opens onto a corridor through a wide gap the corridor takes the gap's circle
     // for its width, and every plain stretch of the corridor looks like a neck between two wide spaces.
+    auto edgeSites = [&](const MeshEdge &e) {
+        const auto &v = m.faces[e.f].v;
+        return std::pair<Point2, Point2>{m.sites[v[(e.i + 1) % 3]], m.sites[v[(e.i + 2) % 3]]};
+    };
     std::vector<char> gapEdge(edges.size(), 0);
     cv::Mat gapDist;
     if (gapReachPx > 0) {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 4096), [&](const tbb::blocked_range<size_t> &rg) {
             for (size_t k = rg.begin(); k < rg.end(); ++k) {
-                const MeshEdge &e = edges[k];
-                gapEdge[k] = e.clearance <= doorMaxPx && isWallGap(structure, m.sites[m.faces[e.f].v[(e.i + 1) % 3]],
-                                                                   m.sites[m.faces[e.f].v[(e.i + 2) % 3]], gapReachPx,
-                                                                   gapBandPx, gapFacePx, 0.8, gapMaxSlant);
+                if (edges[k].clearance <= doorMaxPx) {
+                    const auto [a, b] = edgeSites(edges[k]);
+                    gapEdge[k] = isWallGap(structure, a, b, gapReachPx, gapBandPx, gapFacePx, 0.8, gapMaxSlant);
+                }
             }
         });
         if (std::find(gapEdge.begin(), gapEdge.end(), 1) != gapEdge.end()) {
             cv::Mat lines(structure.meta.height, structure.meta.width, CV_8U, cv::Scalar(255));
             for (size_t k = 0; k < edges.size(); ++k) {
                 if (gapEdge[k] != 0) {
-                    const MeshEdge &e = edges[k];
-                    const Point2 a = m.sites[m.faces[e.f].v[(e.i + 1) % 3]];
-                    const Point2 b = m.sites[m.faces[e.f].v[(e.i + 2) % 3]];
+                    const auto [a, b] = edgeSites(edges[k]);
                     cv::line(lines, cv::Point(static_cast<int>(a.x), static_cast<int>(a.y)),
                              cv::Point(static_cast<int>(b.x), static_cast<int>(b.y)), cv::Scalar(0), 1);
                 }

@@ -51,7 +51,7 @@ ag_add_test(plan_unit_tests unit
 target_include_directories(plan_unit_tests PRIVATE ${AG_SOURCE_DIR}/src)
 ag_add_test(plan_e2e_tests e2e
   e2e/plan_e2e_test.cpp
-  LIBS ag_plan)
+  LIBS ag_plan TBB::tbb) # TBB: a build on one thread against one on all
 add_dependencies(plan_e2e_tests areagraph)
 
 # --- exports (issue 7): GeoJSON, osmAG, GraphML, dot, ROS label map; round trips ---

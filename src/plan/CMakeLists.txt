@@ -13,4 +13,4 @@ add_library(ag_plan STATIC
   plan_bench.cpp
   plan_json.cpp)
 target_include_directories(ag_plan PUBLIC $<BUILD_INTERFACE:${AG_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ag_plan PUBLIC ag_core PRIVATE ag_warnings)
+target_link_libraries(ag_plan PUBLIC ag_core PRIVATE ag_warnings TBB::tbb) # TBB: the bent-edge checks of the voronoi build

@@ -13,7 +13,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <string>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 #include <tuple>
 #include <vector>
 
@@ -706,16 +709,27 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
         }
     }
     pg.fields.assign(2 * pg.nodes.size(), {});
-    std::array<std::vector<int32_t>, 3> buckets;
-    auto fieldOf = [&](int32_t node, int32_t area, DistanceField &scratch,
+    // A field's scratch: Dial's buckets, and the cells of its area's Passage Graph nodes, sorted (the field's sinks,
+    // entered but not searched from). A list, not marks in a grid, so that fields are grown on several threads.
+    struct FieldScratch {
+        std::array<std::vector<int32_t>, 3> buckets;
+        std::vector<int32_t> sinks;
+    };
+    auto fieldOf = [&](int32_t node, int32_t area, DistanceField &scratch, FieldScratch &fs,
                        float maxKey = kInf) -> const DistanceField & {
         const size_t slot = 2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area);
         DistanceField &f = keep[slot] != 0 ? pg.fields[slot] : scratch;
         if (keep[slot] != 0 && !f.d.empty()) {
             return f;
         }
-        ensureGridBuffers(ws, g.traversable.size());
-        const uint32_t ts = markAreaNodeCells(pg, area, ws);
+        fs.sinks.clear();
+        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+            const int32_t c = pg.nodes[pg.areaNodes[k]].cell;
+            if (c >= 0) {
+                fs.sinks.push_back(c);
+            }
+        }
+        std::sort(fs.sinks.begin(), fs.sinks.end());
         // A bounded field reaches no farther than maxKey from its source in either axis.
         std::array<int, 4> b = box[area];
         if (maxKey < kInf) {
@@ -727,7 +741,8 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
         }
         boxDistanceField(
             g, pg.nodes[node].cell, b, [&](int32_t u) { return g.labels[u] == area; },
-            [&](int32_t u) { return ws.target[u] == ts; }, f, buckets, keep[slot] != 0 ? kInf : maxKey);
+            [&](int32_t u) { return std::binary_search(fs.sinks.begin(), fs.sinks.end(), u); }, f, fs.buckets,
+            keep[slot] != 0 ? kInf : maxKey);
         return f;
     };
     // Bent edges, grouped by area and first node: one field from that node, bounded by the longest of its edges /
@@ -736,56 +751,83 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
     std::sort(bent.begin(), bent.end(), [&](size_t x, size_t y) {
         return std::tie(pg.edges[x].area, pg.edges[x].a) < std::tie(pg.edges[y].area, pg.edges[y].a);
     });
-    {
-        DistanceField checkField;
-        std::vector<int32_t> cells;
-        for (size_t i = 0; i < bent.size();) {
-            progress.tick("edges checked", i, bent.size());
-            size_t j = i;
-            float bound = 0.0f;
-            while (j < bent.size() && pg.edges[bent[j]].area == pg.edges[bent[i]].area &&
-                   pg.edges[bent[j]].a == pg.edges[bent[i]].a) {
-                bound = std::max(bound, static_cast<float>(pg.edges[bent[j]].lengthM / res / params.maxDetour));
-                ++j;
-            }
-            const int32_t area = pg.edges[bent[i]].area;
-            const int32_t src = pg.edges[bent[i]].a;
-            if (pg.nodes[src].cell >= 0 && area >= 0 && area < g.areaCount && box[area][2] >= box[area][0]) {
-                const DistanceField &f = fieldOf(src, area, checkField, bound + 2.0f);
-                for (size_t k = i; k < j; ++k) {
-                    PassageEdge &e = pg.edges[bent[k]];
-                    const PassageNode &nb = pg.nodes[e.b];
-                    const double lenPx = e.lengthM / res;
-                    if (nb.cell < 0 ||
-                        !(f.at(nb.cell % g.meta.width, nb.cell / g.meta.width) * params.maxDetour < lenPx) ||
-                        !descendField(g, f, nb.cell, cells, [&](int32_t u) { return g.labels[u] == area; })) {
-                        continue;
-                    }
-                    std::reverse(cells.begin(), cells.end());
-                    std::vector<Point2> viaGrid;
-                    for (const int32_t c : cells) {
-                        viaGrid.push_back(cellCentre(g, c));
-                    }
-                    viaGrid.front() = pg.nodes[e.a].p;
-                    viaGrid.back() = nb.p;
-                    viaGrid = shortenPath(g, viaGrid, straightClearancePx);
-                    const double viaGridPx = polylineLengthPx(viaGrid);
-                    if (viaGridPx < lenPx) {
-                        e.shortcut = std::move(viaGrid);
-                        e.lengthM = viaGridPx * res;
-                        ++pg.refinedEdges;
-                    }
-                }
-            }
-            i = j;
+    struct Group {
+        size_t begin;
+        size_t end;
+        float bound;
+    };
+    std::vector<Group> groups;
+    for (size_t i = 0; i < bent.size();) {
+        size_t j = i;
+        float bound = 0.0f;
+        while (j < bent.size() && pg.edges[bent[j]].area == pg.edges[bent[i]].area &&
+               pg.edges[bent[j]].a == pg.edges[bent[i]].a) {
+            bound = std::max(bound, static_cast<float>(pg.edges[bent[j]].lengthM / res / params.maxDetour));
+            ++j;
         }
+        groups.push_back({i, j, bound});
+        i = j;
     }
+    // The groups are checked on all cores at once (the largest share of the build): each reads only the grid and
+    // the nodes, and writes only its own edges and its own node side's kept field, so the graph is the one a
+    // single thread builds.
+    struct CheckScratch {
+        DistanceField field;
+        FieldScratch fs;
+        std::vector<int32_t> cells;
+    };
+    tbb::enumerable_thread_specific<CheckScratch> checkScratch;
+    std::atomic<size_t> refined{0};
+    std::mutex progressMutex;
+    size_t checked = 0;
+    auto checkGroup = [&](const Group &grp, CheckScratch &cs) {
+        const int32_t area = pg.edges[bent[grp.begin]].area;
+        const int32_t src = pg.edges[bent[grp.begin]].a;
+        if (pg.nodes[src].cell < 0 || area < 0 || area >= g.areaCount || box[area][2] < box[area][0]) {
+            return;
+        }
+        const DistanceField &f = fieldOf(src, area, cs.field, cs.fs, grp.bound + 2.0f);
+        for (size_t k = grp.begin; k < grp.end; ++k) {
+            PassageEdge &e = pg.edges[bent[k]];
+            const PassageNode &nb = pg.nodes[e.b];
+            const double lenPx = e.lengthM / res;
+            if (nb.cell < 0 || !(f.at(nb.cell % g.meta.width, nb.cell / g.meta.width) * params.maxDetour < lenPx) ||
+                !descendField(g, f, nb.cell, cs.cells, [&](int32_t u) { return g.labels[u] == area; })) {
+                continue;
+            }
+            std::reverse(cs.cells.begin(), cs.cells.end());
+            std::vector<Point2> viaGrid;
+            for (const int32_t c : cs.cells) {
+                viaGrid.push_back(cellCentre(g, c));
+            }
+            viaGrid.front() = pg.nodes[e.a].p;
+            viaGrid.back() = nb.p;
+            viaGrid = shortenPath(g, viaGrid, straightClearancePx);
+            const double viaGridPx = polylineLengthPx(viaGrid);
+            if (viaGridPx < lenPx) {
+                e.shortcut = std::move(viaGrid);
+                e.lengthM = viaGridPx * res;
+                ++refined;
+            }
+        }
+    };
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, groups.size(), 1), [&](const tbb::blocked_range<size_t> &range) {
+        CheckScratch &cs = checkScratch.local();
+        for (size_t gi = range.begin(); gi < range.end(); ++gi) {
+            checkGroup(groups[gi], cs);
+            const std::lock_guard<std::mutex> lock(progressMutex);
+            checked += groups[gi].end - groups[gi].begin;
+            progress.tick("edges checked", checked, bent.size());
+        }
+    });
+    pg.refinedEdges += refined.load();
+    FieldScratch fs;
     for (size_t slot = 0; slot < keep.size(); ++slot) {
         if (keep[slot] != 0) {
             const int32_t node = static_cast<int32_t>(slot / 2);
             const PassageNode &n = pg.nodes[node];
             DistanceField unused;
-            fieldOf(node, slot % 2 == 0 ? n.areaA : n.areaB, unused);
+            fieldOf(node, slot % 2 == 0 ? n.areaA : n.areaB, unused, fs);
         }
     }
     // Pairs grouped by the node whose field joins them: a node side with a kept field, else the first node.
@@ -815,7 +857,7 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
         }
         const size_t slot = 2 * static_cast<size_t>(pair.a) + sideOf(src, area);
         if (keep[slot] == 0 && (scratchNode != pair.a || scratchArea != area)) {
-            fieldOf(pair.a, area, scratch);
+            fieldOf(pair.a, area, scratch, fs);
             scratchNode = pair.a;
             scratchArea = area;
         }

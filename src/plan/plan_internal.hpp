@@ -305,6 +305,7 @@ void boxDistanceField(const PlanGrid &g, int32_t source, const std::array<int, 4
     bucket[0].push_back(source);
     size_t pending = 1;
     const uint8_t *trav = g.traversable.data();
+    const auto fw = static_cast<size_t>(f.w);
     for (int k = 0; pending > 0; ++k) {
         std::vector<int32_t> &cur = bucket[static_cast<size_t>(k % 3)];
         if (static_cast<float>(k) > maxKey) {
@@ -320,29 +321,31 @@ void boxDistanceField(const PlanGrid &g, int32_t source, const std::array<int, 4
             break;
         }
         // A cell of this bucket (value in [k, k + 1)) relaxes others to k + 1 or more, so the bucket does not
-        // grow while it is processed and its values are final.
+        // grow while it is processed and its values are final. Each cell's row and column are found once; its
+        // neighbours' field indices are offsets from its own (one division per cell, not one per neighbour).
         for (size_t i = 0; i < cur.size(); ++i) {
             const int32_t v = cur[i];
             --pending;
-            const float dv = f.d[local(v)];
+            const int r = v / w;
+            const int c = v - r * w;
+            const size_t lv = static_cast<size_t>(r - f.y0) * fw + static_cast<size_t>(c - f.x0);
+            const float dv = f.d[lv];
             if (static_cast<int>(dv) != k) {
                 continue; // stale: improved into an earlier bucket
             }
             if (v != source && !expand(v)) {
                 continue; // a sink
             }
-            const int r = v / w;
-            const int c = v - r * w;
             const bool left = c > f.x0 && trav[v - 1] != 0;
             const bool right = c + 1 < f.x0 + f.w && trav[v + 1] != 0;
             const bool up = r > f.y0 && trav[v - w] != 0;
             const bool down = r + 1 < f.y0 + f.h && trav[v + w] != 0;
-            auto relax = [&](int32_t u, float step) {
+            auto relax = [&](int32_t u, size_t lu, float step) {
                 if (!expand(u) && !sink(u)) {
                     return;
                 }
                 const float du = dv + step;
-                float &cur_d = f.d[local(u)];
+                float &cur_d = f.d[lu];
                 if (du < cur_d) {
                     cur_d = du;
                     bucket[static_cast<size_t>(static_cast<int>(du) % 3)].push_back(u);
@@ -350,27 +353,27 @@ void boxDistanceField(const PlanGrid &g, int32_t source, const std::array<int, 4
                 }
             };
             if (left) {
-                relax(v - 1, 1.0f);
+                relax(v - 1, lv - 1, 1.0f);
             }
             if (right) {
-                relax(v + 1, 1.0f);
+                relax(v + 1, lv + 1, 1.0f);
             }
             if (up) {
-                relax(v - w, 1.0f);
+                relax(v - w, lv - fw, 1.0f);
                 if (left && trav[v - w - 1] != 0) {
-                    relax(v - w - 1, kSqrt2);
+                    relax(v - w - 1, lv - fw - 1, kSqrt2);
                 }
                 if (right && trav[v - w + 1] != 0) {
-                    relax(v - w + 1, kSqrt2);
+                    relax(v - w + 1, lv - fw + 1, kSqrt2);
                 }
             }
             if (down) {
-                relax(v + w, 1.0f);
+                relax(v + w, lv + fw, 1.0f);
                 if (left && trav[v + w - 1] != 0) {
-                    relax(v + w - 1, kSqrt2);
+                    relax(v + w - 1, lv + fw - 1, kSqrt2);
                 }
                 if (right && trav[v + w + 1] != 0) {
-                    relax(v + w + 1, kSqrt2);
+                    relax(v + w + 1, lv + fw + 1, kSqrt2);
                 }
             }
         }

@@ -21,6 +21,7 @@
 #include <queue>
 #include <random>
 #include <string>
+#include <tbb/task_arena.h>
 #include <vector>
 
 namespace {
@@ -139,6 +140,32 @@ TEST(PlanE2E, ClutteredMapRandomPairs) {
     const Ratios r = checkRandomPairs(pl, 120, 12);
     EXPECT_GT(r.found, 60);
     expectLengths(r, "cluttered");
+}
+
+TEST(PlanE2E, VoronoiBuildOnAllThreadsEqualsTheOneOnOneThread) {
+    // The bent edges' grid checks run on all cores at once (buildVoronoiEdges); each writes only its own edges and
+    // kept field, so the graph must be the one a single thread builds, edge for edge and field for field. With
+    // maxDetour 1 every edge that is not straight is checked (on the office map 27 of them are replaced).
+    ag::Params p;
+    p.plan.maxDetour = 1.0;
+    const ag::OccupancyGrid g = ag::loadMap(ag::test::mapPath("office.yaml"), p.map);
+    ag::BuildContext ctx;
+    const ag::PipelineResult r = ag::runPipeline(g, p, ctx);
+    const ag::AreaGraph &ag = r.areaGraph;
+    const ag::PlanGrid grid =
+        ag::buildPlanGrid(r.clean.grid, ag.labels, static_cast<int32_t>(ag.areas.size()), p.plan.robotRadiusM);
+    const double clearPx = ag::straightClearancePx(p.plan, grid.meta.resolutionM);
+    auto build = [&] {
+        return ag::buildPassageGraph(PlannerKind::kVoronoi, grid, ag, r.voronoi.graph, clearPx, {}, p.plan);
+    };
+    ag::PassageGraph one;
+    tbb::task_arena(1).execute([&] { one = build(); });
+    const ag::PassageGraph all = build();
+    EXPECT_GT(one.refinedEdges, 10) << "too few edges replaced to test the checks";
+    EXPECT_EQ(all.refinedEdges, one.refinedEdges);
+    EXPECT_TRUE(all.edges == one.edges);
+    EXPECT_TRUE(all.fields == one.fields);
+    EXPECT_EQ(all.missingPairs, one.missingPairs);
 }
 
 TEST(PlanE2E, PassageGraphNodeIdsAreTheAreaGraphsPassageIds) {

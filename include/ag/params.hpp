@@ -57,6 +57,9 @@ struct RoomParams {
     double wallGapMaxSlant = 0.6; ///< auto mode: ... and the wall's faces run along the line: their distances from it
                                   ///< change by at most this much per unit length (tangent of the angle; a line that
                                   ///< crosses a wall's end at a slant is no gap in it); 0 = not tested [>= 0]
+    double wallGapTeeStemM = 2.0; ///< auto mode: a jamb may be a T, the wall running on along the line and a partition
+                                  ///< leaving it at the jamb, when that partition runs at least this far (a cubicle's
+                                  ///< side wall meeting its open front); 0 = no T jambs [m] [>= 0]
     double tubeRatio = 0.4;       ///< auto mode: a door neck at most this times both sides' widest circles that lies
                                   ///< in a strip of about its width (a corridor between halls) makes the strip its
                                   ///< own region, cut where it opens out; 0 = off [0..1]

@@ -55,13 +55,17 @@ std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
 ///   `reachPx` steps there is an occupied cell within `bandPx` of the line and a cell that is not occupied within
 ///   `faceReachPx` on either side of it (both faces of the wall), and the distances to those faces stay level
 ///   along it (they change by at most `maxSlant` per step; 0 = not tested).
+/// An end may instead be a T (`teeStemPx` > 0): the line runs along the face of a wall that goes on beyond the jamb
+/// while a partition at least `teeStemPx` long leaves its other face there, no thicker than a wall, after which the
+/// wall along the line is thin again (a cubicle's side wall meeting its front at the opening). Every T's running face
+/// is on the same side of the line, and the space on that side reaches past both jambs.
 /// One of the two ends may instead be the end of a wall that runs away from the line (a partition's end on a
 /// cubicle row's front line, a room's corner). And the space on one side of the line reaches past both jambs (the room
 /// or corridor along the wall). A cut across a corridor is not a wall gap: past its ends the line runs into the walls,
 /// which go on beside it on both sides; nor is a cut along a door's edge to the opposite wall (the wall runs on beside
 /// the line). Unknown cells are not wall.
 bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, double bandPx, double faceReachPx,
-               double minFraction, double maxSlant) {
+               double minFraction, double maxSlant, double teeStemPx) {
     const double len = dist(s0, s1);
     if (len <= 0) {
         return false;
@@ -89,7 +93,10 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
     // Per side of the line (-n, +n): does the space on that side reach past both jambs (a room or corridor
     // along the wall)? Walks from just inside the gap, off the line by `face`, on past the jamb's position.
     std::array<bool, 2> sideReaches{true, true};
+    // The same per side of the line, the sides named once for the whole line (0: the left of s1 -> s0).
+    std::array<bool, 2> lineSideReaches{true, true};
     int wallEnds = 0;
+    int teeSides = 0; // bit per line side: an end is a T whose wall face on that side runs on along the line
     const int lateral = std::max(2, static_cast<int>(std::lround(faceReachPx * 0.75)));
     // Both ends are jambs: just inside the gap the line has open space on both sides (not the corner of a room,
     // nor a wall the line meets at a slant). Tested first, at both ends: it is cheap and most edges fail it.
@@ -115,6 +122,50 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
         }
         return face + 1;
     };
+    // The side (0: +n, 1: -n) of a T at the jamb s whose wall runs on along (ux, uy), or -1. From the jamb on, the
+    // line hugs one face of the wall (free within 2 cells) while the other face is blocked by a partition that leaves
+    // the wall there: a run of at most a wall's thickness (`face`) of such steps, starting within a cell of the
+    // jamb, after which the wall along the line is thin again (both faces free within `face`) within `face` more
+    // steps. A block's side (a bed against a wall, racking) blocks the other face for longer; a line that enters
+    // a wall at a slant does not hug its face.
+    const int stemLen = static_cast<int>(std::lround(teeStemPx));
+    const int hugPx = band + 1;
+    auto teeSide = [&](Point2 s, double ux, double uy) {
+        const double nx = -uy;
+        const double ny = ux;
+        for (int side = 0; side < 2; ++side) {
+            const double fx = side == 0 ? nx : -nx;
+            const double fy = side == 0 ? ny : -ny;
+            int run = 0;
+            int t = 0;
+            for (; t <= 2 * face + 1; ++t) {
+                const double wx = s.x + t * ux;
+                const double wy = s.y + t * uy;
+                const bool hug = firstFree(wx, wy, fx, fy) <= hugPx;
+                bool blocked = true;
+                for (int k = 1; k <= stemLen && blocked; ++k) {
+                    blocked = occupied(wx - k * fx, wy - k * fy);
+                }
+                if (hug && blocked) {
+                    ++run;
+                } else if (run > 0 || t > 1 || !hug) {
+                    break;
+                }
+            }
+            if (run == 0 || run > face) {
+                continue;
+            }
+            for (const int t0 = t; t <= t0 + face; ++t) {
+                const double wx = s.x + t * ux;
+                const double wy = s.y + t * uy;
+                if (anyAlong(wx, wy, nx, ny, -band, band, true) && firstFree(wx, wy, nx, ny) <= face &&
+                    firstFree(wx, wy, -nx, -ny) <= face) {
+                    return side;
+                }
+            }
+        }
+        return -1;
+    };
     for (int end = 0; end < 2; ++end) {
         const Point2 s = end == 0 ? s0 : s1;
         const Point2 o = end == 0 ? s1 : s0;
@@ -125,9 +176,12 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
         const double x = s.x - 2 * ux;
         const double y = s.y - 2 * uy;
         for (int side : {-1, 1}) {
+            const bool reaches = !anyAlong(x, y, side * nx, side * ny, 1, face, true) &&
+                                 !anyAlong(x + side * face * nx, y + side * face * ny, ux, uy, 1, lateral + 2, true);
             bool &reach = sideReaches[side < 0 ? 0 : 1];
-            reach = reach && !anyAlong(x, y, side * nx, side * ny, 1, face, true) &&
-                    !anyAlong(x + side * face * nx, y + side * face * ny, ux, uy, 1, lateral + 2, true);
+            reach = reach && reaches;
+            bool &lineReach = lineSideReaches[(side > 0) == (end == 0) ? 0 : 1];
+            lineReach = lineReach && reaches;
         }
         // Beyond the jamb: a thin wall along the line (occupied within `band` of it, both faces free). Its faces
         // run parallel to the line: the distances from the line to the first free cell on either side stay level.
@@ -158,6 +212,13 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
             }
         }
         if (hits < minFraction * steps) {
+            // Or the end is a T: the wall runs on along the line, the line along its face, and a partition
+            // leaves it on the other face (a cubicle's side wall meeting its front at the opening).
+            if (const int tee = stemLen > 0 ? teeSide(s, ux, uy) : -1; tee >= 0) {
+                // Side 0 is towards +n: the line's side 0 at end 0 and its side 1 at end 1.
+                teeSides |= 1 << ((tee == 0) == (end == 0) ? 0 : 1);
+                continue;
+            }
             // Or the line ends at the end of a wall that runs away from it on one side (a partition's end, a
             // corner): occupied from the end for `steps` cells on one side of the line, free at once on the
             // other, and the wall is thin along the line. At most one end may be such an end.
@@ -188,6 +249,11 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
             }
         }
     }
+    if (teeSides != 0) {
+        // Every T's running face is on the same side of the line, and the space on that side reaches past both
+        // jambs (the corridor along the cubicles' fronts).
+        return teeSides != 3 && lineSideReaches[teeSides == 1 ? 0 : 1];
+    }
     return sideReaches[0] || sideReaches[1];
 }
 
@@ -211,7 +277,7 @@ struct NeckSplit {
 NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, std::vector<MeshEdge> edges,
                        double doorMinPx, double doorMaxPx, double minAreaPx, double wideRatio, double narrowRatio,
                        int porousGaps, double gapReachPx, double gapBandPx, double gapFacePx, double gapMaxSlant,
-                       double tubeRatio, double tubeMinLength) {
+                       double gapTeeStemPx, double tubeRatio, double tubeMinLength) {
     std::erase_if(edges, [&](const MeshEdge &e) { return e.clearance < doorMinPx; });
     std::sort(edges.begin(), edges.end(), [](const MeshEdge &a, const MeshEdge &b) {
         return a.clearance != b.clearance ? a.clearance > b.clearance : (a.f != b.f ? a.f < b.f : a.g < b.g);
@@ -236,7 +302,8 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
             for (size_t k = rg.begin(); k < rg.end(); ++k) {
                 if (edges[k].clearance <= doorMaxPx) {
                     const auto [a, b] = edgeSites(edges[k]);
-                    gapEdge[k] = isWallGap(structure, a, b, gapReachPx, gapBandPx, gapFacePx, 0.8, gapMaxSlant);
+                    gapEdge[k] =
+                        isWallGap(structure, a, b, gapReachPx, gapBandPx, gapFacePx, 0.8, gapMaxSlant, gapTeeStemPx);
                 }
             }
         });
@@ -530,7 +597,7 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
                                     p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps,
                                     p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
                                     std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM,
-                                    p.wallGapMaxSlant, p.tubeRatio, p.tubeMinLength);
+                                    p.wallGapMaxSlant, p.wallGapTeeStemM * pxPerM, p.tubeRatio, p.tubeMinLength);
         rs.perNeck = true;
         rs.alphaSource = "auto";
         rs.neckClearancesPx = ns.necks;

@@ -226,6 +226,37 @@ TEST(AreaGraph, AnOpeningFromAWallStubToAPartitionsEndIsAWallGap) {
     EXPECT_EQ(r.areaGraph.areas.size(), 3u);
 }
 
+TEST(AreaGraph, ACubicleOpenFromAStubToItsSideWallIsItsOwnArea) {
+    // Three 3 m deep cubicles below a 1.3 m corridor (y 0..1.3), each open onto it over 1.5-2.2 m, wider than the
+    // corridor. The front wall (y 1.3..1.4) is a stub at each outer corner and a 0.5 m stub right of each 0.3 m
+    // partition. So the left two cubicles' openings end at their side wall's partition, where the front wall
+    // runs on along the opening's line while the partition leaves it: a T jamb. Without T jambs the middle
+    // cubicle's opening is no wall gap (the partition blocks one face of the wall for the whole reach beyond the
+    // jamb), and it joins the corridor: the corridor is narrower than the opening, so there is no neck either.
+    test::FloorPlan p(9.0, 4.4);
+    p.wall(0, 1.3, 0.8, 1.4).wall(8.2, 1.3, 9.0, 1.4);
+    for (const double x : {3.0, 6.0}) {
+        p.wall(x, 1.3, x + 0.3, 4.4).wall(x + 0.3, 1.3, x + 0.8, 1.4);
+    }
+    const PipelineResult r = run(p.g);
+    const int32_t corridor = areaAt(r, 4.5, 0.65).id;
+    std::vector<int32_t> cubicles;
+    for (const double x : {1.5, 4.5, 7.5}) {
+        cubicles.push_back(areaAt(r, x, 2.9).id);
+        EXPECT_NE(cubicles.back(), corridor) << x;
+    }
+    EXPECT_NE(cubicles[0], cubicles[1]);
+    EXPECT_NE(cubicles[1], cubicles[2]);
+    EXPECT_EQ(areaAt(r, 0.5, 0.65).id, corridor);
+    EXPECT_EQ(areaAt(r, 8.5, 0.65).id, corridor);
+    EXPECT_EQ(r.areaGraph.areas.size(), 4u);
+    Params off;
+    off.rooms.wallGapTeeStemM = 0.0;
+    const PipelineResult r2 = run(p.g, off);
+    const int32_t corridor2 = areaAt(r2, 4.5, 0.65).id;
+    EXPECT_EQ(areaAt(r2, 4.5, 2.9).id, corridor2);
+}
+
 TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {
     const PipelineResult r = run(test::corridorWithRooms());
     EXPECT_EQ(r.areaGraph.unmerged.size(), r.voronoi.graph.edges.size());

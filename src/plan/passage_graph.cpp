@@ -715,8 +715,8 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
         std::array<std::vector<int32_t>, 3> buckets;
         std::vector<int32_t> sinks;
     };
-    auto fieldOf = [&](int32_t node, int32_t area, DistanceField &scratch, FieldScratch &fs,
-                       float maxKey = kInf) -> const DistanceField & {
+    auto fieldOf = [&](int32_t node, int32_t area, DistanceField &scratch, FieldScratch &fs, float maxKey = kInf,
+                       const std::array<int, 4> *within = nullptr) -> const DistanceField & {
         const size_t slot = 2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area);
         DistanceField &f = keep[slot] != 0 ? pg.fields[slot] : scratch;
         if (keep[slot] != 0 && !f.d.empty()) {
@@ -738,6 +738,10 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
             const int sr = pg.nodes[node].cell / g.meta.width;
             b = {std::max(b[0], sc - reach), std::max(b[1], sr - reach), std::min(b[2], sc + reach),
                  std::min(b[3], sr + reach)};
+        }
+        if (within != nullptr && keep[slot] == 0) {
+            b = {std::max(b[0], (*within)[0]), std::max(b[1], (*within)[1]), std::min(b[2], (*within)[2]),
+                 std::min(b[3], (*within)[3])};
         }
         boxDistanceField(
             g, pg.nodes[node].cell, b, [&](int32_t u) { return g.labels[u] == area; },
@@ -786,7 +790,27 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
         if (pg.nodes[src].cell < 0 || area < 0 || area >= g.areaCount || box[area][2] < box[area][0]) {
             return;
         }
-        const DistanceField &f = fieldOf(src, area, cs.field, cs.fs, grp.bound + 2.0f);
+        // What decides an edge's check and descent lies near the edge: for every cell u of a path of length at
+        // most L between its nodes a and b, |u - a| + |u - b| <= L, so u is within L / 2 of their midpoint, and so
+        // is every cell whose value the descent from b compares (each is one step beside such a path, and those
+        // below the current cell's value have paths shorter than it). The field covers the box of these discs (L
+        // = the edge's bound, 2 px more for a step and for float sums of equal lengths), not the square twice the
+        // group's bound across, and has the same values there: the same edges are replaced by the same paths.
+        const int w = g.meta.width;
+        const int32_t sc = pg.nodes[src].cell;
+        std::array<int, 4> within{sc % w, sc / w, sc % w, sc / w};
+        for (size_t k = grp.begin; k < grp.end; ++k) {
+            const PassageEdge &e = pg.edges[bent[k]];
+            const int32_t tc = pg.nodes[e.b].cell;
+            if (tc >= 0) {
+                const int half = static_cast<int>(std::ceil((e.lengthM / res / params.maxDetour + 4.0) / 2.0)) + 2;
+                const int mc = (sc % w + tc % w) / 2;
+                const int mr = (sc / w + tc / w) / 2;
+                within = {std::min(within[0], mc - half), std::min(within[1], mr - half),
+                          std::max(within[2], mc + half), std::max(within[3], mr + half)};
+            }
+        }
+        const DistanceField &f = fieldOf(src, area, cs.field, cs.fs, grp.bound + 2.0f, &within);
         for (size_t k = grp.begin; k < grp.end; ++k) {
             PassageEdge &e = pg.edges[bent[k]];
             const PassageNode &nb = pg.nodes[e.b];

@@ -55,14 +55,6 @@ struct PlanGrid {
 PlanGrid buildPlanGrid(const OccupancyGrid &grid, const std::vector<int32_t> &labels, int32_t areaCount,
                        double robotRadiusM);
 
-/// buildPlanGrid in two steps, so the first can run before the Area Graph exists (areagraph run builds it beside
-/// the pipeline's later stages): the part that reads only the occupancy grid (traversable cells, clearance,
-/// components; no labels, areaCount 0) ...
-PlanGrid buildPlanGridBase(const OccupancyGrid &grid, double robotRadiusM);
-/// ... and the areas' labels and label runs on top of it. base + labels == buildPlanGrid.
-/// @throws InternalError if labels has the wrong size or `pg` already has labels.
-void addPlanGridLabels(PlanGrid &pg, const std::vector<int32_t> &labels, int32_t areaCount);
-
 /// A Passage Graph vertex: one passage of the Area Graph.
 struct PassageNode {
     int32_t passage = -1; ///< passage id in the Area Graph

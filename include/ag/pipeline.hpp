@@ -26,10 +26,6 @@ struct StageTiming {
 struct BuildContext {
     std::function<void(const std::string &)> log; ///< info messages (may be empty)
     std::vector<StageTiming> timings;
-    /// Called by runPipeline on its own thread once step 1 is done, with the clean grid (may be empty): to start
-    /// work that reads only that grid beside the later steps. It should return at once; the reference is valid
-    /// only during the call (copy what a task needs).
-    std::function<void(const CleanGrid &)> afterPreprocess;
     void info(const std::string &msg) const {
         if (log) {
             log(msg);

@@ -46,12 +46,6 @@ double straightClearancePx(const PlanParams &params, double resolutionM);
 Planning buildPlanning(const PipelineResult &r, const PlanParams &params, BuildContext &ctx,
                        const PlanningNeeds &needs = {});
 
-/// buildPlanning on a planning grid's first part built beforehand (buildPlanGridBase of r.clean.grid with
-/// params.robotRadiusM, e.g. beside the pipeline's later stages): "plan_grid" then times only the labels' part.
-/// @throws InternalError if `base` is not of that grid or radius.
-Planning buildPlanning(const PipelineResult &r, const PlanParams &params, BuildContext &ctx, const PlanningNeeds &needs,
-                       PlanGrid base);
-
 /// planPath on a planning stage's result.
 /// @throws InternalError if `params` differ from the ones the stage was built with, or the planner's graph was not
 ///         built; QueryError for a bad start or goal (see planPath).

@@ -200,56 +200,13 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     st.outDir = staged.path();
     const double loadMs = msSince(t0); // the map, the ground truth, the output folder's check
 
-    // The planning grid's first part (traversable cells, clearance, components: buildPlanGridBase) reads only the
-    // clean grid, so when an output needs the planning stage it is built as a task beside the pipeline's steps 2-5
-    // (mostly on one core), from a copy of that grid. Its time (the copy included) is logged as `plan_clearance`
-    // in the planning share, and the time it ran beside the pipeline as a negative `overlap` after the pipeline's
-    // stages (the time both ran), so the timings still add up to the wall time.
-    const bool planningNeeded = figureNeedsPlanning || exportNeedsPlanning;
-    PlanGrid planBase;
-    double planBaseMs = 0.0;
-    std::chrono::steady_clock::time_point planBaseStart;
-    std::chrono::steady_clock::time_point planBaseEnd;
-    std::exception_ptr planBaseFailed;
-    tbb::task_group planBaseTask; // after what its task writes to, so it is waited for first (also on a throw)
-    if (planningNeeded) {
-        ctx.afterPreprocess = [&](const CleanGrid &clean) {
-            const auto tc = std::chrono::steady_clock::now();
-            auto copy = std::make_shared<OccupancyGrid>();
-            copy->meta = clean.grid.meta;
-            copy->cells = clean.grid.cells;
-            const double copyMs = msSince(tc);
-            planBaseTask.run([&, copy, copyMs] {
-                try {
-                    planBaseStart = std::chrono::steady_clock::now();
-                    planBase = buildPlanGridBase(*copy, st.params.plan.robotRadiusM);
-                    planBaseEnd = std::chrono::steady_clock::now();
-                    planBaseMs =
-                        copyMs + std::chrono::duration<double, std::milli>(planBaseEnd - planBaseStart).count();
-                } catch (...) {
-                    planBaseFailed = std::current_exception();
-                }
-            });
-        };
-    }
     st.result = runPipeline(grid, st.params, ctx);
-    const auto pipelineEnd = std::chrono::steady_clock::now();
-    ctx.afterPreprocess = nullptr;
-    planBaseTask.wait();
-    if (planBaseFailed) {
-        std::rethrow_exception(planBaseFailed);
-    }
     std::vector<StageTiming> &timings = st.result.timings;
     timings.insert(timings.begin(), StageTiming{"load_map", loadMs});
     timings.insert(timings.begin(), StageTiming{"startup", startupMs});
     TimingShares shares;
     shares.pipelineBegin = 1;
     shares.pipelineEnd = timings.size();
-    if (planningNeeded) {
-        const double beside =
-            std::chrono::duration<double, std::milli>(std::min(planBaseEnd, pipelineEnd) - planBaseStart).count();
-        timings.push_back({"overlap", -std::max(0.0, beside)});
-    }
     // Every later part of the command is timed too, so the logged timings add up to its wall time.
     auto timedInto = [&staged](std::vector<StageTiming> &into, const char *stage, const auto &work) {
         const auto ts = std::chrono::steady_clock::now();
@@ -291,10 +248,8 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
         try {
             BuildContext pctx;
             pctx.log = logLine;
-            planning = buildPlanning(st.result, st.params.plan, pctx, PlanningNeeds{}, std::move(planBase));
+            planning = buildPlanning(st.result, st.params.plan, pctx);
             planTimings = std::move(pctx.timings);
-            planTimings.insert(planTimings.begin(),
-                               StageTiming{"plan_clearance", planBaseMs}); // built beside the pipeline
             planStages = planTimings.size();
             if (!graphFormats.empty()) {
                 timedInto(planTimings, "export", [&] {

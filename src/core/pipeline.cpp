@@ -34,9 +34,6 @@ PipelineResult runPipeline(const OccupancyGrid &grid, const Params &params, Buil
         ScopedTimer t(ctx, "preprocess");
         res.clean = preprocess(grid, params.preprocess, params.map.unknownIsObstacle);
     }
-    if (ctx.afterPreprocess) {
-        ctx.afterPreprocess(res.clean);
-    }
     {
         // 2.+3. Voronoi diagram of obstacle pixels, pruned to the Topology Graph; boundary alpha shape.
         ScopedTimer t(ctx, "voronoi");

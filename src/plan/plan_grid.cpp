@@ -36,15 +36,21 @@ PlannerKind parsePlannerKind(const std::string &name) {
     throw UsageError("--planner: unknown planner '" + name + "' (expected grid, astar, voronoi or all)");
 }
 
-PlanGrid buildPlanGridBase(const OccupancyGrid &grid, double robotRadiusM) {
+PlanGrid buildPlanGrid(const OccupancyGrid &grid, const std::vector<int32_t> &labels, int32_t areaCount,
+                       double robotRadiusM) {
     PlanGrid pg;
     pg.meta = grid.meta;
     pg.robotRadiusM = robotRadiusM;
+    pg.areaCount = areaCount;
     const int w = grid.meta.width;
     const int h = grid.meta.height;
     const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
     if (grid.cells.size() != n) {
         throw InternalError("plan: occupancy grid has " + std::to_string(grid.cells.size()) + " cells, expected " +
+                            std::to_string(n));
+    }
+    if (!labels.empty() && labels.size() != n) {
+        throw InternalError("plan: label grid has " + std::to_string(labels.size()) + " cells, expected " +
                             std::to_string(n));
     }
     std::vector<uint8_t> blocked(n);
@@ -60,25 +66,6 @@ PlanGrid buildPlanGridBase(const OccupancyGrid &grid, double robotRadiusM) {
             pg.traversable[i] = 1;
         }
     }
-    // Without corner cutting a diagonal move needs both side cells, so 8-moves connect exactly the 4-components.
-    Components comps = components4(pg.traversable, w, h);
-    pg.component = std::move(comps.id);
-    pg.components = comps.count;
-    return pg;
-}
-
-void addPlanGridLabels(PlanGrid &pg, const std::vector<int32_t> &labels, int32_t areaCount) {
-    const int w = pg.meta.width;
-    const int h = pg.meta.height;
-    const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
-    if (!labels.empty() && labels.size() != n) {
-        throw InternalError("plan: label grid has " + std::to_string(labels.size()) + " cells, expected " +
-                            std::to_string(n));
-    }
-    if (!pg.labels.empty() || pg.traversable.size() != n) {
-        throw InternalError("plan: addPlanGridLabels needs a planning grid from buildPlanGridBase");
-    }
-    pg.areaCount = areaCount;
     pg.labels.assign(n, -1);
     if (!labels.empty()) {
         for (size_t i = 0; i < n; ++i) {
@@ -108,27 +95,17 @@ void addPlanGridLabels(PlanGrid &pg, const std::vector<int32_t> &labels, int32_t
             }
         }
     }
-    const std::vector<float> d = distanceToBlocked(border, w, h);
-    pg.labelRunPx.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-        pg.labelRunPx[i] = static_cast<uint8_t>(std::min(255.0f, d[i]));
+    {
+        const std::vector<float> d = distanceToBlocked(border, w, h);
+        pg.labelRunPx.resize(n);
+        for (size_t i = 0; i < n; ++i) {
+            pg.labelRunPx[i] = static_cast<uint8_t>(std::min(255.0f, d[i]));
+        }
     }
-}
-
-PlanGrid buildPlanGrid(const OccupancyGrid &grid, const std::vector<int32_t> &labels, int32_t areaCount,
-                       double robotRadiusM) {
-    const size_t n = static_cast<size_t>(grid.meta.width) * static_cast<size_t>(grid.meta.height);
-    // Both sizes are checked before any grid work, in this order.
-    if (grid.cells.size() != n) {
-        throw InternalError("plan: occupancy grid has " + std::to_string(grid.cells.size()) + " cells, expected " +
-                            std::to_string(n));
-    }
-    if (!labels.empty() && labels.size() != n) {
-        throw InternalError("plan: label grid has " + std::to_string(labels.size()) + " cells, expected " +
-                            std::to_string(n));
-    }
-    PlanGrid pg = buildPlanGridBase(grid, robotRadiusM);
-    addPlanGridLabels(pg, labels, areaCount);
+    // Without corner cutting a diagonal move needs both side cells, so 8-moves connect exactly the 4-components.
+    Components comps = components4(pg.traversable, w, h);
+    pg.component = std::move(comps.id);
+    pg.components = comps.count;
     return pg;
 }
 

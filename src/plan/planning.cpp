@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
-#include <utility>
 
 namespace ag {
 
@@ -43,11 +42,8 @@ double straightClearancePx(const PlanParams &params, double resolutionM) {
     return params.shorten ? params.minClearanceM / resolutionM : -1.0;
 }
 
-namespace {
-
-/// buildPlanning, with the planning grid's first part given (base) or built here.
-Planning buildPlanningOn(const PipelineResult &r, const PlanParams &params, BuildContext &ctx,
-                         const PlanningNeeds &needs, PlanGrid *base) {
+Planning buildPlanning(const PipelineResult &r, const PlanParams &params, BuildContext &ctx,
+                       const PlanningNeeds &needs) {
     Planning out;
     out.params = params;
     const AreaGraph &ag = r.areaGraph;
@@ -55,19 +51,11 @@ Planning buildPlanningOn(const PipelineResult &r, const PlanParams &params, Buil
     {
         ScopedTimer t(ctx, "plan_grid");
         // Planning runs on the denoised grid the Area Graph was built from (specks removed, unknown = obstacle).
-        if (base == nullptr) {
-            out.grid =
-                buildPlanGrid(r.clean.grid, ag.labels, static_cast<int32_t>(ag.areas.size()), params.robotRadiusM);
-        } else {
-            out.grid = std::move(*base);
-            addPlanGridLabels(out.grid, ag.labels, static_cast<int32_t>(ag.areas.size()));
-        }
+        out.grid = buildPlanGrid(r.clean.grid, ag.labels, static_cast<int32_t>(ag.areas.size()), params.robotRadiusM);
     }
     out.gridMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    ctx.info("planning grid: " + fmt1(out.gridMs) + " ms (" +
-             (base == nullptr ? "clearance transform" : "areas' labels; the clearance transform was built before") +
-             ", robot radius " + fmt3(params.robotRadiusM) + " m, " + std::to_string(out.grid.components) +
-             " free components)");
+    ctx.info("planning grid: " + fmt1(out.gridMs) + " ms (clearance transform, robot radius " +
+             fmt3(params.robotRadiusM) + " m, " + std::to_string(out.grid.components) + " free components)");
     auto build = [&](PlannerKind k, PassageGraph &g) {
         const std::string what = std::string("passage graph ") + plannerName(k);
         auto progress = [&ctx, &what](const std::string &msg) { ctx.info(what + ": " + msg); };
@@ -92,25 +80,6 @@ Planning buildPlanningOn(const PipelineResult &r, const PlanParams &params, Buil
         out.hasVoronoi = true;
     }
     return out;
-}
-
-} // namespace
-
-Planning buildPlanning(const PipelineResult &r, const PlanParams &params, BuildContext &ctx,
-                       const PlanningNeeds &needs) {
-    return buildPlanningOn(r, params, ctx, needs, nullptr);
-}
-
-Planning buildPlanning(const PipelineResult &r, const PlanParams &params, BuildContext &ctx, const PlanningNeeds &needs,
-                       PlanGrid base) {
-    const MapMeta &m = r.clean.grid.meta;
-    if (base.meta.width != m.width || base.meta.height != m.height || base.meta.resolutionM != m.resolutionM ||
-        base.robotRadiusM != params.robotRadiusM || base.traversable.size() != r.clean.grid.cells.size() ||
-        !base.labels.empty()) {
-        throw InternalError("plan: the planning grid given to buildPlanning is not the first part of this map's "
-                            "(buildPlanGridBase of the clean grid with the robot radius)");
-    }
-    return buildPlanningOn(r, params, ctx, needs, &base);
 }
 
 PlanResult planPath(PlannerKind kind, const Planning &planning, Point2 startPx, Point2 goalPx, const PlanParams &params,

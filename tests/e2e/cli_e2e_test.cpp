@@ -170,8 +170,8 @@ TEST(CliRun, TimingsAddUpWithStartupAndOverlap) {
     const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", out});
     ASSERT_EQ(r.code, 0) << describe(r);
     const json t = readJson(out + "/areagraph.json")["timings"];
-    for (const char *key : {"startup", "load_map", "plan_clearance", "plan_grid", "passage_graph_voronoi", "figures",
-                            "export", "overlap", "write", "total"}) {
+    for (const char *key : {"startup", "load_map", "plan_grid", "passage_graph_voronoi", "figures", "export", "overlap",
+                            "write", "total"}) {
         EXPECT_TRUE(t.contains(key)) << "timings has no '" << key << "': " << t.dump();
     }
     ASSERT_FALSE(HasFailure());
@@ -188,12 +188,6 @@ TEST(CliRun, TimingsAddUpWithStartupAndOverlap) {
                           loggedShare(r.err, "parallel");
     EXPECT_NEAR(shares, loggedShare(r.err, "total"), 0.3) << r.err;
     EXPECT_LE(loggedShare(r.err, "parallel"), 0.0) << r.err;
-    // The planning share holds the grid's first part, built beside the pipeline, too.
-    EXPECT_NEAR(loggedShare(r.err, "planning"),
-                t["plan_clearance"].get<double>() + t["plan_grid"].get<double>() +
-                    t["passage_graph_voronoi"].get<double>(),
-                0.3)
-        << r.err;
     // Without the graph exports the planning stage is not built (the other outputs still overlap).
     const std::string none = tmp / "none";
     const CliResult n = runCli({"run", mapPath("office.yaml"), "-o", none, "--export", "geojson"});
@@ -201,7 +195,6 @@ TEST(CliRun, TimingsAddUpWithStartupAndOverlap) {
     const json tn = readJson(none + "/areagraph.json")["timings"];
     EXPECT_LE(tn["overlap"].get<double>(), 0.0) << tn.dump();
     EXPECT_FALSE(tn.contains("passage_graph_voronoi")) << tn.dump();
-    EXPECT_FALSE(tn.contains("plan_clearance")) << tn.dump();
     EXPECT_TRUE(tn.contains("startup")) << tn.dump();
 }
 

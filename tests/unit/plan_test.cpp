@@ -617,46 +617,6 @@ TEST(Planning, BuildsTheGraphsAskedForWithItsParametersAndTimesThem) {
     }
 }
 
-TEST(Planning, AGridBaseBuiltBeforehandGivesTheSameStageAndMustMatch) {
-    // areagraph run builds the planning grid's first part (buildPlanGridBase) beside the pipeline's later steps and
-    // adds the labels after: the same grid and graphs as one buildPlanGrid, for both robot radii.
-    const ThreeRooms t = threeRooms();
-    const ag::PipelineResult r = asPipelineResult(t);
-    for (const double radius : {0.0, 0.1}) {
-        ag::PlanParams params;
-        params.robotRadiusM = radius;
-        const ag::PlanGrid whole =
-            ag::buildPlanGrid(r.clean.grid, r.areaGraph.labels, static_cast<int32_t>(r.areaGraph.areas.size()), radius);
-        ag::PlanGrid split = ag::buildPlanGridBase(r.clean.grid, radius);
-        EXPECT_TRUE(split.labels.empty());
-        ag::addPlanGridLabels(split, r.areaGraph.labels, static_cast<int32_t>(r.areaGraph.areas.size()));
-        EXPECT_EQ(split.traversable, whole.traversable);
-        EXPECT_EQ(split.clearancePx, whole.clearancePx);
-        EXPECT_EQ(split.labels, whole.labels);
-        EXPECT_EQ(split.labelRunPx, whole.labelRunPx);
-        EXPECT_EQ(split.component, whole.component);
-        EXPECT_EQ(split.components, whole.components);
-        EXPECT_EQ(split.areaCount, whole.areaCount);
-        EXPECT_THROW(ag::addPlanGridLabels(split, r.areaGraph.labels, 1), ag::InternalError) << "labels twice";
-        ag::BuildContext c1;
-        ag::BuildContext c2;
-        const ag::Planning a = ag::buildPlanning(r, params, c1);
-        const ag::Planning b =
-            ag::buildPlanning(r, params, c2, ag::PlanningNeeds{}, ag::buildPlanGridBase(r.clean.grid, radius));
-        EXPECT_EQ(a.voronoi.edges, b.voronoi.edges);
-        EXPECT_EQ(b.grid.labels, whole.labels);
-    }
-    // A base of another radius (or with labels already) is not this stage's grid.
-    ag::BuildContext ctx;
-    EXPECT_THROW(
-        ag::buildPlanning(r, ag::PlanParams{}, ctx, ag::PlanningNeeds{}, ag::buildPlanGridBase(r.clean.grid, 0.1)),
-        ag::InternalError);
-    EXPECT_THROW(ag::buildPlanning(r, ag::PlanParams{}, ctx, ag::PlanningNeeds{},
-                                   ag::buildPlanGrid(r.clean.grid, r.areaGraph.labels,
-                                                     static_cast<int32_t>(r.areaGraph.areas.size()), 0.0)),
-                 ag::InternalError);
-}
-
 TEST(Planning, AQueryWithOtherParametersThanTheBuildIsAnError) {
     const ThreeRooms t = threeRooms();
     const ag::PipelineResult r = asPipelineResult(t);

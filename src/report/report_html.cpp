@@ -401,8 +401,9 @@ json paramsView(const json &doc) {
         return false;
     }
     Params defaults;
+    const std::vector<std::pair<std::string, std::string>> defValues = paramValues(defaults); // once, not per key
     std::map<std::string, std::string> defText;
-    for (const auto &[k, v] : paramValues(defaults)) {
+    for (const auto &[k, v] : defValues) {
         defText[k] = v;
     }
     json rows = json::array();
@@ -419,7 +420,7 @@ json paramsView(const json &doc) {
             // Compare as the table parses values, so 0.5 and 0.50 are the same value.
             try {
                 setParam(probe, k, text(v));
-                changed = paramValues(probe) != paramValues(defaults);
+                changed = paramValues(probe) != defValues;
             } catch (const Error &) {
                 changed = true;
             }

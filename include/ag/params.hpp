@@ -60,6 +60,9 @@ struct RoomParams {
     double wallGapTeeStemM = 2.0; ///< auto mode: a jamb may be a T, the wall running on along the line and a partition
                                   ///< leaving it at the jamb, when that partition runs at least this far (a cubicle's
                                   ///< side wall meeting its open front); 0 = no T jambs [m] [>= 0]
+    bool joinCorridorMouths = true; ///< auto mode: a wall gap across a side corridor's mouth, where it meets a corridor
+                                    ///< running along the gap, is no door: both are one corridor system (as the
+                                    ///< Bormann benchmark draws them)
     double tubeRatio = 0.4;       ///< auto mode: a door neck at most this times both sides' widest circles that lies
                                   ///< in a strip of about its width (a corridor between halls) makes the strip its
                                   ///< own region, cut where it opens out; 0 = off [0..1]

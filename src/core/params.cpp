@@ -109,6 +109,8 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "auto: a wall gap's wall faces may drift off its line by this much per unit length, 0 = not tested"),
         dbl("rooms.wall_gap_tee_stem_m", &p.rooms.wallGapTeeStemM, 0, kInf, false,
             "auto: a wall gap's jamb may be a T whose partition runs at least this far, 0 = no T jambs [m]"),
+        boolean("rooms.join_corridor_mouths", &p.rooms.joinCorridorMouths,
+                "auto: a wall gap across a side corridor's mouth onto a corridor is no door"),
         dbl("rooms.tube_ratio", &p.rooms.tubeRatio, 0, 1, false,
             "auto: a neck this much narrower than both sides, in a strip, makes the strip a region, 0 = off"),
         dbl("rooms.tube_min_length", &p.rooms.tubeMinLength, 0, kInf, false,

@@ -257,6 +257,98 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
     return sideReaches[0] || sideReaches[1];
 }
 
+/// Whether the wall gap s0-s1 is the mouth of a side corridor where it meets a corridor: on one side of the line
+/// a strip as wide as the gap leads away from it (free along its middle, its two walls running on from the jambs
+/// across the line's direction) for at least 1.5 x the gap's length, and on the other side a corridor runs along
+/// the line: its far wall is at most 4 x the gap's length away, and for another such depth beyond each jamb its
+/// middle stays free and its far wall goes on beside it. Both are one corridor system. A room's door opens from a
+/// space wider than the door, or onto a hall or a room rather than a corridor along it.
+bool isCorridorMouth(const OccupancyGrid &g, Point2 s0, Point2 s1) {
+    const double len = dist(s0, s1);
+    if (len < 4) {
+        return false;
+    }
+    const int w = g.meta.width;
+    const int h = g.meta.height;
+    auto occupied = [&](double x, double y) {
+        const int c = static_cast<int>(std::floor(x));
+        const int r = static_cast<int>(std::floor(y));
+        return c >= 0 && r >= 0 && c < w && r < h && g.at(c, r) == Cell::kOccupied;
+    };
+    const double ux = (s1.x - s0.x) / len;
+    const double uy = (s1.y - s0.y) / len;
+    const Point2 mid{0.5 * (s0.x + s1.x), 0.5 * (s0.y + s1.y)};
+    const double half = len / 2;
+    // Free cells from p along (dx, dy), up to `limit`.
+    auto freeRun = [&](Point2 p, double dx, double dy, int limit) {
+        int run = 0;
+        while (run < limit && !occupied(p.x + (run + 1) * dx, p.y + (run + 1) * dy)) {
+            ++run;
+        }
+        return run;
+    };
+    for (const int side : {-1, 1}) {
+        const double nx = -uy * side;
+        const double ny = ux * side;
+        const int far = static_cast<int>(std::ceil(1.5 * len));
+        int steps = 0;
+        int strip = 0;
+        bool blocked = false;
+        for (int t = 2; t <= far && !blocked; ++t) {
+            const double px = mid.x + t * nx;
+            const double py = mid.y + t * ny;
+            blocked = occupied(px, py);
+            ++steps;
+            // The line between the jamb cells may be a little skewed against the strip's walls: the band where a
+            // wall is looked for widens by 0.15 per step (about 8 degrees).
+            const int slack = static_cast<int>(std::ceil(0.15 * t));
+            bool walls = true;
+            for (const int e : {-1, 1}) {
+                bool wall = false;
+                for (int k = -1 - slack; k <= 3 + slack && !wall; ++k) {
+                    wall = occupied(px + e * (half + k) * ux, py + e * (half + k) * uy);
+                }
+                const double in = std::max(1.0, half - 2 - slack);
+                walls = walls && wall && !occupied(px + e * in * ux, py + e * in * uy);
+            }
+            strip += walls ? 1 : 0;
+        }
+        if (blocked || strip < 0.6 * steps) {
+            continue;
+        }
+        const int limit = static_cast<int>(std::ceil(4 * len));
+        const int depth = freeRun(mid, -nx, -ny, limit);
+        if (depth >= limit || depth < 2) {
+            continue;
+        }
+        // The corridor on the other side runs on along the line past both jambs: its middle (half its depth off
+        // the line) is free for another depth beyond each jamb, and its far wall goes on beside it.
+        bool along = true;
+        for (const int e : {-1, 1}) {
+            int freeMid = 0;
+            int wallFar = 0;
+            int n = 0;
+            for (int j = static_cast<int>(half); j <= static_cast<int>(half) + depth; ++j, ++n) {
+                const double qx = mid.x - 0.5 * depth * nx + e * j * ux;
+                const double qy = mid.y - 0.5 * depth * ny + e * j * uy;
+                freeMid += occupied(qx, qy) ? 0 : 1;
+                const int slack = static_cast<int>(std::ceil(0.15 * j)) + 2;
+                bool wall = false;
+                for (int k = -slack; k <= slack && !wall; ++k) {
+                    const double r = 0.5 * depth + k;
+                    wall = occupied(qx - r * nx, qy - r * ny);
+                }
+                wallFar += wall ? 1 : 0;
+            }
+            along = along && freeMid >= 0.9 * n && wallFar >= 0.6 * n;
+        }
+        if (along) {
+            return true;
+        }
+    }
+    return false;
+}
+
 /// Per-neck alpha (the alpha filtration read as a merge tree). Faces enter in the order of their empty-circle
 /// radius and Delaunay edges join them in the order of their clearance, from the widest down to the narrowest
 /// door (doorMinPx): this is the exterior of the alpha complex as R shrinks, one component per region. When
@@ -277,7 +369,7 @@ struct NeckSplit {
 NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, std::vector<MeshEdge> edges,
                        double doorMinPx, double doorMaxPx, double minAreaPx, double wideRatio, double narrowRatio,
                        int porousGaps, double gapReachPx, double gapBandPx, double gapFacePx, double gapMaxSlant,
-                       double gapTeeStemPx, double tubeRatio, double tubeMinLength) {
+                       double gapTeeStemPx, bool joinMouths, double tubeRatio, double tubeMinLength) {
     std::erase_if(edges, [&](const MeshEdge &e) { return e.clearance < doorMinPx; });
     std::sort(edges.begin(), edges.end(), [](const MeshEdge &a, const MeshEdge &b) {
         return a.clearance != b.clearance ? a.clearance > b.clearance : (a.f != b.f ? a.f < b.f : a.g < b.g);
@@ -340,6 +432,7 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
     };
     NeckSplit out;
     std::vector<MeshEdge> doors;
+    std::vector<char> doorIsGap;
     for (size_t k = 0; k < edges.size(); ++k) {
         const MeshEdge &e = edges[k];
         int32_t a = uf.find(e.f);
@@ -354,9 +447,24 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
                                 area[wide] >= minAreaPx && area[narrow] >= minAreaPx) ||
                                gapEdge[k] != 0)) {
             doors.push_back({e.f, e.g, c, e.i});
+            doorIsGap.push_back(gapEdge[k]);
             continue;
         }
         join(a, b);
+    }
+    // A wall gap across a side corridor's mouth joins it to the corridor it meets: one corridor system.
+    if (joinMouths) {
+        for (size_t k = 0; k < doors.size(); ++k) {
+            const MeshEdge &d = doors[k];
+            const int32_t a = uf.find(d.f);
+            const int32_t b = uf.find(d.g);
+            if (a != b && doorIsGap[k] != 0) {
+                const auto [s0, s1] = edgeSites(d);
+                if (isCorridorMouth(structure, s0, s1)) {
+                    join(a, b);
+                }
+            }
+        }
     }
     // A wall gap is a door whatever the size of the spaces beside it when the filtration reaches it; a side that
     // stays smaller than a room (the faces inside the gap itself, a niche) is part of the space it opens onto.
@@ -593,11 +701,11 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     std::vector<int32_t> faceRoom;
     if (rs.alphaSource.empty()) {
         const double doorMinPx = rs.doorMinPx / 2; // a clearance: half the width
-        NeckSplit ns = splitAtNecks(m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx,
-                                    p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps,
-                                    p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
-                                    std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM,
-                                    p.wallGapMaxSlant, p.wallGapTeeStemM * pxPerM, p.tubeRatio, p.tubeMinLength);
+        NeckSplit ns = splitAtNecks(
+            m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx, p.neckRatio,
+            p.neckRatioNarrowSide, p.porousMinGaps, p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
+            std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM, p.wallGapMaxSlant,
+            p.wallGapTeeStemM * pxPerM, p.joinCorridorMouths, p.tubeRatio, p.tubeMinLength);
         rs.perNeck = true;
         rs.alphaSource = "auto";
         rs.neckClearancesPx = ns.necks;

@@ -257,6 +257,29 @@ TEST(AreaGraph, ACubicleOpenFromAStubToItsSideWallIsItsOwnArea) {
     EXPECT_EQ(areaAt(r2, 4.5, 2.9).id, corridor2);
 }
 
+TEST(AreaGraph, ASideCorridorAndTheCorridorItMeetsAreOneArea) {
+    // A 2 m corridor along the top (y 0..2) and a 1.5 m side corridor leaving it downwards (x 5..6.5, y 2.2..9),
+    // with a room on either side of the side corridor, each with a 0.9 m door onto the top corridor. The side
+    // corridor's mouth is a wall gap (the top corridor's wall runs on along it beyond both corners), but a
+    // strip as wide as the gap leads away from it on one side and the corridor runs on along it on the other:
+    // one corridor system, as benchmark ground truths draw it. The rooms stay apart.
+    // Walls 0.2 m thick: with 0.1 m walls the mouth is no wall gap in the first place.
+    test::FloorPlan p(12.0, 9.0);
+    p.wall(0, 2.0, 5.0, 2.2).wall(6.5, 2.0, 12.0, 2.2).wall(4.8, 2.0, 5.0, 9.0).wall(6.5, 2.0, 6.7, 9.0);
+    p.open(2.0, 2.0, 2.9, 2.2).open(9.0, 2.0, 9.9, 2.2);
+    const PipelineResult r = run(p.g);
+    const int32_t corridor = areaAt(r, 3.0, 1.0).id;
+    EXPECT_EQ(areaAt(r, 5.75, 6.0).id, corridor);
+    EXPECT_EQ(areaAt(r, 11.0, 1.0).id, corridor);
+    EXPECT_NE(areaAt(r, 2.5, 6.0).id, corridor);
+    EXPECT_NE(areaAt(r, 9.5, 6.0).id, corridor);
+    EXPECT_EQ(r.areaGraph.areas.size(), 3u);
+    Params off;
+    off.rooms.joinCorridorMouths = false;
+    const PipelineResult r2 = run(p.g, off);
+    EXPECT_NE(areaAt(r2, 5.75, 6.0).id, areaAt(r2, 3.0, 1.0).id);
+}
+
 TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {
     const PipelineResult r = run(test::corridorWithRooms());
     EXPECT_EQ(r.areaGraph.unmerged.size(), r.voronoi.graph.edges.size());

@@ -139,6 +139,8 @@ struct PlanParams {
                                       ///< bent more than max_detour over its chord is re-planned by one grid A*
                                       ///< inside the passage's two areas; 0 = never (1.5 m: shorter worst cases,
                                       ///< about 2x the median query time; README Planning) [m] [>= 0]
+    double voronoiCrossCellsPerPx = 16.0; ///< voronoi: one crossing re-plan settles at most this many cells per px of
+                                          ///< the piece it replaces (and at most refine_cells) [cells/px] [>= 0]
     double shortQueryM = 1.5;   ///< astar, voronoi: a query whose ends are at most this far apart first tries grid
                                 ///< A* within shortQueryCells (a short pair is planned as fast as grid A* plans
                                 ///< it) [m] [>= 0]

@@ -172,6 +172,8 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "astar: grid A* re-plans this far either side of each passage [m]"),
         dbl("plan.voronoi_cross_replan_m", &p.plan.voronoiCrossReplanM, 0, kInf, false,
             "voronoi: a bent path piece this far either side of a passage is re-planned by grid A* [m]"),
+        dbl("plan.voronoi_cross_cells_per_px", &p.plan.voronoiCrossCellsPerPx, 0, kInf, false,
+            "voronoi: a crossing re-plan settles at most this many cells per px of its piece [cells/px]"),
         dbl("plan.short_query_m", &p.plan.shortQueryM, 0, kInf, false,
             "astar, voronoi: ends this close first try a grid A* of at most short_query_cells [m]"),
         integer("plan.short_query_cells", &p.plan.shortQueryCells, 0, 100000000,

@@ -5,6 +5,7 @@ add_library(ag_plan STATIC
   plan.cpp
   query_ends.cpp
   passage_search.cpp
+  crossings.cpp
   planner_grid.cpp
   planner_astar.cpp
   planner_voronoi.cpp

@@ -32,30 +32,22 @@ std::vector<int32_t> areaNodeCells(const PassageGraph &pg, int32_t area) {
 /// Costs from a search tree (already run, in ws.g for grid or ws.pg for points) to the nodes of one area.
 std::vector<NodeCost> collectGridCosts(const PassageGraph &pg, int32_t area, const PlanWorkspace &ws, double res,
                                        float extra) {
-    std::vector<NodeCost> out;
-    for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
-        const int32_t n = pg.areaNodes[k];
+    return areaNodeCosts(pg, area, [&](int32_t n, int) {
         const int32_t c = pg.nodes[n].cell;
-        if (c >= 0 && settledCell(ws, c)) {
-            out.push_back({n, static_cast<float>(ws.g[c] * res) + extra});
-        }
-    }
-    return out;
+        return c >= 0 && settledCell(ws, c) ? static_cast<float>(ws.g[c] * res) + extra : kInf;
+    });
 }
 
 std::vector<NodeCost> collectPointCosts(const PassageGraph &pg, int32_t area, const PlanWorkspace &ws, double res,
                                         float extra) {
-    std::vector<NodeCost> out;
-    for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
-        const int32_t n = pg.areaNodes[k];
-        const int side = sideOf(pg.nodes[n], area);
+    return areaNodeCosts(pg, area, [&](int32_t n, int side) {
         const int32_t tp = pg.nodes[n].port[side];
-        if (tp >= 0 && ws.pseen[tp] == ws.pstamp && ws.pclosed[tp] == ws.pstamp) {
-            const double px = ws.pg[tp] + pg.portLengthPx[2 * static_cast<size_t>(n) + side];
-            out.push_back({n, static_cast<float>(px * res) + extra});
+        if (tp < 0 || ws.pseen[tp] != ws.pstamp || ws.pclosed[tp] != ws.pstamp) {
+            return kInf;
         }
-    }
-    return out;
+        const double px = ws.pg[tp] + pg.portLengthPx[2 * static_cast<size_t>(n) + side];
+        return static_cast<float>(px * res) + extra;
+    });
 }
 
 /// Whether a same-area query whose direct path is `directPx` long should also search the Passage Graph: only if

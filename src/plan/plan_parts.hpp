@@ -5,6 +5,8 @@
 #include "plan_internal.hpp"
 
 #include <cstdio>
+#include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -124,6 +126,20 @@ void searchTargets(const PlanGrid &g, PlanWorkspace &ws, int32_t from, const std
         [&](int32_t u) { return ws.target[u] == ts; }, static_cast<int>(distinct.size()), maxKey, maxSettled);
 }
 
+/// The costs from a query end to the nodes of one area, in the area's node order: `cost(node, side)` gives a node's
+/// [m] (side: sideOf the area), infinity for a node the end does not reach (left out).
+template <class Cost> std::vector<NodeCost> areaNodeCosts(const PassageGraph &pg, int32_t area, Cost &&cost) {
+    std::vector<NodeCost> out;
+    for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
+        const int32_t n = pg.areaNodes[k];
+        const float c = cost(n, sideOf(pg.nodes[n], area));
+        if (c < kInf) {
+            out.push_back({n, c});
+        }
+    }
+    return out;
+}
+
 /// Costs from a search tree (already run, in ws.g for grid or ws.pg for points) to the nodes of one area.
 /// `extra` [m] is added to every cost.
 std::vector<NodeCost> collectGridCosts(const PassageGraph &pg, int32_t area, const PlanWorkspace &ws, double res,
@@ -150,6 +166,33 @@ std::vector<RouteStep> passageRoute(const PassageGraph &pg, const std::vector<No
 
 /// Appends the stored edge paths of a route (nodes after the first entered through route[i].edge).
 void appendRoute(std::vector<Point2> &out, const PassageGraph &pg, const std::vector<RouteStep> &route);
+
+// --- passage crossings (crossings.cpp)
+
+/// How repairCrossings re-plans a path around the passage crossings of its route.
+struct CrossingRepair {
+    double reach = 0.0;         ///< a window reaches this far either side of a crossing: path length [px], or with
+                                ///< byPoint path points; <= 0 = no repair
+    bool byPoint = false;       ///< reach counts path points (astar: one a grid cell) instead of path length
+    double maxDetour = 1.0;     ///< a window is searched only if its piece is longer than this x its chord, by one
+                                ///< grid A* bounded by the piece's length / this ...
+    double boundMarginPx = 0.0; ///< ... minus this [px]
+    double cellsPerPx = 0.0;    ///< the search settles at most this x the piece's length [px] cells (0: no limit) ...
+    int64_t maxCells = std::numeric_limits<int64_t>::max(); ///< ... and at most this many
+};
+
+/// A grid path found for a window (cells from the cell of `a` to that of `b`) made the piece that replaces it.
+using CrossingPiece = std::function<std::vector<Point2>(const std::vector<int32_t> &cells, Point2 a, Point2 b)>;
+
+/// The route crosses each passage at its node; the grid path may cross it anywhere along the passage (a wide door,
+/// a long contact) or cut past its corner. Around each node found on `mid`, a window of `how.reach` either side;
+/// windows that overlap are one, inside all their nodes' areas. A window's piece longer than how.maxDetour x its
+/// chord gets one grid A* inside its areas (bounds in `how`); a way found becomes a piece (`piece`) that replaces
+/// the window's when shorter. Only ever shortens `mid`. `searchedEnds` (if given) gets the two ends of every
+/// window whose search found a way.
+void repairCrossings(const PlanGrid &g, const PassageGraph &pg, const std::vector<RouteStep> &route,
+                     const CrossingRepair &how, PlanWorkspace &ws, std::vector<Point2> &mid, const CrossingPiece &piece,
+                     std::vector<Point2> *searchedEnds = nullptr);
 
 // --- the planners (planner_*.cpp)
 

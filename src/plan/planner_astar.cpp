@@ -52,15 +52,10 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, c
     const int w = g.meta.width;
     // With distance fields: the cost from a cell to every node of its area is one lookup each.
     auto fieldCosts = [&](int32_t cell, int32_t area) {
-        std::vector<NodeCost> out;
-        for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
-            const int32_t n = pg.areaNodes[k];
-            const float d = pg.fields[2 * static_cast<size_t>(n) + sideOf(pg.nodes[n], area)].at(cell % w, cell / w);
-            if (d < kInf) {
-                out.push_back({n, static_cast<float>(d * res)});
-            }
-        }
-        return out;
+        return areaNodeCosts(pg, area, [&](int32_t n, int side) {
+            const float d = pg.fields[2 * static_cast<size_t>(n) + side].at(cell % w, cell / w);
+            return d < kInf ? static_cast<float>(d * res) : kInf;
+        });
     };
     // Steepest descent on a node's field from `cell` to the node (each step follows a Dijkstra tree edge).
     auto descend = [&](int32_t cell, int32_t node, int32_t area, std::vector<int32_t> &out) {
@@ -98,58 +93,17 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, c
     }
     appendCells(mid, g, cells);
     // The route crosses each passage at its node; the grid path may cross it anywhere along the passage. Around
-    // each node (PlanParams::astarCrossReplanM of path either side) one grid A* inside the passage's two areas, no
-    // longer than the piece it replaces, finds where. Nodes whose pieces overlap (passages close together, where the
-    // grid path may cut across the area between them) are re-planned as one piece inside all their areas.
-    const auto reach = static_cast<size_t>(std::ceil(params.astarCrossReplanM / res));
-    struct Window {
-        size_t a = 0;
-        size_t b = 0;
-        std::vector<int32_t> areas;
-    };
-    std::vector<Window> windows;
-    size_t from = 0;
-    for (const RouteStep &step : route) {
-        const PassageNode &n = pg.nodes[step.node];
-        const auto at = std::find(mid.begin() + static_cast<std::ptrdiff_t>(from), mid.end(), n.p);
-        if (at == mid.end()) {
-            continue;
-        }
-        const auto k = static_cast<size_t>(at - mid.begin());
-        from = k;
-        const size_t a = k > reach ? k - reach : 0;
-        const size_t b = std::min(mid.size() - 1, k + reach);
-        if (windows.empty() || a > windows.back().b) {
-            windows.push_back({a, b, {}});
-        }
-        Window &win = windows.back();
-        win.b = std::max(win.b, b);
-        for (const int32_t area : {n.areaA, n.areaB}) {
-            if (std::find(win.areas.begin(), win.areas.end(), area) == win.areas.end()) {
-                win.areas.push_back(area);
-            }
-        }
-    }
-    for (size_t wi = windows.size(); wi-- > 0;) {
-        const Window &win = windows[wi];
-        double pieceM = 0.0;
-        for (size_t i = win.a + 1; i <= win.b; ++i) {
-            pieceM += dist(mid[i - 1], mid[i]) * res;
-        }
-        const int32_t ca = cellOf(g, mid[win.a]);
-        const int32_t cb = cellOf(g, mid[win.b]);
-        auto inWindow = [&](int32_t u) {
-            return std::find(win.areas.begin(), win.areas.end(), g.labels[u]) != win.areas.end();
-        };
-        if (ca < 0 || cb < 0 || !gridPath(g, ca, cb, ws, inWindow, cells, static_cast<float>(pieceM / res - 1e-3))) {
-            continue;
-        }
+    // each node (PlanParams::astarCrossReplanM of path either side, counted in grid cells) one grid A* inside the
+    // window's areas, shorter than the piece it replaces, finds where (repairCrossings).
+    CrossingRepair how;
+    how.reach = std::ceil(params.astarCrossReplanM / res);
+    how.byPoint = true;
+    how.boundMarginPx = 1e-3;
+    repairCrossings(g, pg, route, how, ws, mid, [&](const std::vector<int32_t> &found, Point2, Point2) {
         std::vector<Point2> piece;
-        appendCells(piece, g, cells);
-        mid.erase(mid.begin() + static_cast<std::ptrdiff_t>(win.a),
-                  mid.begin() + static_cast<std::ptrdiff_t>(win.b) + 1);
-        mid.insert(mid.begin() + static_cast<std::ptrdiff_t>(win.a), piece.begin(), piece.end());
-    }
+        appendCells(piece, g, found);
+        return piece;
+    });
     return finish(std::move(mid));
 }
 

@@ -125,98 +125,6 @@ bool descendTopoField(const TopoPointGraph &t, const std::vector<float> &f, int3
 // grid distance, so a piece within maxDetour of its chord needs no search; a longer one gets one grid A* inside the
 // area bounded by its length / maxDetour: finding nothing proves the bound, finding a way replaces the piece.
 
-/// The route crosses each passage at its node; the grid path may cross it anywhere along the passage (a wide door,
-/// a long contact) or cut past its corner. Around each node, PlanParams::voronoiCrossReplanM of path either side (by
-/// length), a piece longer than maxDetour x its chord gets one grid A* inside the node's two areas, bounded by its
-/// length / maxDetour and within min(refineCells, 16 x its length [px]) cells; if that finds a way, the grid path
-/// (made a piece by `piece`) replaces the piece when shorter. Windows that overlap are one piece inside all their
-/// areas. Only ever shortens `mid`, so the length guarantee still holds, and a straight crossing costs one length sum.
-template <class Piece>
-void repairCrossings(const PlanGrid &g, const PassageGraph &pg, const std::vector<RouteStep> &route,
-                     const PlanParams &params, PlanWorkspace &ws, std::vector<Point2> &mid, Piece &&piece) {
-    const double reach = params.voronoiCrossReplanM / g.meta.resolutionM;
-    if (reach <= 0.0 || mid.size() < 3) {
-        return;
-    }
-    std::vector<double> at(mid.size(), 0.0); // arc length at each point [px]
-    for (size_t i = 1; i < mid.size(); ++i) {
-        at[i] = at[i - 1] + dist(mid[i - 1], mid[i]);
-    }
-    struct Window {
-        double a;
-        double b;
-        std::vector<int32_t> areas;
-    };
-    std::vector<Window> windows;
-    size_t from = 0;
-    for (const RouteStep &step : route) {
-        const PassageNode &n = pg.nodes[step.node];
-        const auto it = std::find(mid.begin() + static_cast<std::ptrdiff_t>(from), mid.end(), n.p);
-        if (it == mid.end()) {
-            continue;
-        }
-        from = static_cast<size_t>(it - mid.begin());
-        const double a = std::max(0.0, at[from] - reach);
-        const double b = std::min(at.back(), at[from] + reach);
-        if (windows.empty() || a > windows.back().b) {
-            windows.push_back({a, b, {}});
-        }
-        Window &win = windows.back();
-        win.b = std::max(win.b, b);
-        for (const int32_t area : {n.areaA, n.areaB}) {
-            if (area >= 0 && std::find(win.areas.begin(), win.areas.end(), area) == win.areas.end()) {
-                win.areas.push_back(area);
-            }
-        }
-    }
-    // The point at arc length s and the index of the segment it lies on (mid[k] .. mid[k + 1]).
-    auto pointAt = [&](double s, size_t &k) {
-        k = static_cast<size_t>(std::upper_bound(at.begin(), at.end(), s) - at.begin());
-        k = k == 0 ? 0 : std::min(k - 1, mid.size() - 2);
-        const double len = at[k + 1] - at[k];
-        const double t = len > 0.0 ? std::clamp((s - at[k]) / len, 0.0, 1.0) : 0.0;
-        return Point2{mid[k].x + t * (mid[k + 1].x - mid[k].x), mid[k].y + t * (mid[k + 1].y - mid[k].y)};
-    };
-    std::vector<int32_t> cells;
-    for (size_t wi = windows.size(); wi-- > 0;) { // from the end, so earlier arc lengths stay valid
-        const Window &win = windows[wi];
-        size_t ka = 0;
-        size_t kb = 0;
-        const Point2 pa = pointAt(win.a, ka);
-        const Point2 pb = pointAt(win.b, kb);
-        const double pieceLen = win.b - win.a;
-        if (pieceLen <= params.maxDetour * dist(pa, pb)) {
-            continue; // within the bound of its chord already
-        }
-        const int32_t ca = cellOf(g, pa);
-        const int32_t cb = cellOf(g, pb);
-        if (ca < 0 || cb < 0 || g.traversable[ca] == 0 || g.traversable[cb] == 0) {
-            continue;
-        }
-        auto inWindow = [&](int32_t u) {
-            return std::find(win.areas.begin(), win.areas.end(), g.labels[u]) != win.areas.end();
-        };
-        const auto budget = std::min<int64_t>(params.refineCells, static_cast<int64_t>(16.0 * pieceLen));
-        if (!gridPath(g, ca, cb, ws, inWindow, cells, static_cast<float>(pieceLen / params.maxDetour), budget)) {
-            continue;
-        }
-        const std::vector<Point2> repl = piece(cells, pa, pb);
-        if (polylineLengthPx(repl) >= pieceLen) {
-            continue;
-        }
-        std::vector<Point2> out(mid.begin(), mid.begin() + static_cast<std::ptrdiff_t>(ka) + 1);
-        appendPoints(out, repl);
-        for (size_t i = kb + 1; i < mid.size(); ++i) {
-            appendPoint(out, mid[i]);
-        }
-        mid = std::move(out);
-        at.assign(mid.size(), 0.0);
-        for (size_t i = 1; i < mid.size(); ++i) {
-            at[i] = at[i - 1] + dist(mid[i - 1], mid[i]);
-        }
-    }
-}
-
 /// How the voronoi query joins one of its ends to one node of the end's area.
 struct LegPlan {
     /// kUntested: no sight tree, test in leg(); kField: descend the node's grid field (PassageGraph::fields)
@@ -656,11 +564,17 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     }
     joins.insert(joins.end(), legS.begin(), legS.end());
     joins.insert(joins.end(), legG.begin(), legG.end());
-    repairCrossings(g, pg, route, params, ws, mid, [&](const std::vector<int32_t> &cells, Point2 a, Point2 b) {
-        joins.push_back(a);
-        joins.push_back(b);
-        return gridPiece(cells, a, b);
-    });
+    // Around each passage crossing, PlanParams::voronoiCrossReplanM of path either side by length, a piece bent
+    // more than maxDetour over its chord is searched within min(refineCells, crossCellsPerPx x its length) cells
+    // (repairCrossings). Only ever shortens, so the length guarantee still holds.
+    CrossingRepair how;
+    how.reach = params.voronoiCrossReplanM / res;
+    how.maxDetour = params.maxDetour;
+    how.cellsPerPx = params.voronoiCrossCellsPerPx;
+    how.maxCells = params.refineCells;
+    repairCrossings(
+        g, pg, route, how, ws, mid,
+        [&](const std::vector<int32_t> &cells, Point2 a, Point2 b) { return gridPiece(cells, a, b); }, &joins);
     return finish(mid);
 }
 
@@ -726,16 +640,14 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
         auto areaSearch = [&](int32_t from, int32_t area, double extraPx, Point2 end, std::vector<int32_t> &direct) {
             std::vector<NodeCost> costs;
             if (!pg.topoFields.empty()) {
-                for (int32_t k = pg.areaNodeOffset[area]; k < pg.areaNodeOffset[area + 1]; ++k) {
-                    const int32_t n = pg.areaNodes[k];
-                    const size_t slot = 2 * static_cast<size_t>(n) + sideOf(pg.nodes[n], area);
+                costs = areaNodeCosts(pg, area, [&](int32_t n, int side) {
+                    const size_t slot = 2 * static_cast<size_t>(n) + side;
                     const std::vector<float> &f = pg.topoFields[slot];
-                    if (!f.empty() && f[static_cast<size_t>(from)] < kInf) {
-                        costs.push_back(
-                            {n, static_cast<float>((f[static_cast<size_t>(from)] + pg.portLengthPx[slot] + extraPx) *
-                                                   res)});
+                    if (f.empty() || f[static_cast<size_t>(from)] == kInf) {
+                        return kInf;
                     }
-                }
+                    return static_cast<float>((f[static_cast<size_t>(from)] + pg.portLengthPx[slot] + extraPx) * res);
+                });
             } else {
                 ensurePointBuffers(ws, t.points.size());
                 const uint32_t ts = nextStamp(ws.ptarget, ws.ptargetStamp);

@@ -130,17 +130,21 @@ struct PlanParams {
                                     ///< many cells (4 bytes each), else queries search the area [cells] [>= 0]
 
     // Queries (planPath).
-    double straightSlack = 1.02;      ///< a path inside one area no longer than this x its straight distance is not
-                                      ///< worth routing around, and a leg is checked only beyond it [>= 1]
-    double legEstimate = 1.15;        ///< voronoi: an unchecked leg's cost estimate, this x its straight length [>= 1]
-    double astarCrossReplanM = 1.5;   ///< astar: path re-planned by grid A* this far either side of each passage [m]
-                                      ///< [>= 0]
-    double voronoiCrossReplanM = 0.0; ///< voronoi: a path piece this far either side of a passage crossing that is
-                                      ///< bent more than max_detour over its chord is re-planned by one grid A*
-                                      ///< inside the passage's two areas; 0 = never (1.5 m: shorter worst cases,
-                                      ///< about 2x the median query time; README Planning) [m] [>= 0]
-    double voronoiCrossCellsPerPx = 16.0; ///< voronoi: one crossing re-plan settles at most this many cells per px of
-                                          ///< the piece it replaces (and at most refine_cells) [cells/px] [>= 0]
+    double straightSlack = 1.02;       ///< a path inside one area no longer than this x its straight distance is not
+                                       ///< worth routing around, and a leg is checked only beyond it [>= 1]
+    double legEstimate = 1.15;         ///< voronoi: an unchecked leg's cost estimate, this x its straight length [>= 1]
+    double astarCrossReplanM = 1.5;    ///< astar: path re-planned by grid A* this far either side of each passage [m]
+                                       ///< [>= 0]
+    double voronoiCrossReplanM = 1.5;  ///< voronoi: a path piece this far either side of a passage crossing that is
+                                       ///< bent more than max_detour over its chord becomes its chord where that is
+                                       ///< free, else is re-planned by one grid A* inside the passage's two areas;
+                                       ///< 0 = never (README Planning) [m] [>= 0]
+    double voronoiCrossMinGain = 0.01; ///< voronoi: ... and only a piece that could shorten the path by this share
+                                       ///< of its length (piece length - chord) [fraction] [>= 0]
+    double voronoiCrossCellsPerPx = 6.0; ///< voronoi: one crossing re-plan settles at most this many cells per px of
+                                         ///< the piece it replaces (and at most refine_cells) [cells/px] [>= 0]
+    bool straightPairs = true;  ///< astar, voronoi: a pair whose ends see each other (shortening's shortcut test at
+                                ///< min_clearance_m) is the straight segment between them
     double shortQueryM = 1.5;   ///< astar, voronoi: a query whose ends are at most this far apart first tries grid
                                 ///< A* within shortQueryCells (a short pair is planned as fast as grid A* plans
                                 ///< it) [m] [>= 0]

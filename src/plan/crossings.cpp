@@ -96,8 +96,9 @@ void repairCrossings(const PlanGrid &g, const PassageGraph &pg, const std::vecto
         const Point2 pa = pointAt(win.a, ka, sa);
         const Point2 pb = pointAt(win.b, kb, sb);
         const double pieceLen = sb - sa;
-        if (pieceLen <= how.maxDetour * dist(pa, pb)) {
-            continue; // within the bound of its chord already
+        const double chord = dist(pa, pb);
+        if (pieceLen <= how.maxDetour * chord || pieceLen - chord < how.minGainPx) {
+            continue; // within the bound of its chord already, or nothing worth a search to gain
         }
         auto replace = [&](const std::vector<Point2> &repl) {
             std::vector<Point2> out(mid.begin(), mid.begin() + static_cast<std::ptrdiff_t>(ka) + 1);
@@ -108,6 +109,15 @@ void repairCrossings(const PlanGrid &g, const PassageGraph &pg, const std::vecto
             mid = std::move(out);
             positions(mid, how.byPoint, pos, arc);
         };
+        if (how.straight && how.straight(pa, pb)) {
+            // The chord itself is free: nothing on the grid is shorter, and it costs one segment test.
+            if (searchedEnds != nullptr) {
+                searchedEnds->push_back(pa);
+                searchedEnds->push_back(pb);
+            }
+            replace({pa, pb});
+            continue;
+        }
         const int32_t ca = cellOf(g, pa);
         const int32_t cb = cellOf(g, pb);
         if (ca < 0 || cb < 0 || g.traversable[ca] == 0 || g.traversable[cb] == 0) {

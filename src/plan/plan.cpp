@@ -40,6 +40,20 @@ PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *
                    grid, s, t, ws, [](int32_t) { return true; }, shortCells, kInf,
                    static_cast<int64_t>(params.shortQueryCells));
     };
+    // A pair whose ends see each other (the shortcut test shortening uses) is the straight segment: nothing is
+    // shorter, and one segment walk costs less than the grid A* it replaces, which settles at least the cells
+    // along that line (the pairs where grid A* is fastest).
+    auto straightPair = [&] {
+        if (!params.straightPairs) {
+            return false;
+        }
+        const Point2 a = cellCentre(grid, s);
+        const Point2 b = cellCentre(grid, t);
+        const float ca = grid.clearancePx[s];
+        const float cb = grid.clearancePx[t];
+        return segmentOk(grid, a, b, ca, cb, static_cast<float>(params.minClearanceM / grid.meta.resolutionM),
+                         EndRamp{a, b, ca, cb});
+    };
     if (kind == PlannerKind::kGrid) {
         r.path = gridAStar(grid, s, t, ws);
         r.found = !r.path.empty();
@@ -48,6 +62,9 @@ PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *
         }
     } else if (grid.component[s] != grid.component[t]) {
         r.note = "goal unreachable from start (different connected components of free space)";
+    } else if (straightPair()) {
+        r.path = {cellCentre(grid, s), cellCentre(grid, t)};
+        r.found = true;
     } else if (shortPair()) {
         // Grid A* found the goal within a few cells: faster than joining the Passage Graph would be.
         appendCells(r.path, grid, shortCells);

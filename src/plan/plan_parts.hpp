@@ -177,8 +177,11 @@ struct CrossingRepair {
     double maxDetour = 1.0;     ///< a window is searched only if its piece is longer than this x its chord, by one
                                 ///< grid A* bounded by the piece's length / this ...
     double boundMarginPx = 0.0; ///< ... minus this [px]
+    double minGainPx = 0.0;     ///< ... and only if it is longer than its chord by at least this [px]
     double cellsPerPx = 0.0;    ///< the search settles at most this x the piece's length [px] cells (0: no limit) ...
     int64_t maxCells = std::numeric_limits<int64_t>::max(); ///< ... and at most this many
+    /// If set: a window whose chord passes this segment test becomes its chord, without a grid search.
+    std::function<bool(Point2, Point2)> straight;
 };
 
 /// A grid path found for a window (cells from the cell of `a` to that of `b`) made the piece that replaces it.
@@ -187,9 +190,9 @@ using CrossingPiece = std::function<std::vector<Point2>(const std::vector<int32_
 /// The route crosses each passage at its node; the grid path may cross it anywhere along the passage (a wide door,
 /// a long contact) or cut past its corner. Around each node found on `mid`, a window of `how.reach` either side;
 /// windows that overlap are one, inside all their nodes' areas. A window's piece longer than how.maxDetour x its
-/// chord gets one grid A* inside its areas (bounds in `how`); a way found becomes a piece (`piece`) that replaces
-/// the window's when shorter. Only ever shortens `mid`. `searchedEnds` (if given) gets the two ends of every
-/// window whose search found a way.
+/// chord becomes the chord if that passes how.straight, else gets one grid A* inside its areas (bounds in `how`); a way
+/// found becomes a piece (`piece`) that replaces the window's when shorter. Only ever shortens `mid`. `searchedEnds`
+/// (if given) gets the two ends of every window whose search found a way.
 void repairCrossings(const PlanGrid &g, const PassageGraph &pg, const std::vector<RouteStep> &route,
                      const CrossingRepair &how, PlanWorkspace &ws, std::vector<Point2> &mid, const CrossingPiece &piece,
                      std::vector<Point2> *searchedEnds = nullptr);

@@ -572,6 +572,8 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     how.maxDetour = params.maxDetour;
     how.cellsPerPx = params.voronoiCrossCellsPerPx;
     how.maxCells = params.refineCells;
+    how.straight = visible;
+    how.minGainPx = params.voronoiCrossMinGain * polylineLengthPx(mid);
     repairCrossings(
         g, pg, route, how, ws, mid,
         [&](const std::vector<int32_t> &cells, Point2 a, Point2 b) { return gridPiece(cells, a, b); }, &joins);

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <benchmark/benchmark.h>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -376,12 +377,24 @@ void slamMedians(int which) {
     int slowerA = 0;
     std::vector<double> rv;
     std::vector<double> ra;
+    std::string slowLines;
     for (const auto &[s, g] : m->pairs) {
         tg.push_back(timeMs(PlannerKind::kGrid, nullptr, s, g, 1));
         ta.push_back(timeMs(PlannerKind::kAStar, &m->astar, s, g, 5));
         tv.push_back(timeMs(PlannerKind::kVoronoi, &m->voronoi, s, g, 20));
         slowerV += tv.back() > tg.back() ? 1 : 0;
         slowerA += ta.back() > tg.back() ? 1 : 0;
+        if (tv.back() > tg.back() || ta.back() > tg.back()) {
+            // Each pair slower than grid A*: how far apart its ends are and how long grid A*'s path is.
+            const double res = m->grid.meta.resolutionM;
+            const ag::PlanResult gr = ag::planPath(PlannerKind::kGrid, m->grid, nullptr, s, g, params, ws);
+            char line[256];
+            std::snprintf(line, sizeof line,
+                          "  slower: ends %.2f m apart, grid path %.2f m: grid %.4f ms, astar %.4f ms, voronoi %.4f "
+                          "ms\n",
+                          std::hypot(s.x - g.x, s.y - g.y) * res, gr.lengthM, tg.back(), ta.back(), tv.back());
+            slowLines += line;
+        }
         rv.push_back(tg.back() / tv.back());
         ra.push_back(tg.back() / ta.back());
     }
@@ -397,6 +410,7 @@ void slamMedians(int which) {
                 median(ta), median(tv), median(tg) / median(tv), median(tg) / median(ta), median(rv), median(ra),
                 *std::min_element(rv.begin(), rv.end()), *std::min_element(ra.begin(), ra.end()), slowerV, slowerA,
                 loadAverage().c_str());
+    std::printf("%s", slowLines.c_str());
 }
 
 } // namespace

@@ -1122,9 +1122,9 @@ TEST(Plan, VoronoiCrossingRepairFindsTheCrossingAwayFromTheNode) {
     }
     const ThreeRooms t = scene(rows, {door(0, {30.5, 1.0}, {30.5, 23.0}, 0, 1)},
                                {{10.5, 12.0}, {30.5, 12.0}, {50.5, 12.0}}, {{0, 1}, {1, 2}});
-    ag::PlanParams params;
-    params.shortQueryCells = 0; // not the short-pair grid A*: the Passage Graph's route
-    params.voronoiCrossReplanM = 1.5;
+    ag::PlanParams params;        // the crossing repair is on by default (plan.voronoi_cross_replan_m = 1.5)
+    params.shortQueryCells = 0;   // not the short-pair grid A*: the Passage Graph's route
+    params.straightPairs = false; // the ends see each other
     Planners p;
     p.grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, 0.0);
     p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0, {}, params);
@@ -1141,6 +1141,49 @@ TEST(Plan, VoronoiCrossingRepairFindsTheCrossingAwayFromTheNode) {
     EXPECT_TRUE(collisionFree(p.grid, repaired.path, why)) << why;
     EXPECT_GT(atNode.lengthM, 1.5 * grid.lengthM) << "without the repair the path crosses below the pillar";
     EXPECT_LE(repaired.lengthM, params.maxDetour * grid.lengthM) << "the repaired crossing passes above the pillar";
+}
+
+TEST(Plan, PairInSightIsTheStraightSegment) {
+    // Two rooms open to each other along one wide door (column 30): ends that see each other through it get the
+    // straight segment from both planners (plan.straight_pairs), not the route through the door's node.
+    std::vector<std::string> rows = walledRows(60, 24, [](int c, int) { return c < 30 ? '0' : '1'; });
+    for (int r = 5; r <= 9; ++r) {
+        rows[static_cast<size_t>(r)][30] = '#';
+    }
+    const ThreeRooms t = scene(rows, {door(0, {30.5, 1.0}, {30.5, 23.0}, 0, 1)},
+                               {{10.5, 12.0}, {30.5, 12.0}, {50.5, 12.0}}, {{0, 1}, {1, 2}});
+    ag::PlanParams params;
+    params.shortQueryCells = 0;
+    Planners p;
+    p.grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, 0.0);
+    p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0, {}, params);
+    p.astar = ag::buildPassageGraph(PlannerKind::kAStar, p.grid, t.areas, t.topo, 3.0, {}, params);
+    ag::PlanWorkspace ws;
+    const Point2 s{26.5, 14.5};
+    const Point2 g{40.5, 16.5};
+    const ag::PlanResult grid = ag::planPath(PlannerKind::kGrid, p.grid, nullptr, s, g, params, ws);
+    ASSERT_TRUE(grid.found);
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PassageGraph *pg = k == PlannerKind::kAStar ? &p.astar : &p.voronoi;
+        const ag::PlanResult r = ag::planPath(k, p.grid, pg, s, g, params, ws);
+        ASSERT_TRUE(r.found) << ag::plannerName(k);
+        EXPECT_EQ(r.path, (std::vector<Point2>{s, g})) << ag::plannerName(k);
+        EXPECT_LE(r.lengthM, grid.lengthM) << ag::plannerName(k);
+        std::string why;
+        EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << why;
+        EXPECT_EQ(r.areas, (std::vector<int32_t>{0, 1})) << ag::plannerName(k);
+    }
+    params.straightPairs = false;
+    const ag::PlanResult viaNode = ag::planPath(PlannerKind::kAStar, p.grid, &p.astar, s, g, params, ws);
+    ASSERT_TRUE(viaNode.found);
+    EXPECT_GT(viaNode.path.size(), 2U) << "without the rule astar plans a grid path";
+    // Ends behind the pillar do not see each other: the rule does not apply.
+    params.straightPairs = true;
+    const Point2 hidden{29.5, 7.5};
+    const Point2 behind{31.5, 7.5};
+    const ag::PlanResult r = ag::planPath(PlannerKind::kAStar, p.grid, &p.astar, hidden, behind, params, ws);
+    ASSERT_TRUE(r.found);
+    EXPECT_GT(r.path.size(), 2U);
 }
 
 TEST(Plan, VoronoiPiecesKeepTheLengthGuaranteeOnRandomPairs) {

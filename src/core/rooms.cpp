@@ -29,6 +29,13 @@ struct MeshEdge {
     int i = 0; ///< the edge is opposite vertex i of face f
 };
 
+/// Whether the cell containing point (x, y) [px] is inside the grid and occupied (unknown cells are not).
+bool occupiedAt(const OccupancyGrid &g, double x, double y) {
+    const int c = static_cast<int>(std::floor(x));
+    const int r = static_cast<int>(std::floor(y));
+    return c >= 0 && r >= 0 && c < g.meta.width && r < g.meta.height && g.at(c, r) == Cell::kOccupied;
+}
+
 /// Delaunay edges between two faces inside the mapped region, with their alpha-complex clearance.
 std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
     std::vector<MeshEdge> edges;
@@ -70,13 +77,7 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
     if (len <= 0) {
         return false;
     }
-    const int w = g.meta.width;
-    const int h = g.meta.height;
-    auto occupied = [&](double x, double y) {
-        const int c = static_cast<int>(std::floor(x));
-        const int r = static_cast<int>(std::floor(y));
-        return c >= 0 && r >= 0 && c < w && r < h && g.at(c, r) == Cell::kOccupied;
-    };
+    auto occupied = [&](double x, double y) { return occupiedAt(g, x, y); };
     // Probes (x, y) + k (dx, dy) for k = from..to: is any of them occupied (wantOccupied) or not occupied?
     auto anyAlong = [&](double x, double y, double dx, double dy, int from, int to, bool wantOccupied) {
         for (int k = from; k <= to; ++k) {
@@ -268,13 +269,7 @@ bool isCorridorMouth(const OccupancyGrid &g, Point2 s0, Point2 s1) {
     if (len < 4) {
         return false;
     }
-    const int w = g.meta.width;
-    const int h = g.meta.height;
-    auto occupied = [&](double x, double y) {
-        const int c = static_cast<int>(std::floor(x));
-        const int r = static_cast<int>(std::floor(y));
-        return c >= 0 && r >= 0 && c < w && r < h && g.at(c, r) == Cell::kOccupied;
-    };
+    auto occupied = [&](double x, double y) { return occupiedAt(g, x, y); };
     const double ux = (s1.x - s0.x) / len;
     const double uy = (s1.y - s0.y) / len;
     const Point2 mid{0.5 * (s0.x + s1.x), 0.5 * (s0.y + s1.y)};

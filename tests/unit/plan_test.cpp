@@ -1112,16 +1112,22 @@ TEST(Plan, ShortPairsAreGridAStarWithinTheirCellBudget) {
     EXPECT_NE(ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws).path, grid.path);
 }
 
-TEST(Plan, VoronoiCrossingRepairFindsTheCrossingAwayFromTheNode) {
-    // Two rooms open to each other along one wide door (rows 1-22 of column 30) with a pillar in it (rows 5-9):
-    // from just left of the door's top to just right of it the route crosses at the door's node (row 12), below
-    // the pillar, while grid A* passes above it. plan.voronoi_cross_replan_m re-plans the crossing on the grid.
+/// Two rooms open to each other along one wide door (rows 1-22 of column 30) with a pillar in it (rows 5-9); the
+/// door's node is at row 12.
+ThreeRooms pillarDoorScene() {
     std::vector<std::string> rows = walledRows(60, 24, [](int c, int) { return c < 30 ? '0' : '1'; });
     for (int r = 5; r <= 9; ++r) {
         rows[static_cast<size_t>(r)][30] = '#';
     }
-    const ThreeRooms t = scene(rows, {door(0, {30.5, 1.0}, {30.5, 23.0}, 0, 1)},
-                               {{10.5, 12.0}, {30.5, 12.0}, {50.5, 12.0}}, {{0, 1}, {1, 2}});
+    return scene(rows, {door(0, {30.5, 1.0}, {30.5, 23.0}, 0, 1)}, {{10.5, 12.0}, {30.5, 12.0}, {50.5, 12.0}},
+                 {{0, 1}, {1, 2}});
+}
+
+TEST(Plan, VoronoiCrossingRepairFindsTheCrossingAwayFromTheNode) {
+    // Two rooms open to each other along one wide door (rows 1-22 of column 30) with a pillar in it (rows 5-9):
+    // from just left of the door's top to just right of it the route crosses at the door's node (row 12), below
+    // the pillar, while grid A* passes above it. plan.voronoi_cross_replan_m re-plans the crossing on the grid.
+    const ThreeRooms t = pillarDoorScene();
     ag::PlanParams params;        // the crossing repair is on by default (plan.voronoi_cross_replan_m = 1.5)
     params.shortQueryCells = 0;   // not the short-pair grid A*: the Passage Graph's route
     params.straightPairs = false; // the ends see each other
@@ -1146,12 +1152,7 @@ TEST(Plan, VoronoiCrossingRepairFindsTheCrossingAwayFromTheNode) {
 TEST(Plan, PairInSightIsTheStraightSegment) {
     // Two rooms open to each other along one wide door (column 30): ends that see each other through it get the
     // straight segment from both planners (plan.straight_pairs), not the route through the door's node.
-    std::vector<std::string> rows = walledRows(60, 24, [](int c, int) { return c < 30 ? '0' : '1'; });
-    for (int r = 5; r <= 9; ++r) {
-        rows[static_cast<size_t>(r)][30] = '#';
-    }
-    const ThreeRooms t = scene(rows, {door(0, {30.5, 1.0}, {30.5, 23.0}, 0, 1)},
-                               {{10.5, 12.0}, {30.5, 12.0}, {50.5, 12.0}}, {{0, 1}, {1, 2}});
+    const ThreeRooms t = pillarDoorScene();
     ag::PlanParams params;
     params.shortQueryCells = 0;
     Planners p;

@@ -46,10 +46,14 @@ struct RoomParams {
     double minRoomAreaM2 = 1.0;     ///< alpha-shape components smaller than this are not rooms [m^2] [>= 0]
     double clutterMaxAreaM2 = 1.5;  ///< obstacle blobs up to this size are furniture, not walls, for rooms [m^2] [>= 0]
     double wallMinElongation = 4.0; ///< blobs at least this elongated (axis ratio) are walls, never clutter [>= 1]
-    double doorMinWidthM = 0.5;     ///< auto mode: necks narrower than this are cracks, not doors [m] [>= 0]
-    double doorMaxWidthM = 4.0;     ///< auto mode: necks wider than this are not doors [m] [> 0]
-    double neckRatio = 0.6;         ///< auto mode: a neck is a door if at most this times the wider side's widest empty
-                                    ///< circle (radius) [0..1]
+    double wallPieceMinLengthM = 1.5; ///< a blob no thicker than rooms.wall_gap_face_m, solid (no hole) and at least
+                                      ///< this long and wall_min_elongation x its thickness along its middle is a
+                                      ///< piece of wall (a free-standing T or L of partitions), never clutter;
+                                      ///< 0 = off [m] [>= 0]
+    double doorMinWidthM = 0.5;       ///< auto mode: necks narrower than this are cracks, not doors [m] [>= 0]
+    double doorMaxWidthM = 4.0;       ///< auto mode: necks wider than this are not doors [m] [> 0]
+    double neckRatio = 0.6; ///< auto mode: a neck is a door if at most this times the wider side's widest empty
+                            ///< circle (radius) [0..1]
     double neckRatioNarrowSide = 0.7; ///< auto mode: ... and at most this times the narrower side's [0..1]
     double wallGapReachM = 0.25;  ///< auto mode: a neck whose jambs are wall ends, the wall running on along its line
                                   ///< at least this far beyond both, is a door whatever the ratios; 0 = off [m] [>= 0]

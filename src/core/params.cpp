@@ -96,6 +96,8 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "obstacle blobs up to this size do not bound rooms [m^2]"),
         dbl("rooms.wall_min_elongation", &p.rooms.wallMinElongation, 1, kInf, false,
             "blobs this elongated are walls, not clutter"),
+        dbl("rooms.wall_piece_min_length_m", &p.rooms.wallPieceMinLengthM, 0, kInf, false,
+            "thin solid blobs this long along their middle are walls (T, L pieces), 0 = off [m]"),
         dbl("rooms.door_min_width_m", &p.rooms.doorMinWidthM, 0, kInf, false, "auto: narrowest possible door [m]"),
         dbl("rooms.door_max_width_m", &p.rooms.doorMaxWidthM, 0, kInf, true, "auto: widest possible door [m]"),
         dbl("rooms.neck_ratio", &p.rooms.neckRatio, 0, 1, false, "auto: door neck / wider side's width"),

@@ -585,8 +585,14 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
 }
 
 /// The building structure: the map without clutter. Clutter is a compact obstacle blob (furniture, bins,
-/// pillars): small and not elongated. Walls, even short stubs between two doors, are long and thin.
-OccupancyGrid structureGrid(const OccupancyGrid &g, double maxAreaPx, double minElongation) {
+/// pillars): small and not elongated. Walls, even short stubs between two doors, are long and thin. So is a
+/// free-standing piece of partitions whose outline is not elongated (a cubicle's side wall with the stub of its
+/// front wall, cut off from the back wall by a door: a T or an L): no thicker than `maxWallPx`, at least
+/// `minElongation` times as long as thick and at least `minPieceLengthPx` long, both measured along its middle
+/// (its area over its thickness), and solid: a blob that encloses a hole is the outline of an object. 0 = no such
+/// pieces.
+OccupancyGrid structureGrid(const OccupancyGrid &g, double maxAreaPx, double minElongation, double maxWallPx,
+                            double minPieceLengthPx) {
     const int w = g.meta.width;
     const int h = g.meta.height;
     OccupancyGrid out = g;
@@ -619,11 +625,41 @@ OccupancyGrid structureGrid(const OccupancyGrid &g, double maxAreaPx, double min
             }
         }
     }
+    // Thickness along the middle: a strip t cells thick has a mean distance of (t + 2) / 4 from its cells to the
+    // nearest cell that is not occupied, so 4 x mean - 2 is its thickness whatever its outline (straight, L, T).
+    const bool pieces = maxWallPx > 0 && minPieceLengthPx > 0;
+    std::vector<double> dtSum(static_cast<size_t>(n), 0.0);
+    std::vector<char> hasHole(static_cast<size_t>(n), 0);
+    if (pieces) {
+        cv::Mat inner;
+        cv::distanceTransform(occ, inner, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+        for (int r = 0; r < h; ++r) {
+            const auto *lr = labels.ptr<int32_t>(r);
+            const auto *dr = inner.ptr<float>(r);
+            for (int c = 0; c < w; ++c) {
+                dtSum[lr[c]] += dr[c];
+            }
+        }
+        std::vector<std::vector<cv::Point>> contours;
+        std::vector<cv::Vec4i> hierarchy;
+        cv::findContours(occ.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+        for (size_t i = 0; i < contours.size(); ++i) {
+            if (hierarchy[i][3] < 0 && hierarchy[i][2] >= 0 && !contours[i].empty()) {
+                hasHole[labels.at<int32_t>(contours[i][0])] = 1;
+            }
+        }
+    }
     std::vector<char> clutter(static_cast<size_t>(n), 0);
     for (int l = 1; l < n; ++l) {
         const double area = stats.at<int>(l, cv::CC_STAT_AREA);
         if (area > maxAreaPx) {
             continue;
+        }
+        if (pieces && hasHole[l] == 0) {
+            const double thick = std::max(1.0, 4.0 * dtSum[l] / area - 2.0);
+            if (thick <= maxWallPx && area >= minElongation * thick * thick && area / thick >= minPieceLengthPx) {
+                continue;
+            }
         }
         const double a = mom[l][0] / area + 1.0 / 12;
         const double b = mom[l][1] / area + 1.0 / 12;
@@ -659,8 +695,8 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     RoomSet rs;
     const MapMeta &meta = clean.grid.meta;
     const double pxPerM = 1.0 / meta.resolutionM;
-    const OccupancyGrid structure =
-        structureGrid(clean.grid, p.clutterMaxAreaM2 * pxPerM * pxPerM, p.wallMinElongation);
+    const OccupancyGrid structure = structureGrid(clean.grid, p.clutterMaxAreaM2 * pxPerM * pxPerM, p.wallMinElongation,
+                                                  p.wallGapFaceM * pxPerM, p.wallPieceMinLengthM * pxPerM);
     const DelaunayMesh m = buildDelaunay(structure, vp.boundaryAlphaM * pxPerM);
     {
         std::vector<uint8_t> blocked(structure.cells.size());

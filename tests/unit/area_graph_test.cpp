@@ -257,6 +257,34 @@ TEST(AreaGraph, ACubicleOpenFromAStubToItsSideWallIsItsOwnArea) {
     EXPECT_EQ(areaAt(r2, 4.5, 2.9).id, corridor2);
 }
 
+TEST(AreaGraph, AFreeStandingTOfPartitionsIsWallNotClutter) {
+    // Three 3 m cubicles below a 1.5 m corridor (y 0..1.5), their back wall the map's edge at y 4.5. Each
+    // partition between two cubicles (x 3.0..3.1 and 6.0..6.1) carries a 1.1 m stub of the front wall
+    // (y 1.5..1.6) and has a 0.9 m door to its neighbour near the back wall (y 3.4..4.3). So partition and stub are
+    // a free-standing T, 0.3 m^2, whose principal axes are alike (ratio under rooms.wall_min_elongation): as a
+    // compact blob it would be furniture, and without it the cubicles' openings (1.8-2.4 m, wider than the
+    // corridor) have no jambs and the cubicles join the corridor.
+    test::FloorPlan p(9.1, 4.5);
+    p.wall(0, 1.5, 0.8, 1.6).wall(8.3, 1.5, 9.1, 1.6);
+    for (const double x : {3.0, 6.0}) {
+        p.wall(x, 1.5, x + 0.1, 4.5).wall(x - 0.5, 1.5, x + 0.6, 1.6).open(x, 3.4, x + 0.1, 4.3);
+    }
+    const PipelineResult r = run(p.g);
+    const int32_t corridor = areaAt(r, 4.5, 0.75).id;
+    std::vector<int32_t> cubicles;
+    for (const double x : {1.5, 4.5, 7.5}) {
+        cubicles.push_back(areaAt(r, x, 2.5).id);
+        EXPECT_NE(cubicles.back(), corridor) << x;
+    }
+    EXPECT_NE(cubicles[0], cubicles[1]);
+    EXPECT_NE(cubicles[1], cubicles[2]);
+    EXPECT_EQ(r.areaGraph.areas.size(), 4u);
+    Params off;
+    off.rooms.wallPieceMinLengthM = 0.0;
+    const PipelineResult r2 = run(p.g, off);
+    EXPECT_EQ(areaAt(r2, 4.5, 2.5).id, areaAt(r2, 4.5, 0.75).id);
+}
+
 TEST(AreaGraph, ASideCorridorAndTheCorridorItMeetsAreOneArea) {
     // A 2 m corridor along the top (y 0..2) and a 1.5 m side corridor leaving it downwards (x 5..6.5, y 2.2..9),
     // with a room on either side of the side corridor, each with a 0.9 m door onto the top corridor. The side

@@ -125,10 +125,10 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
     };
     // The side (0: +n, 1: -n) of a T at the jamb s whose wall runs on along (ux, uy), or -1. From the jamb on, the
     // line hugs one face of the wall (free within 2 cells) while the other face is blocked by a partition that leaves
-    // the wall there: a run of at most a wall's thickness (`face`) of such steps, starting within a cell of the
-    // jamb, after which the wall along the line is thin again (both faces free within `face`) within `face` more
-    // steps. A block's side (a bed against a wall, racking) blocks the other face for longer; a line that enters
-    // a wall at a slant does not hug its face.
+    // the wall there: a run of at most a wall's thickness (`face`) of such steps, starting within the jamb test's
+    // reach (`steps`: the front wall may stick out a little beyond the partition), after which the wall along the
+    // line is thin again (both faces free within `face`) within `face` more steps. A block's side (a bed against a
+    // wall, racking) blocks the other face for longer; a line that enters a wall at a slant does not hug its face.
     const int stemLen = static_cast<int>(std::lround(teeStemPx));
     const int hugPx = band + 1;
     auto teeSide = [&](Point2 s, double ux, double uy) {
@@ -149,7 +149,7 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
                 }
                 if (hug && blocked) {
                     ++run;
-                } else if (run > 0 || t > 1 || !hug) {
+                } else if (run > 0 || t > steps || !hug) {
                     break;
                 }
             }

@@ -257,6 +257,28 @@ TEST(AreaGraph, ACubicleOpenFromAStubToItsSideWallIsItsOwnArea) {
     EXPECT_EQ(areaAt(r2, 4.5, 2.9).id, corridor2);
 }
 
+TEST(AreaGraph, ATJambMayStickOutALittleBeyondThePartition) {
+    // The cubicles of ACubicleOpenFromAStubToItsSideWallIsItsOwnArea, but each front stub also sticks out 0.15 m
+    // on the opening's side of its partition (0.1 m partitions): the partition leaves the wall three cells beyond
+    // the jamb, within the jamb test's reach. Before, a T had to start within a cell of the jamb; the partition
+    // blocked one face for most of the reach, and the middle cubicle joined the corridor.
+    test::FloorPlan p(9.0, 4.4);
+    p.wall(0, 1.3, 0.8, 1.4).wall(8.2, 1.3, 9.0, 1.4);
+    for (const double x : {3.0, 6.0}) {
+        p.wall(x, 1.3, x + 0.1, 4.4).wall(x - 0.15, 1.3, x + 0.6, 1.4);
+    }
+    const PipelineResult r = run(p.g);
+    const int32_t corridor = areaAt(r, 4.5, 0.65).id;
+    std::vector<int32_t> cubicles;
+    for (const double x : {1.5, 4.5, 7.5}) {
+        cubicles.push_back(areaAt(r, x, 2.9).id);
+        EXPECT_NE(cubicles.back(), corridor) << x;
+    }
+    EXPECT_NE(cubicles[0], cubicles[1]);
+    EXPECT_NE(cubicles[1], cubicles[2]);
+    EXPECT_EQ(r.areaGraph.areas.size(), 4u);
+}
+
 TEST(AreaGraph, AFreeStandingTOfPartitionsIsWallNotClutter) {
     // Three 3 m cubicles below a 1.5 m corridor (y 0..1.5), their back wall the map's edge at y 4.5. Each
     // partition between two cubicles (x 3.0..3.1 and 6.0..6.1) carries a 1.1 m stub of the front wall

@@ -30,6 +30,12 @@ ag_add_test(core_e2e_tests e2e
   e2e/cli_e2e_test.cpp)
 add_dependencies(core_e2e_tests areagraph)
 
+# The areagraph process's heap set-up (src/cli/heap_pages.hpp, header only).
+ag_add_test(cli_unit_tests unit
+  unit/heap_pages_test.cpp
+  LIBS TBB::tbb)
+target_include_directories(cli_unit_tests PRIVATE ${AG_SOURCE_DIR}/src/cli)
+
 # --- CLI robustness (issue 6): bad-input catalogue, degenerate maps, atomic outputs, determinism ---
 ag_add_test(cli_bad_input_tests e2e
   e2e/bad_input_test.cpp)

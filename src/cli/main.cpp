@@ -2,24 +2,17 @@
 #include "ag/errors.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "heap_pages.hpp"
 
 #include <exception>
 #include <iostream>
-#include <malloc.h>
 #include <string>
 #include <vector>
 
 int main(int argc, char **argv) {
     const ag::cli::ProcessStart start = ag::cli::measureProcessStart(); // for run's `startup` timing
-    // The stages allocate and free many grid-sized buffers (a few MB each). glibc serves those above its mmap
-    // threshold (128 KiB at first) with fresh mappings and unmaps them when freed, so every buffer costs a page
-    // fault per 4 KiB touched, which on this kind of virtual machine was a tenth of a run's time (perf: kernel
-    // page-fault handling). Up to 32 MiB (glibc's largest threshold) they now come from the heap and freed memory
-    // is kept for the next buffer: the default run on lab_d_scan 258 -> 223 ms (pipeline 130 -> 106 ms), peak
-    // memory about the same (the largest buffers are alive at once anyway).
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 512 << 20);
-    mallopt(M_TOP_PAD, 16 << 20);
+    ag::cli::tuneHeap();                      // glibc's heap for grid-sized buffers (heap_pages.hpp)
+    const ag::cli::ArenaAdvisor arenaAdvisor; // and the TBB worker threads' heaps
     CLI::App app{"areagraph: occupancy grid map -> Area Graph, Passage Graph, figures and reports"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "areagraph 0.1.0");

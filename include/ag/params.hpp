@@ -88,10 +88,10 @@ struct AreaParams {
                                      ///< more neighbours (corridor junctions) merge into them; 0 = never [>= 0]
     double corridorElongation = 3.0; ///< an area joining two or more others is a corridor when its area is at
                                      ///< least this times its typical width squared (L / w; width = 4 x the mean
-                                     ///< distance of its cells to the nearest wall, clutter left out, w for a
-                                     ///< strip) [>= 0]
-    double corridorWidestElongation = 3.0; ///< ... and at least this times its widest empty circle's diameter
-                                           ///< squared (a hall with pillars or furniture is no corridor) [>= 0]
+                                     ///< distance of its cells to the obstacles bounding it: walls, not clutter
+                                     ///< nor obstacles standing free inside it; w for a strip) [>= 0]
+    double corridorWidestElongation = 2.0; ///< ... and at least this times its widest circle's diameter squared,
+                                           ///< to the same obstacles (1 for a square: a hall is no corridor) [>= 0]
     bool splitCorridors = false;           ///< give every non-room Topology Graph edge its own area (paper behaviour)
     // Contact passages (PassageKind::kContact): where two areas touch along a border that no door line covers.
     double contactCoveredPx = 12.0; ///< a border cell this close to a door line of its pair is covered [px] [>= 0]

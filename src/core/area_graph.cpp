@@ -439,14 +439,69 @@ void keepAreasConnected(const DelaunayMesh &m, int w, int h, int32_t nAreas, std
     }
 }
 
+/// Distance of every cell to the obstacles that bound the areas [px]: the building structure (`structureDt`,
+/// clutter left out) without the obstacles that stand free inside one area (beds, racks, pillars, partitions
+/// that touch no wall). Such an obstacle is a 4-connected component of structure cells whose free 4-neighbours
+/// all lie in that one area and that does not reach the map's edge (it may go on beyond it). Walls, and
+/// anything else that has another area (or an unlabelled free cell) beside it, are kept.
+std::vector<float> boundingClearance(const std::vector<float> &structureDt, const std::vector<int32_t> &labels, int w,
+                                     int h) {
+    const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
+    if (structureDt.size() != n || labels.size() != n) {
+        return structureDt;
+    }
+    std::vector<uint8_t> blocked(n, 0);
+    for (size_t i = 0; i < n; ++i) {
+        blocked[i] = structureDt[i] < 0.5f ? 1 : 0; // 0 on structure cells, >= 1 elsewhere
+    }
+    const Components comp = components4(blocked, w, h);
+    constexpr int32_t kNoneYet = -2; // no free neighbour seen yet
+    constexpr int32_t kBounding = -1;
+    std::vector<int32_t> owner(static_cast<size_t>(comp.count), kNoneYet);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const size_t i = static_cast<size_t>(y) * w + x;
+            const int32_t c = comp.id[i];
+            if (c < 0 || owner[c] == kBounding) {
+                continue;
+            }
+            if (x == 0 || y == 0 || x == w - 1 || y == h - 1) {
+                owner[c] = kBounding;
+                continue;
+            }
+            for (const size_t j : {i - 1, i + 1, i - static_cast<size_t>(w), i + static_cast<size_t>(w)}) {
+                if (blocked[j] != 0) {
+                    continue;
+                }
+                if (labels[j] < 0 || (owner[c] != kNoneYet && owner[c] != labels[j])) {
+                    owner[c] = kBounding;
+                    break;
+                }
+                owner[c] = labels[j];
+            }
+        }
+    }
+    bool freed = false;
+    for (size_t i = 0; i < n; ++i) {
+        if (blocked[i] != 0 && owner[comp.id[i]] >= 0) {
+            blocked[i] = 0;
+            freed = true;
+        }
+    }
+    return freed ? distanceToBlocked(blocked, w, h) : structureDt;
+}
+
 /// Kinds from each area's shape (after the merge, so they describe the final areas):
 ///  - unknown: most of its cells are the map's unknown grey made free by the map's thresholds;
 ///  - sliver: no empty circle in it is as wide as the narrowest door (laser-ray slivers, gaps along walls);
 ///  - pocket: no passage to any other area and smaller than a room (free pockets inside walls);
-///  - corridor: elongated and joining at least two areas. Elongated: its area is at least corridorElongation
-///    times the square of its typical width (4 x the mean distance of its cells to the nearest wall: for a strip
-///    of width w and length L, area / width^2 is L / w) and corridorWidestElongation times the square of its
-///    widest circle's diameter. The typical width leaves clutter out (RoomSet::structureClearancePx);
+///  - corridor: joining at least two areas and elongated, both by its typical width and by its widest circle.
+///    Both widths are measured to the obstacles that bound the area (boundingClearance: walls, not clutter nor
+///    what stands free inside it). Its area is at least corridorElongation times the square of its typical width
+///    (4 x the mean distance of its cells to those obstacles: for a strip of width w and length L, area /
+///    width^2 is L / w; a closed 1:2 rectangle gives 2.9, a square 2.25) and at least corridorWidestElongation
+///    times the square of its widest circle's diameter (L / w for a strip, 1 for a square: a hall is no corridor;
+///    a strip with a T junction, whose circle is 1.25 w wide, passes 2 from L / w = 3.1);
 ///  - room otherwise.
 void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomSet &rooms, const AreaParams &p,
                    AreaGraph &ag) {
@@ -458,7 +513,8 @@ void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomS
         const int r = static_cast<int>(std::floor(q.y));
         return c >= 0 && r >= 0 && c < w && r < h ? ag.labels[static_cast<size_t>(r) * w + c] : -1;
     };
-    // Widest empty circle per area, by the cell its centre lies in (pockets the flood never reached too).
+    // Widest empty circle per area (obstacles of every kind), by the cell its centre lies in (pockets the flood
+    // never reached too): the sliver test.
     std::vector<double> maxR(n, 0.0);
     for (const auto &f : m.faces) {
         if (f.inFree) {
@@ -476,15 +532,22 @@ void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomS
             }
         }
     }
-    // Mean distance to the nearest wall over each area's cells: a strip of width w has mean w / 4, so 4 x mean
-    // is the area's typical width, untouched by the bulges (junctions, door recesses) that widen its widest
-    // circle. From the building structure (clutter left out), so a furnished room does not read as a strip.
-    const std::vector<float> &dt = rooms.structureClearancePx;
+    // Distances to the bounding obstacles: their mean over an area's cells is its typical width / 4 (a strip of
+    // width w has mean w / 4), untouched by the bulges (junctions, door recesses) that widen its widest circle;
+    // their maximum is its widest circle's radius. Furniture, racks and pillars standing in a ward, a warehouse
+    // or a hall do not make it read as a strip, nor do they shrink its widest circle.
+    const std::vector<float> dt = boundingClearance(rooms.structureClearancePx, ag.labels, w, h);
     std::vector<double> dtSum(n, 0.0);
+    std::vector<double> dtMax(n, 0.0);
     for (size_t i = 0; i < ag.labels.size() && i < dt.size(); ++i) {
         if (ag.labels[i] >= 0 && dt[i] < 1e9f) {
             dtSum[ag.labels[i]] += dt[i];
+            dtMax[ag.labels[i]] = std::max(dtMax[ag.labels[i]], static_cast<double>(dt[i]));
         }
+    }
+    std::vector<double> width(n, 0.0);
+    for (size_t l = 0; l < n; ++l) {
+        width[l] = ag.areas[l].cells > 0 ? 4.0 * dtSum[l] / static_cast<double>(ag.areas[l].cells) : 0.0;
     }
     const double minRoomPx = rooms.minRoomAreaPx;
     for (size_t l = 0; l < n; ++l) {
@@ -496,9 +559,8 @@ void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomS
             a.kind = AreaKind::kSliver;
         } else if (a.passages.empty() && cells < minRoomPx) {
             a.kind = AreaKind::kPocket;
-        } else if (const double width = a.cells > 0 ? 4.0 * dtSum[l] / cells : 0.0;
-                   a.neighbours.size() >= 2 && cells >= p.corridorElongation * width * width &&
-                   cells >= p.corridorWidestElongation * 4.0 * maxR[l] * maxR[l]) {
+        } else if (a.neighbours.size() >= 2 && cells >= p.corridorElongation * width[l] * width[l] &&
+                   cells >= p.corridorWidestElongation * 4.0 * dtMax[l] * dtMax[l]) {
             a.kind = AreaKind::kCorridor;
         } else {
             a.kind = AreaKind::kRoom;

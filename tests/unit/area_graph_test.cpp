@@ -132,6 +132,31 @@ TEST(AreaGraph, AFurnishedRoomBetweenTwoRoomsIsARoomAndTheCorridorACorridor) {
     EXPECT_EQ(areaAt(c, 2.0, 2.0).kind, AreaKind::kRoom);
 }
 
+TEST(AreaGraph, AWardWithFreeStandingBedsBetweenTwoRoomsIsARoom) {
+    // A 6 x 6 m ward between two 5 x 6 m rooms, with 0.9 m doors to both. Six 0.9 x 2 m beds (1.8 m^2, more than
+    // clutter) stand free in two rows, 0.6 m from the walls. Measured to every structure obstacle the ward's
+    // typical width is that of the 0.8 m aisles between the beds, and its widest circle as narrow: it read as a
+    // corridor 40 times as long as wide. Its width is measured to what bounds it, the walls; the beds, each an
+    // obstacle with only the ward around it, do not. So it is the square it is, and a room.
+    test::FloorPlan p(16.2, 6.0);
+    p.wall(5.0, 0, 5.1, 6.0).open(5.0, 2.55, 5.1, 3.45);
+    p.wall(11.1, 0, 11.2, 6.0).open(11.1, 2.55, 11.2, 3.45);
+    for (const double x : {6.0, 7.7, 9.4}) {
+        p.wall(x, 0.6, x + 0.9, 2.6).wall(x, 3.4, x + 0.9, 5.4);
+    }
+    const PipelineResult r = run(p.g);
+    const Area &ward = areaAt(r, 5.5, 3.0);
+    for (const double x : {5.5, 7.3, 9.0, 10.7}) {
+        for (const double y : {0.3, 3.0, 5.7}) {
+            EXPECT_EQ(areaAt(r, x, y).id, ward.id) << x << ", " << y;
+        }
+    }
+    ASSERT_EQ(ward.neighbours.size(), 2u);
+    EXPECT_EQ(ward.kind, AreaKind::kRoom);
+    EXPECT_EQ(areaAt(r, 2.5, 3.0).kind, AreaKind::kRoom);
+    EXPECT_EQ(areaAt(r, 13.7, 3.0).kind, AreaKind::kRoom);
+}
+
 TEST(AreaGraph, ACorridorBetweenTwoHallsIsItsOwnArea) {
     // Two 8 x 8 m halls joined by a 1.2 m wide, 6 m long corridor. Its narrowest cross-section is a door neck
     // (much narrower than either hall); cut there alone, each half of the corridor would join a hall.

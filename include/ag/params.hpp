@@ -149,10 +149,10 @@ struct PlanParams {
                                          ///< the piece it replaces (and at most refine_cells) [cells/px] [>= 0]
     bool straightPairs = true;  ///< astar, voronoi: a pair whose ends see each other (shortening's shortcut test at
                                 ///< min_clearance_m) is the straight segment between them
-    double shortQueryM = 1.5;   ///< astar, voronoi: a query whose ends are at most this far apart first tries grid
+    double shortQueryM = 3.0;   ///< astar, voronoi: a query whose ends are at most this far apart first tries grid
                                 ///< A* within shortQueryCells (a short pair is planned as fast as grid A* plans
                                 ///< it) [m] [>= 0]
-    int shortQueryCells = 1024; ///< ... settling at most this many cells; 0 = never [cells] [>= 0]
+    int shortQueryCells = 4096; ///< ... settling at most this many cells; 0 = never [cells] [>= 0]
     int climbSteps = 16;        ///< voronoi: a query end that sees no Topology point climbs the clearance field at most
                                 ///< this many cells [cells] [>= 0]
     int queryPasses = 0; ///< voronoi: string-pulling passes (after the first) on query pieces and joined paths [>= 0]

@@ -413,13 +413,20 @@ TEST(Plan, AllPlannersCrossThreeRoomsCollisionFree) {
     const ag::PlanResult vor = plan(p, PlannerKind::kVoronoi, s, g, ws);
     EXPECT_LE(astar.lengthM, grid.lengthM * 1.03);
     EXPECT_LE(vor.lengthM, grid.lengthM * 1.05);
-    ag::PlanParams raw;
+    // The ends are 2 m apart, a short pair (plan.short_query_m): without the short-pair grid A*, the Passage Graph's
+    // route, with and without shortening.
+    ag::PlanParams graphOnly;
+    graphOnly.shortQueryCells = 0;
+    const ag::PlanResult vorGraph = plan(p, PlannerKind::kVoronoi, s, g, ws, graphOnly);
+    ASSERT_TRUE(vorGraph.found);
+    EXPECT_LE(vorGraph.lengthM, grid.lengthM * 1.05);
+    ag::PlanParams raw = graphOnly;
     raw.shorten = false;
     Planners unshortened = makePlanners(t);
     unshortened.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, unshortened.grid, t.areas, t.topo, -1.0);
     const ag::PlanResult vorRaw = plan(unshortened, PlannerKind::kVoronoi, s, g, ws, raw);
     ASSERT_TRUE(vorRaw.found);
-    EXPECT_GT(vorRaw.lengthM, vor.lengthM * 1.05) << "shortening should matter on this map";
+    EXPECT_GT(vorRaw.lengthM, vorGraph.lengthM * 1.05) << "shortening should matter on this map";
 }
 
 TEST(Plan, SameAreaQueryStaysInsideTheArea) {
@@ -1109,6 +1116,32 @@ TEST(Plan, ShortPairsAreGridAStarWithinTheirCellBudget) {
     EXPECT_NE(v.path, grid.path);
     params.shortQueryCells = 1024;
     params.shortQueryM = 0.1;
+    EXPECT_NE(ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws).path, grid.path);
+}
+
+TEST(Plan, ShortPairsReachThreeMetres) {
+    // Ends 1.6 m apart on either side of the wall between rooms 0 and 1 (not in sight), whose grid path through the
+    // door is about 1.1 times that: within plan.short_query_m (3 m), so both Passage Graph planners return grid
+    // A*'s path (issue 14: short pairs 1.5-3 m apart were slower than grid A* on hospital). With the former 1.5 m
+    // voronoi plans its own (shortened) path.
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanParams params;
+    ag::PlanWorkspace ws;
+    const Point2 s{4.5, 20.5};
+    const Point2 g{36.5, 20.5};
+    const ag::PlanResult grid = ag::planPath(PlannerKind::kGrid, p.grid, nullptr, s, g, params, ws);
+    ASSERT_TRUE(grid.found);
+    ASSERT_GT(ag::dist(s, g) * p.grid.meta.resolutionM, 1.5);
+    ASSERT_LE(ag::dist(s, g) * p.grid.meta.resolutionM, params.shortQueryM);
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PassageGraph *pg = k == PlannerKind::kAStar ? &p.astar : &p.voronoi;
+        const ag::PlanResult r = ag::planPath(k, p.grid, pg, s, g, params, ws);
+        ASSERT_TRUE(r.found) << ag::plannerName(k);
+        EXPECT_EQ(r.path, grid.path) << ag::plannerName(k);
+        EXPECT_FALSE(r.fallback) << ag::plannerName(k);
+    }
+    params.shortQueryM = 1.5;
     EXPECT_NE(ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws).path, grid.path);
 }
 

@@ -46,11 +46,21 @@ inline void adviseThreadArena() {
 }
 
 /// Calls adviseThreadArena on every TBB worker thread as it starts working (the planning stage, the figures and
-/// the pipeline's parallel parts run there). Keep one alive for the process (main does).
+/// the pipeline's parallel parts run there). Keep one alive for the process (main does). Under a sanitizer's
+/// allocator there is nothing to advise, and it does not observe: TBB keeps the observer's bookkeeping until the
+/// scheduler ends, after main, which LeakSanitizer reports as a leak.
 class ArenaAdvisor : public tbb::task_scheduler_observer {
   public:
-    ArenaAdvisor() { observe(true); }
-    ~ArenaAdvisor() override { observe(false); }
+    ArenaAdvisor() {
+        if (kGlibcHeap) {
+            observe(true);
+        }
+    }
+    ~ArenaAdvisor() override {
+        if (kGlibcHeap) {
+            observe(false);
+        }
+    }
     ArenaAdvisor(const ArenaAdvisor &) = delete;
     ArenaAdvisor &operator=(const ArenaAdvisor &) = delete;
     void on_scheduler_entry(bool worker) override {

@@ -610,10 +610,20 @@ OccupancyGrid structureGrid(const OccupancyGrid &g, double maxAreaPx, double min
     cv::Mat stats;
     cv::Mat centroids;
     const int n = cv::connectedComponentsWithStats(occ, labels, stats, centroids, 8, CV_32S);
-    // Second moments per component give its elongation (ratio of principal axes).
+    // Thickness along the middle: a strip t cells thick has a mean distance of (t + 2) / 4 from its cells to the
+    // nearest cell that is not occupied, so 4 x mean - 2 is its thickness whatever its outline (straight, L, T).
+    const bool pieces = maxWallPx > 0 && minPieceLengthPx > 0;
+    cv::Mat inner;
+    if (pieces) {
+        cv::distanceTransform(occ, inner, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    }
+    // Second moments per component give its elongation (ratio of principal axes); with them, in the same pass,
+    // the sum of its cells' distances to free space.
     std::vector<std::array<double, 3>> mom(static_cast<size_t>(n), {0, 0, 0});
+    std::vector<double> dtSum(static_cast<size_t>(n), 0.0);
     for (int r = 0; r < h; ++r) {
         const auto *lr = labels.ptr<int32_t>(r);
+        const auto *dr = pieces ? inner.ptr<float>(r) : nullptr;
         for (int c = 0; c < w; ++c) {
             const int l = lr[c];
             if (l > 0) {
@@ -622,27 +632,17 @@ OccupancyGrid structureGrid(const OccupancyGrid &g, double maxAreaPx, double min
                 mom[l][0] += dx * dx;
                 mom[l][1] += dy * dy;
                 mom[l][2] += dx * dy;
+                if (dr != nullptr) {
+                    dtSum[l] += dr[c];
+                }
             }
         }
     }
-    // Thickness along the middle: a strip t cells thick has a mean distance of (t + 2) / 4 from its cells to the
-    // nearest cell that is not occupied, so 4 x mean - 2 is its thickness whatever its outline (straight, L, T).
-    const bool pieces = maxWallPx > 0 && minPieceLengthPx > 0;
-    std::vector<double> dtSum(static_cast<size_t>(n), 0.0);
     std::vector<char> hasHole(static_cast<size_t>(n), 0);
     if (pieces) {
-        cv::Mat inner;
-        cv::distanceTransform(occ, inner, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-        for (int r = 0; r < h; ++r) {
-            const auto *lr = labels.ptr<int32_t>(r);
-            const auto *dr = inner.ptr<float>(r);
-            for (int c = 0; c < w; ++c) {
-                dtSum[lr[c]] += dr[c];
-            }
-        }
         std::vector<std::vector<cv::Point>> contours;
         std::vector<cv::Vec4i> hierarchy;
-        cv::findContours(occ.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+        cv::findContours(occ, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
         for (size_t i = 0; i < contours.size(); ++i) {
             if (hierarchy[i][3] < 0 && hierarchy[i][2] >= 0 && !contours[i].empty()) {
                 hasHole[labels.at<int32_t>(contours[i][0])] = 1;

@@ -107,6 +107,19 @@ const Area &areaAt(const PipelineResult &r, double x, double y) {
     return ag.areas.at(static_cast<size_t>(l));
 }
 
+/// The three 3 m cubicles of the cubicle-row scenes (x 0..3, 3..6, 6..9, probed at their middles at height
+/// `cubicleY`) are each apart from the corridor (probed at (4.5, corridorY)) and from their neighbours.
+void expectCubiclesApartFromTheCorridorAndEachOther(const PipelineResult &r, double corridorY, double cubicleY) {
+    const int32_t corridor = areaAt(r, 4.5, corridorY).id;
+    std::vector<int32_t> cubicles;
+    for (const double x : {1.5, 4.5, 7.5}) {
+        cubicles.push_back(areaAt(r, x, cubicleY).id);
+        EXPECT_NE(cubicles.back(), corridor) << x;
+    }
+    EXPECT_NE(cubicles[0], cubicles[1]);
+    EXPECT_NE(cubicles[1], cubicles[2]);
+}
+
 TEST(AreaGraph, AFurnishedRoomBetweenTwoRoomsIsARoomAndTheCorridorACorridor) {
     // Three 4 x 4 m rooms in a row with 0.9 m doors between them; the middle one joins the other two and is
     // full of furniture (0.4 m boxes, 0.6 m apart). Measured with the furniture, its typical width (4 x mean
@@ -264,14 +277,8 @@ TEST(AreaGraph, ACubicleOpenFromAStubToItsSideWallIsItsOwnArea) {
         p.wall(x, 1.3, x + 0.3, 4.4).wall(x + 0.3, 1.3, x + 0.8, 1.4);
     }
     const PipelineResult r = run(p.g);
+    expectCubiclesApartFromTheCorridorAndEachOther(r, 0.65, 2.9);
     const int32_t corridor = areaAt(r, 4.5, 0.65).id;
-    std::vector<int32_t> cubicles;
-    for (const double x : {1.5, 4.5, 7.5}) {
-        cubicles.push_back(areaAt(r, x, 2.9).id);
-        EXPECT_NE(cubicles.back(), corridor) << x;
-    }
-    EXPECT_NE(cubicles[0], cubicles[1]);
-    EXPECT_NE(cubicles[1], cubicles[2]);
     EXPECT_EQ(areaAt(r, 0.5, 0.65).id, corridor);
     EXPECT_EQ(areaAt(r, 8.5, 0.65).id, corridor);
     EXPECT_EQ(r.areaGraph.areas.size(), 4u);
@@ -293,14 +300,7 @@ TEST(AreaGraph, ATJambMayStickOutALittleBeyondThePartition) {
         p.wall(x, 1.3, x + 0.1, 4.4).wall(x - 0.15, 1.3, x + 0.6, 1.4);
     }
     const PipelineResult r = run(p.g);
-    const int32_t corridor = areaAt(r, 4.5, 0.65).id;
-    std::vector<int32_t> cubicles;
-    for (const double x : {1.5, 4.5, 7.5}) {
-        cubicles.push_back(areaAt(r, x, 2.9).id);
-        EXPECT_NE(cubicles.back(), corridor) << x;
-    }
-    EXPECT_NE(cubicles[0], cubicles[1]);
-    EXPECT_NE(cubicles[1], cubicles[2]);
+    expectCubiclesApartFromTheCorridorAndEachOther(r, 0.65, 2.9);
     EXPECT_EQ(r.areaGraph.areas.size(), 4u);
 }
 
@@ -317,14 +317,7 @@ TEST(AreaGraph, AFreeStandingTOfPartitionsIsWallNotClutter) {
         p.wall(x, 1.5, x + 0.1, 4.5).wall(x - 0.5, 1.5, x + 0.6, 1.6).open(x, 3.4, x + 0.1, 4.3);
     }
     const PipelineResult r = run(p.g);
-    const int32_t corridor = areaAt(r, 4.5, 0.75).id;
-    std::vector<int32_t> cubicles;
-    for (const double x : {1.5, 4.5, 7.5}) {
-        cubicles.push_back(areaAt(r, x, 2.5).id);
-        EXPECT_NE(cubicles.back(), corridor) << x;
-    }
-    EXPECT_NE(cubicles[0], cubicles[1]);
-    EXPECT_NE(cubicles[1], cubicles[2]);
+    expectCubiclesApartFromTheCorridorAndEachOther(r, 0.75, 2.5);
     EXPECT_EQ(r.areaGraph.areas.size(), 4u);
     Params off;
     off.rooms.wallPieceMinLengthM = 0.0;

@@ -1091,6 +1091,18 @@ ThreeRooms clutteredRingRooms(unsigned seed) {
     return scene(rows, {door(0, {40.5, 17.5}, {40.5, 22.5}, 0, 1)}, v, edges);
 }
 
+/// Both Passage Graph planners find a path from s to g with `params`, without falling back, and it is `path`.
+void expectGraphPlannersReturnThePath(const Planners &p, Point2 s, Point2 g, const ag::PlanParams &params,
+                                      ag::PlanWorkspace &ws, const std::vector<Point2> &path) {
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PassageGraph *pg = k == PlannerKind::kAStar ? &p.astar : &p.voronoi;
+        const ag::PlanResult r = ag::planPath(k, p.grid, pg, s, g, params, ws);
+        ASSERT_TRUE(r.found) << ag::plannerName(k);
+        EXPECT_EQ(r.path, path) << ag::plannerName(k);
+        EXPECT_FALSE(r.fallback) << ag::plannerName(k);
+    }
+}
+
 TEST(Plan, ShortPairsAreGridAStarWithinTheirCellBudget) {
     // Ends 1 m apart across the door of rooms 0 and 1: plan.short_query_m (1.5 m) makes both Passage Graph planners
     // try grid A* within plan.short_query_cells first, so they return grid A*'s path; with 0 cells they plan
@@ -1103,13 +1115,7 @@ TEST(Plan, ShortPairsAreGridAStarWithinTheirCellBudget) {
     const Point2 g{22.5, 12.5};
     const ag::PlanResult grid = ag::planPath(PlannerKind::kGrid, p.grid, nullptr, s, g, params, ws);
     ASSERT_TRUE(grid.found);
-    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
-        const ag::PassageGraph *pg = k == PlannerKind::kAStar ? &p.astar : &p.voronoi;
-        const ag::PlanResult r = ag::planPath(k, p.grid, pg, s, g, params, ws);
-        ASSERT_TRUE(r.found) << ag::plannerName(k);
-        EXPECT_EQ(r.path, grid.path) << ag::plannerName(k);
-        EXPECT_FALSE(r.fallback);
-    }
+    expectGraphPlannersReturnThePath(p, s, g, params, ws, grid.path);
     params.shortQueryCells = 0;
     const ag::PlanResult v = ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws);
     ASSERT_TRUE(v.found);
@@ -1134,13 +1140,7 @@ TEST(Plan, ShortPairsReachThreeMetres) {
     ASSERT_TRUE(grid.found);
     ASSERT_GT(ag::dist(s, g) * p.grid.meta.resolutionM, 1.5);
     ASSERT_LE(ag::dist(s, g) * p.grid.meta.resolutionM, params.shortQueryM);
-    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
-        const ag::PassageGraph *pg = k == PlannerKind::kAStar ? &p.astar : &p.voronoi;
-        const ag::PlanResult r = ag::planPath(k, p.grid, pg, s, g, params, ws);
-        ASSERT_TRUE(r.found) << ag::plannerName(k);
-        EXPECT_EQ(r.path, grid.path) << ag::plannerName(k);
-        EXPECT_FALSE(r.fallback) << ag::plannerName(k);
-    }
+    expectGraphPlannersReturnThePath(p, s, g, params, ws, grid.path);
     params.shortQueryM = 1.5;
     EXPECT_NE(ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws).path, grid.path);
 }

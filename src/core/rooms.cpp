@@ -67,10 +67,11 @@ std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
 /// wall along the line is thin again (a cubicle's side wall meeting its front at the opening). Every T's running face
 /// is on the same side of the line, and the space on that side reaches past both jambs.
 /// One of the two ends may instead be the end of a wall that runs away from the line (a partition's end on a
-/// cubicle row's front line, a room's corner). And the space on one side of the line reaches past both jambs (the room
-/// or corridor along the wall). A cut across a corridor is not a wall gap: past its ends the line runs into the walls,
-/// which go on beside it on both sides; nor is a cut along a door's edge to the opposite wall (the wall runs on beside
-/// the line). Unknown cells are not wall.
+/// cubicle row's front line, a room's corner), or the corner of an obstacle thicker than a wall whose face runs on
+/// in line with the gap (a room's wall that ends where a block of unmapped space begins). And the space on one side of
+/// the line reaches past both jambs (the room or corridor along the wall). A cut across a corridor is not a wall gap:
+/// past its ends the line runs into the walls, which go on beside it on both sides; nor is a cut along a door's edge to
+/// the opposite wall (the wall runs on beside the line). Unknown cells are not wall.
 bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, double bandPx, double faceReachPx,
                double minFraction, double maxSlant, double teeStemPx) {
     const double len = dist(s0, s1);
@@ -235,7 +236,30 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
             const int down = run(-nx, -ny);
             const bool perpEnd = along <= face && anyAlong(s.x, s.y, ux, uy, 1, face, false) &&
                                  ((up > steps && down <= band + 1) || (down > steps && up <= band + 1));
-            if (!perpEnd || ++wallEnds > 1) {
+            // Or the line runs on along one face of an obstacle thicker than a wall (a block of unmapped space
+            // inside the building, a thick outer wall), in line with the gap: the face within `hugPx` of the line on
+            // one side, the obstacle deeper than `face` on the other, for longer than a wall is thick (so that a
+            // line along a door jamb's end face, where the wall leaves at right angles, is not such an end).
+            auto faceEnd = [&] {
+                const int runLen = std::max({steps, face + 2, static_cast<int>(std::ceil(len))});
+                for (const double side : {1.0, -1.0}) {
+                    int level = 0;
+                    for (int t = 1; t <= runLen; ++t) {
+                        const double wx = s.x + t * ux;
+                        const double wy = s.y + t * uy;
+                        if (anyAlong(wx, wy, nx, ny, -band, band, true) &&
+                            firstFree(wx, wy, side * nx, side * ny) <= hugPx &&
+                            firstFree(wx, wy, -side * nx, -side * ny) > face) {
+                            ++level;
+                        }
+                    }
+                    if (level >= minFraction * runLen) {
+                        return true;
+                    }
+                }
+                return false;
+            };
+            if (!(perpEnd || faceEnd()) || ++wallEnds > 1) {
                 return false;
             }
             continue;
@@ -638,14 +662,20 @@ OccupancyGrid structureGrid(const OccupancyGrid &g, double maxAreaPx, double min
             }
         }
     }
-    std::vector<char> hasHole(static_cast<size_t>(n), 0);
+    // Per component, the smallest extent of its widest hole [cells] (the hole's bounding box less the ring of
+    // obstacle cells its contour runs along); -1: no hole.
+    std::vector<int> holeExtent(static_cast<size_t>(n), -1);
     if (pieces) {
         std::vector<std::vector<cv::Point>> contours;
         std::vector<cv::Vec4i> hierarchy;
         cv::findContours(occ, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
         for (size_t i = 0; i < contours.size(); ++i) {
-            if (hierarchy[i][3] < 0 && hierarchy[i][2] >= 0 && !contours[i].empty()) {
-                hasHole[labels.at<int32_t>(contours[i][0])] = 1;
+            if (hierarchy[i][3] < 0 && !contours[i].empty()) {
+                int &ext = holeExtent[labels.at<int32_t>(contours[i][0])];
+                for (int c = hierarchy[i][2]; c >= 0; c = hierarchy[c][0]) {
+                    const cv::Rect box = cv::boundingRect(contours[c]);
+                    ext = std::max(ext, std::min(box.width, box.height) - 1);
+                }
             }
         }
     }
@@ -655,9 +685,18 @@ OccupancyGrid structureGrid(const OccupancyGrid &g, double maxAreaPx, double min
         if (area > maxAreaPx) {
             continue;
         }
-        if (pieces && hasHole[l] == 0) {
+        if (pieces) {
             const double thick = std::max(1.0, 4.0 * dtSum[l] / area - 2.0);
-            if (thick <= maxWallPx && area >= minElongation * thick * thick && area / thick >= minPieceLengthPx) {
+            // A blob that encloses a hole is the outline of an object, unless the hole is a pinhole inside a ragged
+            // wall (it is no wider than the wall less a cell of wall on either side: its contour's box less one
+            // cell, at most thickness - 2) and the blob is a sparse L or T: it covers at most a quarter of its
+            // bounding box, as arms at least 8 x as long as thick do. Scanned furniture is compact, and a line
+            // drawing one or two cells thick has no room for a pinhole.
+            const double box =
+                static_cast<double>(stats.at<int>(l, cv::CC_STAT_WIDTH)) * stats.at<int>(l, cv::CC_STAT_HEIGHT);
+            const bool outline = holeExtent[l] >= 0 && (holeExtent[l] - 1 > thick - 2 || area > 0.25 * box);
+            if (!outline && thick <= maxWallPx && area >= minElongation * thick * thick &&
+                area / thick >= minPieceLengthPx) {
                 continue;
             }
         }

@@ -325,6 +325,76 @@ TEST(AreaGraph, AFreeStandingTOfPartitionsIsWallNotClutter) {
     EXPECT_EQ(areaAt(r2, 4.5, 2.5).id, areaAt(r2, 4.5, 0.75).id);
 }
 
+TEST(AreaGraph, PinholesInAFreeStandingTOfPartitionsLeaveItAWall) {
+    // The scene of AFreeStandingTOfPartitionsIsWallNotClutter at 0.025 m/cell, so its 0.1 m walls are four cells
+    // thick, and each T has single free cells inside its partition and its stub, as laser scans leave them in
+    // ragged walls. A hole makes a blob the outline of an object, but these are pinholes: no wider than the wall
+    // less a cell on either side, in a T that covers a small part of its bounding box.
+    // (The outer walls are 0.1 m thick too: a one-cell outline of the whole map would be a blob of under
+    // rooms.clutter_max_area_m2 at this resolution.)
+    test::FloorPlan p(9.1, 4.5, 0.025);
+    p.wall(0, 0, 9.1, 0.1).wall(0, 4.4, 9.1, 4.5).wall(0, 0, 0.1, 4.5).wall(9.0, 0, 9.1, 4.5);
+    p.wall(0, 1.5, 0.8, 1.6).wall(8.3, 1.5, 9.1, 1.6);
+    for (const double x : {3.0, 6.0}) {
+        p.wall(x, 1.5, x + 0.1, 4.5).wall(x - 0.5, 1.5, x + 0.6, 1.6).open(x, 3.4, x + 0.1, 4.3);
+        for (const double y : {1.9, 2.4, 2.9}) {
+            p.open(x + 0.025, y, x + 0.05, y + 0.025);
+        }
+        p.open(x - 0.3, 1.525, x - 0.275, 1.55).open(x + 0.4, 1.55, x + 0.425, 1.575);
+    }
+    const PipelineResult r = run(p.g);
+    expectCubiclesApartFromTheCorridorAndEachOther(r, 0.75, 2.5);
+    EXPECT_EQ(r.areaGraph.areas.size(), 4u);
+    for (double y = 0.25; y < 4.5; y += 0.25) {
+        std::string row;
+        for (double x = 0.1; x < 9.1; x += 0.2) {
+            const int32_t l =
+                r.areaGraph
+                    .labels[static_cast<size_t>(y / 0.025) * r.areaGraph.meta.width + static_cast<int>(x / 0.025)];
+            row += l < 0 ? '#' : char('0' + l);
+        }
+        std::printf("%s\n", row.c_str());
+    }
+    // An L-shaped desk (arms 1.2 m long, 0.3 m deep) with the same pinholes is as thin and as long as a wall
+    // piece, but compact: it covers 44 % of its bounding box. It stays furniture, so the structure has no
+    // obstacle beside it (the clearance there is that of the room's walls, 1.4 m and more away).
+    test::FloorPlan d(6.0, 4.0, 0.025);
+    d.wall(0, 0, 6.0, 0.1).wall(0, 3.9, 6.0, 4.0).wall(0, 0, 0.1, 4.0).wall(5.9, 0, 6.0, 4.0);
+    d.wall(2.4, 1.4, 3.6, 1.7).wall(2.4, 1.7, 2.7, 2.6);
+    for (const double x : {2.9, 3.2}) {
+        d.open(x, 1.55, x + 0.025, 1.575);
+    }
+    d.open(2.55, 2.1, 2.575, 2.125);
+    const PipelineResult rd = run(d.g);
+    const auto &clear = rd.rooms.structureClearancePx;
+    const int w = d.g.meta.width;
+    EXPECT_GT(clear[static_cast<size_t>(1.55 / 0.025) * w + static_cast<int>(3.65 / 0.025)], 40.0f);
+}
+
+TEST(AreaGraph, ARoomWallThatEndsAtABlockOfUnmappedSpaceIsAJamb) {
+    // A 6 x 8 m room (x 0..6) and, right of it, a 1.2 m corridor (y 3.0..4.2) that runs 6 m away from it. Above
+    // the corridor the room's 0.1 m wall (x 6.0..6.1) runs up to the map's edge; below it a solid block
+    // (x 6.0..12, y 4.2..8, unmapped space filled in) begins in line with that wall. The corridor's mouth is as
+    // wide as the corridor, so no neck ratio parts them; it is a wall gap whose lower jamb is the block's corner,
+    // the block's face running on in line with the wall.
+    // Above the corridor's 0.1 m wall (y 2.9..3.0) is a third room.
+    test::FloorPlan p(12.0, 8.0);
+    p.wall(6.0, 0, 6.1, 3.0).wall(6.1, 2.9, 12.0, 3.0).wall(6.0, 4.2, 12.0, 8.0);
+    const PipelineResult r = run(p.g);
+    EXPECT_NE(areaAt(r, 3.0, 4.0).id, areaAt(r, 9.0, 3.6).id);
+    EXPECT_NE(areaAt(r, 9.0, 1.5).id, areaAt(r, 9.0, 3.6).id);
+    EXPECT_EQ(r.areaGraph.areas.size(), 3u);
+    for (double y = 0.5; y < 8; y += 1.0) {
+        std::string row;
+        for (double x = 0.5; x < 12; x += 0.5) {
+            const int32_t l =
+                r.areaGraph.labels[static_cast<size_t>(y / 0.05) * r.areaGraph.meta.width + static_cast<int>(x / 0.05)];
+            row += l < 0 ? '#' : char('0' + l);
+        }
+        std::printf("%s\n", row.c_str());
+    }
+}
+
 TEST(AreaGraph, ASideCorridorAndTheCorridorItMeetsAreOneArea) {
     // A 2 m corridor along the top (y 0..2) and a 1.5 m side corridor leaving it downwards (x 5..6.5, y 2.2..9),
     // with a room on either side of the side corridor, each with a 0.9 m door onto the top corridor. The side

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(ZLIB REQUIRED) # the PNG writer's tests inflate its streams
 include(GoogleTest)
 
 # ag_add_test(NAME LABEL sources... [LIBS libs...]) : one gtest executable per part, labelled for ctest -L.
@@ -72,7 +73,9 @@ add_dependencies(export_e2e_tests areagraph)
 # --- figures (issue 3): canvases, layers, styles on hand-built data; golden images on maps/office.yaml ---
 ag_add_test(render_unit_tests unit
   unit/render_test.cpp
-  LIBS ag_render pugixml::pugixml)
+  unit/png_writer_test.cpp
+  LIBS ag_render pugixml::pugixml ZLIB::ZLIB)
+target_include_directories(render_unit_tests PRIVATE ${AG_SOURCE_DIR}/src) # render/png_writer.hpp
 ag_add_test(render_golden_tests golden
   golden/golden_test.cpp
   golden/cli_figures_test.cpp

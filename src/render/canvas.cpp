@@ -3,6 +3,7 @@
 
 #include "ag/errors.hpp"
 #include "ag/image_io.hpp"
+#include "png_writer.hpp"
 #include "text_layout.hpp"
 
 #include <algorithm>
@@ -271,10 +272,9 @@ RasterImage fromSurface(cairo_surface_t *s) {
 }
 
 std::string encodeRows(int width, int height, bool alpha, const std::function<void(int, uint8_t *)> &row) {
-    // Figures are flat colours, which a fast zlib level with the "up" filter compresses about as well as the
-    // default at a fraction of the time (see tests/bench). The encoder is the tool's one (ag/image_io.hpp).
-    // Row by row, so a layer is never copied whole.
-    return ag::encodePngRows(width, height, alpha ? 4 : 3, row, 2, true);
+    // Figures are flat colours: the figures' own writer (png_writer.hpp) codes their runs at a fraction of zlib's
+    // time. Row by row, so a layer is never copied whole.
+    return writePngRows(width, height, alpha ? 4 : 3, row);
 }
 
 std::string surfaceToPng(cairo_surface_t *s) {
@@ -332,19 +332,8 @@ std::string encodePng(const RasterImage &img) {
         }
         // An indexed PNG: a byte a pixel to compress instead of three or four. Indices past the palette name one
         // transparent entry added at its end.
-        Image png;
-        png.width = img.width;
-        png.height = img.height;
-        png.channels = 1;
-        png.data = img.index;
         const auto past = static_cast<uint8_t>(img.palette.size());
-        bool anyPast = false;
-        for (uint8_t &v : png.data) {
-            if (v >= past) {
-                v = past;
-                anyPast = true;
-            }
-        }
+        const bool anyPast = std::any_of(img.index.begin(), img.index.end(), [past](uint8_t v) { return v >= past; });
         std::vector<uint8_t> palette;
         for (const Color &c : img.palette) {
             palette.insert(palette.end(), {c.r, c.g, c.b, c.a});
@@ -352,7 +341,16 @@ std::string encodePng(const RasterImage &img) {
         if (anyPast) {
             palette.insert(palette.end(), {0, 0, 0, 0});
         }
-        return ag::encodeIndexedPng(png, palette, 2, true);
+        const size_t w = static_cast<size_t>(img.width);
+        return detail::writePngRows(
+            img.width, img.height, 1,
+            [&](int y, uint8_t *dst) {
+                const uint8_t *src = img.index.data() + w * static_cast<size_t>(y);
+                for (size_t x = 0; x < w; ++x) {
+                    dst[x] = std::min(src[x], past);
+                }
+            },
+            &palette);
     }
     if (img.width <= 0 || img.height <= 0 || img.rgba.size() != static_cast<size_t>(img.width) * img.height * 4) {
         throw InternalError("render: encodePng: bad raster " + std::to_string(img.width) + " x " +

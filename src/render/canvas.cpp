@@ -7,6 +7,7 @@
 #include "text_layout.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cairo.h>
 #include <cmath>
 #include <cstdio>
@@ -277,6 +278,22 @@ std::string encodeRows(int width, int height, bool alpha, const std::function<vo
     return writePngRows(width, height, alpha ? 4 : 3, row);
 }
 
+/// Cairo's premultiplied sample c at alpha a as a straight one: (c * 255 + a / 2) / a (at most 255), c itself where
+/// a is 0 or 255; one table for all, so a row is converted without a division.
+const std::array<uint8_t, 256 * 256> &unpremultiplyTable() {
+    static const std::array<uint8_t, 256 * 256> table = [] {
+        std::array<uint8_t, 256 * 256> t{};
+        for (uint32_t a = 0; a < 256; ++a) {
+            for (uint32_t c = 0; c < 256; ++c) {
+                t[a * 256 + c] =
+                    static_cast<uint8_t>(a == 0 || a == 255 ? c : std::min<uint32_t>(255, (c * 255 + a / 2) / a));
+            }
+        }
+        return t;
+    }();
+    return table;
+}
+
 std::string surfaceToPng(cairo_surface_t *s) {
     cairo_surface_flush(s);
     const int w = cairo_image_surface_get_width(s);
@@ -294,29 +311,29 @@ std::string surfaceToPng(cairo_surface_t *s) {
             }
         }
     }
-    return encodeRows(w, h, !opaque, [&](int y, uint8_t *dst) {
+    if (opaque) {
+        // Every alpha 255 (or none): the samples are straight already.
+        return encodeRows(w, h, false, [&](int y, uint8_t *dst) {
+            const auto *px = reinterpret_cast<const uint32_t *>(data + static_cast<size_t>(y) * stride);
+            for (int x = 0; x < w; ++x) {
+                const uint32_t p = px[x];
+                dst[3 * x] = static_cast<uint8_t>(p >> 16);
+                dst[3 * x + 1] = static_cast<uint8_t>(p >> 8);
+                dst[3 * x + 2] = static_cast<uint8_t>(p);
+            }
+        });
+    }
+    const uint8_t *un = unpremultiplyTable().data();
+    return encodeRows(w, h, true, [&](int y, uint8_t *dst) {
         const auto *px = reinterpret_cast<const uint32_t *>(data + static_cast<size_t>(y) * stride);
         for (int x = 0; x < w; ++x) {
             const uint32_t p = px[x];
-            const uint32_t a = hasAlpha ? (p >> 24) & 0xff : 255;
-            uint32_t r = (p >> 16) & 0xff;
-            uint32_t g = (p >> 8) & 0xff;
-            uint32_t b = p & 0xff;
-            if (a > 0 && a < 255) {
-                r = std::min<uint32_t>(255, (r * 255 + a / 2) / a);
-                g = std::min<uint32_t>(255, (g * 255 + a / 2) / a);
-                b = std::min<uint32_t>(255, (b * 255 + a / 2) / a);
-            }
-            if (opaque) {
-                dst[3 * x] = static_cast<uint8_t>(r);
-                dst[3 * x + 1] = static_cast<uint8_t>(g);
-                dst[3 * x + 2] = static_cast<uint8_t>(b);
-            } else {
-                dst[4 * x] = static_cast<uint8_t>(r);
-                dst[4 * x + 1] = static_cast<uint8_t>(g);
-                dst[4 * x + 2] = static_cast<uint8_t>(b);
-                dst[4 * x + 3] = static_cast<uint8_t>(a);
-            }
+            const size_t a = p >> 24;
+            const uint8_t *row = un + a * 256;
+            dst[4 * x] = row[(p >> 16) & 0xffU];
+            dst[4 * x + 1] = row[(p >> 8) & 0xffU];
+            dst[4 * x + 2] = row[p & 0xffU];
+            dst[4 * x + 3] = static_cast<uint8_t>(a);
         }
     });
 }

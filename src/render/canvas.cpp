@@ -14,7 +14,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <mutex>
+#include <optional>
 #include <pango/pangocairo.h>
+#include <unordered_map>
 
 #if defined(__SANITIZE_ADDRESS__)
 #define AG_RENDER_ASAN 1
@@ -146,13 +149,47 @@ struct MeasureContext {
     MeasureContext &operator=(const MeasureContext &) = delete;
 };
 
+/// Texts measured before, by font and text: a figure's labels and legend entries are measured again for each of
+/// its files and while its frame is settled, and a measurement depends on nothing else (every context has the same
+/// font options), so a repeat is answered from here. Shared by the threads that render at once.
+class MeasureCache {
+  public:
+    std::optional<TextBox> find(const std::string &key) {
+        const std::scoped_lock lock(mutex_);
+        const auto it = boxes_.find(key);
+        return it == boxes_.end() ? std::nullopt : std::optional<TextBox>(it->second);
+    }
+    void add(std::string key, const TextBox &box) {
+        const std::scoped_lock lock(mutex_);
+        if (boxes_.size() >= kMaxEntries) {
+            boxes_.clear(); // a long sweep's texts: start over rather than grow without bound
+        }
+        boxes_.emplace(std::move(key), box);
+    }
+
+  private:
+    static constexpr size_t kMaxEntries = 1 << 16;
+    std::mutex mutex_;
+    std::unordered_map<std::string, TextBox> boxes_;
+};
+
 } // namespace
 
 TextBox measure(const std::string &text, const TextStyle &style) {
+    static MeasureCache cache;
+    std::string key = style.family;
+    key.push_back('\0');
+    key.append(reinterpret_cast<const char *>(&style.size), sizeof style.size);
+    key.push_back(style.bold ? 'b' : 'r');
+    key += text;
+    if (const std::optional<TextBox> hit = cache.find(key)) {
+        return *hit;
+    }
     thread_local MeasureContext ctx;
     PangoLayout *layout = makeLayout(ctx.cr, text, style);
     const TextBox b = layoutBox(layout);
     g_object_unref(layout);
+    cache.add(std::move(key), b);
     return b;
 }
 

@@ -13,6 +13,7 @@
 #include <iostream>
 #include <pugixml.hpp>
 #include <set>
+#include <thread>
 #include <unistd.h>
 
 namespace ag::render {
@@ -144,6 +145,28 @@ std::string expectUsageError(const std::function<void()> &f) {
 }
 
 // ---- colours and styles ----
+
+TEST(RenderText, RepeatedMeasurementsMatchAndEachFontMeasuresItsOwn) {
+    // Measurements are kept by font and text (canvas.cpp): a repeat, also from another thread, must give the same
+    // extent, and another size, weight or family of the same text its own.
+    TextStyle s;
+    const TextExtent first = measureText("Area 12", s);
+    EXPECT_GT(first.width, 0.0);
+    EXPECT_EQ(measureText("Area 12", s).width, first.width);
+    double fromThread = 0.0;
+    std::thread([&] { fromThread = measureText("Area 12", s).width; }).join();
+    EXPECT_EQ(fromThread, first.width);
+    TextStyle big = s;
+    big.size = 2 * s.size;
+    EXPECT_GT(measureText("Area 12", big).width, 1.5 * first.width);
+    TextStyle bold = s;
+    bold.bold = true;
+    EXPECT_GT(measureText("Area 12", bold).width, first.width);
+    TextStyle mono = s;
+    mono.family = "DejaVu Sans Mono";
+    EXPECT_NE(measureText("Area 12", mono).width, first.width);
+    EXPECT_LT(measureText("Area 1", s).width, first.width);
+}
 
 TEST(RenderStyle, ParsesColours) {
     Color c;

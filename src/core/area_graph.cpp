@@ -501,7 +501,8 @@ std::vector<float> boundingClearance(const std::vector<float> &structureDt, cons
 ///    (4 x the mean distance of its cells to those obstacles: for a strip of width w and length L, area /
 ///    width^2 is L / w; a closed 1:2 rectangle gives 2.9, a square 2.25) and at least corridorWidestElongation
 ///    times the square of its widest circle's diameter (L / w for a strip, 1 for a square: a hall is no corridor;
-///    a strip with a T junction, whose circle is 1.25 w wide, passes 2 from L / w = 3.1);
+///    a strip with a T junction, whose circle is 1.25 w wide, passes 2 from L / w = 3.1); or a connector however
+///    short (see opensThroughTwoSides below);
 ///  - room otherwise.
 void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomSet &rooms, const AreaParams &p,
                    AreaGraph &ag) {
@@ -550,6 +551,19 @@ void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomS
         width[l] = ag.areas[l].cells > 0 ? 4.0 * dtSum[l] / static_cast<double>(ag.areas[l].cells) : 0.0;
     }
     const double minRoomPx = rooms.minRoomAreaPx;
+    // A connector: a short stretch of corridor between two spaces (halls joined by a passage) opens into them
+    // through its whole width at two sides or more, where a room has doors narrower than itself (or one open
+    // side). Two of its passages are at least 0.75 x its typical width (a strip's typical width is its width;
+    // a square room's is two thirds of its side), and it is at least corridorMinAreaM2 large (not a door's
+    // recess between two areas).
+    auto opensThroughTwoSides = [&](size_t l) {
+        const double typicalM = width[l] * grid.meta.resolutionM;
+        int wide = 0;
+        for (const int32_t pid : ag.areas[l].passages) {
+            wide += ag.passages[static_cast<size_t>(pid)].widthM >= 0.75 * typicalM;
+        }
+        return typicalM > 0 && wide >= 2 && ag.areas[l].areaM2 >= p.corridorMinAreaM2;
+    };
     for (size_t l = 0; l < n; ++l) {
         Area &a = ag.areas[l];
         const auto cells = static_cast<double>(a.cells);
@@ -559,8 +573,9 @@ void classifyAreas(const DelaunayMesh &m, const OccupancyGrid &grid, const RoomS
             a.kind = AreaKind::kSliver;
         } else if (a.passages.empty() && cells < minRoomPx) {
             a.kind = AreaKind::kPocket;
-        } else if (a.neighbours.size() >= 2 && cells >= p.corridorElongation * width[l] * width[l] &&
-                   cells >= p.corridorWidestElongation * 4.0 * dtMax[l] * dtMax[l]) {
+        } else if (a.neighbours.size() >= 2 && ((cells >= p.corridorElongation * width[l] * width[l] &&
+                                                 cells >= p.corridorWidestElongation * 4.0 * dtMax[l] * dtMax[l]) ||
+                                                opensThroughTwoSides(l))) {
             a.kind = AreaKind::kCorridor;
         } else {
             a.kind = AreaKind::kRoom;

@@ -395,6 +395,23 @@ TEST(AreaGraph, ARoomWallThatEndsAtABlockOfUnmappedSpaceIsAJamb) {
     }
 }
 
+TEST(AreaGraph, AShortConnectorBetweenTwoHallsIsACorridor) {
+    // Two 8.5 x 8 m halls joined by a 2 m wide, 3 m long passage (x 8.6..11.6, y 3.0..5.0) in 0.1 m walls. Its
+    // mouths are wall gaps, so it is an area of its own; it is no longer than 1.5 x its width, so it is not
+    // elongated, but it opens into both halls through its whole width: a corridor. (The spaces above and below
+    // it, closed off, are rooms without passages.)
+    test::FloorPlan p(20.2, 8.0);
+    p.wall(8.5, 0, 8.6, 8.0).wall(11.6, 0, 11.7, 8.0).open(8.5, 3.0, 8.6, 5.0).open(11.6, 3.0, 11.7, 5.0);
+    p.wall(8.6, 2.9, 11.6, 3.0).wall(8.6, 5.0, 11.6, 5.1);
+    const PipelineResult r = run(p.g);
+    const Area &connector = areaAt(r, 10.1, 4.0);
+    EXPECT_EQ(connector.kind, AreaKind::kCorridor);
+    EXPECT_EQ(connector.neighbours.size(), 2u);
+    EXPECT_EQ(areaAt(r, 4.0, 4.0).kind, AreaKind::kRoom);
+    EXPECT_EQ(areaAt(r, 16.0, 4.0).kind, AreaKind::kRoom);
+    EXPECT_NE(areaAt(r, 4.0, 4.0).id, areaAt(r, 16.0, 4.0).id);
+}
+
 TEST(AreaGraph, ASideCorridorAndTheCorridorItMeetsAreOneArea) {
     // A 2 m corridor along the top (y 0..2) and a 1.5 m side corridor leaving it downwards (x 5..6.5, y 2.2..9),
     // with a room on either side of the side corridor, each with a 0.9 m door onto the top corridor. The side

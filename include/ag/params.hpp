@@ -129,7 +129,8 @@ struct PlanParams {
     int sightEdgeCornerRounds = 4;    ///< voronoi: corner-cutting rounds for that edge [>= 0]
     int voronoiFieldCells = 32 << 20; ///< voronoi: grid distance fields of node sides without a Topology point are
                                       ///< kept up to this many cells in total (4 bytes each) [cells] [>= 0]
-    int portZoneSteps = 4; ///< astar: a port zone reaches this many grid steps from the port cell [cells] [>= 0]
+    int portZoneSteps = 4; ///< astar, voronoi grid pieces: a port zone reaches this many grid steps from the port cell
+                           ///< [cells] [>= 0]
     int astarFieldCells = 96 << 20; ///< astar: per-node grid distance fields are built when all of them fit in this
                                     ///< many cells (4 bytes each), else queries search the area [cells] [>= 0]
 

@@ -151,6 +151,11 @@ struct PassageGraph {
                                        ///< port zone (the few cells/points around where paths cross the
                                        ///< passage, on both sides) contains it, -1 = none. Searches inside
                                        ///< an area may also use the zones of that area's passages.
+    std::vector<int32_t> cellZone;     ///< voronoi: per cell, as `zone` is for astar (PlanParams::portZoneSteps):
+                                       ///< the grid pieces of a voronoi path (grid paths, distance fields and
+                                       ///< their descents inside an area) may use the port zones of the area's
+                                       ///< passages as astar's searches do, so an area whose own cells do not
+                                       ///< join a passage to the rest of it still reaches it (empty: none)
     double shortenedPx = -1.0; ///< voronoi: the straightClearancePx it was built with (< 0: edges not shortened)
     int32_t missingPairs = 0;  ///< passage pairs of one area not joined inside that area
     int32_t refinedEdges = 0;  ///< voronoi: edges replaced by a grid path by the length guarantee
@@ -181,6 +186,20 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
 /// inside `area`.
 inline bool usableInArea(const PassageGraph &g, int32_t area, int32_t label, int32_t zone) {
     if (label == area || (g.kind == PlannerKind::kVoronoi && label < 0)) {
+        return true;
+    }
+    if (zone < 0) {
+        return false;
+    }
+    const PassageNode &n = g.nodes[static_cast<size_t>(zone)];
+    return n.areaA == area || n.areaB == area;
+}
+
+/// True if a grid cell with this label and port-zone entry (PassageGraph::zone of an astar graph, cellZone of a
+/// voronoi graph; -1 = none) may be used by a grid search inside `area`: the area's own cells and the port zones
+/// of its passages.
+inline bool cellUsableInArea(const PassageGraph &g, int32_t area, int32_t label, int32_t zone) {
+    if (label == area) {
         return true;
     }
     if (zone < 0) {

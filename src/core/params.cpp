@@ -163,7 +163,7 @@ std::vector<ParamInfo> paramTable(Params &p) {
         integer("plan.voronoi_field_cells", &p.plan.voronoiFieldCells, 0, 1000000000,
                 "voronoi: cells of distance fields kept for node sides without a Topology point"),
         integer("plan.port_zone_steps", &p.plan.portZoneSteps, 0, 1000,
-                "astar: a port zone reaches this many grid steps [cells]"),
+                "astar, voronoi grid pieces: a port zone reaches this many grid steps [cells]"),
         integer("plan.astar_field_cells", &p.plan.astarFieldCells, 0, 1000000000,
                 "astar: per-node distance fields built when they fit in this many cells"),
         dbl("plan.straight_slack", &p.plan.straightSlack, 1, kInf, false,

@@ -139,9 +139,9 @@ void buildAdjacency(PassageGraph &pg) {
 
 /// Port zones on the grid: cells within a few steps of each port cell that belong to the passage's areas or to
 /// no area, so that a search in either area can leave the port even if it sits on the other side of the line.
-void buildGridZones(PassageGraph &pg, const PlanGrid &g, int steps) {
+void buildGridZones(PassageGraph &pg, const PlanGrid &g, int steps, std::vector<int32_t> &zone) {
     const int w = g.meta.width;
-    pg.zone.assign(g.traversable.size(), -1);
+    zone.assign(g.traversable.size(), -1);
     std::vector<int32_t> frontier;
     std::vector<int32_t> next;
     for (size_t i = 0; i < pg.nodes.size(); ++i) {
@@ -151,10 +151,10 @@ void buildGridZones(PassageGraph &pg, const PlanGrid &g, int steps) {
         }
         auto ok = [&](int32_t u) {
             const int32_t lab = g.labels[u];
-            return g.traversable[u] != 0 && pg.zone[u] < 0 && (lab < 0 || lab == n.areaA || lab == n.areaB);
+            return g.traversable[u] != 0 && zone[u] < 0 && (lab < 0 || lab == n.areaA || lab == n.areaB);
         };
         frontier.assign(1, n.cell);
-        pg.zone[n.cell] = static_cast<int32_t>(i);
+        zone[n.cell] = static_cast<int32_t>(i);
         for (int step = 0; step < steps && !frontier.empty(); ++step) {
             next.clear();
             for (const int32_t v : frontier) {
@@ -167,7 +167,7 @@ void buildGridZones(PassageGraph &pg, const PlanGrid &g, int steps) {
                         }
                         const int32_t u = v + dr * w + dc;
                         if (ok(u)) {
-                            pg.zone[u] = static_cast<int32_t>(i);
+                            zone[u] = static_cast<int32_t>(i);
                             next.push_back(u);
                         }
                     }
@@ -537,7 +537,7 @@ std::vector<Point2> sightPath(const PassageGraph &pg, const PassageEdge &e) {
     return out;
 }
 
-/// Bounding boxes of each area's cells and its passages' node cells (the voronoi variant's grid fields).
+/// Bounding boxes of each area's cells, its passages' node cells and port zones (the voronoi variant's grid fields).
 std::vector<std::array<int, 4>> voronoiAreaBoxes(const PassageGraph &pg, const PlanGrid &g) {
     const int w = g.meta.width;
     std::vector<std::array<int, 4>> box(static_cast<size_t>(g.areaCount), {w, g.meta.height, -1, -1});
@@ -556,6 +556,16 @@ std::vector<std::array<int, 4>> voronoiAreaBoxes(const PassageGraph &pg, const P
         for (const int32_t a : {n.areaA, n.areaB}) {
             if (n.cell >= 0 && a >= 0 && a < g.areaCount) {
                 grow(a, n.cell);
+            }
+        }
+    }
+    for (int32_t i = 0; i < static_cast<int32_t>(pg.cellZone.size()); ++i) {
+        if (pg.cellZone[i] >= 0) {
+            const PassageNode &n = pg.nodes[static_cast<size_t>(pg.cellZone[i])];
+            for (const int32_t a : {n.areaA, n.areaB}) {
+                if (a >= 0 && a < g.areaCount) {
+                    grow(a, i);
+                }
             }
         }
     }
@@ -744,7 +754,10 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
                  std::min(b[3], (*within)[3])};
         }
         boxDistanceField(
-            g, pg.nodes[node].cell, b, [&](int32_t u) { return g.labels[u] == area; },
+            g, pg.nodes[node].cell, b,
+            [&](int32_t u) {
+                return cellUsableInArea(pg, area, g.labels[u], pg.cellZone.empty() ? -1 : pg.cellZone[u]);
+            },
             [&](int32_t u) { return std::binary_search(fs.sinks.begin(), fs.sinks.end(), u); }, f, fs.buckets,
             keep[slot] != 0 ? kInf : maxKey);
         return f;
@@ -816,7 +829,9 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
             const PassageNode &nb = pg.nodes[e.b];
             const double lenPx = e.lengthM / res;
             if (nb.cell < 0 || !(f.at(nb.cell % g.meta.width, nb.cell / g.meta.width) * params.maxDetour < lenPx) ||
-                !descendField(g, f, nb.cell, cs.cells, [&](int32_t u) { return g.labels[u] == area; })) {
+                !descendField(g, f, nb.cell, cs.cells, [&](int32_t u) {
+                    return cellUsableInArea(pg, area, g.labels[u], pg.cellZone.empty() ? -1 : pg.cellZone[u]);
+                })) {
                 continue;
             }
             std::reverse(cs.cells.begin(), cs.cells.end());
@@ -887,7 +902,9 @@ void buildVoronoiEdges(PassageGraph &pg, const PlanGrid &g, double straightClear
         }
         const DistanceField &f = keep[slot] != 0 ? pg.fields[slot] : scratch;
         // The descent runs from the partner to the field's source.
-        if (!descendField(g, f, dst.cell, cells, [&](int32_t u) { return g.labels[u] == area; })) {
+        if (!descendField(g, f, dst.cell, cells, [&](int32_t u) {
+                return cellUsableInArea(pg, area, g.labels[u], pg.cellZone.empty() ? -1 : pg.cellZone[u]);
+            })) {
             ++pg.missingPairs;
             continue;
         }
@@ -964,9 +981,7 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
         }
     }
     buildAreaNodeIndex(pg, grid.areaCount);
-    if (kind == PlannerKind::kAStar) {
-        buildGridZones(pg, grid, params.portZoneSteps);
-    }
+    buildGridZones(pg, grid, params.portZoneSteps, kind == PlannerKind::kAStar ? pg.zone : pg.cellZone);
     if (kind == PlannerKind::kAStar) {
         buildAStarEdges(pg, grid, static_cast<size_t>(params.astarFieldCells), progress);
     } else {

@@ -163,8 +163,12 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     const EndRamp ends{sc, gc, g.clearancePx[ep.s1], g.clearancePx[ep.g1]};
     auto clearOf = [&](Point2 q) { return g.clearancePx[cellOf(g, q)]; };
     auto visible = [&](Point2 a, Point2 b) { return segmentOk(g, a, b, clearOf(a), clearOf(b), thr, ends); };
-    // Grid paths stay on the area's cells (PassageGraph::zone is per Topology point here, not per cell).
-    auto onArea = [&g](int32_t area) { return [&g, area](int32_t u) { return g.labels[u] == area; }; };
+    // Grid pieces stay on the area's cells and its passages' port zones (PassageGraph::cellZone), as astar's do.
+    auto onArea = [&g, &pg](int32_t area) {
+        return [&g, &pg, area](int32_t u) {
+            return cellUsableInArea(pg, area, g.labels[u], pg.cellZone.empty() ? -1 : pg.cellZone[u]);
+        };
+    };
     // A grid path (cells) as a piece of the query's path from `from` to `to`, shortened as the query's pieces are.
     auto gridPiece = [&](const std::vector<int32_t> &cells, Point2 from, Point2 to) {
         std::vector<Point2> pts;
@@ -305,8 +309,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         ensureGridBuffers(ws, g.traversable.size());
         const uint32_t ts = markAreaNodeCells(pg, area, ws);
         boxDistanceField(
-            g, pg.nodes[node].cell, b, [&](int32_t u) { return g.labels[u] == area; },
-            [&](int32_t u) { return ws.target[u] == ts; }, f, ws.buckets);
+            g, pg.nodes[node].cell, b, onArea(area), [&](int32_t u) { return ws.target[u] == ts; }, f, ws.buckets);
         ws.fieldCacheCells += cells;
         return &f;
     };

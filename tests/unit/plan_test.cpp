@@ -999,6 +999,48 @@ TEST(PassageGraph, GridJoinsPassagesTheTopologyGraphDoesNotReach) {
     expectFound(p, PlannerKind::kVoronoi, {10.5, 12.5}, {50.5, 6.5}, ws);
 }
 
+TEST(PassageGraph, VoronoiGridPiecesUseThePortZonesOfTheirArea) {
+    // Room 0 bulges two columns into room 1 at door 0 (as when the segmentation gives a door's cells to one side),
+    // so room 1's own cells do not reach door 0's node cell, and room 1 has no Topology Graph. Room 1's grid
+    // pieces (the door pair's field and descent, a query end's legs) may use the port zones of its passages
+    // (plan.port_zone_steps), as astar's searches do: the pair is joined and a query from room 1 into room 0 goes
+    // through door 0. Without zones the pair is missing and that query falls back to grid A*.
+    ThreeRooms t = threeRooms();
+    const int w = t.map.grid.meta.width;
+    for (int r = 10; r <= 13; ++r) {
+        for (int c = 21; c <= 22; ++c) {
+            t.map.labels[static_cast<size_t>(r * w + c)] = 0;
+            t.areas.labels[static_cast<size_t>(r * w + c)] = 0;
+        }
+    }
+    // Topology only in rooms 0 and 2, away from door 0.
+    t.topo.vertices = {{{5.5, 5.5}, 3.0}, {{5.5, 18.5}, 3.0}, {{44.5, 6.0}, 3.0}, {{50.5, 6.0}, 3.0}};
+    t.topo.edges.clear();
+    addEdge(t.topo, 0, 1);
+    addEdge(t.topo, 2, 3);
+    ag::PlanParams params;
+    params.shortQueryCells = 0; // the map is small: plan through the Passage Graph, not by the short-pair grid A*
+    Planners p;
+    p.grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, 0.0);
+    p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0, {}, params);
+    ASSERT_EQ(p.grid.labels[static_cast<size_t>(p.voronoi.nodes.at(0).cell)], 0);
+    EXPECT_EQ(p.voronoi.missingPairs, 0);
+    ag::PlanWorkspace ws;
+    const Point2 s{30.5, 15.5};
+    const Point2 g{10.5, 12.5};
+    const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws, params);
+    const ag::PlanResult v = plan(p, PlannerKind::kVoronoi, s, g, ws, params);
+    ASSERT_TRUE(v.found);
+    EXPECT_FALSE(v.fallback) << v.note;
+    EXPECT_LT(v.lengthM, 1.05 * grid.lengthM);
+    std::string why;
+    EXPECT_TRUE(collisionFree(p.grid, v.path, why)) << why;
+    params.portZoneSteps = 0;
+    p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0, {}, params);
+    EXPECT_GT(p.voronoi.missingPairs, 0);
+    EXPECT_TRUE(plan(p, PlannerKind::kVoronoi, s, g, ws, params).fallback);
+}
+
 TEST(PassageGraph, SightTreesLeadEveryReachedPointToItsNodeInSight) {
     const ThreeRooms t = threeRooms();
     const Planners p = makePlanners(t);

@@ -36,7 +36,19 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, c
         if (gridPath(
                 g, ep.s1, ep.g1, ws, [&](int32_t u) { return usableInArea(pg, as, g.labels[u], pg.zone[u]); }, cells)) {
             appendCells(direct, g, cells);
-            directM = polylineLengthPx(direct) * res;
+            double directPx = polylineLengthPx(direct);
+            // The length guarantee against the whole map (as voronoi's): a direct path longer than maxDetour x its
+            // chord gets one grid A* on the whole map bounded by its length / maxDetour (grid A* may leave the area
+            // where it touches another without a passage); finding a way replaces it.
+            if (directPx > params.maxDetour * dist(cellCentre(g, ep.s1), cellCentre(g, ep.g1)) &&
+                gridPath(
+                    g, ep.s1, ep.g1, ws, [](int32_t) { return true; }, cells,
+                    static_cast<float>(directPx / params.maxDetour), static_cast<int64_t>(params.refineCells))) {
+                direct.clear();
+                appendCells(direct, g, cells);
+                directPx = polylineLengthPx(direct);
+            }
+            directM = directPx * res;
             if (!worthRouteAround(pg, as, directM / res, cellCentre(g, ep.s1), cellCentre(g, ep.g1),
                                   params.straightSlack)) {
                 return finish(std::move(direct));

@@ -183,14 +183,19 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     std::vector<Point2> joins{sc, gc};
     // The length guarantee for one piece `pts` inside `area` from cell `from` to cell `to` (see the comment above
     // LegPlan): replaced by the grid path when that is shorter than its length / maxDetour. @return whether it was.
+    // area < 0: on the whole map (a same-area pair, whose shortest way may leave its area where the Area Graph has
+    // no passage).
     auto refineByGrid = [&](std::vector<Point2> &pts, int32_t from, int32_t to, int32_t area) {
         const double len = polylineLengthPx(pts);
         if (len <= params.maxDetour * dist(pts.front(), pts.back()) || from < 0 || to < 0) {
             return false;
         }
         std::vector<int32_t> cells;
-        if (!gridPath(g, from, to, ws, onArea(area), cells, static_cast<float>(len / params.maxDetour),
-                      static_cast<int64_t>(params.refineCells))) {
+        const auto bound = static_cast<float>(len / params.maxDetour);
+        const auto budget = static_cast<int64_t>(params.refineCells);
+        if (!(area < 0 ? gridPath(
+                             g, from, to, ws, [](int32_t) { return true; }, cells, bound, budget)
+                       : gridPath(g, from, to, ws, onArea(area), cells, bound, budget))) {
             return false;
         }
         std::vector<Point2> viaGrid = gridPiece(cells, pts.front(), pts.back());
@@ -245,15 +250,19 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         if (!topo.empty()) {
             direct = shortenPathWith(g, topo, thr, params.queryPasses, params.queryCornerRounds, params.shortenStepPx);
             directPx = polylineLengthPx(direct);
-            if (refineByGrid(direct, ep.s1, ep.g1, as)) {
-                directPx = polylineLengthPx(direct);
-            }
         } else if (gridPath(g, ep.s1, ep.g1, ws, onArea(as), cells, kInf, static_cast<int64_t>(params.refineCells))) {
             // The Topology Graph does not join the two inside the area: the grid path there (as refineByGrid's).
             direct = gridPiece(cells, sc, gc);
             directPx = polylineLengthPx(direct);
         }
-        if (!direct.empty() && !worthRouteAround(pg, as, directPx, sc, gc, params.straightSlack)) {
+    }
+    if (!direct.empty()) {
+        // A same-area pair is held to the bound against its grid distance on the whole map, not only inside the
+        // area: grid A* may leave the area where it touches another without a passage (a crack between clutter).
+        if (refineByGrid(direct, ep.s1, ep.g1, -1)) {
+            directPx = polylineLengthPx(direct);
+        }
+        if (!worthRouteAround(pg, as, directPx, sc, gc, params.straightSlack)) {
             return finish(direct);
         }
     }

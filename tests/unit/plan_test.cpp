@@ -1358,6 +1358,34 @@ TEST(Plan, SameAreaQueryTakesARouteOutAndBackWhenShorter) {
     }
 }
 
+TEST(Plan, SameAreaPairIsHeldToTheGridDistanceOnTheWholeMap) {
+    // Room 0 is a U round room 1, which it touches through two gaps without any passage (a crack the Area Graph
+    // did not make a passage of). From one arm of the U to the other (4 m apart, beyond plan.short_query_m), grid
+    // A* goes through room 1; a path inside room 0 goes round it, about 1.6 times as long. The same-area check is
+    // against the grid distance on the whole map (plan.max_detour), so both Passage Graph planners take the way
+    // through room 1.
+    std::vector<std::string> rows = walledRows(100, 50, [](int, int) { return '0'; });
+    for (int r = 1; r <= 30; ++r) {
+        for (int c = 20; c <= 79; ++c) {
+            const bool wall = (c == 20 || c == 79) && !(r >= 8 && r <= 11);
+            rows[r][c] = wall ? '#' : '1';
+        }
+    }
+    for (int c = 20; c <= 79; ++c) {
+        rows[30][c] = '#';
+    }
+    ThreeRooms t = scene(rows, {}, {{10.5, 10.0}, {10.5, 40.5}, {89.5, 40.5}, {89.5, 10.0}}, {{0, 1}, {1, 2}, {2, 3}});
+    t.areas.passages.clear(); // no contact passages either: the gaps are cracks
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    const Point2 s{10.5, 9.5};
+    const Point2 g{89.5, 9.5};
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PlanResult r = expectNearGrid(p, k, s, g, ag::PlanParams{}.maxDetour, ws);
+        EXPECT_NE(std::find(r.areas.begin(), r.areas.end(), 1), r.areas.end()) << ag::plannerName(k);
+    }
+}
+
 TEST(ShortenPath, PullsAroundACornerAndKeepsClearance) {
     // L-shaped corridor 9 cells wide; the raw path follows its centre line.
     const std::vector<std::string> rows =

@@ -112,9 +112,9 @@ struct PlanParams {
     // grid distance between its ends inside that area. A piece longer than maxDetour times its straight distance
     // (the lower bound of that grid distance) is checked by one refineByGrid: a grid A* inside the area bounded by
     // the piece's length / maxDetour; if that finds a way, the grid path (shortened) replaces the piece.
-    double maxDetour = 1.05; ///< the bound: piece length / grid distance inside its area at most this [>= 1]
-    int refineCells = 40000; ///< cells one refineByGrid settles at most; a piece whose check runs out of them is
-                             ///< kept unchecked (README: where that happens) [>= 0]
+    double maxDetour = 1.05;  ///< the bound: piece length / grid distance inside its area at most this [>= 1]
+    int refineCells = 400000; ///< cells one refineByGrid settles at most; a piece whose check runs out of them is
+                              ///< kept unchecked (README: where that happens) [>= 0]
     /// Grid distance fields of passage sides a query computes when a leg needs one (kept in its PlanWorkspace for
     /// later queries on the same graph), at most this many cells in total (4 bytes each) [>= 0]
     int fieldCacheCells = 32 << 20;
@@ -138,7 +138,10 @@ struct PlanParams {
     double straightSlack = 1.02;       ///< a path inside one area no longer than this x its straight distance is not
                                        ///< worth routing around, and a leg is checked only beyond it [>= 1]
     double legEstimate = 1.15;         ///< voronoi: an unchecked leg's cost estimate, this x its straight length [>= 1]
-    double astarCrossReplanM = 1.5;    ///< astar: path re-planned by grid A* this far either side of each passage [m]
+    double astarCrossReplanM = 2.0;    ///< astar: path re-planned by grid A* this far either side of each passage [m]
+                                       ///< [>= 0]
+    double astarCrossCellsPerPx = 0.0; ///< astar: one crossing re-plan settles at most this many cells per px of the
+                                       ///< piece it replaces (and at most refine_cells); 0 = no limit [cells/px]
                                        ///< [>= 0]
     double voronoiCrossReplanM = 1.5;  ///< voronoi: a path piece this far either side of a passage crossing that is
                                        ///< bent more than max_detour over its chord becomes its chord where that is
@@ -148,14 +151,14 @@ struct PlanParams {
                                        ///< of its length (piece length - chord) [fraction] [>= 0]
     double voronoiCrossCellsPerPx = 6.0; ///< voronoi: one crossing re-plan settles at most this many cells per px of
                                          ///< the piece it replaces (and at most refine_cells) [cells/px] [>= 0]
-    bool straightPairs = true;  ///< astar, voronoi: a pair whose ends see each other (shortening's shortcut test at
-                                ///< min_clearance_m) is the straight segment between them
-    double shortQueryM = 3.0;   ///< astar, voronoi: a query whose ends are at most this far apart first tries grid
-                                ///< A* within shortQueryCells (a short pair is planned as fast as grid A* plans
-                                ///< it) [m] [>= 0]
-    int shortQueryCells = 4096; ///< ... settling at most this many cells; 0 = never [cells] [>= 0]
-    int climbSteps = 16;        ///< voronoi: a query end that sees no Topology point climbs the clearance field at most
-                                ///< this many cells [cells] [>= 0]
+    bool straightPairs = true;   ///< astar, voronoi: a pair whose ends see each other (shortening's shortcut test at
+                                 ///< min_clearance_m) is the straight segment between them
+    double shortQueryM = 5.0;    ///< astar, voronoi: a query whose ends are at most this far apart first tries grid
+                                 ///< A* within shortQueryCells (a short pair is planned as fast as grid A* plans
+                                 ///< it) [m] [>= 0]
+    int shortQueryCells = 16384; ///< ... settling at most this many cells; 0 = never [cells] [>= 0]
+    int climbSteps = 16; ///< voronoi: a query end that sees no Topology point climbs the clearance field at most
+                         ///< this many cells [cells] [>= 0]
     int queryPasses = 0; ///< voronoi: string-pulling passes (after the first) on query pieces and joined paths [>= 0]
     int legPasses = 0;   ///< voronoi: ... on a leg along a sight tree [>= 0]
     int queryCornerRounds = 2;  ///< voronoi: corner-cutting rounds on query pieces and legs [>= 0]

@@ -172,6 +172,8 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "voronoi: an unchecked leg costs this x its straight length"),
         dbl("plan.astar_cross_replan_m", &p.plan.astarCrossReplanM, 0, kInf, false,
             "astar: grid A* re-plans this far either side of each passage [m]"),
+        dbl("plan.astar_cross_cells_per_px", &p.plan.astarCrossCellsPerPx, 0, kInf, false,
+            "astar: a crossing re-plan settles at most this many cells per px of its piece, 0 = no limit [cells/px]"),
         dbl("plan.voronoi_cross_replan_m", &p.plan.voronoiCrossReplanM, 0, kInf, false,
             "voronoi: a bent path piece this far either side of a passage is re-planned by grid A* [m]"),
         dbl("plan.voronoi_cross_min_gain", &p.plan.voronoiCrossMinGain, 0, kInf, false,

@@ -131,7 +131,7 @@ void repairCrossings(const PlanGrid &g, const PassageGraph &pg, const std::vecto
             budget = std::min<int64_t>(budget, static_cast<int64_t>(how.cellsPerPx * pieceLen));
         }
         const auto bound = static_cast<float>(pieceLen / how.maxDetour - how.boundMarginPx);
-        if (!gridPath(g, ca, cb, ws, inWindow, cells, bound, budget)) {
+        if (!gridPath(g, ca, cb, ws, inWindow, cells, bound, budget, how.heurWeight)) {
             continue;
         }
         if (searchedEnds != nullptr) {

@@ -485,14 +485,19 @@ inline void tracePoints(const PlanWorkspace &ws, int32_t v0, std::vector<int32_t
 
 /// Grid A* restricted by `allowed`; fills `cells` (start..goal). @return false if unreachable, or (with
 /// maxLengthPx / maxSettled) reachable only by a longer path / not found within that many settled cells.
+/// heurWeight > 1 scales the octile heuristic: on an open 8-connected grid many cells tie on f = g + h (every
+/// cell of the parallelogram of shortest paths), and a weight just above 1 breaks those ties towards the goal, so
+/// the search follows one shortest path instead of settling all of them; the path found is then at most
+/// heurWeight x the shortest (and the bound prunes on the weighted f).
 template <class Allowed>
 bool gridPath(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &ws, Allowed &&allowed,
               std::vector<int32_t> &cells, float maxLengthPx = kInf,
-              int64_t maxSettled = std::numeric_limits<int64_t>::max()) {
+              int64_t maxSettled = std::numeric_limits<int64_t>::max(), float heurWeight = 1.0f) {
     const int w = g.meta.width;
     const int32_t hit = gridSearch(
         g, ws, &s, nullptr, 1, [&](int32_t u) { return u == t || allowed(u); },
-        [&](int32_t u) { return octile(u, t, w); }, [&](int32_t u) { return u == t; }, 1, maxLengthPx, maxSettled);
+        [&](int32_t u) { return heurWeight * octile(u, t, w); }, [&](int32_t u) { return u == t; }, 1, maxLengthPx,
+        maxSettled);
     if (hit != t) {
         cells.clear();
         return false;

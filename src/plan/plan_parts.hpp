@@ -180,6 +180,7 @@ struct CrossingRepair {
     double minGainPx = 0.0;     ///< ... and only if it is longer than its chord by at least this [px]
     double cellsPerPx = 0.0;    ///< the search settles at most this x the piece's length [px] cells (0: no limit) ...
     int64_t maxCells = std::numeric_limits<int64_t>::max(); ///< ... and at most this many
+    float heurWeight = 1.0f; ///< the search's heuristic weight (gridPath: > 1 breaks ties towards the window's end)
     /// If set: a window whose chord passes this segment test becomes its chord, without a grid search.
     std::function<bool(Point2, Point2)> straight;
 };

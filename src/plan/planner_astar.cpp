@@ -111,6 +111,12 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, c
     how.reach = std::ceil(params.astarCrossReplanM / res);
     how.byPoint = true;
     how.boundMarginPx = 1e-3;
+    how.cellsPerPx = params.astarCrossCellsPerPx;
+    how.maxCells = params.refineCells;
+    // Ties on f broken towards the window's end (a piece at most 0.1 % over the shortest; it replaces the window's
+    // only when shorter): without this a window across open floor settles every cell of its shortest paths'
+    // parallelogram, which the cell budget does not allow.
+    how.heurWeight = 1.001f;
     repairCrossings(g, pg, route, how, ws, mid, [&](const std::vector<int32_t> &found, Point2, Point2) {
         std::vector<Point2> piece;
         appendCells(piece, g, found);

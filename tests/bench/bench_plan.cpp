@@ -12,6 +12,7 @@
 //    ratios and the pairs slower than grid A*; with the CPU model and load average.
 // Run: build-*/tests/bench/ag_bench_plan [--benchmark_filter=...]
 #include "ag/map_io.hpp"
+#include "ag/params.hpp"
 #include "ag/passage_graph.hpp"
 #include "ag/pipeline.hpp"
 #include "ag/plan.hpp"
@@ -21,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -87,6 +89,25 @@ const Source &source(int which) {
     return s[which];
 }
 
+/// Default parameters with the overrides in AG_BENCH_PLAN_SET ("key=value,key=value", as `--set`), so a sweep can
+/// time other plan.* values without a rebuild.
+ag::Params benchParams() {
+    ag::Params p;
+    if (const char *env = std::getenv("AG_BENCH_PLAN_SET"); env != nullptr) {
+        const std::string list = env;
+        for (size_t at = 0; at < list.size();) {
+            const size_t end = std::min(list.find(',', at), list.size());
+            const std::string kv = list.substr(at, end - at);
+            const size_t eq = kv.find('=');
+            if (eq != std::string::npos) {
+                ag::setParam(p, kv.substr(0, eq), kv.substr(eq + 1));
+            }
+            at = end + 1;
+        }
+    }
+    return p;
+}
+
 struct Prepared {
     ag::PipelineResult r;
     ag::PlanGrid grid;
@@ -146,14 +167,14 @@ std::unique_ptr<Prepared> prepare(int which, int factor, bool withGraphs) {
 /// as bench-plan draws them).
 std::unique_ptr<Prepared> prepareFile(const std::string &path) {
     auto pr = std::make_unique<Prepared>();
-    ag::Params p;
+    const ag::Params p = benchParams();
     const ag::OccupancyGrid g = ag::loadMap(path, p.map);
     ag::BuildContext ctx;
     pr->r = ag::runPipeline(g, p, ctx);
     const ag::AreaGraph &ag = pr->r.areaGraph;
     pr->grid = ag::buildPlanGrid(pr->r.clean.grid, ag.labels, static_cast<int32_t>(ag.areas.size()), 0.0);
     const double straightPx = p.plan.minClearanceM / pr->grid.meta.resolutionM;
-    pr->astar = ag::buildPassageGraph(PlannerKind::kAStar, pr->grid, ag, pr->r.voronoi.graph);
+    pr->astar = ag::buildPassageGraph(PlannerKind::kAStar, pr->grid, ag, pr->r.voronoi.graph, -1.0, {}, p.plan);
     pr->voronoi =
         ag::buildPassageGraph(PlannerKind::kVoronoi, pr->grid, ag, pr->r.voronoi.graph, straightPx, {}, p.plan);
     std::vector<int32_t> size(static_cast<size_t>(pr->grid.components), 0);
@@ -316,7 +337,7 @@ void BM_BuildVoronoiSlam(benchmark::State &state, int which) {
         state.SkipWithError("../shared/maps/ros absent");
         return;
     }
-    const ag::PlanParams params;
+    const ag::PlanParams params = benchParams().plan;
     const double straightPx = params.minClearanceM / m->grid.meta.resolutionM;
     size_t edges = 0;
     for (auto _ : state) {
@@ -358,7 +379,7 @@ void slamMedians(int which) {
         return;
     }
     ag::PlanWorkspace ws;
-    const ag::PlanParams params;
+    const ag::PlanParams params = benchParams().plan;
     std::vector<double> tg;
     std::vector<double> ta;
     std::vector<double> tv;

@@ -528,6 +528,27 @@ TEST(Plan, AStarCrossesAWidePassageWhereTheGridPathDoes) {
     }
 }
 
+TEST(Plan, AStarCrossingRepairSettlesAtMostItsCellBudget) {
+    // The wide opening of AStarCrossesAWidePassageWhereTheGridPathDoes, planned through the Passage Graph (no
+    // short-pair grid A*, no straight pair): the route goes down to the node in the opening's middle and back, and
+    // the crossing repair (plan.astar_cross_replan_m) finds grid A*'s way within plan.astar_cross_cells_per_px
+    // cells per px of the piece. With a budget of no cells it cannot, and the path keeps its detour.
+    const std::vector<std::string> rows = walledRows(41, 24, [](int c, int) { return c <= 20 ? '0' : '1'; });
+    const ThreeRooms t = scene(rows, {door(0, {20.5, 1.0}, {20.5, 23.0}, 0, 1)},
+                               {{10.5, 12.0}, {20.5, 12.0}, {30.5, 12.0}}, {{0, 1}, {1, 2}});
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    ag::PlanParams params;
+    params.shortQueryCells = 0;
+    params.straightPairs = false;
+    const Point2 s{17.5, 5.5};
+    const Point2 g{24.5, 4.5};
+    const double grid = plan(p, PlannerKind::kGrid, s, g, ws, params).lengthM;
+    EXPECT_LT(plan(p, PlannerKind::kAStar, s, g, ws, params).lengthM, 1.02 * grid);
+    params.astarCrossCellsPerPx = 1e-9;
+    EXPECT_GT(plan(p, PlannerKind::kAStar, s, g, ws, params).lengthM, 1.5 * grid);
+}
+
 TEST(Plan, AStarCrossesTwoClosePassagesAsOnePiece) {
     // A strip of area 1, three cells wide, between rooms 0 and 2, all open along their whole height: both
     // passage nodes sit in the middle. A query across near the top crosses both passages within a few cells, so

@@ -243,7 +243,7 @@ void BM_Query(benchmark::State &state, PlannerKind kind, int which) {
     const ag::PassageGraph *pg =
         kind == PlannerKind::kAStar ? &m.astar : (kind == PlannerKind::kVoronoi ? &m.voronoi : nullptr);
     ag::PlanWorkspace ws;
-    const ag::PlanParams params;
+    const ag::PlanParams params = benchParams().plan;
     // One untimed pass first, for every planner alike: the workspace's buffers are then allocated and touched,
     // so the timed queries are the steady state of a planner that keeps its workspace.
     for (const auto &[s, g] : m.pairs) {
@@ -285,7 +285,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 void perPairMedians(int which) {
     const Prepared &m = map4(which);
     ag::PlanWorkspace ws;
-    const ag::PlanParams params;
+    const ag::PlanParams params = benchParams().plan;
     std::vector<double> grid;
     std::vector<double> vor;
     std::vector<double> ratio;

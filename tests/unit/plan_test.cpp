@@ -1350,19 +1350,25 @@ TEST(Plan, VoronoiPiecesKeepTheLengthGuaranteeOnRandomPairs) {
     }
 }
 
+/// Room 1 in the top of `rows` (room 0): columns c0..c1 from row 1 down to its bottom wall at row `bottom`, its
+/// side walls at c0 and c1 open in rows 8..11, so room 0 is a U round it.
+void carveRoomInAU(std::vector<std::string> &rows, int c0, int c1, int bottom) {
+    for (int r = 1; r <= bottom; ++r) {
+        for (int c = c0; c <= c1; ++c) {
+            const bool wall = (c == c0 || c == c1) && !(r >= 8 && r <= 11);
+            rows[r][c] = wall ? '#' : '1';
+        }
+    }
+    for (int c = c0; c <= c1; ++c) {
+        rows[bottom][c] = '#';
+    }
+}
+
 TEST(Plan, SameAreaQueryTakesARouteOutAndBackWhenShorter) {
     // Room 0 is a U round a block whose middle is room 1 with a door on each side: from one arm of the U to the
     // other, crossing room 1 is far shorter than staying in room 0.
     std::vector<std::string> rows = walledRows(40, 30, [](int, int) { return '0'; });
-    for (int r = 1; r <= 20; ++r) {
-        for (int c = 10; c <= 29; ++c) {
-            const bool wall = (c == 10 || c == 29) && !(r >= 8 && r <= 11);
-            rows[r][c] = wall ? '#' : '1';
-        }
-    }
-    for (int c = 10; c <= 29; ++c) {
-        rows[20][c] = '#';
-    }
+    carveRoomInAU(rows, 10, 29, 20);
     const ThreeRooms t =
         scene(rows, {door(0, {10.5, 7.5}, {10.5, 12.5}, 0, 1), door(1, {29.5, 7.5}, {29.5, 12.5}, 0, 1)},
               {{5.5, 10.0}, {10.5, 10.0}, {20.0, 10.0}, {29.5, 10.0}, {34.5, 10.0}, {5.5, 24.5}, {34.5, 24.5}},
@@ -1386,15 +1392,7 @@ TEST(Plan, SameAreaPairIsHeldToTheGridDistanceOnTheWholeMap) {
     // against the grid distance on the whole map (plan.max_detour), so both Passage Graph planners take the way
     // through room 1.
     std::vector<std::string> rows = walledRows(100, 50, [](int, int) { return '0'; });
-    for (int r = 1; r <= 30; ++r) {
-        for (int c = 20; c <= 79; ++c) {
-            const bool wall = (c == 20 || c == 79) && !(r >= 8 && r <= 11);
-            rows[r][c] = wall ? '#' : '1';
-        }
-    }
-    for (int c = 20; c <= 79; ++c) {
-        rows[30][c] = '#';
-    }
+    carveRoomInAU(rows, 20, 79, 30);
     ThreeRooms t = scene(rows, {}, {{10.5, 10.0}, {10.5, 40.5}, {89.5, 40.5}, {89.5, 10.0}}, {{0, 1}, {1, 2}, {2, 3}});
     t.areas.passages.clear(); // no contact passages either: the gaps are cracks
     const Planners p = makePlanners(t);

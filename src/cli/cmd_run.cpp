@@ -42,7 +42,6 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <tbb/parallel_invoke.h>
 #include <tbb/task_group.h>
 #include <vector>
 
@@ -320,11 +319,11 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
         }
         planOverlay.errors = errors;
         timedInto(mainTimings, "figures", [&] {
-            std::string overview;
-            std::vector<std::string> names;
-            tbb::parallel_invoke([&] { overview = render::writeOverview(st.result, fo, st.outDir); },
-                                 [&] { names = render::writeFigures(st.result, planOverlay, fo, st.outDir); });
-            figureFiles.push_back(overview);
+            // overview.png with them: where figure.png starts with its layers, they are drawn once for both.
+            render::FigureOptions withOverview = fo;
+            withOverview.overview = true;
+            const std::vector<std::string> names =
+                render::writeFigures(st.result, planOverlay, withOverview, st.outDir);
             size_t layerPngs = 0;
             size_t legendPngs = 0;
             for (const std::string &name : names) {

@@ -200,6 +200,29 @@ class CairoCanvas final : public OutputCanvas {
         return out;
     }
 
+    std::string pngOfTopRows(int rows) override {
+        if (format_ != Format::kPng || cr_ == nullptr || rows < 1 || rows > cairo_image_surface_get_height(surface_)) {
+            throw InternalError("render: no " + std::to_string(rows) + " rows of a PNG canvas to encode");
+        }
+        cairo_surface_flush(surface_);
+        // The same pixels, fewer rows: a surface over the first rows of this one's buffer (not a copy).
+        cairo_surface_t *top = cairo_image_surface_create_for_data(
+            cairo_image_surface_get_data(surface_), cairo_image_surface_get_format(surface_),
+            cairo_image_surface_get_width(surface_), rows, cairo_image_surface_get_stride(surface_));
+        std::string out;
+        try {
+            if (cairo_surface_status(top) != CAIRO_STATUS_SUCCESS) {
+                throw InternalError("render: cannot view the first " + std::to_string(rows) + " rows of a surface");
+            }
+            out = detail::surfaceToPng(top);
+        } catch (...) {
+            cairo_surface_destroy(top);
+            throw;
+        }
+        cairo_surface_destroy(top);
+        return out;
+    }
+
   private:
     void addRing(const std::vector<Point2> &pts, bool closed) {
         const View &v = view();

@@ -377,6 +377,10 @@ std::string surfaceToPng(cairo_surface_t *s) {
 
 } // namespace detail
 
+std::string OutputCanvas::pngOfTopRows(int /*rows*/) {
+    throw InternalError("render: only a PNG canvas gives its raster so far");
+}
+
 std::string encodePng(const RasterImage &img) {
     if (img.indexed()) {
         const size_t n = static_cast<size_t>(std::max(0, img.width)) * static_cast<size_t>(std::max(0, img.height));

@@ -282,14 +282,55 @@ Framed frame(const PipelineResult &r, const FigureOptions &opt, const PlanOverla
     return f;
 }
 
-/// The figure in `format`, in a frame already settled (frame()).
+/// The overview's options: the map, its areas and its passages, in the style's frame.
+FigureOptions overviewOptions(const FigureOptions &opt) {
+    FigureOptions o = opt;
+    o.layers = {"map", "areas", "passages"};
+    return o;
+}
+
+/// Where a PNG figure holds the overview on the way: after its first `layers` layers, the top `rows` rows of its
+/// raster are the overview, encoded into `*png` (layers 0 = it does not).
+struct OverviewCut {
+    size_t layers = 0;
+    int rows = 0;
+    std::string *png = nullptr;
+};
+
+/// Whether figure.png, in its settled frame `fig`, holds the overview: its first layers are the overview's and the
+/// two frames place the map alike (origin, scale, width, pixel density, the map frame's bottom), so the overview is
+/// the top rows of figure.png's raster once those layers are drawn, pixel for pixel. A legend wider than the map
+/// widens figure.png and a fixed size changes its scale: then the overview is drawn on its own.
+OverviewCut overviewInFigure(const PipelineResult &r, const FigureOptions &opt, const Framed &fig) {
+    const FigureOptions ov = overviewOptions(opt);
+    const std::vector<std::string> ovLayers = effectiveLayers(ov);
+    const std::vector<std::string> layers = effectiveLayers(opt);
+    if (layers.size() < ovLayers.size() || !std::equal(ovLayers.begin(), ovLayers.end(), layers.begin())) {
+        return {};
+    }
+    const View o = frame(r, ov, PlanOverlay{}).view;
+    const View &f = fig.view;
+    const std::equal_to<double> same;
+    if (!same(o.originPx.x, f.originPx.x) || !same(o.originPx.y, f.originPx.y) || !same(o.scale, f.scale) ||
+        o.width != f.width || !same(o.pixelRatio, f.pixelRatio) || o.mapFrameBottom() != f.mapFrameBottom() ||
+        o.rasterWidth() != f.rasterWidth() || o.rasterHeight() > f.rasterHeight()) {
+        return {};
+    }
+    return {ovLayers.size(), o.rasterHeight(), nullptr};
+}
+
+/// The figure in `format`, in a frame already settled (frame()); with `cut`, a PNG figure also encodes the overview
+/// on the way (overviewInFigure).
 std::string renderFramed(Format format, const PipelineResult &r, const PlanOverlay &given, const FigureOptions &opt,
-                         const Framed &f) {
+                         const Framed &f, const OverviewCut *cut = nullptr) {
     const PlanOverlay &plan = f.plan(given);
     const std::vector<std::string> layers = effectiveLayers(opt);
     auto canvas = makeCanvas(format, f.view, opt.style.background);
-    for (const std::string &l : layers) {
-        drawLayer(*canvas, l, r, plan, layers, opt.style);
+    for (size_t k = 0; k < layers.size(); ++k) {
+        drawLayer(*canvas, layers[k], r, plan, layers, opt.style);
+        if (cut != nullptr && cut->layers == k + 1) {
+            *cut->png = canvas->pngOfTopRows(cut->rows);
+        }
     }
     return canvas->finish();
 }
@@ -345,6 +386,11 @@ std::string renderLayerLegendPng(const std::string &layer, const PipelineResult 
     return layerLegendPngFramed(layer, r, given, opt, frame(r, opt, given));
 }
 
+bool overviewFromFigurePng(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt) {
+    validateFigureOptions(opt);
+    return has(opt.formats, "png") && overviewInFigure(r, opt, frame(r, opt, plan)).layers > 0;
+}
+
 std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt,
                                       const std::string &outDir) {
     validateFigureOptions(opt);
@@ -361,10 +407,24 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
     // Every file shares one frame (its label placement and legend are settled once, not per file).
     const Framed framed = frame(r, opt, plan);
     const Framed *fr = &framed;
+    // overview.png: where figure.png starts with its layers in its frame, figure.png's job encodes it on the way
+    // (the map, areas and passages drawn once for both: its job then has nothing to render), else a job of its own.
+    OverviewCut cut = opt.overview && has(opt.formats, "png") ? overviewInFigure(r, opt, framed) : OverviewCut{};
+    std::string overviewPng;
+    cut.png = &overviewPng;
+    const OverviewCut *cutp = cut.layers > 0 ? &cut : nullptr;
+    size_t overviewJob = 0;
+    if (opt.overview) {
+        overviewJob = jobs.size();
+        jobs.push_back({"overview.png", cutp != nullptr ? std::function<std::string()>{}
+                                                        : [&r, &opt] { return renderOverviewPng(r, opt); }});
+    }
     for (const std::string &f : kFormats) {
         if (has(opt.formats, f)) {
-            jobs.push_back({"figure." + formatExt(parseFormat(f)),
-                            [&r, &plan, &opt, fr, f] { return renderFramed(parseFormat(f), r, plan, opt, *fr); }});
+            const OverviewCut *c = f == "png" ? cutp : nullptr;
+            jobs.push_back({"figure." + formatExt(parseFormat(f)), [&r, &plan, &opt, fr, f, c] {
+                                return renderFramed(parseFormat(f), r, plan, opt, *fr, c);
+                            }});
         }
     }
     if (opt.layerPngs && has(opt.formats, "png")) {
@@ -397,6 +457,9 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
         tbb::blocked_range<size_t>(0, jobs.size(), 1),
         [&](const tbb::blocked_range<size_t> &range) {
             for (size_t k = range.begin(); k < range.end(); ++k) {
+                if (!jobs[k].render) {
+                    continue; // given by another job
+                }
                 try {
                     bytes[k] = jobs[k].render();
                 } catch (...) {
@@ -409,6 +472,9 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
         if (e) {
             std::rethrow_exception(e);
         }
+    }
+    if (cutp != nullptr) {
+        bytes[overviewJob] = std::move(overviewPng);
     }
     std::vector<std::string> written;
     for (size_t k = 0; k < jobs.size(); ++k) {
@@ -431,9 +497,7 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
 }
 
 std::string renderOverviewPng(const PipelineResult &r, const FigureOptions &opt) {
-    FigureOptions o = opt;
-    o.layers = {"map", "areas", "passages"};
-    return renderFigure(Format::kPng, r, PlanOverlay{}, o);
+    return renderFigure(Format::kPng, r, PlanOverlay{}, overviewOptions(opt));
 }
 
 std::string writeOverview(const PipelineResult &r, const FigureOptions &opt, const std::string &outDir) {

@@ -11,6 +11,7 @@
 
 #include <benchmark/benchmark.h>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <unistd.h>
@@ -267,6 +268,99 @@ void BM_Small_JsonAndReport(benchmark::State &state) {
 }
 BENCHMARK(BM_Small_JsonAndReport)->Unit(benchmark::kMillisecond);
 
+// ---- one map's figure files one at a time (issue 14: where the figures' CPU time goes on a real map).
+// AG_BENCH_RENDER_MAP=PATH (default ../shared/maps/ros/hospital.yaml; skipped when absent): each file `run` writes
+// by default, rendered alone on one thread (CPU time), figure.pdf with one layer at a time (BM_Map_PdfLayer), and
+// all of them as writeFigures and writeOverview write them.
+//   build/tests/bench/ag_bench_render --benchmark_filter=BM_Map
+
+const std::string &mapPath() {
+    static const std::string p = [] {
+        const char *env = std::getenv("AG_BENCH_RENDER_MAP");
+        return std::string(env != nullptr ? env : AG_SOURCE_DIR "/../shared/maps/ros/hospital.yaml");
+    }();
+    return p;
+}
+
+const PipelineResult &namedMap() {
+    static const PipelineResult r = [] {
+        Params p;
+        BuildContext ctx;
+        return runPipeline(loadMap(mapPath(), p.map), p, ctx);
+    }();
+    return r;
+}
+
+void BM_Map_Figure(benchmark::State &state, Format f) {
+    const PipelineResult &r = namedMap();
+    const FigureOptions o = paperDefault();
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(renderFigure(f, r, PlanOverlay{}, o));
+    }
+}
+
+void BM_Map_Layer(benchmark::State &state, const std::string &layer, bool legend) {
+    const PipelineResult &r = namedMap();
+    const FigureOptions o = paperDefault();
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(legend ? renderLayerLegendPng(layer, r, PlanOverlay{}, o)
+                                        : renderLayerPng(layer, r, PlanOverlay{}, o));
+    }
+}
+
+void BM_Map_PdfLayer(benchmark::State &state, const std::string &layer) {
+    const PipelineResult &r = namedMap();
+    FigureOptions o = paperDefault();
+    o.layers = {layer};
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(renderFigure(Format::kPdf, r, PlanOverlay{}, o));
+    }
+}
+
+void BM_Map_Overview(benchmark::State &state) {
+    const PipelineResult &r = namedMap();
+    const FigureOptions o = paperDefault();
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(renderOverviewPng(r, o));
+    }
+}
+
+void BM_Map_WriteAllFigures(benchmark::State &state) {
+    const PipelineResult &r = namedMap();
+    const FigureOptions o = paperDefault();
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / ("ag_bench_map_" + std::to_string(::getpid()))).string();
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(writeFigures(r, PlanOverlay{}, o, dir));
+        benchmark::DoNotOptimize(writeOverview(r, o, dir));
+    }
+    std::filesystem::remove_all(dir);
+}
+
+void registerMapBenchmarks() {
+    if (!std::filesystem::exists(mapPath())) {
+        return;
+    }
+    for (const Format f : {Format::kPng, Format::kSvg, Format::kPdf}) {
+        const char *ext = f == Format::kPng ? "png" : f == Format::kSvg ? "svg" : "pdf";
+        benchmark::RegisterBenchmark((std::string("BM_Map_Figure/") + ext).c_str(), BM_Map_Figure, f)
+            ->Unit(benchmark::kMillisecond);
+    }
+    for (const std::string &l : effectiveLayers(paperDefault())) {
+        for (const bool legend : {false, true}) {
+            benchmark::RegisterBenchmark(("BM_Map_" + std::string(legend ? "Legend/" : "Layer/") + l).c_str(),
+                                         BM_Map_Layer, l, legend)
+                ->Unit(benchmark::kMillisecond);
+        }
+    }
+    for (const std::string &l : effectiveLayers(paperDefault())) {
+        benchmark::RegisterBenchmark(("BM_Map_PdfLayer/" + l).c_str(), BM_Map_PdfLayer, l)
+            ->Unit(benchmark::kMillisecond);
+    }
+    benchmark::RegisterBenchmark("BM_Map_Overview", BM_Map_Overview)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("BM_Map_WriteAllFigures", BM_Map_WriteAllFigures)->Unit(benchmark::kMillisecond);
+}
+
 /// Console output plus, at the end, each benchmark's time as a ratio of the baseline from the same run.
 class RatioReporter : public benchmark::ConsoleReporter {
   public:
@@ -307,6 +401,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 int main(int argc, char **argv) {
     benchmark::Initialize(&argc, argv);
+    registerMapBenchmarks();
     bigMap();
     RatioReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);

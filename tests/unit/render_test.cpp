@@ -840,6 +840,36 @@ TEST(RenderFigure, WriteFiguresWritesEveryFileAtomically) {
     EXPECT_FALSE(fs::exists(d2.path / "layers"));
 }
 
+TEST(RenderFigure, OverviewTakenFromFigurePngIsTheSameFile) {
+    const PipelineResult r = twoRooms();
+    FigureOptions o = optionsFor("paper");
+    o.scale = 10.0; // the map wider than the legend: figure.png's frame is the overview's, with a strip below
+    o.overview = true;
+    ASSERT_TRUE(overviewFromFigurePng(r, PlanOverlay{}, o));
+    TempDir d;
+    const std::vector<std::string> written = writeFigures(r, PlanOverlay{}, o, d.path.string());
+    ASSERT_FALSE(written.empty());
+    EXPECT_EQ(written.front(), "overview.png");
+    const std::string own = renderOverviewPng(r, o);
+    EXPECT_EQ(readFile((d.path / "overview.png").string()), own) << "the same pixels, so the same bytes";
+    EXPECT_LT(decodePng(own, "overview").height, decodePng(readFile((d.path / "figure.png").string()), "f").height);
+    // Where the frames differ (the legend is wider than a small map) or the layers do not start alike, the
+    // overview is drawn on its own: the same file too.
+    FigureOptions small = o;
+    small.scale = 1.0;
+    FigureOptions errorsBetween = o;
+    errorsBetween.layers = {"map", "areas", "errors", "passages", "legend"};
+    FigureOptions noPng = o;
+    noPng.formats = {"svg"};
+    for (const FigureOptions *other : {&small, &errorsBetween, &noPng}) {
+        EXPECT_FALSE(overviewFromFigurePng(r, PlanOverlay{}, *other));
+        TempDir d2;
+        const std::vector<std::string> names = writeFigures(r, PlanOverlay{}, *other, d2.path.string());
+        EXPECT_NE(std::find(names.begin(), names.end(), "overview.png"), names.end());
+        EXPECT_EQ(readFile((d2.path / "overview.png").string()), renderOverviewPng(r, *other));
+    }
+}
+
 TEST(RenderFigure, RenderingLeavesTheResultUntouched) {
     const PipelineResult r = twoRooms();
     const PipelineResult copy = r;

@@ -177,6 +177,11 @@ class OutputCanvas : public Canvas {
     using Canvas::Canvas;
     /// Completes the drawing and returns the encoded file. Call once; the canvas is unusable afterwards.
     virtual std::string finish() = 0;
+    /// The raster drawn so far, its top `rows` pixel rows, as a PNG; drawing can go on afterwards. A figure whose
+    /// first layers are another one's in the same frame gives that one on the way (figure.png gives overview.png)
+    /// instead of drawing them twice. PNG canvases only. @throws InternalError on other canvases or for `rows`
+    /// outside 1..rasterHeight().
+    virtual std::string pngOfTopRows(int rows);
 };
 
 /// A Cairo canvas for PNG (transparent where `background` is invisible) or PDF, or the SVG writer.

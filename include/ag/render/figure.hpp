@@ -25,6 +25,7 @@ struct FigureOptions {
     double width = 0.0;       ///< figure width [figure units] (--width); 0 = from the scale
     double height = 0.0;      ///< figure height [figure units] (--height); 0 = from the scale
     bool layerPngs = true;    ///< also write layers/NAME.png (when png is a format)
+    bool overview = false;    ///< writeFigures also writes overview.png (renderOverviewPng's figure)
 };
 
 /// Parses a comma-separated list ("a,b,c"); empty items are dropped.
@@ -62,8 +63,14 @@ std::string renderLayerPng(const std::string &layer, const PipelineResult &r, co
 std::string renderLayerLegendPng(const std::string &layer, const PipelineResult &r, const PlanOverlay &plan,
                                  const FigureOptions &opt);
 
+/// Whether writeFigures with `opt.overview` takes overview.png from figure.png's raster: figure.png is a format,
+/// its first layers are the overview's and both frames place the map alike, so those layers are drawn once for both
+/// files (the file is the same either way).
+bool overviewFromFigurePng(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt);
+
 /// Writes figure.{png,svg,pdf} (the chosen formats), layers/NAME.png and legend/NAME.png (the layer's legend
-/// entries, for layers that have some) into outDir, atomically.
+/// entries, for layers that have some) into outDir, atomically; with `opt.overview` overview.png too (first), the
+/// same file as writeOverview's.
 /// @return the file names written, relative to outDir. @throws UsageError, OutputError.
 std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt,
                                       const std::string &outDir);

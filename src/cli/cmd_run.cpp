@@ -32,6 +32,7 @@
 #include "ag/report/report.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -397,12 +398,24 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
         };
         auto done =
             std::make_unique<Done>(Done{std::move(st.result), std::move(planning), std::move(grid), std::move(labels)});
+        // The document too, by whichever of its two readers (areagraph.json, report.html) ends last: at the end of
+        // the command it took 10-20 ms (willow-full) that no timing showed.
+        auto doc = std::make_unique<nlohmann::json>(std::move(st.doc));
+        std::atomic<int> docReaders{2};
+        std::vector<StageTiming> docFreeTiming; // written by that reader only
+        auto doneReading = [&] {
+            if (docReaders.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+                timedInto(docFreeTiming, "free", [&] { doc.reset(); });
+            }
+        };
         const auto ts = std::chrono::steady_clock::now();
         std::vector<StageTiming> jsonTiming;
         std::vector<StageTiming> freeTiming;
-        tbb::task_group tail; // waited for before `done` goes (declared after it), also when the report throws
+        // Waited for before `done` and `doc` go (declared after them), also when the report throws.
+        tbb::task_group tail;
         tail.run([&] {
-            timedInto(jsonTiming, "write", [&] { writeFileAtomic(st.outDir + "/areagraph.json", dumpJson(st.doc)); });
+            timedInto(jsonTiming, "write", [&] { writeFileAtomic(st.outDir + "/areagraph.json", dumpJson(*doc)); });
+            doneReading();
         });
         tail.run([&] {
             timedInto(freeTiming, "free", [&] {
@@ -412,11 +425,12 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
         });
         std::vector<StageTiming> reportTiming;
         timedInto(reportTiming, "report", [&] {
-            writeFileAtomic(st.outDir + "/report.html", report::runReportHtml(st.doc, report::scanFigures(st.outDir)));
+            writeFileAtomic(st.outDir + "/report.html", report::runReportHtml(*doc, report::scanFigures(st.outDir)));
         });
+        doneReading();
         tail.wait();
         double sum = 0.0;
-        for (const auto *part : {&jsonTiming, &reportTiming, &freeTiming}) {
+        for (const auto *part : {&jsonTiming, &reportTiming, &freeTiming, &docFreeTiming}) {
             log.insert(log.end(), part->begin(), part->end());
             sum += part->front().ms;
         }

@@ -414,7 +414,11 @@ json paramsView(const json &doc) {
         const auto it = defText.find(k);
         bool changed = false;
         std::string def;
-        if (it != defText.end()) {
+        if (it != defText.end() && text(v) == it->second) {
+            // The default's own text: it parses to the value that prints as that text again, so nothing differs
+            // (the same answer as the comparison below, without a table built per key).
+            def = it->second;
+        } else if (it != defText.end()) {
             def = it->second;
             Params probe;
             // Compare as the table parses values, so 0.5 and 0.50 are the same value.

@@ -67,9 +67,12 @@ struct RoomParams {
     bool joinCorridorMouths = true; ///< auto mode: a wall gap across a side corridor's mouth, where it meets a corridor
                                     ///< running along the gap, is no door: both are one corridor system (as the
                                     ///< Bormann benchmark draws them)
-    double tubeRatio = 0.4;         ///< auto mode: a door neck at most this times both sides' widest circles that lies
-                                    ///< in a strip of about its width (a corridor between halls) makes the strip its
-                                    ///< own region, cut where it opens out; 0 = off [0..1]
+    bool jamblessGapOpensOut = true; ///< auto mode: a wall gap with a jamb at neither end (a T at one, a wall's end at
+                                     ///< the other) is a door only where it is at most neck_ratio x its wider side's
+                                     ///< widest circle (a connector's mouth onto a hall, not a cut across a corridor)
+    double tubeRatio = 0.4;          ///< auto mode: a door neck at most this times both sides' widest circles that lies
+                                     ///< in a strip of about its width (a corridor between halls) makes the strip its
+                                     ///< own region, cut where it opens out; 0 = off [0..1]
     double tubeMinLength = 3.0; ///< auto mode: ... when the strip is at least this many times as long as wide [>= 0]
     int porousMinGaps = 3;      ///< auto mode: two regions apart at this many door necks or more are one (a porous
                                 ///< partition: racking, screens); 0 = never [>= 0]

@@ -113,6 +113,9 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "auto: a wall gap's jamb may be a T whose partition runs at least this far, 0 = no T jambs [m]"),
         boolean("rooms.join_corridor_mouths", &p.rooms.joinCorridorMouths,
                 "auto: a wall gap across a side corridor's mouth onto a corridor is no door"),
+        boolean(
+            "rooms.jambless_gap_opens_out", &p.rooms.jamblessGapOpensOut,
+            "auto: a wall gap with a jamb at neither end is a door only where its wider side opens out (neck_ratio)"),
         dbl("rooms.tube_ratio", &p.rooms.tubeRatio, 0, 1, false,
             "auto: a neck this much narrower than both sides, in a strip, makes the strip a region, 0 = off"),
         dbl("rooms.tube_min_length", &p.rooms.tubeMinLength, 0, kInf, false,

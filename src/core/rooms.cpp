@@ -71,9 +71,10 @@ std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
 /// in line with the gap (a room's wall that ends where a block of unmapped space begins). And the space on one side of
 /// the line reaches past both jambs (the room or corridor along the wall). A cut across a corridor is not a wall gap:
 /// past its ends the line runs into the walls, which go on beside it on both sides; nor is a cut along a door's edge to
-/// the opposite wall (the wall runs on beside the line). Unknown cells are not wall.
+/// the opposite wall (the wall runs on beside the line). Unknown cells are not wall. `jamblessOut` (if given) tells
+/// whether neither end is a jamb (a T at one end, a wall's end at the other).
 bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, double bandPx, double faceReachPx,
-               double minFraction, double maxSlant, double teeStemPx) {
+               double minFraction, double maxSlant, double teeStemPx, bool *jamblessOut = nullptr) {
     const double len = dist(s0, s1);
     if (len <= 0) {
         return false;
@@ -274,6 +275,9 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
             }
         }
     }
+    if (jamblessOut != nullptr) {
+        *jamblessOut = teeSides != 0 && wallEnds > 0;
+    }
     if (teeSides != 0) {
         // Every T's running face is on the same side of the line, and the space on that side reaches past both
         // jambs (the corridor along the cubicles' fronts).
@@ -378,6 +382,10 @@ bool isCorridorMouth(const OccupancyGrid &g, Point2 s0, Point2 s1) {
 /// aisles between racks (a crossing is only about 1.4x wider than an aisle), a hall's alcove. So every region
 /// gets its own alpha (the neck where it would join its neighbour), not one disk for the whole map. Edges
 /// narrower than doorMinPx never join regions: a gap narrower than any door is a wall.
+/// Wall-gap marks of the filtration's edges: not a gap, a gap with a jamb at one end or both, a gap with neither.
+constexpr char kJambGap = 1;
+constexpr char kJamblessGap = 2;
+
 struct NeckSplit {
     std::vector<int32_t> faceRegion; ///< per face: region id, or -1 (too narrow, or in a too small region)
     std::vector<double> regionArea;  ///< [px^2]
@@ -388,7 +396,8 @@ struct NeckSplit {
 NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, std::vector<MeshEdge> edges,
                        double doorMinPx, double doorMaxPx, double minAreaPx, double wideRatio, double narrowRatio,
                        int porousGaps, double gapReachPx, double gapBandPx, double gapFacePx, double gapMaxSlant,
-                       double gapTeeStemPx, bool joinMouths, double tubeRatio, double tubeMinLength) {
+                       double gapTeeStemPx, bool joinMouths, bool jamblessWide, double tubeRatio,
+                       double tubeMinLength) {
     std::erase_if(edges, [&](const MeshEdge &e) { return e.clearance < doorMinPx; });
     std::sort(edges.begin(), edges.end(), [](const MeshEdge &a, const MeshEdge &b) {
         return a.clearance != b.clearance ? a.clearance > b.clearance : (a.f != b.f ? a.f < b.f : a.g < b.g);
@@ -413,12 +422,15 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
             for (size_t k = rg.begin(); k < rg.end(); ++k) {
                 if (edges[k].clearance <= doorMaxPx) {
                     const auto [a, b] = edgeSites(edges[k]);
-                    gapEdge[k] =
-                        isWallGap(structure, a, b, gapReachPx, gapBandPx, gapFacePx, 0.8, gapMaxSlant, gapTeeStemPx);
+                    bool jambless = false;
+                    if (isWallGap(structure, a, b, gapReachPx, gapBandPx, gapFacePx, 0.8, gapMaxSlant, gapTeeStemPx,
+                                  &jambless)) {
+                        gapEdge[k] = jambless ? kJamblessGap : kJambGap;
+                    }
                 }
             }
         });
-        if (std::find(gapEdge.begin(), gapEdge.end(), 1) != gapEdge.end()) {
+        if (std::find_if(gapEdge.begin(), gapEdge.end(), [](char c) { return c != 0; }) != gapEdge.end()) {
             cv::Mat lines(structure.meta.height, structure.meta.width, CV_8U, cv::Scalar(255));
             for (size_t k = 0; k < edges.size(); ++k) {
                 if (gapEdge[k] != 0) {
@@ -514,6 +526,21 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
             const int32_t a = uf.find(pr.first);
             const int32_t b = uf.find(pr.second);
             if (k >= porousGaps && a != b) {
+                join(a, b);
+                changed = true;
+            }
+        }
+    }
+    // A wall gap without a jamb at either end (a T at one, a wall's end at the other) is as often a cut across a
+    // corridor at a junction, or a wall's line drawn on across a room, as a doorway. It stays a door only where the
+    // space beyond opens out as the ratio test asks of its wider side (neck <= wideRatio x that side's circle):
+    // the mouth of a connector onto a hall does, a cut across a corridor does not.
+    for (bool changed = jamblessWide; changed;) {
+        changed = false;
+        for (size_t k = 0; k < doors.size(); ++k) {
+            const int32_t a = uf.find(doors[k].f);
+            const int32_t b = uf.find(doors[k].g);
+            if (a != b && doorIsGap[k] == kJamblessGap && doors[k].clearance > wideRatio * std::max(maxR[a], maxR[b])) {
                 join(a, b);
                 changed = true;
             }
@@ -775,7 +802,7 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
             m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx, p.neckRatio,
             p.neckRatioNarrowSide, p.porousMinGaps, p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
             std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM, p.wallGapMaxSlant,
-            p.wallGapTeeStemM * pxPerM, p.joinCorridorMouths, p.tubeRatio, p.tubeMinLength);
+            p.wallGapTeeStemM * pxPerM, p.joinCorridorMouths, p.jamblessGapOpensOut, p.tubeRatio, p.tubeMinLength);
         rs.perNeck = true;
         rs.alphaSource = "auto";
         rs.neckClearancesPx = ns.necks;

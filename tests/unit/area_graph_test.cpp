@@ -435,6 +435,27 @@ TEST(AreaGraph, ASideCorridorAndTheCorridorItMeetsAreOneArea) {
     EXPECT_NE(areaAt(r2, 5.75, 6.0).id, areaAt(r2, 3.0, 1.0).id);
 }
 
+TEST(AreaGraph, ALineFromABranchCornerAcrossTheCorridorToADoorJambIsNoDoor) {
+    // A 1.8 m corridor (y 2.16..3.96) between a 0.36 m top wall and a 0.3 m bottom wall. A 1.56 m side branch
+    // leaves it upwards between 0.3 m walls (x 1.08..1.38 and 2.94..3.24), with a room on either side of it, and a
+    // 1.2 m door (x 1.68..2.88) leads from the corridor into a room below. The line down the branch's right wall
+    // face, across the corridor, to the door's right jamb has a T at its top (the branch wall running on, the top
+    // wall leaving it) and a wall's end at its bottom (the jamb): a wall gap with a jamb at neither end. The
+    // corridor is no wider on either side of it, so it is no door, and the corridor stays one area.
+    test::FloorPlan p(6.0, 7.0);
+    p.wall(0, 1.8, 1.38, 2.16).wall(2.94, 1.8, 6.0, 2.16).wall(1.08, 0, 1.38, 1.8).wall(2.94, 0, 3.24, 1.8);
+    p.open(1.08, 0.6, 1.38, 1.5).open(2.94, 0.6, 3.24, 1.5);
+    p.wall(0, 3.96, 6.0, 4.26).open(1.68, 3.96, 2.88, 4.26);
+    const PipelineResult r = run(p.g);
+    const int32_t corridor = areaAt(r, 0.5, 3.0).id;
+    EXPECT_EQ(areaAt(r, 5.0, 3.0).id, corridor);
+    EXPECT_NE(areaAt(r, 3.0, 5.5).id, corridor);
+    Params off;
+    off.rooms.jamblessGapOpensOut = false;
+    const PipelineResult r2 = run(p.g, off);
+    EXPECT_NE(areaAt(r2, 5.0, 3.0).id, areaAt(r2, 0.5, 3.0).id);
+}
+
 TEST(AreaGraph, UnmergedPolygonsCoverTopologyEdges) {
     const PipelineResult r = run(test::corridorWithRooms());
     EXPECT_EQ(r.areaGraph.unmerged.size(), r.voronoi.graph.edges.size());

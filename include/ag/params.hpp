@@ -154,12 +154,31 @@ struct PlanParams {
                                        ///< of its length (piece length - chord) [fraction] [>= 0]
     double voronoiCrossCellsPerPx = 6.0; ///< voronoi: one crossing re-plan settles at most this many cells per px of
                                          ///< the piece it replaces (and at most refine_cells) [cells/px] [>= 0]
-    bool straightPairs = true;   ///< astar, voronoi: a pair whose ends see each other (shortening's shortcut test at
-                                 ///< min_clearance_m) is the straight segment between them
-    double shortQueryM = 5.0;    ///< astar, voronoi: a query whose ends are at most this far apart first tries grid
-                                 ///< A* within shortQueryCells (a short pair is planned as fast as grid A* plans
-                                 ///< it) [m] [>= 0]
-    int shortQueryCells = 16384; ///< ... settling at most this many cells; 0 = never [cells] [>= 0]
+    bool straightPairs = true;     ///< astar, voronoi: a pair whose ends see each other (shortening's shortcut test at
+                                   ///< min_clearance_m) is the straight segment between them
+    double shortQueryM = 5.0;      ///< astar, voronoi: a query whose ends are at most this far apart first tries grid
+                                   ///< A* within shortQueryCells (a short pair is planned as fast as grid A* plans
+                                   ///< it) [m] [>= 0]
+    int shortQueryCells = 16384;   ///< ... settling at most this many cells; 0 = never [cells] [>= 0]
+    double shortQueryDetour = 4.0; ///< ... and only for a path at most this x the ends' octile distance (the
+                                   ///< search stops at that length; a pair whose way runs round a wall is left
+                                   ///< to the Passage Graph); 0 = no limit [>= 0]
+    /// astar, voronoi: heuristic weight of the planners' own grid A* searches that look for a path (short pairs,
+    /// astar's same-area pairs and crossing re-plans, fallbacks): just above 1 it breaks ties on f towards the goal,
+    /// so on open floor a search follows one shortest path instead of settling every cell of their parallelogram;
+    /// a path found is at most this x the shortest. 1 = plain A* (as the grid planner) [>= 1]
+    double gridTieWeight = 1.001;
+    /// astar, voronoi: a merged window of crossing re-plans (crossings closer than twice their reach are one
+    /// window) spans at most this much path; the crossings beyond start the next window, so the cells a query's
+    /// re-plans settle grow with the path's length, not with its square. 0 = no limit [m] [>= 0]
+    double crossWindowMaxM = 15.0;
+    /// voronoi: a same-area pair's check against the whole map (refineByGrid on the whole grid) settles at most
+    /// this many cells per px of the path it checks (and at most refine_cells); 0 = no limit [cells/px] [>= 0]
+    double sameAreaCellsPerPx = 0.0;
+    /// astar, voronoi: a border cell between two areas this close to a passage line between them counts as a way
+    /// through that passage; one farther from all makes its areas leak (PassageGraph::areaLeaks), so their
+    /// same-area pairs are checked on the whole map. < 0 = every area leaks (always the whole map) [px]
+    double leakCoverPx = 6.0;
     int climbSteps = 16; ///< voronoi: a query end that sees no Topology point climbs the clearance field at most
                          ///< this many cells [cells] [>= 0]
     int queryPasses = 0; ///< voronoi: string-pulling passes (after the first) on query pieces and joined paths [>= 0]

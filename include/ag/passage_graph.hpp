@@ -157,8 +157,14 @@ struct PassageGraph {
                                        ///< passages as astar's searches do, so an area whose own cells do not
                                        ///< join a passage to the rest of it still reaches it (empty: none)
     double shortenedPx = -1.0; ///< voronoi: the straightClearancePx it was built with (< 0: edges not shortened)
-    int32_t missingPairs = 0;  ///< passage pairs of one area not joined inside that area
-    int32_t refinedEdges = 0;  ///< voronoi: edges replaced by a grid path by the length guarantee
+    /// Per area: 1 if a path may leave it other than through one of its passages: a traversable cell of it
+    /// 4-adjacent to a traversable cell of another area (or of none) farther than PlanParams::leakCoverPx from
+    /// every passage line between the two. A same-area pair in an area that does not leak is held to its grid
+    /// distance inside the area (a way out and back runs through passages, which the Passage Graph search
+    /// compares), in one that leaks to its grid distance on the whole map.
+    std::vector<uint8_t> areaLeaks;
+    int32_t missingPairs = 0;                ///< passage pairs of one area not joined inside that area
+    int32_t refinedEdges = 0;                ///< voronoi: edges replaced by a grid path by the length guarantee
     std::vector<std::array<int, 4>> areaBox; ///< voronoi: per area, the box [x0, y0, x1, y1] of its cells and its
                                              ///< passages' node cells (where its distance fields lie)
     uint64_t buildId = 0; ///< unique per build in this process (keys the query workspaces' field caches)
@@ -198,6 +204,12 @@ inline bool usableInArea(const PassageGraph &g, int32_t area, int32_t label, int
 /// True if a grid cell with this label and port-zone entry (PassageGraph::zone of an astar graph, cellZone of a
 /// voronoi graph; -1 = none) may be used by a grid search inside `area`: the area's own cells and the port zones
 /// of its passages.
+/// Whether a path between two cells of `area` may leave it other than through its passages (PassageGraph::areaLeaks;
+/// true where unknown).
+inline bool areaLeaks(const PassageGraph &g, int32_t area) {
+    return area < 0 || static_cast<size_t>(area) >= g.areaLeaks.size() || g.areaLeaks[static_cast<size_t>(area)] != 0;
+}
+
 inline bool cellUsableInArea(const PassageGraph &g, int32_t area, int32_t label, int32_t zone) {
     if (label == area) {
         return true;

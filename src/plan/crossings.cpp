@@ -11,14 +11,6 @@ namespace ag::plan_detail {
 
 namespace {
 
-/// The stretch of a path around one or more crossings: from position a to position b (PlanParams units of
-/// CrossingRepair::byPoint) and the areas of its passages.
-struct CrossingWindow {
-    double a;
-    double b;
-    std::vector<int32_t> areas;
-};
-
 /// Path positions: the index of each point (byPoint) or the arc length up to it [px].
 void positions(const std::vector<Point2> &mid, bool byPoint, std::vector<double> &pos, std::vector<double> &arc) {
     arc.assign(mid.size(), 0.0);
@@ -35,11 +27,11 @@ void positions(const std::vector<Point2> &mid, bool byPoint, std::vector<double>
     }
 }
 
-/// One window per crossing of the route found on `mid` (reach either side of the node's point), those that
-/// overlap merged into one inside all their areas.
+} // namespace
+
 std::vector<CrossingWindow> crossingWindows(const PassageGraph &pg, const std::vector<RouteStep> &route,
                                             const std::vector<Point2> &mid, const std::vector<double> &pos,
-                                            double reach) {
+                                            double reach, double maxSpan) {
     std::vector<CrossingWindow> windows;
     size_t from = 0;
     for (const RouteStep &step : route) {
@@ -49,13 +41,24 @@ std::vector<CrossingWindow> crossingWindows(const PassageGraph &pg, const std::v
             continue;
         }
         from = static_cast<size_t>(it - mid.begin());
-        const double a = std::max(0.0, pos[from] - reach);
-        const double b = std::min(pos.back(), pos[from] + reach);
-        if (windows.empty() || a > windows.back().b) {
-            windows.push_back({a, b, {}});
+        const double at = pos[from];
+        double a = std::max(0.0, at - reach);
+        const double b = std::min(pos.back(), at + reach);
+        bool split = false;
+        if (!windows.empty() && a <= windows.back().b && maxSpan > 0.0 && b - windows.back().a > maxSpan &&
+            at > windows.back().last) {
+            // Merging would make the window too long: it ends halfway to this crossing, where the next one begins.
+            const double half = 0.5 * (windows.back().last + at);
+            windows.back().b = std::min(windows.back().b, half);
+            a = std::max(a, half);
+            split = true;
+        }
+        if (windows.empty() || a > windows.back().b || split) {
+            windows.push_back({a, b, {}, at});
         }
         CrossingWindow &win = windows.back();
         win.b = std::max(win.b, b);
+        win.last = std::max(win.last, at);
         for (const int32_t area : {n.areaA, n.areaB}) {
             if (area >= 0 && std::find(win.areas.begin(), win.areas.end(), area) == win.areas.end()) {
                 win.areas.push_back(area);
@@ -64,8 +67,6 @@ std::vector<CrossingWindow> crossingWindows(const PassageGraph &pg, const std::v
     }
     return windows;
 }
-
-} // namespace
 
 void repairCrossings(const PlanGrid &g, const PassageGraph &pg, const std::vector<RouteStep> &route,
                      const CrossingRepair &how, PlanWorkspace &ws, std::vector<Point2> &mid, const CrossingPiece &piece,
@@ -76,7 +77,7 @@ void repairCrossings(const PlanGrid &g, const PassageGraph &pg, const std::vecto
     std::vector<double> pos;
     std::vector<double> arc;
     positions(mid, how.byPoint, pos, arc);
-    const std::vector<CrossingWindow> windows = crossingWindows(pg, route, mid, pos, how.reach);
+    const std::vector<CrossingWindow> windows = crossingWindows(pg, route, mid, pos, how.reach, how.maxSpan);
     // The point at position s, the index k of the segment it lies on (mid[k] .. mid[k + 1]) and its arc length.
     auto pointAt = [&](double s, size_t &k, double &along) {
         k = static_cast<size_t>(std::upper_bound(pos.begin(), pos.end(), s) - pos.begin());

@@ -204,6 +204,72 @@ std::vector<std::array<int, 4>> areaBoxes(const PassageGraph &pg, const PlanGrid
     return box;
 }
 
+/// Distance from q to the segment a-b [px].
+double segmentDistance(Point2 q, Point2 a, Point2 b) {
+    const double dx = b.x - a.x;
+    const double dy = b.y - a.y;
+    const double len2 = dx * dx + dy * dy;
+    const double t = len2 > 0.0 ? std::clamp(((q.x - a.x) * dx + (q.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
+    return dist(q, Point2{a.x + t * dx, a.y + t * dy});
+}
+
+/// PassageGraph::areaLeaks: per area, whether a traversable cell of it touches (4-adjacent) a traversable cell of
+/// another label farther than coverPx from every passage line between the two (coverPx < 0: every area leaks).
+std::vector<uint8_t> leakingAreas(const PlanGrid &g, const AreaGraph &areaGraph, double coverPx) {
+    std::vector<uint8_t> leaks(static_cast<size_t>(g.areaCount), coverPx < 0.0 ? 1 : 0);
+    if (coverPx < 0.0) {
+        return leaks;
+    }
+    // Passage lines per area, so a border cell is tested against its own area's passages only.
+    std::vector<std::vector<int32_t>> byArea(static_cast<size_t>(g.areaCount));
+    for (size_t i = 0; i < areaGraph.passages.size(); ++i) {
+        const Passage &p = areaGraph.passages[i];
+        for (const int32_t a : {p.areaA, p.areaB}) {
+            if (a >= 0 && a < g.areaCount) {
+                byArea[static_cast<size_t>(a)].push_back(static_cast<int32_t>(i));
+            }
+        }
+    }
+    auto covered = [&](int32_t area, int32_t other, Point2 q) {
+        for (const int32_t i : byArea[static_cast<size_t>(area)]) {
+            const Passage &p = areaGraph.passages[static_cast<size_t>(i)];
+            if ((p.areaA == other || p.areaB == other) && segmentDistance(q, p.line.a, p.line.b) <= coverPx) {
+                return true;
+            }
+        }
+        return false;
+    };
+    const int w = g.meta.width;
+    const int h = g.meta.height;
+    auto contact = [&](int32_t u, int32_t v) {
+        const int32_t lu = g.labels[u];
+        const int32_t lv = g.labels[v];
+        if (lu == lv || g.traversable[u] == 0 || g.traversable[v] == 0) {
+            return;
+        }
+        const Point2 q{0.5 * (cellCentre(g, u).x + cellCentre(g, v).x),
+                       0.5 * (cellCentre(g, u).y + cellCentre(g, v).y)};
+        for (const auto &[area, other] : {std::pair{lu, lv}, std::pair{lv, lu}}) {
+            if (area >= 0 && area < g.areaCount && leaks[static_cast<size_t>(area)] == 0 &&
+                (other < 0 || !covered(area, other, q))) {
+                leaks[static_cast<size_t>(area)] = 1;
+            }
+        }
+    };
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            const int32_t u = r * w + c;
+            if (c + 1 < w) {
+                contact(u, u + 1);
+            }
+            if (r + 1 < h) {
+                contact(u, u + w);
+            }
+        }
+    }
+    return leaks;
+}
+
 void buildAStarEdges(PassageGraph &pg, const PlanGrid &g, size_t fieldBudgetCells, BuildProgress &progress) {
     PlanWorkspace ws;
     const double res = g.meta.resolutionM;
@@ -989,6 +1055,7 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
         pg.shortenedPx = straightClearancePx < 0.0 ? -1.0 : straightClearancePx;
     }
     buildAdjacency(pg);
+    pg.areaLeaks = leakingAreas(grid, areaGraph, params.leakCoverPx);
     static std::atomic<uint64_t> builds{0};
     pg.buildId = ++builds;
     pg.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

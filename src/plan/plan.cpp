@@ -37,8 +37,11 @@ PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *
     auto shortPair = [&] {
         return params.shortQueryCells > 0 && dist(startPx, goalPx) * grid.meta.resolutionM <= params.shortQueryM &&
                gridPath(
-                   grid, s, t, ws, [](int32_t) { return true; }, shortCells, kInf,
-                   static_cast<int64_t>(params.shortQueryCells));
+                   grid, s, t, ws, [](int32_t) { return true; }, shortCells,
+                   params.shortQueryDetour > 0.0 ? static_cast<float>(params.shortQueryDetour * params.gridTieWeight *
+                                                                      octile(s, t, grid.meta.width))
+                                                 : kInf,
+                   static_cast<int64_t>(params.shortQueryCells), static_cast<float>(params.gridTieWeight));
     };
     // A pair whose ends see each other (the shortcut test shortening uses) is the straight segment: nothing is
     // shorter, and one segment walk costs less than the grid A* it replaces, which settles at least the cells
@@ -76,7 +79,7 @@ PlanResult planPath(PlannerKind kind, const PlanGrid &grid, const PassageGraph *
         ep.s1 = joinArea(grid, s, ws, ep.prefix);
         ep.g1 = joinArea(grid, t, ws, ep.suffix);
         if (ep.s1 < 0 || ep.g1 < 0) {
-            r = fallbackGrid(grid, s, t, ws, r,
+            r = fallbackGrid(grid, s, t, ws, params, r,
                              std::string("the ") + (ep.s1 < 0 ? "start " + fmtPt(grid, s) : "goal " + fmtPt(grid, t)) +
                                  " cannot reach any area");
         } else if (kind == PlannerKind::kAStar) {

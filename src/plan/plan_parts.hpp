@@ -174,6 +174,7 @@ struct CrossingRepair {
     double reach = 0.0;         ///< a window reaches this far either side of a crossing: path length [px], or with
                                 ///< byPoint path points; <= 0 = no repair
     bool byPoint = false;       ///< reach counts path points (astar: one a grid cell) instead of path length
+    double maxSpan = 0.0;       ///< a merged window spans at most this (units of reach); 0 = no limit
     double maxDetour = 1.0;     ///< a window is searched only if its piece is longer than this x its chord, by one
                                 ///< grid A* bounded by the piece's length / this ...
     double boundMarginPx = 0.0; ///< ... minus this [px]
@@ -184,6 +185,23 @@ struct CrossingRepair {
     /// If set: a window whose chord passes this segment test becomes its chord, without a grid search.
     std::function<bool(Point2, Point2)> straight;
 };
+
+/// The stretch of a path around one or more crossings: from position a to position b (units of
+/// CrossingRepair::byPoint) and the areas of its passages.
+struct CrossingWindow {
+    double a;
+    double b;
+    std::vector<int32_t> areas;
+    double last = 0.0; ///< position of its last crossing
+};
+
+/// One window per crossing of the route found on `mid` (`pos`: each point's position, reach either side of the
+/// node's point), those that overlap merged into one inside all their areas, while the merged window spans at most
+/// maxSpan (> 0): a crossing that would make it longer starts the next window, the two meeting halfway between
+/// their crossings (so the cells a query's re-plans settle grow with its length, not with its square).
+std::vector<CrossingWindow> crossingWindows(const PassageGraph &pg, const std::vector<RouteStep> &route,
+                                            const std::vector<Point2> &mid, const std::vector<double> &pos,
+                                            double reach, double maxSpan);
 
 /// A grid path found for a window (cells from the cell of `a` to that of `b`) made the piece that replaces it.
 using CrossingPiece = std::function<std::vector<Point2>(const std::vector<int32_t> &cells, Point2 a, Point2 b)>;
@@ -200,9 +218,10 @@ void repairCrossings(const PlanGrid &g, const PassageGraph &pg, const std::vecto
 
 // --- the planners (planner_*.cpp)
 
-/// Grid A* over the whole grid from s to t, as the result `r` of a planner that found no route (`why`).
-PlanResult fallbackGrid(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &ws, PlanResult r,
-                        const std::string &why);
+/// Grid A* over the whole grid from s to t (ties broken by PlanParams::gridTieWeight), as the result `r` of a
+/// planner that found no route (`why`).
+PlanResult fallbackGrid(const PlanGrid &g, int32_t s, int32_t t, PlanWorkspace &ws, const PlanParams &params,
+                        PlanResult r, const std::string &why);
 
 /// The astar planner on its Passage Graph.
 PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, const PlanParams &params,

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,14 +34,19 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, c
     std::vector<Point2> direct;
     double directM = kInf;
     if (as == ag) {
+        // Ties on f broken towards the goal (PlanParams::gridTieWeight): on open floor one shortest path is
+        // followed instead of their whole parallelogram.
         if (gridPath(
-                g, ep.s1, ep.g1, ws, [&](int32_t u) { return usableInArea(pg, as, g.labels[u], pg.zone[u]); }, cells)) {
+                g, ep.s1, ep.g1, ws, [&](int32_t u) { return usableInArea(pg, as, g.labels[u], pg.zone[u]); }, cells,
+                kInf, std::numeric_limits<int64_t>::max(), static_cast<float>(params.gridTieWeight))) {
             appendCells(direct, g, cells);
             double directPx = polylineLengthPx(direct);
-            // The length guarantee against the whole map (as voronoi's): a direct path longer than maxDetour x its
-            // chord gets one grid A* on the whole map bounded by its length / maxDetour (grid A* may leave the area
-            // where it touches another without a passage); finding a way replaces it.
-            if (directPx > params.maxDetour * dist(cellCentre(g, ep.s1), cellCentre(g, ep.g1)) &&
+            // The length guarantee against the whole map (as voronoi's): in an area that leaks (grid A* may leave
+            // it where it touches another without a passage, PassageGraph::areaLeaks), a direct path longer than
+            // maxDetour x its chord gets one grid A* on the whole map bounded by its length / maxDetour; finding a
+            // way replaces it. In one that does not, the direct path is the shortest inside the area already, and a
+            // way out runs through its passages, which the Passage Graph search below compares.
+            if (areaLeaks(pg, as) && directPx > params.maxDetour * dist(cellCentre(g, ep.s1), cellCentre(g, ep.g1)) &&
                 gridPath(
                     g, ep.s1, ep.g1, ws, [](int32_t) { return true; }, cells,
                     static_cast<float>(directPx / params.maxDetour), static_cast<int64_t>(params.refineCells))) {
@@ -81,7 +87,7 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, c
         return finish(std::move(direct));
     }
     if (route.empty()) {
-        return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the astar Passage Graph");
+        return fallbackGrid(g, ep.s, ep.g, ws, params, r, "no route in the astar Passage Graph");
     }
     std::vector<Point2> mid;
     const PassageNode &first = pg.nodes[route.front().node];
@@ -91,17 +97,17 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, c
     };
     if (fields ? !descend(ep.s1, route.front().node, as, cells)
                : !gridPath(g, ep.s1, first.cell, ws, inArea(as), cells)) {
-        return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: start leg vanished");
+        return fallbackGrid(g, ep.s, ep.g, ws, params, r, "internal: start leg vanished");
     }
     appendCells(mid, g, cells);
     appendRoute(mid, pg, route);
     if (fields) {
         if (!descend(ep.g1, route.back().node, ag, cells)) {
-            return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: goal leg vanished");
+            return fallbackGrid(g, ep.s, ep.g, ws, params, r, "internal: goal leg vanished");
         }
         std::reverse(cells.begin(), cells.end());
     } else if (!gridPath(g, last.cell, ep.g1, ws, inArea(ag), cells)) {
-        return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: goal leg vanished");
+        return fallbackGrid(g, ep.s, ep.g, ws, params, r, "internal: goal leg vanished");
     }
     appendCells(mid, g, cells);
     // The route crosses each passage at its node; the grid path may cross it anywhere along the passage. Around
@@ -110,13 +116,14 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, c
     CrossingRepair how;
     how.reach = std::ceil(params.astarCrossReplanM / res);
     how.byPoint = true;
+    how.maxSpan = std::ceil(params.crossWindowMaxM / res);
     how.boundMarginPx = 1e-3;
     how.cellsPerPx = params.astarCrossCellsPerPx;
     how.maxCells = params.refineCells;
     // Ties on f broken towards the window's end (a piece at most 0.1 % over the shortest; it replaces the window's
     // only when shorter): without this a window across open floor settles every cell of its shortest paths'
     // parallelogram, which the cell budget does not allow.
-    how.heurWeight = 1.001f;
+    how.heurWeight = static_cast<float>(params.gridTieWeight);
     repairCrossings(g, pg, route, how, ws, mid, [&](const std::vector<int32_t> &found, Point2, Point2) {
         std::vector<Point2> piece;
         appendCells(piece, g, found);

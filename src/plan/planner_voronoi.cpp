@@ -192,7 +192,10 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         std::vector<int32_t> cells;
         const auto bound = static_cast<float>(len / params.maxDetour);
-        const auto budget = static_cast<int64_t>(params.refineCells);
+        auto budget = static_cast<int64_t>(params.refineCells);
+        if (area < 0 && params.sameAreaCellsPerPx > 0.0) {
+            budget = std::min(budget, static_cast<int64_t>(params.sameAreaCellsPerPx * len));
+        }
         if (!(area < 0 ? gridPath(
                              g, from, to, ws, [](int32_t) { return true; }, cells, bound, budget)
                        : gridPath(g, from, to, ws, onArea(area), cells, bound, budget))) {
@@ -257,9 +260,11 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
     }
     if (!direct.empty()) {
-        // A same-area pair is held to the bound against its grid distance on the whole map, not only inside the
-        // area: grid A* may leave the area where it touches another without a passage (a crack between clutter).
-        if (refineByGrid(direct, ep.s1, ep.g1, -1)) {
+        // A same-area pair is held to the bound against its grid distance inside the area, and in an area that leaks
+        // (PassageGraph::areaLeaks: grid A* may leave it where it touches another without a passage, a crack between
+        // clutter) on the whole map. A way out of an area that does not leak runs through its passages, which the
+        // Passage Graph search below compares.
+        if (refineByGrid(direct, ep.s1, ep.g1, areaLeaks(pg, as) ? -1 : as)) {
             directPx = polylineLengthPx(direct);
         }
         if (!worthRouteAround(pg, as, directPx, sc, gc, params.straightSlack)) {
@@ -561,12 +566,12 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         return finish(direct);
     }
     if (route.empty()) {
-        return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the voronoi Passage Graph");
+        return fallbackGrid(g, ep.s, ep.g, ws, params, r, "no route in the voronoi Passage Graph");
     }
     std::vector<Point2> legS;
     std::vector<Point2> legG;
     if (!leg(sc, ls, route.front().node, as, knownS, legS) || !leg(gc, lg, route.back().node, ag, knownG, legG)) {
-        return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: a Topology leg vanished");
+        return fallbackGrid(g, ep.s, ep.g, ws, params, r, "internal: a Topology leg vanished");
     }
     appendPoints(mid, legS);
     appendRoute(mid, pg, route);
@@ -581,6 +586,7 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     // (repairCrossings). Only ever shortens, so the length guarantee still holds.
     CrossingRepair how;
     how.reach = params.voronoiCrossReplanM / res;
+    how.maxSpan = params.crossWindowMaxM / res;
     how.maxDetour = params.maxDetour;
     how.cellsPerPx = params.voronoiCrossCellsPerPx;
     how.maxCells = params.refineCells;
@@ -608,7 +614,7 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
     TopoLink lg;
     std::string why;
     if (!linkEnds(g, pg, ep, params.linkCandidates, ws, ls, lg, why)) {
-        return fallbackGrid(g, ep.s, ep.g, ws, r, why);
+        return fallbackGrid(g, ep.s, ep.g, ws, params, r, why);
     }
     // With shortening on, a straight segment that passes the shortcut test replaces a leg along the Topology
     // Graph already when the route is chosen, so route costs are close to the lengths after shortening.
@@ -718,7 +724,7 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
             return finishUnshortened(mid);
         }
         if (route.empty()) {
-            return fallbackGrid(g, ep.s, ep.g, ws, r, "no route in the voronoi Passage Graph");
+            return fallbackGrid(g, ep.s, ep.g, ws, params, r, "no route in the voronoi Passage Graph");
         }
         const int32_t first = route.front().node;
         const int32_t last = route.back().node;
@@ -733,7 +739,7 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
             const int side = sideOf(pg.nodes[first], as);
             const std::vector<Point2> topo = topoPath(pg, ls.point, pg.nodes[first].port[side], as, ws);
             if (topo.empty()) {
-                return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: a Topology leg vanished");
+                return fallbackGrid(g, ep.s, ep.g, ws, params, r, "internal: a Topology leg vanished");
             }
             appendPoints(legS, ls.path);
             appendPoints(legS, topo);
@@ -745,7 +751,7 @@ PlanResult planVoronoi(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep,
             const int side = sideOf(pg.nodes[last], ag);
             const std::vector<Point2> topo = topoPath(pg, pg.nodes[last].port[side], lg.point, ag, ws);
             if (topo.empty()) {
-                return fallbackGrid(g, ep.s, ep.g, ws, r, "internal: a Topology leg vanished");
+                return fallbackGrid(g, ep.s, ep.g, ws, params, r, "internal: a Topology leg vanished");
             }
             appendPoints(legG, pg.portPath[2 * static_cast<size_t>(last) + side]);
             appendPoints(legG, topo);

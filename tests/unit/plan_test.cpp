@@ -6,6 +6,7 @@
 #include "ag/plan_json.hpp"
 #include "ag/planning.hpp"
 #include "plan/plan_internal.hpp"
+#include "plan/plan_parts.hpp"
 #include "plan_check.hpp"
 
 #include <algorithm>
@@ -1155,13 +1156,31 @@ ThreeRooms clutteredRingRooms(unsigned seed) {
 }
 
 /// Both Passage Graph planners find a path from s to g with `params`, without falling back, and it is `path`.
+/// Whether `path` is a grid A* path as long as `grid`'s (up to plan.grid_tie_weight: the short-pair search breaks
+/// ties towards the goal, so it may take another of the shortest paths): every point a cell centre, one per cell.
+bool isGridAStarPath(const std::vector<Point2> &path, const std::vector<Point2> &grid, const ag::PlanParams &params) {
+    if (path.size() < 2 || path.front() != grid.front() || path.back() != grid.back()) {
+        return false;
+    }
+    for (size_t i = 0; i < path.size(); ++i) {
+        const Point2 q = path[i];
+        if (q.x - std::floor(q.x) != 0.5 || q.y - std::floor(q.y) != 0.5 ||
+            (i > 0 && std::max(std::abs(q.x - path[i - 1].x), std::abs(q.y - path[i - 1].y)) != 1.0)) {
+            return false;
+        }
+    }
+    const double len = ag::polylineLengthPx(path);
+    const double ref = ag::polylineLengthPx(grid);
+    return len >= ref - 1e-9 && len <= params.gridTieWeight * ref + 1e-9;
+}
+
 void expectGraphPlannersReturnThePath(const Planners &p, Point2 s, Point2 g, const ag::PlanParams &params,
                                       ag::PlanWorkspace &ws, const std::vector<Point2> &path) {
     for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
         const ag::PassageGraph *pg = k == PlannerKind::kAStar ? &p.astar : &p.voronoi;
         const ag::PlanResult r = ag::planPath(k, p.grid, pg, s, g, params, ws);
         ASSERT_TRUE(r.found) << ag::plannerName(k);
-        EXPECT_EQ(r.path, path) << ag::plannerName(k);
+        EXPECT_TRUE(isGridAStarPath(r.path, path, params)) << ag::plannerName(k);
         EXPECT_FALSE(r.fallback) << ag::plannerName(k);
     }
 }
@@ -1182,10 +1201,11 @@ TEST(Plan, ShortPairsAreGridAStarWithinTheirCellBudget) {
     params.shortQueryCells = 0;
     const ag::PlanResult v = ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws);
     ASSERT_TRUE(v.found);
-    EXPECT_NE(v.path, grid.path);
+    EXPECT_FALSE(isGridAStarPath(v.path, grid.path, params));
     params.shortQueryCells = 1024;
     params.shortQueryM = 0.1;
-    EXPECT_NE(ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws).path, grid.path);
+    EXPECT_FALSE(isGridAStarPath(ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws).path,
+                                 grid.path, params));
 }
 
 TEST(Plan, ShortPairsReachThreeMetres) {
@@ -1205,7 +1225,8 @@ TEST(Plan, ShortPairsReachThreeMetres) {
     ASSERT_LE(ag::dist(s, g) * p.grid.meta.resolutionM, params.shortQueryM);
     expectGraphPlannersReturnThePath(p, s, g, params, ws, grid.path);
     params.shortQueryM = 1.5;
-    EXPECT_NE(ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws).path, grid.path);
+    EXPECT_FALSE(isGridAStarPath(ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws).path,
+                                 grid.path, params));
 }
 
 /// Two rooms open to each other along one wide door (rows 1-22 of column 30) with a pillar in it (rows 5-9); the
@@ -1403,6 +1424,121 @@ TEST(Plan, SameAreaPairIsHeldToTheGridDistanceOnTheWholeMap) {
         const ag::PlanResult r = expectNearGrid(p, k, s, g, ag::PlanParams{}.maxDetour, ws);
         EXPECT_NE(std::find(r.areas.begin(), r.areas.end(), 1), r.areas.end()) << ag::plannerName(k);
     }
+}
+
+TEST(PassageGraph, AnAreaLeaksWhereItTouchesAnotherAwayFromItsPassages) {
+    // threeRooms: room 0 touches the free pocket without area in its corner (a way out that is no passage); rooms
+    // 1 and 2 touch the others only at their doors. The U round room 1 without passages (the gaps are cracks):
+    // both leak. plan.leak_cover_px < 0: every area leaks.
+    const Planners p = makePlanners(threeRooms());
+    for (const ag::PassageGraph *pg : {&p.astar, &p.voronoi}) {
+        ASSERT_EQ(pg->areaLeaks.size(), 3U);
+        EXPECT_TRUE(ag::areaLeaks(*pg, 0));
+        EXPECT_FALSE(ag::areaLeaks(*pg, 1));
+        EXPECT_FALSE(ag::areaLeaks(*pg, 2));
+    }
+    std::vector<std::string> rows = walledRows(100, 50, [](int, int) { return '0'; });
+    carveRoomInAU(rows, 20, 79, 30);
+    ThreeRooms u = scene(rows, {}, {{10.5, 10.0}, {10.5, 40.5}, {89.5, 40.5}, {89.5, 10.0}}, {{0, 1}, {1, 2}, {2, 3}});
+    u.areas.passages.clear();
+    const Planners q = makePlanners(u);
+    EXPECT_TRUE(ag::areaLeaks(q.voronoi, 0));
+    EXPECT_TRUE(ag::areaLeaks(q.voronoi, 1));
+    ag::PlanParams all;
+    all.leakCoverPx = -1.0;
+    const ThreeRooms t = threeRooms();
+    const ag::PassageGraph pg = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0, {}, all);
+    EXPECT_TRUE(ag::areaLeaks(pg, 1));
+    EXPECT_TRUE(ag::areaLeaks(pg, 2));
+}
+
+TEST(Plan, CrossingWindowsSpanAtMostTheirLimit) {
+    // A straight path along which a route crosses a passage every 4 px; with a reach of 3 px every window overlaps
+    // the next. Without a limit they are one window over the whole path; with plan.cross_window_max_m (here 10
+    // px) they are several, each at most 10 px long, meeting halfway between two crossings, covering the path.
+    ag::PassageGraph pg;
+    std::vector<Point2> mid;
+    std::vector<double> pos;
+    std::vector<ag::plan_detail::RouteStep> route;
+    for (int i = 0; i <= 40; ++i) {
+        mid.push_back({static_cast<double>(i), 0.0});
+        pos.push_back(static_cast<double>(i));
+    }
+    for (int k = 1; k <= 9; ++k) {
+        ag::PassageNode n;
+        n.areaA = k - 1;
+        n.areaB = k;
+        n.p = {4.0 * k, 0.0};
+        route.push_back({static_cast<int32_t>(pg.nodes.size()), -1});
+        pg.nodes.push_back(n);
+    }
+    const auto one = ag::plan_detail::crossingWindows(pg, route, mid, pos, 3.0, 0.0);
+    ASSERT_EQ(one.size(), 1U);
+    EXPECT_DOUBLE_EQ(one[0].a, 1.0);
+    EXPECT_DOUBLE_EQ(one[0].b, 39.0);
+    EXPECT_EQ(one[0].areas.size(), 10U);
+    const auto capped = ag::plan_detail::crossingWindows(pg, route, mid, pos, 3.0, 10.0);
+    ASSERT_GT(capped.size(), 2U);
+    EXPECT_DOUBLE_EQ(capped.front().a, 1.0);
+    EXPECT_DOUBLE_EQ(capped.back().b, 39.0);
+    for (size_t i = 0; i < capped.size(); ++i) {
+        EXPECT_LE(capped[i].b - capped[i].a, 10.0 + 1e-9) << i;
+        if (i > 0) {
+            EXPECT_DOUBLE_EQ(capped[i].a, capped[i - 1].b) << i;
+            EXPECT_EQ(std::fmod(capped[i].a, 4.0), 2.0) << i; // halfway between two crossings
+        }
+    }
+}
+
+TEST(Plan, ShortPairsGiveUpBeyondTheirDetour) {
+    // ShortPairsReachThreeMetres' pair, whose grid path through the door is about 1.1 times the ends' distance:
+    // within plan.short_query_detour (4) both Passage Graph planners return grid A*'s path; with a detour of 1.05
+    // the short-pair grid A* stops before it reaches the goal, and voronoi plans its own (shortened) path.
+    const ThreeRooms t = threeRooms();
+    const Planners p = makePlanners(t);
+    ag::PlanParams params;
+    ag::PlanWorkspace ws;
+    const Point2 s{4.5, 20.5};
+    const Point2 g{36.5, 20.5};
+    const ag::PlanResult grid = ag::planPath(PlannerKind::kGrid, p.grid, nullptr, s, g, params, ws);
+    ASSERT_TRUE(grid.found);
+    expectGraphPlannersReturnThePath(p, s, g, params, ws, grid.path);
+    params.shortQueryDetour = 1.05;
+    const ag::PlanResult v = ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws);
+    ASSERT_TRUE(v.found);
+    EXPECT_FALSE(isGridAStarPath(v.path, grid.path, params));
+}
+
+TEST(Plan, ShortPairSearchBreaksTiesTowardsTheGoal) {
+    // An open room with a pillar between the ends (not in sight, 1.9 m apart): the short-pair grid A* with
+    // plan.grid_tie_weight follows one shortest path and settles a few cells per cell of it; plain A* (weight 1,
+    // as the grid planner) settles the parallelogram of shortest paths round the pillar.
+    std::vector<std::string> rows = walledRows(60, 40, [](int, int) { return '0'; });
+    for (int r = 17; r <= 22; ++r) {
+        rows[static_cast<size_t>(r)][30] = '#';
+    }
+    const ThreeRooms t = scene(rows, {}, {{10.5, 5.0}, {50.5, 5.0}}, {{0, 1}});
+    const Planners p = makePlanners(t);
+    ag::PlanWorkspace ws;
+    ag::PlanParams params;
+    const Point2 s{12.5, 28.5};
+    const Point2 g{47.5, 12.5};
+    auto settled = [&] {
+        size_t n = 0;
+        for (const uint32_t c : ws.closed) {
+            n += c == ws.stamp ? 1 : 0;
+        }
+        return n;
+    };
+    const ag::PlanResult tied = ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws);
+    ASSERT_TRUE(tied.found);
+    ASSERT_FALSE(ag::segmentTraversable(p.grid, s, g));
+    const size_t withTies = settled();
+    params.gridTieWeight = 1.0;
+    ASSERT_TRUE(ag::planPath(PlannerKind::kVoronoi, p.grid, &p.voronoi, s, g, params, ws).found);
+    const size_t plain = settled();
+    EXPECT_LT(withTies, 4 * static_cast<size_t>(tied.lengthM / p.grid.meta.resolutionM));
+    EXPECT_GT(plain, 3 * withTies);
 }
 
 TEST(ShortenPath, PullsAroundACornerAndKeepsClearance) {

@@ -372,6 +372,10 @@ bool isCorridorMouth(const OccupancyGrid &g, Point2 s0, Point2 s1) {
     return false;
 }
 
+/// Wall-gap marks of the filtration's edges: not a gap, a gap with a jamb at one end or both, a gap with neither.
+constexpr char kJambGap = 1;
+constexpr char kJamblessGap = 2;
+
 /// Per-neck alpha (the alpha filtration read as a merge tree). Faces enter in the order of their empty-circle
 /// radius and Delaunay edges join them in the order of their clearance, from the widest down to the narrowest
 /// door (doorMinPx): this is the exterior of the alpha complex as R shrinks, one component per region. When
@@ -382,10 +386,6 @@ bool isCorridorMouth(const OccupancyGrid &g, Point2 s0, Point2 s1) {
 /// aisles between racks (a crossing is only about 1.4x wider than an aisle), a hall's alcove. So every region
 /// gets its own alpha (the neck where it would join its neighbour), not one disk for the whole map. Edges
 /// narrower than doorMinPx never join regions: a gap narrower than any door is a wall.
-/// Wall-gap marks of the filtration's edges: not a gap, a gap with a jamb at one end or both, a gap with neither.
-constexpr char kJambGap = 1;
-constexpr char kJamblessGap = 2;
-
 struct NeckSplit {
     std::vector<int32_t> faceRegion; ///< per face: region id, or -1 (too narrow, or in a too small region)
     std::vector<double> regionArea;  ///< [px^2]
@@ -430,7 +430,7 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
                 }
             }
         });
-        if (std::find_if(gapEdge.begin(), gapEdge.end(), [](char c) { return c != 0; }) != gapEdge.end()) {
+        if (std::any_of(gapEdge.begin(), gapEdge.end(), [](char c) { return c != 0; })) {
             cv::Mat lines(structure.meta.height, structure.meta.width, CV_8U, cv::Scalar(255));
             for (size_t k = 0; k < edges.size(); ++k) {
                 if (gapEdge[k] != 0) {
@@ -497,19 +497,24 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
             }
         }
     }
-    // A wall gap is a door whatever the size of the spaces beside it when the filtration reaches it; a side that
-    // stays smaller than a room (the faces inside the gap itself, a niche) is part of the space it opens onto.
-    for (bool changed = true; changed;) {
-        changed = false;
-        for (const MeshEdge &d : doors) {
-            const int32_t a = uf.find(d.f);
-            const int32_t b = uf.find(d.g);
-            if (a != b && (area[a] < minAreaPx || area[b] < minAreaPx)) {
-                join(a, b);
-                changed = true;
+    // Joins the two regions of every door k for which joinHere(k, a, b) holds (a, b: their roots), in the doors'
+    // order, over and over until no door's regions join any more.
+    auto joinDoorsWhile = [&](auto joinHere) {
+        for (bool changed = true; changed;) {
+            changed = false;
+            for (size_t k = 0; k < doors.size(); ++k) {
+                const int32_t a = uf.find(doors[k].f);
+                const int32_t b = uf.find(doors[k].g);
+                if (a != b && joinHere(k, a, b)) {
+                    join(a, b);
+                    changed = true;
+                }
             }
         }
-    }
+    };
+    // A wall gap is a door whatever the size of the spaces beside it when the filtration reaches it; a side that
+    // stays smaller than a room (the faces inside the gap itself, a niche) is part of the space it opens onto.
+    joinDoorsWhile([&](size_t, int32_t a, int32_t b) { return area[a] < minAreaPx || area[b] < minAreaPx; });
     // A partition with porousGaps or more door-wide gaps onto the same region is porous (racking, a
     // colonnade, screens): a room has one or two doors onto one neighbour. Such regions are one space.
     for (bool changed = porousGaps > 0; changed;) {
@@ -535,16 +540,10 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
     // corridor at a junction, or a wall's line drawn on across a room, as a doorway. It stays a door only where the
     // space beyond opens out as the ratio test asks of its wider side (neck <= wideRatio x that side's circle):
     // the mouth of a connector onto a hall does, a cut across a corridor does not.
-    for (bool changed = jamblessWide; changed;) {
-        changed = false;
-        for (size_t k = 0; k < doors.size(); ++k) {
-            const int32_t a = uf.find(doors[k].f);
-            const int32_t b = uf.find(doors[k].g);
-            if (a != b && doorIsGap[k] == kJamblessGap && doors[k].clearance > wideRatio * std::max(maxR[a], maxR[b])) {
-                join(a, b);
-                changed = true;
-            }
-        }
+    if (jamblessWide) {
+        joinDoorsWhile([&](size_t k, int32_t a, int32_t b) {
+            return doorIsGap[k] == kJamblessGap && doors[k].clearance > wideRatio * std::max(maxR[a], maxR[b]);
+        });
     }
     for (const MeshEdge &d : doors) {
         if (uf.find(d.f) != uf.find(d.g)) {

@@ -18,6 +18,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace ag {
@@ -59,8 +60,117 @@ struct Link {
     float len;
 };
 
-/// Port cell of a passage: the traversable cell nearest to its centre, preferring cells of its two areas.
-int32_t portCell(const PlanGrid &g, const Passage &p) {
+/// Per area, its main piece: the largest 4-connected set of traversable cells carrying its label (the piece its
+/// searches join most of its passages in). mainCell[i] = 1 marks the cells of every area's main piece.
+std::vector<uint8_t> mainPieceCells(const PlanGrid &g) {
+    const int w = g.meta.width;
+    const int h = g.meta.height;
+    const size_t n = g.labels.size();
+    std::vector<int32_t> piece(n, -1);
+    std::vector<int32_t> size;
+    std::vector<int32_t> stack;
+    std::vector<int32_t> best(static_cast<size_t>(std::max(g.areaCount, 0)), -1);
+    for (size_t i = 0; i < n; ++i) {
+        const int32_t lab = g.labels[i];
+        if (lab < 0 || lab >= g.areaCount || g.traversable[i] == 0 || piece[i] >= 0) {
+            continue;
+        }
+        const auto id = static_cast<int32_t>(size.size());
+        size.push_back(0);
+        piece[i] = id;
+        stack.assign(1, static_cast<int32_t>(i));
+        while (!stack.empty()) {
+            const int32_t v = stack.back();
+            stack.pop_back();
+            ++size.back();
+            const int r = v / w;
+            const int c = v - r * w;
+            auto visit = [&](int32_t u) {
+                if (piece[u] < 0 && g.labels[u] == lab && g.traversable[u] != 0) {
+                    piece[u] = id;
+                    stack.push_back(u);
+                }
+            };
+            if (c > 0) {
+                visit(v - 1);
+            }
+            if (c + 1 < w) {
+                visit(v + 1);
+            }
+            if (r > 0) {
+                visit(v - w);
+            }
+            if (r + 1 < h) {
+                visit(v + w);
+            }
+        }
+        int32_t &b = best[static_cast<size_t>(lab)];
+        if (b < 0 || size[static_cast<size_t>(id)] > size[static_cast<size_t>(b)]) {
+            b = id;
+        }
+    }
+    std::vector<uint8_t> mainCell(n, 0);
+    for (size_t i = 0; i < n; ++i) {
+        if (piece[i] >= 0 && best[static_cast<size_t>(g.labels[i])] == piece[i]) {
+            mainCell[i] = 1;
+        }
+    }
+    return mainCell;
+}
+
+/// Whether a node on `cell` joins the main pieces of both of the passage's areas (mainPieceCells): within `steps`
+/// 4-connected steps through traversable cells of its two areas or of none (cells its port zone holds, which a
+/// search in either area may use) lies a main-piece cell of each area. An area id outside [0, areaCount) needs
+/// nothing.
+bool joinsBothMainPieces(const PlanGrid &g, const Passage &p, int32_t cell, int steps,
+                         const std::vector<uint8_t> &mainCell, std::vector<int32_t> &seen) {
+    const int w = g.meta.width;
+    const bool needA = p.areaA >= 0 && p.areaA < g.areaCount;
+    const bool needB = p.areaB >= 0 && p.areaB < g.areaCount;
+    bool gotA = !needA;
+    bool gotB = !needB;
+    auto take = [&](int32_t u) {
+        if (mainCell[u] != 0) {
+            gotA = gotA || g.labels[u] == p.areaA;
+            gotB = gotB || g.labels[u] == p.areaB;
+        }
+    };
+    seen.assign(1, cell);
+    take(cell);
+    size_t begin = 0;
+    for (int step = 0; step < steps && !(gotA && gotB) && begin < seen.size(); ++step) {
+        const size_t end = seen.size();
+        for (size_t k = begin; k < end; ++k) {
+            const int32_t v = seen[k];
+            const int r = v / w;
+            const int c = v - r * w;
+            for (const auto &[dc, dr] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+                if (!g.meta.inside(c + dc, r + dr)) {
+                    continue;
+                }
+                const int32_t u = v + dr * w + dc;
+                const int32_t lab = g.labels[u];
+                if (g.traversable[u] == 0 || !(lab < 0 || lab == p.areaA || lab == p.areaB) ||
+                    std::find(seen.begin(), seen.end(), u) != seen.end()) {
+                    continue;
+                }
+                seen.push_back(u);
+                take(u);
+            }
+        }
+        begin = end;
+    }
+    return gotA && gotB;
+}
+
+/// Node cell of a passage: the traversable cell nearest to its centre, preferring cells of its two areas; of
+/// those, one that joins the main pieces of both areas (joinsBothMainPieces) where the window round the passage
+/// holds one. Without that preference a node on a cell of a cut-off piece of an area (a crack in clutter, or a
+/// wide door whose centre lies in one area away from the label border) is joined to none of that area's other
+/// passages inside it. A passage with no such cell (both sides of it in pieces cut off from the rest of their
+/// areas, e.g. a contact on a free-space island) keeps the nearest cell.
+int32_t portCell(const PlanGrid &g, const Passage &p, int zoneSteps, const std::vector<uint8_t> &mainCell,
+                 std::vector<int32_t> &seen) {
     const double halfWidthPx = 0.5 * dist(p.line.a, p.line.b);
     const int radius = static_cast<int>(std::ceil(std::max(3.0, halfWidthPx + 2.0)));
     const int cc = static_cast<int>(std::floor(p.center.x));
@@ -69,6 +179,7 @@ int32_t portCell(const PlanGrid &g, const Passage &p) {
     int32_t bestAny = -1;
     double bestD = 1e300;
     double bestAnyD = 1e300;
+    std::vector<std::pair<double, int32_t>> own; // cells of the two areas, by distance then scan order
     for (int r = cr - radius; r <= cr + radius; ++r) {
         for (int c = cc - radius; c <= cc + radius; ++c) {
             if (!g.free(c, r)) {
@@ -77,9 +188,12 @@ int32_t portCell(const PlanGrid &g, const Passage &p) {
             const int32_t idx = g.index(c, r);
             const double d = dist({c + 0.5, r + 0.5}, p.center);
             const int32_t lab = g.labels[idx];
-            if ((lab == p.areaA || lab == p.areaB) && d < bestD) {
-                bestD = d;
-                best = idx;
+            if (lab == p.areaA || lab == p.areaB) {
+                own.emplace_back(d, idx);
+                if (d < bestD) {
+                    bestD = d;
+                    best = idx;
+                }
             }
             if (d < bestAnyD) {
                 bestAnyD = d;
@@ -87,7 +201,16 @@ int32_t portCell(const PlanGrid &g, const Passage &p) {
             }
         }
     }
-    return best >= 0 ? best : bestAny;
+    if (best < 0 || mainCell.empty() || joinsBothMainPieces(g, p, best, zoneSteps, mainCell, seen)) {
+        return best >= 0 ? best : bestAny;
+    }
+    std::stable_sort(own.begin(), own.end(), [](const auto &x, const auto &y) { return x.first < y.first; });
+    for (const auto &[d, idx] : own) {
+        if (joinsBothMainPieces(g, p, idx, zoneSteps, mainCell, seen)) {
+            return idx;
+        }
+    }
+    return best;
 }
 
 void buildAreaNodeIndex(PassageGraph &pg, int32_t areaCount) {
@@ -1013,6 +1136,8 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
     // One node per Area Graph passage of either kind (doors and contacts), node id = passage id.
     const std::vector<Passage> &passages = areaGraph.passages;
     pg.nodes.resize(passages.size());
+    const std::vector<uint8_t> mainCells = grid.areaCount > 0 ? mainPieceCells(grid) : std::vector<uint8_t>{};
+    std::vector<int32_t> seen;
     for (size_t i = 0; i < passages.size(); ++i) {
         const Passage &p = passages[i];
         PassageNode &n = pg.nodes[i];
@@ -1020,7 +1145,7 @@ PassageGraph buildPassageGraph(PlannerKind kind, const PlanGrid &grid, const Are
         n.areaA = p.areaA;
         n.areaB = p.areaB;
         n.p = p.center;
-        n.cell = portCell(grid, p);
+        n.cell = portCell(grid, p, params.portZoneSteps, mainCells, seen);
         if (n.cell >= 0) {
             n.p = cellCentre(grid, n.cell);
         }

@@ -1063,6 +1063,58 @@ TEST(PassageGraph, VoronoiGridPiecesUseThePortZonesOfTheirArea) {
     EXPECT_TRUE(plan(p, PlannerKind::kVoronoi, s, g, ws, params).fallback);
 }
 
+TEST(PassageGraph, NodeCellsLieInTheMainPiecesOfBothAreas) {
+    // Door 0 is a wide opening in column 20 (rows 2-21) with clutter round its centre: a block (columns 20-24,
+    // rows 6-18) holding a pocket of room 1 (columns 21-22, rows 11-13) open to room 0 by one cell (20, 12). The cell
+    // nearest the door's centre is that one, whose port zone reaches only room 0 and the pocket, cut off from the
+    // rest of room 1. Room 1 has no Topology Graph, so its two doors are joined on the grid only. The node lies on a
+    // cell by the opening instead, whose zone reaches the main pieces of both rooms: the pair joins, in both
+    // planners, and a query through both doors is found without a fall-back.
+    std::vector<std::string> rows = walledRows(
+        60, 24, [](int c, int) { return (c == 20 || c == 40) ? '#' : (c < 20 ? '0' : (c < 40 ? '1' : '2')); });
+    for (int r = 2; r <= 21; ++r) {
+        rows[r][20] = '0';
+    }
+    for (int r = 4; r <= 7; ++r) {
+        rows[r][40] = '1';
+    }
+    for (int r = 6; r <= 18; ++r) {
+        for (int c = 20; c <= 24; ++c) {
+            rows[r][c] = (r >= 11 && r <= 13 && c >= 21 && c <= 22) ? '1' : '#';
+        }
+    }
+    rows[12][20] = '0';
+    const ThreeRooms t =
+        scene(rows, {door(0, {20.5, 1.5}, {20.5, 22.5}, 0, 1), door(1, {40.5, 3.5}, {40.5, 8.5}, 1, 2)},
+              {{10.5, 12.0}, {15.5, 5.0}, {44.5, 6.0}, {50.5, 6.0}}, {{0, 1}, {2, 3}});
+    ag::PlanParams params;
+    params.shortQueryCells = 0; // plan through the Passage Graph, not by the short-pair grid A*
+    Planners p;
+    p.grid = ag::buildPlanGrid(t.map.grid, t.map.labels, t.map.areaCount, 0.0);
+    p.astar = ag::buildPassageGraph(PlannerKind::kAStar, p.grid, t.areas, t.topo, -1.0, {}, params);
+    p.voronoi = ag::buildPassageGraph(PlannerKind::kVoronoi, p.grid, t.areas, t.topo, 3.0, {}, params);
+    const int w = t.map.grid.meta.width;
+    for (const ag::PassageGraph *pg : {&p.astar, &p.voronoi}) {
+        const std::string what = ag::plannerName(pg->kind);
+        const int32_t cell = pg->nodes.at(0).cell;
+        EXPECT_NE(cell, 12 * w + 20) << what << ": the node on the pocket's cell";
+        EXPECT_EQ(pg->missingPairs, 0) << what;
+    }
+    ag::PlanWorkspace ws;
+    const Point2 s{10.5, 12.5};
+    const Point2 g{50.5, 12.5};
+    const ag::PlanResult grid = plan(p, PlannerKind::kGrid, s, g, ws, params);
+    ASSERT_TRUE(grid.found);
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        const ag::PlanResult r = plan(p, k, s, g, ws, params);
+        ASSERT_TRUE(r.found) << ag::plannerName(k);
+        EXPECT_FALSE(r.fallback) << ag::plannerName(k) << ": " << r.note;
+        EXPECT_LT(r.lengthM, 1.10 * grid.lengthM) << ag::plannerName(k);
+        std::string why;
+        EXPECT_TRUE(collisionFree(p.grid, r.path, why)) << ag::plannerName(k) << ": " << why;
+    }
+}
+
 TEST(PassageGraph, SightTreesLeadEveryReachedPointToItsNodeInSight) {
     const ThreeRooms t = threeRooms();
     const Planners p = makePlanners(t);

@@ -175,6 +175,11 @@ struct PlanParams {
     /// voronoi: a same-area pair's check against the whole map (refineByGrid on the whole grid) settles at most
     /// this many cells per px of the path it checks (and at most refine_cells); 0 = no limit [cells/px] [>= 0]
     double sameAreaCellsPerPx = 0.0;
+    /// astar (with its per-node distance fields), voronoi: a same-area pair whose direct path is not about straight
+    /// first finds its route out through the area's passages and back; the direct path's search inside the area
+    /// and its length check stop at that route's length (a longer direct path loses to the route anyway), so a
+    /// pair whose area bends far round is not searched further than the map's own shortest way
+    bool sameAreaRouteBound = true;
     /// astar, voronoi: a border cell between two areas this close to a passage line between them counts as a way
     /// through that passage; one farther from all makes its areas leak (PassageGraph::areaLeaks), so their
     /// same-area pairs are checked on the whole map. < 0 = every area leaks (always the whole map) [px]

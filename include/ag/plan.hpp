@@ -34,6 +34,7 @@ struct PlanWorkspace {
     std::vector<uint32_t> target; ///< == targetStamp: cell is a search target
     uint32_t stamp = 0;
     uint32_t targetStamp = 0;
+    uint64_t gridSettled = 0; ///< grid cells settled by all grid searches on this workspace (a work count, for tests)
     // point-graph / passage-graph search
     std::vector<float> pg;
     std::vector<int32_t> pparent;

@@ -197,6 +197,8 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "astar, voronoi: a merged crossing re-plan window spans at most this much path, 0 = no limit [m]"),
         dbl("plan.same_area_cells_per_px", &p.plan.sameAreaCellsPerPx, 0, kInf, false,
             "voronoi: a same-area pair's whole-map check settles at most this many cells per px, 0 = no limit"),
+        boolean("plan.same_area_route_bound", &p.plan.sameAreaRouteBound,
+                "astar, voronoi: a same-area pair's search inside its area stops at its route out and back's length"),
         dbl("plan.leak_cover_px", &p.plan.leakCoverPx, -1, kInf, false,
             "a border cell this close to a passage line of its two areas is covered; < 0 = all areas leak [px]"),
         integer("plan.climb_steps", &p.plan.climbSteps, 0, 100000,

@@ -261,8 +261,14 @@ int32_t gridSearch(const PlanGrid &grid, PlanWorkspace &ws, const int32_t *sourc
             }
         }
     };
+    // isGoal is asked once per settled cell: that is where PlanWorkspace::gridSettled counts them.
+    uint64_t &settled = ws.gridSettled;
+    auto counted = [&](int32_t v) {
+        ++settled;
+        return isGoal(v);
+    };
     return bestFirstSearch(SearchArrays{ws.g.data(), ws.parent.data(), ws.seen.data(), ws.closed.data(), st}, ws.heap,
-                           seed, expand, allowed, heur, isGoal, goalsNeeded, maxKey, maxSettled);
+                           seed, expand, allowed, heur, counted, goalsNeeded, maxKey, maxSettled);
 }
 
 /// Cells from the search root to `cell` (following ws.parent), as cell indices.

@@ -28,46 +28,13 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, c
         return r;
     };
     const double res = g.meta.resolutionM;
-    // Same area: the direct path inside it. A route out through its passages and back can still be shorter
-    // (an area bent around a wall with a gap), so unless the direct path is about straight, the Passage Graph is
-    // searched as well and the shorter of the two taken.
-    std::vector<Point2> direct;
-    double directM = kInf;
-    if (as == ag) {
-        // Ties on f broken towards the goal (PlanParams::gridTieWeight): on open floor one shortest path is
-        // followed instead of their whole parallelogram.
-        if (gridPath(
-                g, ep.s1, ep.g1, ws, [&](int32_t u) { return usableInArea(pg, as, g.labels[u], pg.zone[u]); }, cells,
-                kInf, std::numeric_limits<int64_t>::max(), static_cast<float>(params.gridTieWeight))) {
-            appendCells(direct, g, cells);
-            double directPx = polylineLengthPx(direct);
-            // The length guarantee against the whole map (as voronoi's): in an area that leaks (grid A* may leave
-            // it where it touches another without a passage, PassageGraph::areaLeaks), a direct path longer than
-            // maxDetour x its chord gets one grid A* on the whole map bounded by its length / maxDetour; finding a
-            // way replaces it. In one that does not, the direct path is the shortest inside the area already, and a
-            // way out runs through its passages, which the Passage Graph search below compares.
-            if (areaLeaks(pg, as) && directPx > params.maxDetour * dist(cellCentre(g, ep.s1), cellCentre(g, ep.g1)) &&
-                gridPath(
-                    g, ep.s1, ep.g1, ws, [](int32_t) { return true; }, cells,
-                    static_cast<float>(directPx / params.maxDetour), static_cast<int64_t>(params.refineCells))) {
-                direct.clear();
-                appendCells(direct, g, cells);
-                directPx = polylineLengthPx(direct);
-            }
-            directM = directPx * res;
-            if (!worthRouteAround(pg, as, directM / res, cellCentre(g, ep.s1), cellCentre(g, ep.g1),
-                                  params.straightSlack)) {
-                return finish(std::move(direct));
-            }
-        }
-    }
+    const bool fields = !pg.fields.empty();
+    const int w = g.meta.width;
     auto areaSearch = [&](int32_t from, int32_t area) {
         searchTargets(g, ws, from, areaNodeCells(pg, area),
                       [&](int32_t u) { return usableInArea(pg, area, g.labels[u], pg.zone[u]); });
         return collectGridCosts(pg, area, ws, res, 0.0f);
     };
-    const bool fields = !pg.fields.empty();
-    const int w = g.meta.width;
     // With distance fields: the cost from a cell to every node of its area is one lookup each.
     auto fieldCosts = [&](int32_t cell, int32_t area) {
         return areaNodeCosts(pg, area, [&](int32_t n, int side) {
@@ -79,10 +46,70 @@ PlanResult planAStar(const PlanGrid &g, const PassageGraph &pg, Endpoints &ep, c
     auto descend = [&](int32_t cell, int32_t node, int32_t area, std::vector<int32_t> &out) {
         return descendField(g, pg.fields[2 * static_cast<size_t>(node) + sideOf(pg.nodes[node], area)], cell, out);
     };
-    const std::vector<NodeCost> fromStart = fields ? fieldCosts(ep.s1, as) : areaSearch(ep.s1, as);
-    const std::vector<NodeCost> toGoal = fields ? fieldCosts(ep.g1, ag) : areaSearch(ep.g1, ag);
+    std::vector<NodeCost> fromStart;
+    std::vector<NodeCost> toGoal;
     float routeM = kInf;
-    const std::vector<RouteStep> route = passageRoute(pg, fromStart, toGoal, cellCentre(g, ep.g1), ws, routeM);
+    std::vector<RouteStep> route;
+    bool routed = false;
+    auto findRoute = [&] {
+        fromStart = fields ? fieldCosts(ep.s1, as) : areaSearch(ep.s1, as);
+        toGoal = fields ? fieldCosts(ep.g1, ag) : areaSearch(ep.g1, ag);
+        route = passageRoute(pg, fromStart, toGoal, cellCentre(g, ep.g1), ws, routeM);
+        routed = true;
+    };
+    // Same area: the direct path inside it. A route out through its passages and back can still be shorter
+    // (an area bent around a wall with a gap), so unless the direct path is about straight, the Passage Graph is
+    // searched as well and the shorter of the two taken.
+    std::vector<Point2> direct;
+    double directM = kInf;
+    if (as == ag) {
+        // With distance fields the route out and back costs a few lookups, so it is found first
+        // (PlanParams::sameAreaRouteBound): a direct path no shorter than it loses to it anyway, so the search inside
+        // the area stops at its length instead of running the area's whole detour (where the area's own way round
+        // is much longer than the map's, that search settled more cells than grid A* on the whole map).
+        float directBoundPx = kInf;
+        if (fields && params.sameAreaRouteBound && pg.areaNodeOffset[as + 1] - pg.areaNodeOffset[as] >= 2) {
+            findRoute();
+            if (!route.empty()) {
+                // The search prunes on its weighted f: a path of length D has f <= gridTieWeight x D on its way.
+                directBoundPx = static_cast<float>(routeM / res * params.gridTieWeight * (1.0 + 1e-5));
+            }
+        }
+        // Ties on f broken towards the goal (PlanParams::gridTieWeight): on open floor one shortest path is
+        // followed instead of their whole parallelogram.
+        double directPx = kInf;
+        if (gridPath(
+                g, ep.s1, ep.g1, ws, [&](int32_t u) { return usableInArea(pg, as, g.labels[u], pg.zone[u]); }, cells,
+                directBoundPx, std::numeric_limits<int64_t>::max(), static_cast<float>(params.gridTieWeight))) {
+            appendCells(direct, g, cells);
+            directPx = polylineLengthPx(direct);
+        }
+        // The length guarantee against the whole map (as voronoi's): in an area that leaks (grid A* may leave it
+        // where it touches another without a passage, PassageGraph::areaLeaks), a direct path longer than
+        // maxDetour x its chord gets one grid A* on the whole map bounded by its length (or the route's, if that is
+        // shorter or the direct path was cut off at it) / maxDetour; finding a way replaces it. In one that does
+        // not, the direct path is the shortest inside the area already, and a way out runs through its passages,
+        // which the Passage Graph search below compares.
+        const double checkPx = std::min(directPx, static_cast<double>(directBoundPx));
+        if (areaLeaks(pg, as) && checkPx < kInf &&
+            checkPx > params.maxDetour * dist(cellCentre(g, ep.s1), cellCentre(g, ep.g1)) &&
+            gridPath(
+                g, ep.s1, ep.g1, ws, [](int32_t) { return true; }, cells,
+                static_cast<float>(checkPx / params.maxDetour), static_cast<int64_t>(params.refineCells))) {
+            direct.clear();
+            appendCells(direct, g, cells);
+            directPx = polylineLengthPx(direct);
+        }
+        if (!direct.empty()) {
+            directM = directPx * res;
+            if (!worthRouteAround(pg, as, directPx, cellCentre(g, ep.s1), cellCentre(g, ep.g1), params.straightSlack)) {
+                return finish(std::move(direct));
+            }
+        }
+    }
+    if (!routed) {
+        findRoute();
+    }
     if (!direct.empty() && (route.empty() || routeM >= directM)) {
         return finish(std::move(direct));
     }

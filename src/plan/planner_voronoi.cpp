@@ -185,13 +185,15 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
     // LegPlan): replaced by the grid path when that is shorter than its length / maxDetour. @return whether it was.
     // area < 0: on the whole map (a same-area pair, whose shortest way may leave its area where the Area Graph has
     // no passage).
-    auto refineByGrid = [&](std::vector<Point2> &pts, int32_t from, int32_t to, int32_t area) {
+    // capPx: a length the replacing grid path must also beat (a same-area pair's route out and back) [px].
+    auto refineByGrid = [&](std::vector<Point2> &pts, int32_t from, int32_t to, int32_t area, double capPx = kInf) {
         const double len = polylineLengthPx(pts);
-        if (len <= params.maxDetour * dist(pts.front(), pts.back()) || from < 0 || to < 0) {
+        const double chord = dist(pts.front(), pts.back());
+        if (len <= params.maxDetour * chord || std::min(len, capPx) <= params.maxDetour * chord || from < 0 || to < 0) {
             return false;
         }
         std::vector<int32_t> cells;
-        const auto bound = static_cast<float>(len / params.maxDetour);
+        const auto bound = static_cast<float>(std::min(len, capPx) / params.maxDetour);
         auto budget = static_cast<int64_t>(params.refineCells);
         if (area < 0 && params.sameAreaCellsPerPx > 0.0) {
             budget = std::min(budget, static_cast<int64_t>(params.sameAreaCellsPerPx * len));
@@ -257,18 +259,6 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
             // The Topology Graph does not join the two inside the area: the grid path there (as refineByGrid's).
             direct = gridPiece(cells, sc, gc);
             directPx = polylineLengthPx(direct);
-        }
-    }
-    if (!direct.empty()) {
-        // A same-area pair is held to the bound against its grid distance inside the area, and in an area that leaks
-        // (PassageGraph::areaLeaks: grid A* may leave it where it touches another without a passage, a crack between
-        // clutter) on the whole map. A way out of an area that does not leak runs through its passages, which the
-        // Passage Graph search below compares.
-        if (refineByGrid(direct, ep.s1, ep.g1, areaLeaks(pg, as) ? -1 : as)) {
-            directPx = polylineLengthPx(direct);
-        }
-        if (!worthRouteAround(pg, as, directPx, sc, gc, params.straightSlack)) {
-            return finish(direct);
         }
     }
     const bool fields = !pg.topoFields.empty();
@@ -547,20 +537,52 @@ PlanResult planVoronoiShortened(const PlanGrid &g, const PassageGraph &pg, Endpo
         }
         return true;
     };
-    std::vector<NodeCost> costS = costs(as, ls, ep.s1, knownS);
-    std::vector<NodeCost> costG = costs(ag, lg, ep.g1, knownG);
+    std::vector<NodeCost> costS;
+    std::vector<NodeCost> costG;
     float routeM = kInf;
     std::vector<RouteStep> route;
-    for (;;) {
-        route = passageRoute(pg, costS, costG, gc, ws, routeM);
-        if (route.empty()) {
-            break;
+    bool routed = false;
+    auto findRoute = [&] {
+        costS = costs(as, ls, ep.s1, knownS);
+        costG = costs(ag, lg, ep.g1, knownG);
+        for (;;) {
+            route = passageRoute(pg, costS, costG, gc, ws, routeM);
+            if (route.empty()) {
+                break;
+            }
+            const bool s = checkLeg(costS, knownS, route.front().node, ep.s1, as);
+            const bool t = checkLeg(costG, knownG, route.back().node, ep.g1, ag);
+            if (!s && !t) {
+                break;
+            }
         }
-        const bool s = checkLeg(costS, knownS, route.front().node, ep.s1, as);
-        const bool t = checkLeg(costG, knownG, route.back().node, ep.g1, ag);
-        if (!s && !t) {
-            break;
+        routed = true;
+    };
+    if (!direct.empty()) {
+        // A same-area pair is held to the bound against its grid distance inside the area, and in an area that leaks
+        // (PassageGraph::areaLeaks: grid A* may leave it where it touches another without a passage, a crack between
+        // clutter) on the whole map. A way out of an area that does not leak runs through its passages, which the
+        // Passage Graph search below compares. A direct path that needs that check first finds the route out and
+        // back (PlanParams::sameAreaRouteBound): the check stops at the shorter of the two lengths / maxDetour (a
+        // grid path longer than the route loses to it anyway), and the shorter of direct and route still ends
+        // within maxDetour of the grid distance.
+        double capPx = kInf;
+        if (params.sameAreaRouteBound && directPx > params.maxDetour * dist(sc, gc) &&
+            worthRouteAround(pg, as, directPx, sc, gc, params.straightSlack)) {
+            findRoute();
+            if (!route.empty()) {
+                capPx = routeM / res * (1.0 + 1e-5);
+            }
         }
+        if (refineByGrid(direct, ep.s1, ep.g1, areaLeaks(pg, as) ? -1 : as, capPx)) {
+            directPx = polylineLengthPx(direct);
+        }
+        if (!worthRouteAround(pg, as, directPx, sc, gc, params.straightSlack)) {
+            return finish(direct);
+        }
+    }
+    if (!routed) {
+        findRoute();
     }
     if (!direct.empty() && (route.empty() || routeM >= directPx * res)) {
         return finish(direct);

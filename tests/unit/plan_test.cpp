@@ -1458,6 +1458,40 @@ TEST(Plan, SameAreaQueryTakesARouteOutAndBackWhenShorter) {
     }
 }
 
+TEST(Plan, SameAreaSearchStopsAtTheRouteOutAndBack) {
+    // The U of SameAreaQueryTakesARouteOutAndBackWhenShorter, longer (its way round inside room 0 is about 3 times
+    // the way through room 1). With plan.same_area_route_bound the route through room 1 is found first and the
+    // search inside room 0 stops at its length: the same paths, fewer grid cells settled, for both planners.
+    std::vector<std::string> rows = walledRows(60, 60, [](int, int) { return '0'; });
+    carveRoomInAU(rows, 10, 49, 50);
+    const ThreeRooms t =
+        scene(rows, {door(0, {10.5, 7.5}, {10.5, 12.5}, 0, 1), door(1, {49.5, 7.5}, {49.5, 12.5}, 0, 1)},
+              {{5.5, 10.0}, {10.5, 10.0}, {30.0, 10.0}, {49.5, 10.0}, {54.5, 10.0}, {5.5, 55.5}, {54.5, 55.5}},
+              {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {0, 5}, {5, 6}, {6, 4}});
+    const Planners p = makePlanners(t);
+    const Point2 s{4.5, 5.5};
+    const Point2 g{55.5, 5.5};
+    ASSERT_EQ(p.grid.labels[p.grid.index(4, 5)], 0);
+    ASSERT_EQ(p.grid.labels[p.grid.index(55, 5)], 0);
+    ag::PlanParams on;
+    on.shortQueryCells = 0;
+    ag::PlanParams off = on;
+    off.sameAreaRouteBound = false;
+    for (const PlannerKind k : {PlannerKind::kAStar, PlannerKind::kVoronoi}) {
+        ag::PlanWorkspace wsOn;
+        ag::PlanWorkspace wsOff;
+        const ag::PlanResult a = plan(p, k, s, g, wsOn, on);
+        const ag::PlanResult b = plan(p, k, s, g, wsOff, off);
+        ASSERT_TRUE(a.found && b.found) << ag::plannerName(k);
+        EXPECT_FALSE(a.fallback) << ag::plannerName(k) << ": " << a.note;
+        EXPECT_NEAR(a.lengthM, b.lengthM, 1e-9) << ag::plannerName(k);
+        EXPECT_NE(std::find(a.areas.begin(), a.areas.end(), 1), a.areas.end()) << ag::plannerName(k);
+        EXPECT_LT(wsOn.gridSettled, wsOff.gridSettled) << ag::plannerName(k);
+        std::string why;
+        EXPECT_TRUE(collisionFree(p.grid, a.path, why)) << ag::plannerName(k) << ": " << why;
+    }
+}
+
 TEST(Plan, SameAreaPairIsHeldToTheGridDistanceOnTheWholeMap) {
     // Room 0 is a U round room 1, which it touches through two gaps without any passage (a crack the Area Graph
     // did not make a passage of). From one arm of the U to the other (4 m apart, beyond plan.short_query_m), grid

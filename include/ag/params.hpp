@@ -64,6 +64,9 @@ struct RoomParams {
     double wallGapTeeStemM = 2.0; ///< auto mode: a jamb may be a T, the wall running on along the line and a partition
                                   ///< leaving it at the jamb, when that partition runs at least this far (a cubicle's
                                   ///< side wall meeting its open front); 0 = no T jambs [m] [>= 0]
+    bool wallGapLeavesThroughEnd = true; ///< auto mode: ... and within half a wall's thickness beyond that reach the
+                                         ///< line leaves the wall only through an end, into space open on both sides,
+                                         ///< not through a face (a line from a wall's corner at a slant is no gap)
     bool joinCorridorMouths = true; ///< auto mode: a wall gap across a side corridor's mouth, where it meets a corridor
                                     ///< running along the gap, is no door: both are one corridor system (as the
                                     ///< Bormann benchmark draws them)

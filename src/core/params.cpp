@@ -111,6 +111,8 @@ std::vector<ParamInfo> paramTable(Params &p) {
             "auto: a wall gap's wall faces may drift off its line by this much per unit length, 0 = not tested"),
         dbl("rooms.wall_gap_tee_stem_m", &p.rooms.wallGapTeeStemM, 0, kInf, false,
             "auto: a wall gap's jamb may be a T whose partition runs at least this far, 0 = no T jambs [m]"),
+        boolean("rooms.wall_gap_leaves_through_end", &p.rooms.wallGapLeavesThroughEnd,
+                "auto: beyond a wall gap's jamb the line leaves the wall through its end, not through a face"),
         boolean("rooms.join_corridor_mouths", &p.rooms.joinCorridorMouths,
                 "auto: a wall gap across a side corridor's mouth onto a corridor is no door"),
         boolean(

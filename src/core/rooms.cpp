@@ -61,7 +61,12 @@ std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
 /// - beyond the end the wall runs on along the line as a thin strip: for at least `minFraction` of the first
 ///   `reachPx` steps there is an occupied cell within `bandPx` of the line and a cell that is not occupied within
 ///   `faceReachPx` on either side of it (both faces of the wall), and the distances to those faces stay level
-///   along it (they change by at most `maxSlant` per step; 0 = not tested).
+///   along it (they change by at most `maxSlant` per step; 0 = not tested);
+/// - (`leaveThroughEnd`) within half a wall's thickness more, the line leaves the wall only through an end of it,
+///   into space open on both sides of the line (the next doorway, a room beyond the wall's end), not through one of
+///   its faces: a line from the corner of a wall's end at a slant (across a corridor, from one cubicle's front
+///   stub to the stub opposite) runs through that corner for about the wall's thickness, as far as a jamb's wall
+///   runs on, and would pass the tests above.
 /// An end may instead be a T (`teeStemPx` > 0): the line runs along the face of a wall that goes on beyond the jamb
 /// while a partition at least `teeStemPx` long leaves its other face there, no thicker than a wall, after which the
 /// wall along the line is thin again (a cubicle's side wall meeting its front at the opening). Every T's running face
@@ -74,7 +79,8 @@ std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
 /// the opposite wall (the wall runs on beside the line). Unknown cells are not wall. `jamblessOut` (if given) tells
 /// whether neither end is a jamb (a T at one end, a wall's end at the other).
 bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, double bandPx, double faceReachPx,
-               double minFraction, double maxSlant, double teeStemPx, bool *jamblessOut = nullptr) {
+               double minFraction, double maxSlant, double teeStemPx, bool leaveThroughEnd,
+               bool *jamblessOut = nullptr) {
     const double len = dist(s0, s1);
     if (len <= 0) {
         return false;
@@ -274,6 +280,19 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
                 return false;
             }
         }
+        if (leaveThroughEnd) {
+            for (int t = steps + 1; t <= steps + face / 2; ++t) {
+                const double wx = s.x + t * ux;
+                const double wy = s.y + t * uy;
+                if (anyAlong(wx, wy, nx, ny, -band, band, true)) {
+                    continue;
+                }
+                if (anyAlong(wx, wy, nx, ny, 1, mouthPx, true) || anyAlong(wx, wy, -nx, -ny, 1, mouthPx, true)) {
+                    return false;
+                }
+                break;
+            }
+        }
     }
     if (jamblessOut != nullptr) {
         *jamblessOut = teeSides != 0 && wallEnds > 0;
@@ -396,8 +415,8 @@ struct NeckSplit {
 NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, std::vector<MeshEdge> edges,
                        double doorMinPx, double doorMaxPx, double minAreaPx, double wideRatio, double narrowRatio,
                        int porousGaps, double gapReachPx, double gapBandPx, double gapFacePx, double gapMaxSlant,
-                       double gapTeeStemPx, bool joinMouths, bool jamblessWide, double tubeRatio,
-                       double tubeMinLength) {
+                       double gapTeeStemPx, bool gapLeavesThroughEnd, bool joinMouths, bool jamblessWide,
+                       double tubeRatio, double tubeMinLength) {
     std::erase_if(edges, [&](const MeshEdge &e) { return e.clearance < doorMinPx; });
     std::sort(edges.begin(), edges.end(), [](const MeshEdge &a, const MeshEdge &b) {
         return a.clearance != b.clearance ? a.clearance > b.clearance : (a.f != b.f ? a.f < b.f : a.g < b.g);
@@ -424,7 +443,7 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
                     const auto [a, b] = edgeSites(edges[k]);
                     bool jambless = false;
                     if (isWallGap(structure, a, b, gapReachPx, gapBandPx, gapFacePx, 0.8, gapMaxSlant, gapTeeStemPx,
-                                  &jambless)) {
+                                  gapLeavesThroughEnd, &jambless)) {
                         gapEdge[k] = jambless ? kJamblessGap : kJambGap;
                     }
                 }
@@ -797,11 +816,12 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     std::vector<int32_t> faceRoom;
     if (rs.alphaSource.empty()) {
         const double doorMinPx = rs.doorMinPx / 2; // a clearance: half the width
-        NeckSplit ns = splitAtNecks(
-            m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx, p.neckRatio,
-            p.neckRatioNarrowSide, p.porousMinGaps, p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
-            std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM, p.wallGapMaxSlant,
-            p.wallGapTeeStemM * pxPerM, p.joinCorridorMouths, p.jamblessGapOpensOut, p.tubeRatio, p.tubeMinLength);
+        NeckSplit ns = splitAtNecks(m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx,
+                                    p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps,
+                                    p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
+                                    std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM,
+                                    p.wallGapMaxSlant, p.wallGapTeeStemM * pxPerM, p.wallGapLeavesThroughEnd,
+                                    p.joinCorridorMouths, p.jamblessGapOpensOut, p.tubeRatio, p.tubeMinLength);
         rs.perNeck = true;
         rs.alphaSource = "auto";
         rs.neckClearancesPx = ns.necks;

@@ -6,6 +6,8 @@
 #include "ag/pipeline.hpp"
 #include "floorgen.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <string>
@@ -61,6 +63,37 @@ TEST(GeneratedSet, EightFamiliesSegmentWithDefaultParameters) {
     EXPECT_GE(recall / n, 0.90);
     EXPECT_GE(precision / n, 0.85);
     EXPECT_GE(f1 / n, 0.74);
+}
+
+TEST(GeneratedSet, NoDoorRunsAtASlantAcrossTheCorridorOfAnAxisAlignedCubicleFloor) {
+    // gen_s2_0006_cubicles: two rows of cubicles on a 1 m corridor, all walls along the axes, 0.025 m cells. The
+    // front stubs of the two rows are offset, so a line from a stub's corner above to the corner of a stub below
+    // runs through both corners for about a wall's thickness and passes the jamb tests; beyond that it leaves
+    // each stub through a face. With rooms.wall_gap_leaves_through_end such lines are no doors: no door of this
+    // floor runs at a slant (every door line is within 20 degrees of an axis). Without it several do, and the
+    // corridor falls into pieces.
+    const fs::path dir = fs::path(AG_BINARY_DIR) / "genset_slant";
+    fs::create_directories(dir);
+    const floorgen::GeneratedMap gm = floorgen::generate(2, 6);
+    ASSERT_EQ(gm.name, "gen_s2_0006_cubicles");
+    floorgen::write(gm, dir);
+    auto slantedDoors = [&](const Params &params) {
+        const OccupancyGrid g = loadMap((dir / (gm.name + ".yaml")).string(), params.map);
+        BuildContext ctx;
+        const PipelineResult r = runPipeline(g, params, ctx);
+        int n = 0;
+        for (const Passage &p : r.areaGraph.passages) {
+            const double dx = std::abs(p.line.b.x - p.line.a.x);
+            const double dy = std::abs(p.line.b.y - p.line.a.y);
+            const double deg = std::atan2(std::min(dx, dy), std::max(dx, dy)) * 180.0 / M_PI;
+            n += p.kind == PassageKind::kDoor && deg > 20.0;
+        }
+        return n;
+    };
+    EXPECT_EQ(slantedDoors(Params{}), 0);
+    Params off;
+    off.rooms.wallGapLeavesThroughEnd = false;
+    EXPECT_GE(slantedDoors(off), 3);
 }
 
 } // namespace

@@ -216,12 +216,19 @@ TEST(AreaGraph, ALineFromAPartitionsTipToADoorJambIsNoWallGap) {
         });
     };
     EXPECT_EQ(doorsBetween(r, left.id, corridor.id), 1);
-    // Without the test of the wall's faces the slanted line is a wall gap, and the left room has no door to the
-    // corridor (only a contact along the doorway's edge).
-    Params off;
-    off.rooms.wallGapMaxSlant = 0.0;
-    const PipelineResult r2 = run(p.g, off);
-    EXPECT_EQ(doorsBetween(r2, areaAt(r2, 2.0, 2.0).id, areaAt(r2, 4.0, 5.2).id), 0);
+    // Either test alone refuses the slanted line: the wall's faces do not run along it, and it leaves the
+    // partition through a face. Without both it is a wall gap, and the left room has no door to the corridor
+    // (only a contact along the doorway's edge).
+    auto leftDoors = [&](double maxSlant, bool leavesThroughEnd) {
+        Params q;
+        q.rooms.wallGapMaxSlant = maxSlant;
+        q.rooms.wallGapLeavesThroughEnd = leavesThroughEnd;
+        const PipelineResult r2 = run(p.g, q);
+        return doorsBetween(r2, areaAt(r2, 2.0, 2.0).id, areaAt(r2, 4.0, 5.2).id);
+    };
+    EXPECT_EQ(leftDoors(0.6, false), 1);
+    EXPECT_EQ(leftDoors(0.0, true), 1);
+    EXPECT_EQ(leftDoors(0.0, false), 0);
 }
 
 TEST(AreaGraph, RoomsOpenWiderThanTheCorridorDoNotCutIt) {

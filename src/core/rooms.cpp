@@ -55,6 +55,17 @@ std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
     return edges;
 }
 
+/// The wall-gap test's measures, in cells (from rooms.wall_gap_* in metres).
+struct WallGapTest {
+    double reachPx = 0;           ///< how far the wall must run on beyond a jamb; 0 = no wall gaps
+    double bandPx = 1;            ///< how near the line its occupied cells must be
+    double faceReachPx = 0;       ///< thickest wall: both faces free within this
+    double minFraction = 0.8;     ///< share of the reach's steps that must be such wall
+    double maxSlant = 0;          ///< faces' drift per step; 0 = not tested
+    double teeStemPx = 0;         ///< shortest partition of a T jamb; 0 = no T jambs
+    bool leaveThroughEnd = false; ///< the line leaves the wall through its end, not through a face
+};
+
 /// Whether the cross-section s0-s1 is a gap in a wall, jamb to jamb (a door, or an opening with wall stubs),
 /// however wide the spaces on either side are. Each end must be a jamb:
 /// - just inside the gap the line has open space on both sides (not a room's corner, not a wall met at a slant);
@@ -78,9 +89,7 @@ std::vector<MeshEdge> innerEdges(const DelaunayMesh &m) {
 /// past its ends the line runs into the walls, which go on beside it on both sides; nor is a cut along a door's edge to
 /// the opposite wall (the wall runs on beside the line). Unknown cells are not wall. `jamblessOut` (if given) tells
 /// whether neither end is a jamb (a T at one end, a wall's end at the other).
-bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, double bandPx, double faceReachPx,
-               double minFraction, double maxSlant, double teeStemPx, bool leaveThroughEnd,
-               bool *jamblessOut = nullptr) {
+bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, const WallGapTest &q, bool *jamblessOut = nullptr) {
     const double len = dist(s0, s1);
     if (len <= 0) {
         return false;
@@ -95,10 +104,12 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
         }
         return false;
     };
-    const int steps = std::max(1, static_cast<int>(std::lround(reachPx)));
-    const int band = static_cast<int>(std::lround(bandPx));
-    const int face = std::max(band + 1, static_cast<int>(std::lround(faceReachPx)));
-    const int mouthPx = std::max(2, static_cast<int>(std::lround(faceReachPx / 2)));
+    const double minFraction = q.minFraction;
+    const double maxSlant = q.maxSlant;
+    const int steps = std::max(1, static_cast<int>(std::lround(q.reachPx)));
+    const int band = static_cast<int>(std::lround(q.bandPx));
+    const int face = std::max(band + 1, static_cast<int>(std::lround(q.faceReachPx)));
+    const int mouthPx = std::max(2, static_cast<int>(std::lround(q.faceReachPx / 2)));
     // Per side of the line (-n, +n): does the space on that side reach past both jambs (a room or corridor
     // along the wall)? Walks from just inside the gap, off the line by `face`, on past the jamb's position.
     std::array<bool, 2> sideReaches{true, true};
@@ -106,7 +117,7 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
     std::array<bool, 2> lineSideReaches{true, true};
     int wallEnds = 0;
     int teeSides = 0; // bit per line side: an end is a T whose wall face on that side runs on along the line
-    const int lateral = std::max(2, static_cast<int>(std::lround(faceReachPx * 0.75)));
+    const int lateral = std::max(2, static_cast<int>(std::lround(q.faceReachPx * 0.75)));
     // Both ends are jambs: just inside the gap the line has open space on both sides (not the corner of a room,
     // nor a wall the line meets at a slant). Tested first, at both ends: it is cheap and most edges fail it.
     for (int end = 0; end < 2; ++end) {
@@ -137,7 +148,7 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
     // reach (`steps`: the front wall may stick out a little beyond the partition), after which the wall along the
     // line is thin again (both faces free within `face`) within `face` more steps. A block's side (a bed against a
     // wall, racking) blocks the other face for longer; a line that enters a wall at a slant does not hug its face.
-    const int stemLen = static_cast<int>(std::lround(teeStemPx));
+    const int stemLen = static_cast<int>(std::lround(q.teeStemPx));
     const int hugPx = band + 1;
     auto teeSide = [&](Point2 s, double ux, double uy) {
         const double nx = -uy;
@@ -280,7 +291,7 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, double reachPx, dou
                 return false;
             }
         }
-        if (leaveThroughEnd) {
+        if (q.leaveThroughEnd) {
             for (int t = steps + 1; t <= steps + face / 2; ++t) {
                 const double wx = s.x + t * ux;
                 const double wy = s.y + t * uy;
@@ -414,9 +425,8 @@ struct NeckSplit {
 
 NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, std::vector<MeshEdge> edges,
                        double doorMinPx, double doorMaxPx, double minAreaPx, double wideRatio, double narrowRatio,
-                       int porousGaps, double gapReachPx, double gapBandPx, double gapFacePx, double gapMaxSlant,
-                       double gapTeeStemPx, bool gapLeavesThroughEnd, bool joinMouths, bool jamblessWide,
-                       double tubeRatio, double tubeMinLength) {
+                       int porousGaps, const WallGapTest &gapTest, bool joinMouths, bool jamblessWide, double tubeRatio,
+                       double tubeMinLength) {
     std::erase_if(edges, [&](const MeshEdge &e) { return e.clearance < doorMinPx; });
     std::sort(edges.begin(), edges.end(), [](const MeshEdge &a, const MeshEdge &b) {
         return a.clearance != b.clearance ? a.clearance > b.clearance : (a.f != b.f ? a.f < b.f : a.g < b.g);
@@ -436,14 +446,13 @@ NeckSplit splitAtNecks(const DelaunayMesh &m, const OccupancyGrid &structure, st
     };
     std::vector<char> gapEdge(edges.size(), 0);
     cv::Mat gapDist;
-    if (gapReachPx > 0) {
+    if (gapTest.reachPx > 0) {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 4096), [&](const tbb::blocked_range<size_t> &rg) {
             for (size_t k = rg.begin(); k < rg.end(); ++k) {
                 if (edges[k].clearance <= doorMaxPx) {
                     const auto [a, b] = edgeSites(edges[k]);
                     bool jambless = false;
-                    if (isWallGap(structure, a, b, gapReachPx, gapBandPx, gapFacePx, 0.8, gapMaxSlant, gapTeeStemPx,
-                                  gapLeavesThroughEnd, &jambless)) {
+                    if (isWallGap(structure, a, b, gapTest, &jambless)) {
                         gapEdge[k] = jambless ? kJamblessGap : kJambGap;
                     }
                 }
@@ -816,12 +825,16 @@ RoomSet findRooms(const CleanGrid &clean, const VoronoiResult &vor, const Vorono
     std::vector<int32_t> faceRoom;
     if (rs.alphaSource.empty()) {
         const double doorMinPx = rs.doorMinPx / 2; // a clearance: half the width
+        WallGapTest gap;
+        gap.reachPx = p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0;
+        gap.bandPx = std::max(1.0, std::round(0.05 * pxPerM));
+        gap.faceReachPx = p.wallGapFaceM * pxPerM;
+        gap.maxSlant = p.wallGapMaxSlant;
+        gap.teeStemPx = p.wallGapTeeStemM * pxPerM;
+        gap.leaveThroughEnd = p.wallGapLeavesThroughEnd;
         NeckSplit ns = splitAtNecks(m, structure, std::move(edges), doorMinPx, p.doorMaxWidthM / 2 * pxPerM, minAreaPx,
-                                    p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps,
-                                    p.wallGapReachM > 0 ? std::max(3.0, p.wallGapReachM * pxPerM) : 0.0,
-                                    std::max(1.0, std::round(0.05 * pxPerM)), p.wallGapFaceM * pxPerM,
-                                    p.wallGapMaxSlant, p.wallGapTeeStemM * pxPerM, p.wallGapLeavesThroughEnd,
-                                    p.joinCorridorMouths, p.jamblessGapOpensOut, p.tubeRatio, p.tubeMinLength);
+                                    p.neckRatio, p.neckRatioNarrowSide, p.porousMinGaps, gap, p.joinCorridorMouths,
+                                    p.jamblessGapOpensOut, p.tubeRatio, p.tubeMinLength);
         rs.perNeck = true;
         rs.alphaSource = "auto";
         rs.neckClearancesPx = ns.necks;

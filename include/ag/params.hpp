@@ -144,7 +144,7 @@ struct PlanParams {
     double straightSlack = 1.02;       ///< a path inside one area no longer than this x its straight distance is not
                                        ///< worth routing around, and a leg is checked only beyond it [>= 1]
     double legEstimate = 1.15;         ///< voronoi: an unchecked leg's cost estimate, this x its straight length [>= 1]
-    double astarCrossReplanM = 2.0;    ///< astar: path re-planned by grid A* this far either side of each passage [m]
+    double astarCrossReplanM = 2.5;    ///< astar: path re-planned by grid A* this far either side of each passage [m]
                                        ///< [>= 0]
     double astarCrossCellsPerPx = 0.0; ///< astar: one crossing re-plan settles at most this many cells per px of the
                                        ///< piece it replaces (and at most refine_cells); 0 = no limit [cells/px]

@@ -44,6 +44,7 @@
 #include <sstream>
 #include <string>
 #include <tbb/task_group.h>
+#include <thread>
 #include <vector>
 
 namespace ag::cli {
@@ -148,6 +149,44 @@ double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// The figures' fonts (render::preloadFonts), loaded on a thread of its own while the map loads and the pipeline
+/// runs, when the machine's second core is mostly idle: the first text a figure measured took 17-20 ms of every
+/// run's critical path. Joined before the outputs, and when the command throws before them.
+class FontPreload {
+  public:
+    explicit FontPreload(const render::FigureOptions &fo) {
+        if (!fo.formats.empty()) {
+            thread_ = std::jthread([this, style = fo.style] {
+                const auto t0 = std::chrono::steady_clock::now();
+                try {
+                    render::preloadFonts(style);
+                } catch (...) {
+                    // Nothing lost: the figures load the fonts themselves (and report what fails).
+                }
+                ms_ = msSince(t0);
+            });
+        }
+    }
+
+    /// Waits for it, and adds its timings: `fonts` (its own time) and, negative, the part of it that ran beside the
+    /// command's thread as `overlap`, so the two add up to the time waited here.
+    void joinInto(std::vector<StageTiming> &timings) {
+        if (!thread_.joinable()) {
+            return;
+        }
+        const auto tw = std::chrono::steady_clock::now();
+        thread_.join();
+        const double waited = msSince(tw);
+        const double own = std::max(ms_, waited);
+        timings.push_back({"fonts", own});
+        timings.push_back({"overlap", waited - own});
+    }
+
+  private:
+    double ms_ = 0.0;
+    std::jthread thread_; // declared last: joined before ms_ goes
+};
+
 void runCommand(const RunOptions &opt, const ProcessStart &start) {
     BuildContext ctx;
     ctx.log = logLine;
@@ -155,6 +194,14 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
 
     // Parameters and flags first: a usage error must not cost a pipeline run.
     st.params = paramsFromFlags(opt.flags);
+    // Figure choices (their names were checked while parsing), so the fonts load while the map does.
+    render::FigureOptions fo = figureOptionsFrom(opt.fig, "png,svg,pdf");
+    if (!opt.gt.empty() && opt.fig.layers.empty()) {
+        // With a ground truth the figure shows where the segmentation is wrong, over the style's layers.
+        fo.layers = fo.style.layers;
+        fo.layers.push_back("errors");
+    }
+    FontPreload fonts(fo);
 
     // Input data: the map, then the ground truth (checked before any work is done).
     const auto t0 = std::chrono::steady_clock::now();
@@ -176,12 +223,6 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     }
 
     // Figure and export choices, so the planning stage is built only when an output reads it.
-    render::FigureOptions fo = figureOptionsFrom(opt.fig, "png,svg,pdf");
-    if (!opt.gt.empty() && opt.fig.layers.empty()) {
-        // With a ground truth the figure shows where the segmentation is wrong, over the style's layers.
-        fo.layers = fo.style.layers;
-        fo.layers.push_back("errors");
-    }
     const std::vector<ExportFormat> exportFormats = parseExportFormats(opt.exportList);
     const std::vector<std::string> layers = render::effectiveLayers(fo);
     const bool figureNeedsPlanning =
@@ -207,6 +248,7 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     TimingShares shares;
     shares.pipelineBegin = 1;
     shares.pipelineEnd = timings.size();
+    fonts.joinInto(timings);
     // Every later part of the command is timed too, so the logged timings add up to its wall time.
     auto timedInto = [&staged](std::vector<StageTiming> &into, const char *stage, const auto &work) {
         const auto ts = std::chrono::steady_clock::now();

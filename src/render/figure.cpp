@@ -496,6 +496,13 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
     return written;
 }
 
+void preloadFonts(const Style &style) {
+    // Digits and letters, as area labels, legend entries and the scalebar show them.
+    for (const TextStyle *t : {&style.label, &style.legendText, &style.scalebarText, &style.idText}) {
+        measureText("0123456789 m Area", *t);
+    }
+}
+
 std::string renderOverviewPng(const PipelineResult &r, const FigureOptions &opt) {
     return renderFigure(Format::kPng, r, PlanOverlay{}, overviewOptions(opt));
 }

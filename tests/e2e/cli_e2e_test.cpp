@@ -170,8 +170,9 @@ TEST(CliRun, TimingsAddUpWithStartupAndOverlap) {
     const CliResult r = runCli({"run", mapPath("office.yaml"), "-o", out});
     ASSERT_EQ(r.code, 0) << describe(r);
     const json t = readJson(out + "/areagraph.json")["timings"];
-    for (const char *key : {"startup", "load_map", "plan_grid", "passage_graph_voronoi", "figures", "export", "overlap",
-                            "write", "total"}) {
+    // `fonts`: the figures' fonts, loaded on a thread of their own beside the map's loading and the pipeline.
+    for (const char *key : {"startup", "load_map", "fonts", "plan_grid", "passage_graph_voronoi", "figures", "export",
+                            "overlap", "write", "total"}) {
         EXPECT_TRUE(t.contains(key)) << "timings has no '" << key << "': " << t.dump();
     }
     ASSERT_FALSE(HasFailure());

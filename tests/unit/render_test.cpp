@@ -168,6 +168,26 @@ TEST(RenderText, RepeatedMeasurementsMatchAndEachFontMeasuresItsOwn) {
     EXPECT_LT(measureText("Area 1", s).width, first.width);
 }
 
+TEST(RenderText, FontsPreloadedOnAnotherThreadChangeNoFigure) {
+    // `run` loads the fonts on a thread of its own while the pipeline runs (preloadFonts); the figures rendered
+    // after it, on other threads, must be the files they are without it.
+    const PipelineResult r = twoRooms();
+    FigureOptions o = optionsFor("paper");
+    o.scale = 4.0;
+    o.style.label.size = 12.25; // sizes no other test measures, so the first figure measures its texts itself
+    o.style.legendText.size = 10.75;
+    const std::string png = renderFigure(Format::kPng, r, PlanOverlay{}, o);
+    const std::string svg = renderFigure(Format::kSvg, r, PlanOverlay{}, o);
+    FigureOptions other = o;
+    other.style.label.size = 12.75;
+    other.style.label.family = "DejaVu Sans Mono";
+    std::thread([&] { preloadFonts(other.style); }).join();
+    std::thread([&] { preloadFonts(o.style); }).join();
+    EXPECT_EQ(renderFigure(Format::kPng, r, PlanOverlay{}, o), png);
+    EXPECT_EQ(renderFigure(Format::kSvg, r, PlanOverlay{}, o), svg);
+    EXPECT_NE(renderFigure(Format::kSvg, r, PlanOverlay{}, other), svg) << "the other style's own texts";
+}
+
 TEST(RenderStyle, ParsesColours) {
     Color c;
     ASSERT_TRUE(parseColor("#ff8000", c));

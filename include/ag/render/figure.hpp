@@ -75,6 +75,12 @@ bool overviewFromFigurePng(const PipelineResult &r, const PlanOverlay &plan, con
 std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt,
                                       const std::string &outDir);
 
+/// Loads what the style's texts need before a figure measures its first one: fontconfig's configuration and font
+/// cache and each font of the style's texts (label, legend, scalebar, ids), by measuring a text in each. It changes
+/// no figure; the first text measured took 17-20 ms otherwise (issue 14), so `run` calls this on a thread of its
+/// own while it loads the map and runs the pipeline. Safe to call on any thread while nothing else renders.
+void preloadFonts(const Style &style);
+
 /// The overview: map + areas filled + passages, as PNG bytes (style scale/dpi/crop apply).
 std::string renderOverviewPng(const PipelineResult &r, const FigureOptions &opt);
 

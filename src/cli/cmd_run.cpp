@@ -306,7 +306,8 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
             planFailed = std::current_exception();
         }
     };
-    std::vector<StageTiming> mainTimings;
+    std::vector<StageTiming> mainTimings;   // write (labels.png), figures
+    std::vector<StageTiming> exportTimings; // the exports that do not read the Passage Graph
     std::vector<StageTiming> docTimings;
     std::vector<std::string> otherFiles;
     std::vector<std::string> figureFiles;
@@ -330,9 +331,10 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
             planTask.run(planWork);
             planRunning = true;
         }
-        // areagraph.json's document (all but its timings) reads only the pipeline result: built meanwhile too.
-        tbb::task_group docTask;
-        docTask.run([&] {
+        // areagraph.json's document (all but its timings) and the exports that do not read the Passage Graph read
+        // only the pipeline result: tasks too, taken by whichever thread is free (the figures start at once).
+        tbb::task_group sideTasks;
+        sideTasks.run([&] {
             timedInto(docTimings, "write", [&] {
                 st.doc = areaGraphJson(st.result, st.score ? &*st.score : nullptr);
                 if (!errors.empty()) {
@@ -340,21 +342,22 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
                 }
             });
         });
+        // HOOK(export): exports (those that do not read the Passage Graph; the graph exports follow planning)
+        sideTasks.run([&] {
+            timedInto(exportTimings, "export", [&] {
+                ExportOptions ex;
+                ex.formats = otherFormats;
+                ex.planPassageGraph = false;
+                if (!opt.osmOrigin.empty()) {
+                    ex.osm = parseOsmOrigin(opt.osmOrigin);
+                }
+                otherFiles = writeExports(st.result, st.outDir, ex);
+            });
+        });
 
         // The core outputs; each file is written to a temporary name and renamed (fs_util.hpp).
         timedInto(mainTimings, "write",
                   [&] { st.writeFile("labels.png", encodeLabelPng(labels, grid.meta.width, grid.meta.height)); });
-
-        // HOOK(export): exports (those that do not read the Passage Graph; the graph exports follow planning)
-        timedInto(mainTimings, "export", [&] {
-            ExportOptions ex;
-            ex.formats = otherFormats;
-            ex.planPassageGraph = false;
-            if (!opt.osmOrigin.empty()) {
-                ex.osm = parseOsmOrigin(opt.osmOrigin);
-            }
-            otherFiles = writeExports(st.result, st.outDir, ex);
-        });
 
         // HOOK(render): figures
         if (figureNeedsPlanning) {
@@ -386,7 +389,7 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
             }
         });
         joinPlanning(); // its errors name the target folder already (timedInto)
-        docTask.wait();
+        sideTasks.wait();
     }
     planOverlay.errors = std::move(errors);
     const double sectionMs = msSince(sectionStart);
@@ -400,15 +403,17 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     for (const StageTiming &t : planTimings) {
         sectionSum += t.ms;
     }
-    for (const StageTiming &t : docTimings) {
-        sectionSum += t.ms;
+    for (const auto *part : {&docTimings, &exportTimings}) {
+        for (const StageTiming &t : *part) {
+            sectionSum += t.ms;
+        }
     }
     timings.push_back(mainTimings[0]); // write (labels.png)
     shares.planningBegin = timings.size();
     timings.insert(timings.end(), planTimings.begin(), planTimings.begin() + static_cast<std::ptrdiff_t>(planStages));
     shares.planningEnd = timings.size();
-    timings.push_back(mainTimings[2]); // figures
-    timings.push_back(mainTimings[1]); // export (not reading the Passage Graph)
+    timings.push_back(mainTimings[1]);   // figures
+    timings.push_back(exportTimings[0]); // export (not reading the Passage Graph)
     timings.insert(timings.end(), planTimings.begin() + static_cast<std::ptrdiff_t>(planStages), planTimings.end());
     timings.insert(timings.end(), docTimings.begin(), docTimings.end()); // write (areagraph.json's document)
     timings.push_back({"overlap", sectionMs - sectionSum});

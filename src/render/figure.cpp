@@ -6,12 +6,14 @@
 #include "ag/pipeline.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <filesystem>
 #include <functional>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 namespace ag::render {
 
@@ -391,6 +393,27 @@ bool overviewFromFigurePng(const PipelineResult &r, const PlanOverlay &plan, con
     return has(opt.formats, "png") && overviewInFigure(r, opt, frame(r, opt, plan)).layers > 0;
 }
 
+namespace {
+
+/// The order to render the files of writeFigures in: by what each costs on the maps measured (willow-full, one
+/// thread: figure.pdf 98 ms, figure.png 53, layers/areas.png 49, overview.png on its own 49, figure.svg 12, every
+/// other file under 7), the rest as given.
+std::vector<size_t> costliestFirst(const std::vector<std::string> &names) {
+    const std::vector<std::string> costly = {"figure.pdf", "figure.png", "layers/areas.png", "overview.png",
+                                             "figure.svg"};
+    auto rank = [&](size_t k) {
+        return static_cast<size_t>(std::find(costly.begin(), costly.end(), names[k]) - costly.begin());
+    };
+    std::vector<size_t> order(names.size());
+    for (size_t k = 0; k < order.size(); ++k) {
+        order[k] = k;
+    }
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rank(a) < rank(b); });
+    return order;
+}
+
+} // namespace
+
 std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay &plan, const FigureOptions &opt,
                                       const std::string &outDir) {
     validateFigureOptions(opt);
@@ -452,11 +475,20 @@ std::vector<std::string> writeFigures(const PipelineResult &r, const PlanOverlay
     std::vector<std::string> bytes(jobs.size());
     std::vector<std::exception_ptr> failed(jobs.size());
     // TBB's threads (the machine's cores), shared with whatever else the command runs at the time (run builds the
-    // planning stage as a TBB task meanwhile): a thread that finishes its work takes the next file.
+    // planning stage as a TBB task meanwhile): a thread that finishes a file takes the next one not taken, the
+    // costliest first, so no large file is left to one thread at the end while the other has nothing to do.
+    std::vector<std::string> names;
+    for (const Job &j : jobs) {
+        names.push_back(j.name);
+    }
+    const std::vector<size_t> order = costliestFirst(names);
+    std::atomic<size_t> next{0};
+    const size_t threads = std::min(order.size(), static_cast<size_t>(tbb::this_task_arena::max_concurrency()));
     tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, jobs.size(), 1),
-        [&](const tbb::blocked_range<size_t> &range) {
-            for (size_t k = range.begin(); k < range.end(); ++k) {
+        tbb::blocked_range<size_t>(0, threads, 1),
+        [&](const tbb::blocked_range<size_t> & /*thread*/) {
+            for (size_t i = next.fetch_add(1); i < order.size(); i = next.fetch_add(1)) {
+                const size_t k = order[i];
                 if (!jobs[k].render) {
                     continue; // given by another job
                 }

@@ -149,9 +149,9 @@ double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// The figures' fonts (render::preloadFonts), loaded on a thread of its own while the map loads and the pipeline
-/// runs, when the machine's second core is mostly idle: the first text a figure measured took 17-20 ms of every
-/// run's critical path. Joined before the outputs, and when the command throws before them.
+/// The figures' fonts (render::preloadFonts), loaded on a thread of its own while the pipeline runs, when the
+/// machine's second core is mostly idle: the first text a figure measured took 17-20 ms of every run's critical
+/// path. Joined before the outputs, and when the command throws before them.
 class FontPreload {
   public:
     explicit FontPreload(const render::FigureOptions &fo) {
@@ -194,14 +194,6 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
 
     // Parameters and flags first: a usage error must not cost a pipeline run.
     st.params = paramsFromFlags(opt.flags);
-    // Figure choices (their names were checked while parsing), so the fonts load while the map does.
-    render::FigureOptions fo = figureOptionsFrom(opt.fig, "png,svg,pdf");
-    if (!opt.gt.empty() && opt.fig.layers.empty()) {
-        // With a ground truth the figure shows where the segmentation is wrong, over the style's layers.
-        fo.layers = fo.style.layers;
-        fo.layers.push_back("errors");
-    }
-    FontPreload fonts(fo);
 
     // Input data: the map, then the ground truth (checked before any work is done).
     const auto t0 = std::chrono::steady_clock::now();
@@ -223,6 +215,12 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     }
 
     // Figure and export choices, so the planning stage is built only when an output reads it.
+    render::FigureOptions fo = figureOptionsFrom(opt.fig, "png,svg,pdf");
+    if (!opt.gt.empty() && opt.fig.layers.empty()) {
+        // With a ground truth the figure shows where the segmentation is wrong, over the style's layers.
+        fo.layers = fo.style.layers;
+        fo.layers.push_back("errors");
+    }
     const std::vector<ExportFormat> exportFormats = parseExportFormats(opt.exportList);
     const std::vector<std::string> layers = render::effectiveLayers(fo);
     const bool figureNeedsPlanning =
@@ -241,6 +239,8 @@ void runCommand(const RunOptions &opt, const ProcessStart &start) {
     st.outDir = staged.path();
     const double loadMs = msSince(t0); // the map, the ground truth, the output folder's check
 
+    // Once the inputs and the output folder are checked (a run refused before this point loads no fonts).
+    FontPreload fonts(fo);
     st.result = runPipeline(grid, st.params, ctx);
     std::vector<StageTiming> &timings = st.result.timings;
     timings.insert(timings.begin(), StageTiming{"load_map", loadMs});

@@ -83,12 +83,13 @@ struct WallGapTest {
 /// wall along the line is thin again (a cubicle's side wall meeting its front at the opening). Every T's running face
 /// is on the same side of the line, and the space on that side reaches past both jambs.
 /// One of the two ends may instead be the end of a wall that runs away from the line (a partition's end on a
-/// cubicle row's front line, a room's corner), or the corner of an obstacle thicker than a wall whose face runs on
-/// in line with the gap (a room's wall that ends where a block of unmapped space begins). And the space on one side of
-/// the line reaches past both jambs (the room or corridor along the wall). A cut across a corridor is not a wall gap:
-/// past its ends the line runs into the walls, which go on beside it on both sides; nor is a cut along a door's edge to
-/// the opposite wall (the wall runs on beside the line). Unknown cells are not wall. `jamblessOut` (if given) tells
-/// whether neither end is a jamb (a T at one end, a wall's end at the other).
+/// cubicle row's front line, a room's corner; it may start within `bandPx` of the end along the line), or the corner of
+/// an obstacle thicker than a wall whose face runs on in line with the gap (a room's wall that ends where a block of
+/// unmapped space begins). And the space on one side of the line reaches past both jambs (the room or corridor along
+/// the wall). A cut across a corridor is not a wall gap: past its ends the line runs into the walls, which go on beside
+/// it on both sides; nor is a cut along a door's edge to the opposite wall (the wall runs on beside the line). Unknown
+/// cells are not wall. `jamblessOut` (if given) tells whether neither end is a jamb (a T at one end, a wall's end at
+/// the other).
 bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, const WallGapTest &q, bool *jamblessOut = nullptr) {
     const double len = dist(s0, s1);
     if (len <= 0) {
@@ -242,16 +243,20 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, const WallGapTest &
             // Or the line ends at the end of a wall that runs away from it on one side (a partition's end, a
             // corner): occupied from the end for `steps` cells on one side of the line, free at once on the
             // other, and the wall is thin along the line. At most one end may be such an end.
-            auto run = [&](double dx, double dy) {
+            // The cells from the end along (dx, dy) that are occupied; `beside`: or any within `band` of them
+            // along the line (the wall that runs away may start a cell beside the line's end cell, as where a
+            // partition's end row is a cell wider than the partition).
+            auto run = [&](double dx, double dy, bool beside) {
                 int k = 0;
-                while (k <= steps && occupied(s.x + k * dx, s.y + k * dy)) {
+                while (k <= steps && (beside ? anyAlong(s.x + k * dx, s.y + k * dy, ux, uy, -band, band, true)
+                                             : occupied(s.x + k * dx, s.y + k * dy))) {
                     ++k;
                 }
                 return k;
             };
-            const int along = run(ux, uy);
-            const int up = run(nx, ny);
-            const int down = run(-nx, -ny);
+            const int along = run(ux, uy, false);
+            const int up = run(nx, ny, true);
+            const int down = run(-nx, -ny, true);
             const bool perpEnd = along <= face && anyAlong(s.x, s.y, ux, uy, 1, face, false) &&
                                  ((up > steps && down <= band + 1) || (down > steps && up <= band + 1));
             // Or the line runs on along one face of an obstacle thicker than a wall (a block of unmapped space

@@ -130,6 +130,24 @@ TEST(PipelineE2E, BormannBenchmarkQualityWithDefaultParameters) {
     EXPECT_GE(roomF1[1] / n[1], 0.82);
 }
 
+TEST(PipelineE2E, ARoomOpenFromAStubToAPartitionsEndIsNotPartOfTheCorridor) {
+    // lab_c_scan: the room at cells x 222..280 below the corridor (y 290..322) opens over 2.1 m, from the end of a
+    // 0.7 m stub of its front wall to the end of the partition on its right. That partition is 2 cells wide and
+    // its end row 3: the line's end cell is the extra one, and the partition runs away from the line a cell beside
+    // it. Taken as a wall's end, the opening is a wall gap and the room its own area.
+    const std::string map = kShared + "/bormann/lab_c_scan.png";
+    if (!fs::exists(map)) {
+        GTEST_SKIP() << "../shared/maps/bormann not present (only on the development machines): skipped";
+    }
+    PipelineResult r;
+    scoreMap(map, kShared + "/bormann/lab_c_scan_gt.png", &r);
+    const int w = r.grid.meta.width;
+    auto labelAt = [&](int x, int y) { return r.areaGraph.labels[static_cast<size_t>(y) * w + x]; };
+    ASSERT_GE(labelAt(250, 305), 0);
+    ASSERT_GE(labelAt(250, 360), 0);
+    EXPECT_NE(labelAt(250, 360), labelAt(250, 305));
+}
+
 TEST(PipelineE2E, OriginalAuthorsMapsRunSanely) {
     const std::string dir = kShared + "/areagraph/input";
     if (!fs::exists(dir)) {

@@ -105,12 +105,14 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, const WallGapTest &
         }
         return false;
     };
-    const double minFraction = q.minFraction;
-    const double maxSlant = q.maxSlant;
     const int steps = std::max(1, static_cast<int>(std::lround(q.reachPx)));
     const int band = static_cast<int>(std::lround(q.bandPx));
     const int face = std::max(band + 1, static_cast<int>(std::lround(q.faceReachPx)));
     const int mouthPx = std::max(2, static_cast<int>(std::lround(q.faceReachPx / 2)));
+    // Whether the line has open space on both sides at (x, y) (n: its normal): no occupied cell within `mouthPx`.
+    auto openAcross = [&](double x, double y, double nx, double ny) {
+        return !anyAlong(x, y, nx, ny, 1, mouthPx, true) && !anyAlong(x, y, -nx, -ny, 1, mouthPx, true);
+    };
     // Per side of the line (-n, +n): does the space on that side reach past both jambs (a room or corridor
     // along the wall)? Walks from just inside the gap, off the line by `face`, on past the jamb's position.
     std::array<bool, 2> sideReaches{true, true};
@@ -127,10 +129,8 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, const WallGapTest &
         const double ux = (s.x - o.x) / len;
         const double uy = (s.y - o.y) / len;
         for (int d = 1; d <= 2; ++d) {
-            for (int side : {-1, 1}) {
-                if (anyAlong(s.x - d * ux, s.y - d * uy, -side * uy, side * ux, 1, mouthPx, true)) {
-                    return false;
-                }
+            if (!openAcross(s.x - d * ux, s.y - d * uy, -uy, ux)) {
+                return false;
             }
         }
     }
@@ -232,7 +232,7 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, const WallGapTest &
                 tdSum[side] += t * d[side];
             }
         }
-        if (hits < minFraction * steps) {
+        if (hits < q.minFraction * steps) {
             // Or the end is a T: the wall runs on along the line, the line along its face, and a partition
             // leaves it on the other face (a cubicle's side wall meeting its front at the opening).
             if (const int tee = stemLen > 0 ? teeSide(s, ux, uy) : -1; tee >= 0) {
@@ -276,7 +276,7 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, const WallGapTest &
                             ++level;
                         }
                     }
-                    if (level >= minFraction * runLen) {
+                    if (level >= q.minFraction * runLen) {
                         return true;
                     }
                 }
@@ -289,10 +289,10 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, const WallGapTest &
         }
         // Least-squares slopes of the two face distances against the distance along the line.
         const double den = hits * stt - st * st;
-        if (maxSlant > 0 && hits >= 3 && den > 0) {
+        if (q.maxSlant > 0 && hits >= 3 && den > 0) {
             const double slant =
                 (std::abs(hits * tdSum[0] - st * dSum[0]) + std::abs(hits * tdSum[1] - st * dSum[1])) / (2 * den);
-            if (slant > maxSlant) {
+            if (slant > q.maxSlant) {
                 return false;
             }
         }
@@ -303,7 +303,7 @@ bool isWallGap(const OccupancyGrid &g, Point2 s0, Point2 s1, const WallGapTest &
                 if (anyAlong(wx, wy, nx, ny, -band, band, true)) {
                     continue;
                 }
-                if (anyAlong(wx, wy, nx, ny, 1, mouthPx, true) || anyAlong(wx, wy, -nx, -ny, 1, mouthPx, true)) {
+                if (!openAcross(wx, wy, nx, ny)) {
                     return false;
                 }
                 break;
